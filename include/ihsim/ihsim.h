@@ -1,0 +1,175 @@
+/* ihsim: full-vehicle ride simulator for interconnected hydro-pneumatic suspensions.
+ * Public API. SI units everywhere: m, kg, s, N, Pa (gauge unless a name says _abs), rad.
+ * Conventions (ISO 8855): x forward, y left, z up; roll positive left side up, pitch positive
+ * nose down; strut deflection positive in compression. See docs/MODEL.md. */
+#ifndef IHSIM_IHSIM_H
+#define IHSIM_IHSIM_H
+
+#include <stddef.h>
+
+#define IH_VERSION "0.1.0"
+#define IH_MAX_PIPES 16  /* pipes per suspension file */
+#define IH_MAX_BUMPS 16  /* road bump features per scenario */
+#define IH_PATH_MAX 1024
+#define IH_PATM_PA 101325.0 /* atmospheric pressure used to turn gauge into absolute, Pa */
+#define IH_G_MPS2 9.80665   /* standard gravity, m/s^2 */
+
+/* Status codes: the CLI exit status is the code itself. */
+typedef enum { IH_OK = 0, IH_ERR_SOLVER = 1, IH_ERR_INPUT = 2, IH_ERR_IO = 3 } ih_status;
+
+/* Corners, in the order used in every array and output column. */
+enum { IH_FL = 0, IH_FR = 1, IH_RL = 2, IH_RR = 3, IH_NCORNER = 4 };
+extern const char *const ih_corner_name[IH_NCORNER]; /* "fl" "fr" "rl" "rr" */
+
+typedef enum { IH_STRUT_B = 0, IH_STRUT_A = 1 } ih_strut_type; /* B single gas, A twin gas */
+
+/* A damper valve (paper Eq. 3): bleed area always open, plus a valve area that opens smoothly
+ * between the cracking and full-open pressure differences, separately in compression and rebound. */
+typedef struct ih_valve_def {
+    double bleed_m2;      /* constant bleed orifice area a_c, m^2 */
+    double comp_m2;       /* extra valve area when fully open in compression a_vc, m^2 */
+    double reb_m2;        /* extra valve area when fully open in rebound a_ve, m^2 */
+    double crack_comp_Pa; /* P_csl: pressure difference where the compression valve starts to open */
+    double open_comp_Pa;  /* P_csh: pressure difference where it is fully open */
+    double crack_reb_Pa;  /* P_esl */
+    double open_reb_Pa;   /* P_esh */
+} ih_valve_def;
+
+/* One strut (paper Fig. 1). Volumes are at the design ride height (deflection 0). */
+typedef struct ih_strut_def {
+    ih_strut_type type;
+    double A1_m2;       /* bore (chamber 1) piston area */
+    double A3_m2;       /* annulus (chamber 3) area, < A1 */
+    double V10_m3;      /* oil volume of chamber 1 at design height */
+    double V20_m3;      /* oil volume of chamber 2 (hollow rod) at design height */
+    double V30_m3;      /* chamber 3 volume at design height (oil for B, gas for A) */
+    double V40_m3;      /* gas 4 volume behind the floating piston at design height */
+    double p0_Pa;       /* static (design-height) pressure of chambers 1, 2, 4 (and 3 for B) */
+    double p3_Pa;       /* static pressure of the annulus gas, type A only */
+    ih_valve_def a12;   /* valve between chambers 1 and 2 */
+    ih_valve_def a13;   /* passage between chambers 1 and 3 (type B, only while port 3 is unpiped) */
+    double bump_m;      /* compression at which the bump stop touches, m (> 0) */
+    double rebound_m;   /* extension at which the rebound stop touches, m (> 0) */
+    double stop_k_N_per_m; /* stop stiffness once fully engaged */
+    double stop_ramp_m; /* length of the smooth (quadratic) engagement of a stop */
+} ih_strut_def;
+
+/* Ports that pipes join: 1 and 3 are chambers 1 and 3, 4 is the gas behind the floating piston. */
+typedef struct ih_pipe_def {
+    int corner_a, port_a, corner_b, port_b;
+    double length_m, diameter_m;
+    int inertance;      /* 1: the oil flow is a state with fluid inertance rho L / A */
+    int line;           /* line of the definition in the suspension file (for messages) */
+} ih_pipe_def;
+
+typedef struct ih_fluid_def {
+    double rho_kg_per_m3; /* oil density */
+    double mu_Pa_s;       /* oil dynamic viscosity */
+    double beta_Pa;       /* effective bulk modulus of oil plus hose */
+    double Cd;            /* orifice discharge coefficient */
+    double gas_n;         /* polytropic index of the gas (1 isothermal .. 1.4 adiabatic) */
+    double dp_lam_Pa;     /* orifice regularisation: laminar blend below this pressure difference */
+    double p_cav_Pa;      /* gauge pressure of the cavitation floor of oil nodes */
+} ih_fluid_def;
+
+typedef struct ih_suspension_def {
+    char name[64];
+    char path[IH_PATH_MAX];
+    ih_strut_def strut[IH_NCORNER];
+    ih_pipe_def pipe[IH_MAX_PIPES];
+    int npipe;
+    double bar_Nm_per_rad[2]; /* anti-roll bar torsional rate, front and rear (0: none) */
+    ih_fluid_def fluid;
+} ih_suspension_def;
+
+/* One axle of the vehicle: the tyre model is a vertical spring-damper that cannot pull. */
+typedef struct ih_axle_def {
+    double unsprung_kg;       /* unsprung mass per corner */
+    double track_m;           /* tyre contact track (dual centres at the rear) */
+    double strut_half_m;      /* half spacing of the struts (paper l_s) */
+    double roll_centre_m;     /* roll-centre height above ground */
+    double tyre_k_N_per_m;    /* vertical tyre rate per corner (duals: the pair) */
+    double tyre_c_Ns_per_m;   /* vertical tyre damping per corner */
+    double tyre_radius_m;     /* unloaded tyre radius */
+} ih_axle_def;
+
+typedef struct ih_vehicle_def {
+    char name[64];
+    char path[IH_PATH_MAX];
+    double mass_kg;          /* sprung mass */
+    double Ixx_kg_m2, Iyy_kg_m2, Izz_kg_m2;
+    double cg_height_m;      /* sprung-mass CG above ground */
+    double lf_m, lr_m;       /* CG to front and rear axle */
+    ih_axle_def axle[2];     /* 0 front, 1 rear */
+} ih_vehicle_def;
+
+typedef enum { IH_BUMP_HALF_SINE, IH_BUMP_HAVERSINE, IH_BUMP_RAMP_STEP, IH_BUMP_TRAPEZOID } ih_bump_shape;
+enum { IH_TRACK_LEFT = 1, IH_TRACK_RIGHT = 2, IH_TRACK_BOTH = 3 };
+
+typedef struct ih_bump_def {
+    ih_bump_shape shape;
+    int track;          /* IH_TRACK_* bit mask */
+    double start_m;     /* road distance where the feature starts */
+    double length_m;    /* length along the road */
+    double height_m;    /* height (negative: a pothole) */
+    double ramp_m;      /* trapezoid ramp length */
+} ih_bump_def;
+
+typedef struct ih_road_def {
+    ih_bump_def bump[IH_MAX_BUMPS];
+    int nbump;
+    char csv_path[IH_PATH_MAX]; /* "" or a CSV profile: distance_m,left_m,right_m */
+    double csv_scale;            /* multiplies the CSV heights */
+} ih_road_def;
+
+typedef struct ih_solver_def {
+    double rtol;
+    double atol_pos_m, atol_vel_mps, atol_p_Pa, atol_q_m3ps, atol_ang_rad;
+    double max_step_s;
+    long max_steps;
+} ih_solver_def;
+
+typedef struct ih_scenario_def {
+    char name[64];
+    char path[IH_PATH_MAX];
+    char vehicle_path[IH_PATH_MAX];    /* resolved relative to the scenario file */
+    char suspension_path[IH_PATH_MAX];
+    double duration_s;
+    double speed_mps;
+    double output_step_s;
+    ih_road_def road;
+    ih_solver_def solver;
+} ih_scenario_def;
+
+/* Default definitions: every field at a documented default (see docs/FILES.md). */
+ih_strut_def ih_strut_default_def(void);
+ih_suspension_def ih_suspension_default_def(void);
+ih_vehicle_def ih_vehicle_default_def(void);
+ih_scenario_def ih_scenario_default_def(void);
+
+/* Error text of the last failing call on this thread ("FILE:LINE: ..."). */
+const char *ih_last_error(void);
+
+/* Load and validate model files (INI). Overrides are "section.key=value" strings applied after
+ * the file (to whichever file owns the section), reported as "--set" on error. */
+ih_status ih_vehicle_load(const char *path, const char *const *overrides, int noverride, ih_vehicle_def *out);
+ih_status ih_suspension_load(const char *path, const char *const *overrides, int noverride, ih_suspension_def *out);
+ih_status ih_scenario_load(const char *path, const char *const *overrides, int noverride, ih_scenario_def *out);
+
+/* Result of a run: the headline metrics (also written to summary.json). */
+typedef struct ih_summary {
+    double az_rms_mps2, az_max_mps2, roll_max_deg, pitch_max_deg, defl_max_m, defl_min_m;
+    double fz_min_N;
+    int wheel_lift;
+    int nevents;
+    long steps, rhs_evals, jac_evals, err_test_fails, nonlin_fails;
+    double sim_s, wall_s, realtime_factor;
+    double fail_time_s; /* time of a solver failure, or -1 */
+} ih_summary;
+
+/* Run a scenario: trim, integrate, write OUTDIR/trace.csv and OUTDIR/summary.json.
+ * Returns IH_OK, IH_ERR_SOLVER (trace kept up to the failure), IH_ERR_INPUT or IH_ERR_IO. */
+ih_status ih_run_scenario(const char *scenario_path, const char *const *overrides, int noverride,
+                          const char *outdir, ih_summary *summary, int verbose);
+
+#endif

@@ -1,0 +1,271 @@
+/* INI reading with a declared schema (see ini.h).
+ * Invariants: a key is stored only after it parsed and passed its range check; the first error
+ * stops the parse and is the one reported; every stored key has a ini_seen entry with its line. */
+#include "io/ini.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <ini.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+int ini_fail(ini_ctx *ctx, int line, const char *fmt, ...) {
+    if (ctx->failed) return -1; /* keep the first message */
+    char msg[800];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    if (line > 0) snprintf(ctx->err, sizeof ctx->err, "%s:%d: %s", ctx->file, line, msg);
+    else snprintf(ctx->err, sizeof ctx->err, "%s: %s", ctx->file, msg);
+    ctx->failed = 1;
+    return -1;
+}
+
+void ini_range_text(const ini_key *k, char *buf, size_t len) {
+    const char *unit = k->unit ? k->unit : "";
+    if (k->kind == INI_ENUM) {
+        size_t used = (size_t)snprintf(buf, len, "one of:");
+        for (const char *const *c = k->choices; *c && used < len; c++)
+            used += (size_t)snprintf(buf + used, len - used, " %s", *c);
+        return;
+    }
+    if (k->kind == INI_BOOL) { snprintf(buf, len, "true or false"); return; }
+    if (k->kind == INI_STRING) { snprintf(buf, len, "text of at most %zu characters", k->size - 1); return; }
+    int has_lo = isfinite(k->lo), has_hi = isfinite(k->hi);
+    const char *lo_op = (k->flags & INI_LO_OPEN) ? ">" : ">=";
+    const char *hi_op = (k->flags & INI_HI_OPEN) ? "<" : "<=";
+    if (has_lo && has_hi) snprintf(buf, len, "%s %g and %s %g %s", lo_op, k->lo, hi_op, k->hi, unit);
+    else if (has_lo) snprintf(buf, len, "%s %g %s", lo_op, k->lo, unit);
+    else if (has_hi) snprintf(buf, len, "%s %g %s", hi_op, k->hi, unit);
+    else snprintf(buf, len, "any number, %s", unit);
+}
+
+const ini_section *ini_find_section(const ini_schema *schema, const char *name) {
+    for (const ini_section *s = schema->sections; s->name; s++) {
+        size_t n = strlen(s->name);
+        if (n > 0 && s->name[n - 1] == '.') {
+            if (strncmp(name, s->name, n) == 0 && name[n] != '\0') return s;
+        } else if (strcmp(name, s->name) == 0) {
+            return s;
+        }
+    }
+    return NULL;
+}
+
+static void seen_add(ini_ctx *ctx, const char *section, const char *key, int line) {
+    if (ctx->nseen == ctx->capseen) {
+        int cap = ctx->capseen ? 2 * ctx->capseen : 64;
+        ini_seen *p = realloc(ctx->seen, (size_t)cap * sizeof *p);
+        if (!p) { ini_fail(ctx, line, "out of memory"); return; }
+        ctx->seen = p;
+        ctx->capseen = cap;
+    }
+    ini_seen *s = &ctx->seen[ctx->nseen++];
+    snprintf(s->section, sizeof s->section, "%s", section);
+    snprintf(s->key, sizeof s->key, "%s", key);
+    s->line = line;
+}
+
+int ini_line_of(const ini_ctx *ctx, const char *section, const char *key) {
+    for (int i = ctx->nseen - 1; i >= 0; i--)
+        if (strcmp(ctx->seen[i].section, section) == 0 && strcmp(ctx->seen[i].key, key ? key : "") == 0)
+            return ctx->seen[i].line;
+    return 0;
+}
+
+static int parse_number(const char *value, double *out) {
+    char *end;
+    errno = 0;
+    double v = strtod(value, &end);
+    while (*end && isspace((unsigned char)*end)) end++;
+    if (end == value || *end != '\0' || errno == ERANGE || !isfinite(v)) return -1;
+    *out = v;
+    return 0;
+}
+
+static int in_range(const ini_key *k, double v) {
+    if (isfinite(k->lo) && ((k->flags & INI_LO_OPEN) ? !(v > k->lo) : !(v >= k->lo))) return 0;
+    if (isfinite(k->hi) && ((k->flags & INI_HI_OPEN) ? !(v < k->hi) : !(v <= k->hi))) return 0;
+    return 1;
+}
+
+static int store_value(ini_ctx *ctx, const char *section, const ini_key *k, void *obj, const char *value) {
+    char range[256];
+    ini_range_text(k, range, sizeof range);
+    char *field = (char *)obj + k->offset;
+    double v = 0.0;
+    switch (k->kind) {
+    case INI_DOUBLE:
+    case INI_LONG:
+        if (parse_number(value, &v) != 0)
+            return ini_fail(ctx, ctx->line, "[%s] %s = '%s' is not a number (valid: %s)", section, k->name, value, range);
+        if (k->kind == INI_LONG && v != floor(v))
+            return ini_fail(ctx, ctx->line, "[%s] %s = '%s' is not a whole number (valid: %s)", section, k->name, value, range);
+        if (!in_range(k, v))
+            return ini_fail(ctx, ctx->line, "[%s] %s = %s is out of range (valid: %s)", section, k->name, value, range);
+        if (k->kind == INI_DOUBLE) *(double *)field = v;
+        else *(long *)field = (long)v;
+        return 0;
+    case INI_BOOL:
+        if (!strcasecmp(value, "true") || !strcmp(value, "1") || !strcasecmp(value, "yes")) *(int *)field = 1;
+        else if (!strcasecmp(value, "false") || !strcmp(value, "0") || !strcasecmp(value, "no")) *(int *)field = 0;
+        else return ini_fail(ctx, ctx->line, "[%s] %s = '%s' is not a boolean (valid: %s)", section, k->name, value, range);
+        return 0;
+    case INI_ENUM:
+        for (int i = 0; k->choices[i]; i++)
+            if (strcasecmp(value, k->choices[i]) == 0) { *(int *)field = i; return 0; }
+        return ini_fail(ctx, ctx->line, "[%s] %s = '%s' is not valid (valid: %s)", section, k->name, value, range);
+    case INI_STRING:
+        if (strlen(value) + 1 > k->size)
+            return ini_fail(ctx, ctx->line, "[%s] %s is too long (valid: %s)", section, k->name, range);
+        memcpy(field, value, strlen(value) + 1);
+        return 0;
+    }
+    return ini_fail(ctx, ctx->line, "internal: bad key kind");
+}
+
+static int set_key(ini_ctx *ctx, const char *section, const char *name, const char *value) {
+    const ini_section *s = ini_find_section(ctx->schema, section);
+    if (!s) {
+        char list[512] = "";
+        for (const ini_section *t = ctx->schema->sections; t->name; t++) {
+            strncat(list, " [", sizeof list - strlen(list) - 1);
+            strncat(list, t->name, sizeof list - strlen(list) - 1);
+            if (t->name[strlen(t->name) - 1] == '.') strncat(list, "*", sizeof list - strlen(list) - 1);
+            strncat(list, "]", sizeof list - strlen(list) - 1);
+        }
+        return ini_fail(ctx, ctx->line, "unknown section [%s] in a %s file (valid:%s)", section, ctx->schema->kind, list);
+    }
+    const ini_key *k = s->keys;
+    while (k->name && strcmp(k->name, name) != 0) k++;
+    if (!k->name) {
+        char list[768] = "";
+        for (const ini_key *t = s->keys; t->name; t++) {
+            strncat(list, " ", sizeof list - strlen(list) - 1);
+            strncat(list, t->name, sizeof list - strlen(list) - 1);
+        }
+        return ini_fail(ctx, ctx->line, "[%s] unknown key '%s' (valid keys:%s)", section, name, list);
+    }
+    void *obj = s->bind ? s->bind(ctx, ctx->def, section) : ctx->def;
+    if (!obj) return -1;
+    if (store_value(ctx, section, k, obj, value) != 0) return -1;
+    seen_add(ctx, section, name, ctx->line);
+    return ctx->failed ? -1 : 0;
+}
+
+static int on_key(void *user, const char *section, const char *name, const char *value) {
+    ini_ctx *ctx = user;
+    if (ctx->failed) return 0;
+    if (section[0] == '\0') {
+        ini_fail(ctx, ctx->line, "key '%s' before any [section]", name);
+        return 0;
+    }
+    if (!value) {
+        ini_fail(ctx, ctx->line, "[%s] '%s' has no '=' and value", section, name);
+        return 0;
+    }
+    return set_key(ctx, section, name, value) == 0;
+}
+
+typedef struct { FILE *f; ini_ctx *ctx; } line_reader;
+
+/* Reads one line for libinih, counting lines and noting section headers (with their lines). */
+static char *read_line(char *str, int num, void *stream) {
+    line_reader *r = stream;
+    if (!fgets(str, num, r->f)) return NULL;
+    r->ctx->line++;
+    const char *p = str;
+    while (*p == ' ' || *p == '\t') p++;
+    if (*p == '[') {
+        const char *end = strchr(p, ']');
+        if (end && end - p - 1 < (int)sizeof r->ctx->section) {
+            char name[64];
+            memcpy(name, p + 1, (size_t)(end - p - 1));
+            name[end - p - 1] = '\0';
+            /* trim like libinih does */
+            char *s = name, *e = name + strlen(name);
+            while (*s == ' ') s++;
+            while (e > s && e[-1] == ' ') *--e = '\0';
+            if (!ini_find_section(r->ctx->schema, s))
+                ini_fail(r->ctx, r->ctx->line, "unknown section [%s] in a %s file", s, r->ctx->schema->kind);
+            else
+                seen_add(r->ctx, s, "", r->ctx->line);
+        }
+    }
+    return str;
+}
+
+int ini_load(ini_ctx *ctx, const ini_schema *schema, void *def, const char *path) {
+    memset(ctx, 0, sizeof *ctx);
+    ctx->schema = schema;
+    ctx->def = def;
+    ctx->file = path;
+    FILE *f = fopen(path, "r");
+    if (!f) return ini_fail(ctx, 0, "cannot open %s file: %s", schema->kind, strerror(errno));
+    line_reader r = { f, ctx };
+    int rc = ini_parse_stream(read_line, &r, on_key, ctx);
+    fclose(f);
+    if (ctx->failed) return -1;
+    if (rc > 0) return ini_fail(ctx, rc, "syntax error (expected [section], key = value, or a ; comment)");
+    if (rc < 0) return ini_fail(ctx, 0, "read error");
+    return 0;
+}
+
+int ini_override(ini_ctx *ctx, const char *assignment) {
+    const char *eq = strchr(assignment, '=');
+    const char *dot = eq ? memchr(assignment, '.', (size_t)(eq - assignment)) : NULL;
+    /* the key is after the last dot before '=' */
+    const char *last = NULL;
+    for (const char *p = assignment; eq && p < eq; p++)
+        if (*p == '.') last = p;
+    if (!eq || !dot || !last) {
+        const char *saved = ctx->file;
+        ctx->file = "--set";
+        ini_fail(ctx, 0, "'%s' is not section.key=value", assignment);
+        ctx->file = saved;
+        return -1;
+    }
+    char section[64], key[64];
+    size_t ns = (size_t)(last - assignment), nk = (size_t)(eq - last - 1);
+    if (ns >= sizeof section || nk >= sizeof key) return ini_fail(ctx, 0, "--set '%s': name too long", assignment);
+    memcpy(section, assignment, ns);
+    section[ns] = '\0';
+    memcpy(key, last + 1, nk);
+    key[nk] = '\0';
+    if (!ini_find_section(ctx->schema, section)) return 1;
+    const char *saved = ctx->file;
+    ctx->file = "--set";
+    ctx->line = -1; /* overrides are "seen" at line -1: present, but with no line to point at */
+    if (ini_line_of(ctx, section, NULL) == 0) seen_add(ctx, section, "", -1);
+    int rc = set_key(ctx, section, key, eq + 1);
+    ctx->file = saved;
+    return rc;
+}
+
+int ini_check_required(ini_ctx *ctx) {
+    for (int i = 0; i < ctx->nseen; i++) {
+        if (ctx->seen[i].key[0] != '\0') continue;
+        const char *sec = ctx->seen[i].section;
+        const ini_section *s = ini_find_section(ctx->schema, sec);
+        if (!s) continue;
+        for (const ini_key *k = s->keys; k->name; k++) {
+            if (!(k->flags & INI_REQUIRED) || ini_line_of(ctx, sec, k->name) != 0) continue;
+            char range[256];
+            ini_range_text(k, range, sizeof range);
+            return ini_fail(ctx, ctx->seen[i].line, "[%s] missing required key '%s' (%s; valid: %s)", sec,
+                            k->name, k->doc, range);
+        }
+    }
+    return 0;
+}
+
+void ini_free(ini_ctx *ctx) {
+    free(ctx->seen);
+    ctx->seen = NULL;
+    ctx->nseen = ctx->capseen = 0;
+}

@@ -1,0 +1,537 @@
+/* Vehicle, suspension and scenario files: key tables, defaults and validation.
+ * Invariants: a definition returned with IH_OK has passed every check here, so the model code
+ * downstream may rely on positive masses, areas and volumes, A3 < A1, valid pipe ports and
+ * readable referenced files. Every check failure names FILE:LINE, the key and the valid range. */
+#include "io/model_files.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define INF HUGE_VAL
+#define NUM(st, field, lo, hi, fl, unit, doc) \
+    { #field, INI_DOUBLE, offsetof(st, field), lo, hi, fl, unit, doc, NULL, 0 }
+#define NUMK(name, st, field, lo, hi, fl, unit, doc) \
+    { name, INI_DOUBLE, offsetof(st, field), lo, hi, fl, unit, doc, NULL, 0 }
+#define STR(name, st, field, doc) \
+    { name, INI_STRING, offsetof(st, field), 0, 0, 0, "-", doc, NULL, sizeof(((st *)0)->field) }
+#define END { NULL, 0, 0, 0, 0, 0, NULL, NULL, NULL, 0 }
+#define POS (INI_LO_OPEN)
+#define REQ (INI_REQUIRED)
+
+const char *const ih_corner_name[IH_NCORNER] = { "fl", "fr", "rl", "rr" };
+
+static _Thread_local char last_error[1100];
+const char *ih_last_error(void) { return last_error; }
+void ih_set_error(const char *fmt, ...) {
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(last_error, sizeof last_error, fmt, ap);
+    va_end(ap);
+}
+
+/* ---------------------------------------------------------------- defaults */
+
+ih_strut_def ih_strut_default_def(void) {
+    ih_strut_def s;
+    memset(&s, 0, sizeof s);
+    s.type = IH_STRUT_B;
+    s.bump_m = 0.12;
+    s.rebound_m = 0.12;
+    s.stop_k_N_per_m = 5.0e6;
+    s.stop_ramp_m = 0.01;
+    return s;
+}
+
+ih_suspension_def ih_suspension_default_def(void) {
+    ih_suspension_def d;
+    memset(&d, 0, sizeof d);
+    for (int i = 0; i < IH_NCORNER; i++) d.strut[i] = ih_strut_default_def();
+    d.fluid.rho_kg_per_m3 = 870.0;
+    d.fluid.mu_Pa_s = 0.03;
+    d.fluid.beta_Pa = 1.0e9;
+    d.fluid.Cd = 0.7;
+    d.fluid.gas_n = 1.4;
+    d.fluid.dp_lam_Pa = 2.0e4;
+    d.fluid.p_cav_Pa = -9.5e4;
+    return d;
+}
+
+ih_vehicle_def ih_vehicle_default_def(void) {
+    ih_vehicle_def v;
+    memset(&v, 0, sizeof v);
+    for (int a = 0; a < 2; a++) v.axle[a].tyre_radius_m = 0.53;
+    return v;
+}
+
+ih_scenario_def ih_scenario_default_def(void) {
+    ih_scenario_def s;
+    memset(&s, 0, sizeof s);
+    s.duration_s = 5.0;
+    s.output_step_s = 1.0e-3;
+    s.road.csv_scale = 1.0;
+    s.solver.rtol = 1.0e-6;
+    s.solver.atol_pos_m = 1.0e-7;
+    s.solver.atol_ang_rad = 1.0e-7;
+    s.solver.atol_vel_mps = 1.0e-6;
+    s.solver.atol_p_Pa = 1.0;
+    s.solver.atol_q_m3ps = 1.0e-9;
+    s.solver.max_step_s = 0.01;
+    s.solver.max_steps = 10000000;
+    return s;
+}
+
+/* ---------------------------------------------------------------- vehicle */
+
+static void *bind_vehicle(ini_ctx *ctx, void *def, const char *name) { return def; }
+static void *bind_axle(ini_ctx *ctx, void *def, const char *name) {
+    ih_vehicle_def *v = def;
+    if (!strcmp(name, "axle.front")) return &v->axle[0];
+    if (!strcmp(name, "axle.rear")) return &v->axle[1];
+    ini_fail(ctx, ctx->line, "unknown section [%s] (valid: [axle.front], [axle.rear])", name);
+    return NULL;
+}
+
+static const ini_key vehicle_keys[] = {
+    STR("name", ih_vehicle_def, name, "vehicle name shown in outputs"),
+    END };
+static const ini_key body_keys[] = {
+    NUMK("mass_kg", ih_vehicle_def, mass_kg, 0, 1e6, POS | REQ, "kg", "sprung mass"),
+    NUM(ih_vehicle_def, Ixx_kg_m2, 0, 1e8, POS | REQ, "kg m^2", "roll inertia of the sprung mass about its CG"),
+    NUM(ih_vehicle_def, Iyy_kg_m2, 0, 1e8, POS | REQ, "kg m^2", "pitch inertia of the sprung mass about its CG"),
+    NUM(ih_vehicle_def, Izz_kg_m2, 0, 1e8, POS | REQ, "kg m^2", "yaw inertia of the sprung mass about its CG"),
+    NUM(ih_vehicle_def, cg_height_m, 0, 10, POS | REQ, "m", "sprung-mass CG height above ground"),
+    NUM(ih_vehicle_def, lf_m, 0, 20, POS | REQ, "m", "CG to front axle, longitudinal"),
+    NUM(ih_vehicle_def, lr_m, 0, 20, POS | REQ, "m", "CG to rear axle, longitudinal"),
+    END };
+static const ini_key axle_keys[] = {
+    NUMK("unsprung_mass_kg", ih_axle_def, unsprung_kg, 0, 1e5, POS | REQ, "kg", "unsprung mass per corner"),
+    NUMK("track_m", ih_axle_def, track_m, 0, 5, POS | REQ, "m", "tyre contact track (centre of duals)"),
+    NUMK("strut_half_spacing_m", ih_axle_def, strut_half_m, 0, 2.5, POS | REQ, "m", "half lateral spacing of the struts (paper l_s)"),
+    NUMK("roll_centre_height_m", ih_axle_def, roll_centre_m, 0, 5, REQ, "m", "roll-centre height above ground"),
+    NUMK("tyre_k_N_per_m", ih_axle_def, tyre_k_N_per_m, 0, 1e9, POS | REQ, "N/m", "vertical tyre rate per corner (duals: the pair)"),
+    NUMK("tyre_c_Ns_per_m", ih_axle_def, tyre_c_Ns_per_m, 0, 1e7, 0, "N s/m", "vertical tyre damping per corner (default 0)"),
+    NUMK("tyre_radius_m", ih_axle_def, tyre_radius_m, 0, 3, POS, "m", "unloaded tyre radius (default 0.53)"),
+    END };
+static const ini_section vehicle_sections[] = {
+    { "vehicle", vehicle_keys, bind_vehicle, "identification" },
+    { "body", body_keys, bind_vehicle, "sprung mass: mass, inertias, CG position" },
+    { "axle.", axle_keys, bind_axle, "per axle ([axle.front], [axle.rear]): unsprung mass, geometry, vertical tyre" },
+    { NULL, NULL, NULL, NULL } };
+const ini_schema ih_vehicle_schema = { "vehicle", vehicle_sections };
+
+/* ---------------------------------------------------------------- suspension */
+
+typedef struct { char from[16], to[16]; double length_m, diameter_m; int inertance; } pipe_stage;
+typedef struct {
+    ih_suspension_def def;
+    pipe_stage pipe[IH_MAX_PIPES];
+    char pipe_name[IH_MAX_PIPES][64];
+} susp_stage;
+
+static void *bind_susp(ini_ctx *ctx, void *def, const char *name) { return def; }
+static void *bind_fluid(ini_ctx *ctx, void *def, const char *name) { return &((susp_stage *)def)->def.fluid; }
+static int corner_index(const char *s) {
+    for (int i = 0; i < IH_NCORNER; i++)
+        if (!strcmp(s, ih_corner_name[i])) return i;
+    return -1;
+}
+static void *bind_strut(ini_ctx *ctx, void *def, const char *name) {
+    int c = corner_index(name + strlen("strut."));
+    if (c < 0) {
+        ini_fail(ctx, ctx->line, "unknown section [%s] (valid: [strut.fl] [strut.fr] [strut.rl] [strut.rr])", name);
+        return NULL;
+    }
+    return &((susp_stage *)def)->def.strut[c];
+}
+static void *bind_pipe(ini_ctx *ctx, void *def, const char *name) {
+    susp_stage *st = def;
+    ih_suspension_def *d = &st->def;
+    for (int i = 0; i < d->npipe; i++)
+        if (!strcmp(st->pipe_name[i], name)) return &st->pipe[i];
+    if (d->npipe == IH_MAX_PIPES) {
+        ini_fail(ctx, ctx->line, "[%s]: too many pipes (at most %d)", name, IH_MAX_PIPES);
+        return NULL;
+    }
+    int i = d->npipe++;
+    snprintf(st->pipe_name[i], sizeof st->pipe_name[i], "%s", name);
+    st->pipe[i].diameter_m = NAN; /* required: checked after the parse */
+    st->pipe[i].length_m = NAN;
+    d->pipe[i].line = ctx->line;
+    return &st->pipe[i];
+}
+static void *bind_bar(ini_ctx *ctx, void *def, const char *name) {
+    susp_stage *st = def;
+    if (!strcmp(name, "bar.front")) return &st->def.bar_Nm_per_rad[0];
+    if (!strcmp(name, "bar.rear")) return &st->def.bar_Nm_per_rad[1];
+    ini_fail(ctx, ctx->line, "unknown section [%s] (valid: [bar.front], [bar.rear])", name);
+    return NULL;
+}
+
+static const char *const strut_types[] = { "B", "A", NULL };
+static const ini_key susp_keys[] = {
+    STR("name", susp_stage, def.name, "configuration name (U1, C1, ...)"),
+    END };
+static const ini_key fluid_keys[] = {
+    NUM(ih_fluid_def, rho_kg_per_m3, 100, 3000, 0, "kg/m^3", "oil density (default 870)"),
+    NUM(ih_fluid_def, mu_Pa_s, 0, 10, POS, "Pa s", "oil dynamic viscosity (default 0.03)"),
+    NUM(ih_fluid_def, beta_Pa, 1e7, 1e11, 0, "Pa", "effective bulk modulus of oil and hose (default 1e9)"),
+    NUM(ih_fluid_def, Cd, 0, 1, POS, "-", "orifice discharge coefficient (default 0.7)"),
+    NUM(ih_fluid_def, gas_n, 1, 1.67, 0, "-", "polytropic index of the gas (default 1.4)"),
+    NUM(ih_fluid_def, dp_lam_Pa, 0, 1e7, POS, "Pa", "orifice regularisation pressure: laminar blend below it (default 2e4)"),
+    NUM(ih_fluid_def, p_cav_Pa, -IH_PATM_PA, 0, INI_LO_OPEN, "Pa", "gauge cavitation floor of oil nodes (default -9.5e4)"),
+    END };
+#define VALVE_KEYS(pre, f)                                                                                  \
+    NUMK(pre "_bleed_m2", ih_strut_def, f.bleed_m2, 0, 1, 0, "m^2", "bleed orifice area, always open"),      \
+    NUMK(pre "_comp_m2", ih_strut_def, f.comp_m2, 0, 1, 0, "m^2", "extra valve area fully open in compression"), \
+    NUMK(pre "_reb_m2", ih_strut_def, f.reb_m2, 0, 1, 0, "m^2", "extra valve area fully open in rebound"),   \
+    NUMK(pre "_crack_comp_Pa", ih_strut_def, f.crack_comp_Pa, 0, 1e9, 0, "Pa", "compression cracking pressure difference P_csl"), \
+    NUMK(pre "_open_comp_Pa", ih_strut_def, f.open_comp_Pa, 0, 1e9, 0, "Pa", "compression full-open pressure difference P_csh"), \
+    NUMK(pre "_crack_reb_Pa", ih_strut_def, f.crack_reb_Pa, 0, 1e9, 0, "Pa", "rebound cracking pressure difference P_esl"), \
+    NUMK(pre "_open_reb_Pa", ih_strut_def, f.open_reb_Pa, 0, 1e9, 0, "Pa", "rebound full-open pressure difference P_esh")
+static const ini_key strut_keys[] = {
+    { "type", INI_ENUM, offsetof(ih_strut_def, type), 0, 0, REQ, "-", "strut type: B single gas chamber, A twin gas chamber", strut_types, 0 },
+    NUM(ih_strut_def, A1_m2, 0, 1, POS | REQ, "m^2", "bore (chamber 1) piston area"),
+    NUM(ih_strut_def, A3_m2, 0, 1, POS | REQ, "m^2", "annulus (chamber 3) area, less than A1"),
+    NUM(ih_strut_def, V10_m3, 0, 1, POS | REQ, "m^3", "chamber 1 oil volume at design height"),
+    NUM(ih_strut_def, V20_m3, 0, 1, POS | REQ, "m^3", "chamber 2 (hollow rod) oil volume at design height"),
+    NUM(ih_strut_def, V30_m3, 0, 1, POS | REQ, "m^3", "chamber 3 volume at design height (oil in B, gas in A)"),
+    NUM(ih_strut_def, V40_m3, 0, 1, POS | REQ, "m^3", "gas 4 volume at design height"),
+    NUM(ih_strut_def, p0_Pa, 0, 1e8, POS | REQ, "Pa", "static gauge pressure of chambers 1, 2, 4 (and 3 in B) at design height"),
+    NUM(ih_strut_def, p3_Pa, 0, 1e8, POS, "Pa", "static gauge pressure of the annulus gas (type A, required there)"),
+    VALVE_KEYS("a12", a12),
+    VALVE_KEYS("a13", a13),
+    NUMK("bump_stop_m", ih_strut_def, bump_m, 0, 1, POS, "m", "compression where the bump stop touches (default 0.12)"),
+    NUMK("rebound_stop_m", ih_strut_def, rebound_m, 0, 1, POS, "m", "extension where the rebound stop touches (default 0.12)"),
+    NUM(ih_strut_def, stop_k_N_per_m, 0, 1e10, POS, "N/m", "stop stiffness when engaged (default 5e6)"),
+    NUM(ih_strut_def, stop_ramp_m, 0, 0.1, POS, "m", "length of the smooth stop engagement (default 0.01)"),
+    END };
+static const ini_key pipe_keys[] = {
+    STR("from", pipe_stage, from, "port at one end: corner.port, e.g. fl.1 (ports 1, 3, 4)"),
+    STR("to", pipe_stage, to, "port at the other end, e.g. rr.3"),
+    NUM(pipe_stage, length_m, 0, 100, POS | REQ, "m", "pipe length"),
+    NUM(pipe_stage, diameter_m, 0, 0.5, POS | REQ, "m", "pipe inner diameter"),
+    { "inertance", INI_BOOL, offsetof(pipe_stage, inertance), 0, 0, 0, "-", "oil pipes: model the fluid inertance (flow becomes a state)", NULL, 0 },
+    END };
+static const ini_key bar_keys[] = {
+    { "k_Nm_per_rad", INI_DOUBLE, 0, 0, 1e9, REQ, "N m/rad", "torsional rate of the anti-roll bar on the axle roll angle", NULL, 0 },
+    END };
+static const ini_section susp_sections[] = {
+    { "suspension", susp_keys, bind_susp, "identification" },
+    { "fluid", fluid_keys, bind_fluid, "oil and gas properties, orifice model" },
+    { "strut.", strut_keys, bind_strut, "one per corner ([strut.fl] [strut.fr] [strut.rl] [strut.rr])" },
+    { "pipe.", pipe_keys, bind_pipe, "any number of pipes ([pipe.NAME]) joining two ports" },
+    { "bar.", bar_keys, bind_bar, "optional anti-roll bars ([bar.front], [bar.rear])" },
+    { NULL, NULL, NULL, NULL } };
+const ini_schema ih_suspension_schema = { "suspension", susp_sections };
+
+/* ---------------------------------------------------------------- scenario */
+
+typedef struct {
+    ih_scenario_def def;
+    char vehicle[IH_PATH_MAX], suspension[IH_PATH_MAX], csv[IH_PATH_MAX];
+    double speed_mps, speed_kmh;
+    char bump_name[IH_MAX_BUMPS][64];
+} scen_stage;
+
+static void *bind_scen(ini_ctx *ctx, void *def, const char *name) { return def; }
+static void *bind_road(ini_ctx *ctx, void *def, const char *name) { return def; }
+static void *bind_solver(ini_ctx *ctx, void *def, const char *name) { return &((scen_stage *)def)->def.solver; }
+static void *bind_bump(ini_ctx *ctx, void *def, const char *name) {
+    scen_stage *st = def;
+    ih_road_def *r = &st->def.road;
+    for (int i = 0; i < r->nbump; i++)
+        if (!strcmp(st->bump_name[i], name)) return &r->bump[i];
+    if (r->nbump == IH_MAX_BUMPS) {
+        ini_fail(ctx, ctx->line, "[%s]: too many bumps (at most %d)", name, IH_MAX_BUMPS);
+        return NULL;
+    }
+    int i = r->nbump++;
+    snprintf(st->bump_name[i], sizeof st->bump_name[i], "%s", name);
+    r->bump[i].track = 2; /* index into bump_tracks[]: both; turned into a bit mask after the parse */
+    r->bump[i].length_m = NAN;
+    r->bump[i].height_m = NAN;
+    r->bump[i].start_m = NAN;
+    return &r->bump[i];
+}
+
+static const char *const bump_shapes[] = { "half_sine", "haversine", "ramp_step", "trapezoid", NULL };
+static const char *const bump_tracks[] = { "left", "right", "both", NULL };
+static const ini_key scen_keys[] = {
+    STR("name", scen_stage, def.name, "scenario name"),
+    STR("vehicle", scen_stage, vehicle, "vehicle file, relative to this file"),
+    STR("suspension", scen_stage, suspension, "suspension file, relative to this file"),
+    NUMK("duration_s", scen_stage, def.duration_s, 0, 3600, POS, "s", "simulated time (default 5)"),
+    NUM(scen_stage, speed_mps, 0, 100, 0, "m/s", "constant forward speed (or speed_kmh)"),
+    NUM(scen_stage, speed_kmh, 0, 360, 0, "km/h", "constant forward speed (or speed_mps)"),
+    END };
+static const ini_key road_keys[] = {
+    STR("csv_file", scen_stage, csv, "measured profile: CSV distance_m,left_m,right_m, relative to this file"),
+    NUMK("csv_scale", scen_stage, def.road.csv_scale, -100, 100, 0, "-", "factor on the CSV heights (default 1)"),
+    END };
+static const ini_key bump_keys[] = {
+    { "shape", INI_ENUM, offsetof(ih_bump_def, shape), 0, 0, REQ, "-", "bump shape", bump_shapes, 0 },
+    { "track", INI_ENUM, offsetof(ih_bump_def, track), 0, 0, 0, "-", "which wheel track sees it (default both)", bump_tracks, 0 },
+    NUM(ih_bump_def, start_m, -1e6, 1e6, REQ, "m", "road distance where it starts (the front axle is at 0 at t = 0)"),
+    NUM(ih_bump_def, length_m, 0, 1e4, POS | REQ, "m", "length along the road"),
+    NUM(ih_bump_def, height_m, -1, 1, REQ, "m", "height (negative: a pothole)"),
+    NUM(ih_bump_def, ramp_m, 0, 1e4, 0, "m", "trapezoid: length of each ramp"),
+    END };
+static const ini_key solver_keys[] = {
+    NUM(ih_solver_def, rtol, 1e-12, 1e-2, 0, "-", "relative tolerance (default 1e-6)"),
+    NUM(ih_solver_def, atol_pos_m, 0, 1, POS, "m", "absolute tolerance of displacements (default 1e-7)"),
+    NUM(ih_solver_def, atol_ang_rad, 0, 1, POS, "rad", "absolute tolerance of angles (default 1e-7)"),
+    NUM(ih_solver_def, atol_vel_mps, 0, 10, POS, "m/s", "absolute tolerance of velocities (default 1e-6)"),
+    NUM(ih_solver_def, atol_p_Pa, 0, 1e6, POS, "Pa", "absolute tolerance of pressures (default 1)"),
+    NUM(ih_solver_def, atol_q_m3ps, 0, 1, POS, "m^3/s", "absolute tolerance of pipe flows (default 1e-9)"),
+    NUM(ih_solver_def, max_step_s, 0, 10, POS, "s", "largest step CVODE may take (default 0.01)"),
+    { "max_steps", INI_LONG, offsetof(ih_solver_def, max_steps), 1, 1e12, 0, "-", "limit on the number of steps (default 1e7)", NULL, 0 },
+    END };
+static const ini_key output_keys[] = {
+    NUMK("step_s", scen_stage, def.output_step_s, 0, 10, POS, "s", "trace output interval (default 0.001)"),
+    END };
+static const ini_section scen_sections[] = {
+    { "scenario", scen_keys, bind_scen, "what runs: vehicle and suspension files, speed, duration" },
+    { "road", road_keys, bind_road, "road profile: an optional measured CSV (bumps add to it)" },
+    { "bump.", bump_keys, bind_bump, "any number of bump features ([bump.NAME]); none: flat road" },
+    { "solver", solver_keys, bind_solver, "CVODE tolerances and limits" },
+    { "output", output_keys, bind_scen, "trace sampling" },
+    { NULL, NULL, NULL, NULL } };
+const ini_schema ih_scenario_schema = { "scenario", scen_sections };
+
+/* ---------------------------------------------------------------- loading and validation */
+
+/* Apply the overrides whose section belongs to this schema. */
+static int apply_overrides(ini_ctx *ctx, const char *const *ov, int nov) {
+    for (int i = 0; i < nov; i++)
+        if (ini_override(ctx, ov[i]) < 0) return -1;
+    return 0;
+}
+
+static ih_status finish(ini_ctx *ctx, int rc) {
+    if (rc != 0) ih_set_error("%s", ctx->err);
+    ini_free(ctx);
+    return rc == 0 ? IH_OK : IH_ERR_INPUT;
+}
+
+static int where(const ini_ctx *ctx, const char *section, const char *key) {
+    int l = ini_line_of(ctx, section, key);
+    if (l == 0) l = ini_line_of(ctx, section, NULL);
+    return l;
+}
+
+ih_status ih_vehicle_load(const char *path, const char *const *ov, int nov, ih_vehicle_def *out) {
+    ini_ctx ctx;
+    *out = ih_vehicle_default_def();
+    int rc = ini_load(&ctx, &ih_vehicle_schema, out, path);
+    if (rc == 0) rc = apply_overrides(&ctx, ov, nov);
+    if (rc == 0) rc = ini_check_required(&ctx);
+    const char *need[] = { "body", "axle.front", "axle.rear" };
+    for (int i = 0; rc == 0 && i < 3; i++)
+        if (ini_line_of(&ctx, need[i], NULL) == 0)
+            rc = ini_fail(&ctx, ctx.line, "missing section [%s]", need[i]);
+    for (int a = 0; rc == 0 && a < 2; a++) {
+        const ih_axle_def *ax = &out->axle[a];
+        const char *sec = a ? "axle.rear" : "axle.front";
+        if (ax->strut_half_m > ax->track_m)
+            rc = ini_fail(&ctx, where(&ctx, sec, "strut_half_spacing_m"),
+                          "[%s] strut_half_spacing_m = %g is more than the track %g m (valid: <= track_m)", sec,
+                          ax->strut_half_m, ax->track_m);
+    }
+    if (rc == 0 && out->name[0] == '\0') snprintf(out->name, sizeof out->name, "vehicle");
+    snprintf(out->path, sizeof out->path, "%s", path);
+    return finish(&ctx, rc);
+}
+
+static int parse_port(const char *s, int *corner, int *port) {
+    char c[8];
+    int p;
+    char extra;
+    if (sscanf(s, "%2[a-z].%d%c", c, &p, &extra) != 2) return -1;
+    *corner = corner_index(c);
+    *port = p;
+    return (*corner >= 0 && (p == 1 || p == 3 || p == 4)) ? 0 : -1;
+}
+
+/* 1 oil, 2 gas. B: 1 oil, 3 oil, 4 gas. A: 1 oil, 3 gas, 4 gas (MODEL.md section 2). */
+static int port_medium(const ih_strut_def *s, int port) {
+    if (port == 1) return 1;
+    if (port == 4) return 2;
+    return s->type == IH_STRUT_B ? 1 : 2;
+}
+
+static int check_valve(ini_ctx *ctx, const char *sec, const char *pre, const ih_valve_def *v) {
+    char key[64];
+    if (v->comp_m2 > 0 && !(v->open_comp_Pa > v->crack_comp_Pa)) {
+        snprintf(key, sizeof key, "%s_open_comp_Pa", pre);
+        return ini_fail(ctx, where(ctx, sec, key), "[%s] %s = %g must exceed %s_crack_comp_Pa = %g Pa", sec, key,
+                        v->open_comp_Pa, pre, v->crack_comp_Pa);
+    }
+    if (v->reb_m2 > 0 && !(v->open_reb_Pa > v->crack_reb_Pa)) {
+        snprintf(key, sizeof key, "%s_open_reb_Pa", pre);
+        return ini_fail(ctx, where(ctx, sec, key), "[%s] %s = %g must exceed %s_crack_reb_Pa = %g Pa", sec, key,
+                        v->open_reb_Pa, pre, v->crack_reb_Pa);
+    }
+    return 0;
+}
+
+static int check_strut(ini_ctx *ctx, const ih_suspension_def *d, int c, const int port3_piped[]) {
+    const ih_strut_def *s = &d->strut[c];
+    char sec[32];
+    snprintf(sec, sizeof sec, "strut.%s", ih_corner_name[c]);
+    if (ini_line_of(ctx, sec, NULL) == 0) return ini_fail(ctx, ctx->line, "missing section [%s]", sec);
+    if (!(s->A3_m2 < s->A1_m2))
+        return ini_fail(ctx, where(ctx, sec, "A3_m2"), "[%s] A3_m2 = %g must be less than A1_m2 = %g m^2", sec,
+                        s->A3_m2, s->A1_m2);
+    if (s->type == IH_STRUT_A && !(s->p3_Pa > 0))
+        return ini_fail(ctx, where(ctx, sec, "p3_Pa"),
+                        "[%s] a type A strut needs p3_Pa, the static annulus gas pressure (valid: > 0 Pa)", sec);
+    if (!(s->a12.bleed_m2 > 0))
+        return ini_fail(ctx, where(ctx, sec, "a12_bleed_m2"), "[%s] a12_bleed_m2 must be > 0 m^2 (the bleed orifice)", sec);
+    if (s->type == IH_STRUT_B && !port3_piped[c] && !(s->a13.bleed_m2 > 0))
+        return ini_fail(ctx, where(ctx, sec, "a13_bleed_m2"),
+                        "[%s] a type B strut whose port 3 is not piped needs a13_bleed_m2 > 0 m^2", sec);
+    if (check_valve(ctx, sec, "a12", &s->a12) || check_valve(ctx, sec, "a13", &s->a13)) return -1;
+    return 0;
+}
+
+static int check_pipes(ini_ctx *ctx, susp_stage *st, int port3_piped[]) {
+    ih_suspension_def *d = &st->def;
+    for (int i = 0; i < d->npipe; i++) {
+        pipe_stage *ps = &st->pipe[i];
+        ih_pipe_def *p = &d->pipe[i];
+        const char *sec = st->pipe_name[i];
+        const char *ends[2] = { ps->from, ps->to };
+        const char *keys[2] = { "from", "to" };
+        int cs[2], pt[2];
+        for (int e = 0; e < 2; e++) {
+            if (ends[e][0] == '\0')
+                return ini_fail(ctx, where(ctx, sec, NULL), "[%s] missing required key '%s' (corner.port, e.g. fl.1)", sec, keys[e]);
+            if (parse_port(ends[e], &cs[e], &pt[e]) != 0)
+                return ini_fail(ctx, where(ctx, sec, keys[e]),
+                                "[%s] %s = '%s' is not a port (valid: corner.port with corner fl fr rl rr, port 1 3 4)", sec,
+                                keys[e], ends[e]);
+        }
+        int ma = port_medium(&d->strut[cs[0]], pt[0]), mb = port_medium(&d->strut[cs[1]], pt[1]);
+        if (ma != mb)
+            return ini_fail(ctx, where(ctx, sec, "to"),
+                            "[%s] joins %s (%s) to %s (%s): a pipe joins oil to oil or gas to gas", sec, ps->from,
+                            ma == 1 ? "oil" : "gas", ps->to, mb == 1 ? "oil" : "gas");
+        if (cs[0] == cs[1] && pt[0] == pt[1])
+            return ini_fail(ctx, where(ctx, sec, "to"), "[%s] joins port %s to itself", sec, ps->from);
+        p->corner_a = cs[0]; p->port_a = pt[0]; p->corner_b = cs[1]; p->port_b = pt[1];
+        p->length_m = ps->length_m;
+        p->diameter_m = ps->diameter_m;
+        p->inertance = ps->inertance;
+        p->line = where(ctx, sec, NULL);
+        for (int e = 0; e < 2; e++)
+            if (pt[e] == 3) port3_piped[cs[e]] = 1;
+    }
+    return 0;
+}
+
+ih_status ih_suspension_load(const char *path, const char *const *ov, int nov, ih_suspension_def *out) {
+    static susp_stage st; /* large; loads are not reentrant across threads */
+    memset(&st, 0, sizeof st);
+    st.def = ih_suspension_default_def();
+    ini_ctx ctx;
+    int rc = ini_load(&ctx, &ih_suspension_schema, &st, path);
+    if (rc == 0) rc = apply_overrides(&ctx, ov, nov);
+    if (rc == 0) rc = ini_check_required(&ctx);
+    int port3_piped[IH_NCORNER] = { 0 };
+    if (rc == 0) rc = check_pipes(&ctx, &st, port3_piped);
+    for (int c = 0; rc == 0 && c < IH_NCORNER; c++) rc = check_strut(&ctx, &st.def, c, port3_piped);
+    *out = st.def;
+    if (rc == 0 && out->name[0] == '\0') snprintf(out->name, sizeof out->name, "suspension");
+    snprintf(out->path, sizeof out->path, "%s", path);
+    return finish(&ctx, rc);
+}
+
+/* dir of `base` + rel, unless rel is absolute. */
+static void resolve_path(const char *base, const char *rel, char *out, size_t len) {
+    const char *slash = strrchr(base, '/');
+    if (rel[0] == '/' || !slash) snprintf(out, len, "%s", rel);
+    else snprintf(out, len, "%.*s/%s", (int)(slash - base), base, rel);
+}
+
+static int check_ref(ini_ctx *ctx, const char *sec, const char *key, const char *rel, char *out, size_t len) {
+    if (rel[0] == '\0') return ini_fail(ctx, where(ctx, sec, NULL), "[%s] missing required key '%s' (a file path)", sec, key);
+    resolve_path(ctx->file, rel, out, len);
+    FILE *f = fopen(out, "r");
+    if (!f)
+        return ini_fail(ctx, where(ctx, sec, key), "[%s] %s = '%s': cannot open %s: %s", sec, key, rel, out,
+                        strerror(errno));
+    fclose(f);
+    return 0;
+}
+
+static int check_scenario(ini_ctx *ctx, scen_stage *st) {
+    ih_scenario_def *d = &st->def;
+    if (ini_line_of(ctx, "scenario", NULL) == 0) return ini_fail(ctx, ctx->line, "missing section [scenario]");
+    if (check_ref(ctx, "scenario", "vehicle", st->vehicle, d->vehicle_path, sizeof d->vehicle_path)) return -1;
+    if (check_ref(ctx, "scenario", "suspension", st->suspension, d->suspension_path, sizeof d->suspension_path)) return -1;
+    if (st->csv[0] && check_ref(ctx, "road", "csv_file", st->csv, d->road.csv_path, sizeof d->road.csv_path)) return -1;
+    int has_mps = ini_line_of(ctx, "scenario", "speed_mps") != 0, has_kmh = ini_line_of(ctx, "scenario", "speed_kmh") != 0;
+    if (has_mps == has_kmh)
+        return ini_fail(ctx, where(ctx, "scenario", has_mps ? "speed_kmh" : NULL),
+                        "[scenario] give exactly one of speed_mps (0..100 m/s) and speed_kmh (0..360 km/h)");
+    d->speed_mps = has_mps ? st->speed_mps : st->speed_kmh / 3.6;
+    if (d->output_step_s > d->duration_s)
+        return ini_fail(ctx, where(ctx, "output", "step_s"), "[output] step_s = %g is longer than duration_s = %g s",
+                        d->output_step_s, d->duration_s);
+    for (int i = 0; i < d->road.nbump; i++) {
+        ih_bump_def *b = &d->road.bump[i];
+        b->track += 1; /* enum index -> IH_TRACK_* mask */
+        if (b->shape == IH_BUMP_TRAPEZOID && !(b->ramp_m > 0 && 2 * b->ramp_m <= b->length_m))
+            return ini_fail(ctx, where(ctx, st->bump_name[i], "ramp_m"),
+                            "[%s] a trapezoid needs ramp_m > 0 and 2*ramp_m <= length_m = %g m", st->bump_name[i], b->length_m);
+    }
+    return 0;
+}
+
+ih_status ih_scenario_load(const char *path, const char *const *ov, int nov, ih_scenario_def *out) {
+    static scen_stage st;
+    memset(&st, 0, sizeof st);
+    st.def = ih_scenario_default_def();
+    ini_ctx ctx;
+    int rc = ini_load(&ctx, &ih_scenario_schema, &st, path);
+    if (rc == 0) rc = apply_overrides(&ctx, ov, nov);
+    if (rc == 0) rc = ini_check_required(&ctx);
+    if (rc == 0) rc = check_scenario(&ctx, &st);
+    *out = st.def;
+    if (rc == 0 && out->name[0] == '\0') {
+        const char *b = strrchr(path, '/');
+        snprintf(out->name, sizeof out->name, "%s", b ? b + 1 : path);
+    }
+    snprintf(out->path, sizeof out->path, "%s", path);
+    return finish(&ctx, rc);
+}
+
+/* ---------------------------------------------------------------- reference */
+
+static void write_schema(FILE *out, const ini_schema *sch) {
+    fprintf(out, "## %s files\n\n", sch->kind);
+    for (const ini_section *s = sch->sections; s->name; s++) {
+        size_t n = strlen(s->name);
+        fprintf(out, "### [%s%s]\n\n%s.\n\n| key | unit | valid | meaning |\n|---|---|---|---|\n", s->name,
+                s->name[n - 1] == '.' ? "NAME" : "", s->doc);
+        for (const ini_key *k = s->keys; k->name; k++) {
+            char range[256];
+            ini_range_text(k, range, sizeof range);
+            fprintf(out, "| `%s`%s | %s | %s | %s |\n", k->name, (k->flags & INI_REQUIRED) ? " (required)" : "",
+                    k->unit, range, k->doc);
+        }
+        fprintf(out, "\n");
+    }
+}
+
+void ih_write_key_reference(FILE *out) {
+    fprintf(out, "# ihsim file keys\n\nGenerated by `build/ihsim keys` from the tables the parser uses, so it "
+                 "cannot drift from the code. All values SI; pressures gauge.\n\n");
+    write_schema(out, &ih_vehicle_schema);
+    write_schema(out, &ih_suspension_schema);
+    write_schema(out, &ih_scenario_schema);
+}

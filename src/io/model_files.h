@@ -1,0 +1,17 @@
+/* The three file kinds (vehicle, suspension, scenario): their schemas and validation. */
+#ifndef IH_IO_MODEL_FILES_H
+#define IH_IO_MODEL_FILES_H
+
+#include <stdio.h>
+
+#include "ihsim/ihsim.h"
+#include "io/ini.h"
+
+extern const ini_schema ih_vehicle_schema, ih_suspension_schema, ih_scenario_schema;
+
+/* Write the Markdown reference of every section and key of the three file kinds. */
+void ih_write_key_reference(FILE *out);
+/* Set the thread's error text (ih_last_error). */
+void ih_set_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+
+#endif

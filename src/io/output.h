@@ -1,0 +1,24 @@
+/* Output files written safely: to a temporary name in the same folder, renamed on completion,
+ * so a reader never sees a half-written file and an older complete file is never corrupted. */
+#ifndef IH_IO_OUTPUT_H
+#define IH_IO_OUTPUT_H
+
+#include <stdio.h>
+
+typedef struct io_file {
+    FILE *f;
+    char path[1100], tmp[1100];
+} io_file;
+
+/* Create dir and its parents (like mkdir -p). 0 or -1 with ih_last_error. */
+int io_mkdirs(const char *dir);
+/* Open dir/name for writing under a temporary name. 0 or -1 with ih_last_error. */
+int io_open(io_file *o, const char *dir, const char *name);
+/* Flush, close and rename into place. 0 or -1 with ih_last_error. */
+int io_commit(io_file *o);
+/* Close and remove the temporary file (the final name is untouched). */
+void io_abort(io_file *o);
+/* Write a JSON string literal (quoted, escaped). */
+void io_json_string(FILE *f, const char *s);
+
+#endif

@@ -1,0 +1,152 @@
+/* Road profiles.
+ * Invariants: heights are continuous in s for every shape (a ramp_step is a linear ramp, then
+ * level); the CSV distances are strictly increasing; outside the CSV range the end heights hold. */
+#include "road/road.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static double bump_height(const ih_bump_def *b, double s, double *slope) {
+    double x = s - b->start_m, L = b->length_m, h = b->height_m;
+    *slope = 0.0;
+    if (x <= 0.0) return 0.0;
+    switch (b->shape) {
+    case IH_BUMP_HALF_SINE:
+        if (x >= L) return 0.0;
+        *slope = h * M_PI / L * cos(M_PI * x / L);
+        return h * sin(M_PI * x / L);
+    case IH_BUMP_HAVERSINE:
+        if (x >= L) return 0.0;
+        *slope = h * M_PI / L * sin(2.0 * M_PI * x / L);
+        return 0.5 * h * (1.0 - cos(2.0 * M_PI * x / L));
+    case IH_BUMP_RAMP_STEP:
+        if (x >= L) return h;
+        *slope = h / L;
+        return h * x / L;
+    case IH_BUMP_TRAPEZOID: {
+        double r = b->ramp_m;
+        if (x >= L) return 0.0;
+        if (x < r) { *slope = h / r; return h * x / r; }
+        if (x > L - r) { *slope = -h / r; return h * (L - x) / r; }
+        return h;
+    }
+    }
+    return 0.0;
+}
+
+static double csv_height(const rd_road *r, int track, double s, double *slope) {
+    *slope = 0.0;
+    if (!r->n) return 0.0;
+    if (s <= r->s[0]) return r->scale * r->z[track][0];
+    if (s >= r->s[r->n - 1]) return r->scale * r->z[track][r->n - 1];
+    size_t lo = 0, hi = r->n - 1;
+    while (hi - lo > 1) {
+        size_t mid = (lo + hi) / 2;
+        if (r->s[mid] <= s) lo = mid;
+        else hi = mid;
+    }
+    double w = (s - r->s[lo]) / (r->s[hi] - r->s[lo]);
+    *slope = r->scale * (r->z[track][hi] - r->z[track][lo]) / (r->s[hi] - r->s[lo]);
+    return r->scale * ((1.0 - w) * r->z[track][lo] + w * r->z[track][hi]);
+}
+
+double rd_height(const rd_road *r, int track, double s, double *slope) {
+    double z = csv_height(r, track, s, slope);
+    int mask = track == RD_LEFT ? IH_TRACK_LEFT : IH_TRACK_RIGHT;
+    for (int i = 0; i < r->nbump; i++) {
+        if (!(r->bump[i].track & mask)) continue;
+        double ds;
+        z += bump_height(&r->bump[i], s, &ds);
+        *slope += ds;
+    }
+    return z;
+}
+
+int rd_breaks(const rd_road *r, double *out, int max) {
+    int n = 0;
+    for (int i = 0; i < r->nbump && n + 4 <= max; i++) {
+        const ih_bump_def *b = &r->bump[i];
+        out[n++] = b->start_m;
+        out[n++] = b->start_m + b->length_m;
+        if (b->shape == IH_BUMP_TRAPEZOID) {
+            out[n++] = b->start_m + b->ramp_m;
+            out[n++] = b->start_m + b->length_m - b->ramp_m;
+        }
+    }
+    return n;
+}
+
+static int csv_push(rd_road *r, size_t *cap, double s, double zl, double zr) {
+    if (r->n == *cap) {
+        *cap = *cap ? 2 * *cap : 256;
+        double *ns = realloc(r->s, *cap * sizeof *ns);
+        if (!ns) return -1;
+        r->s = ns;
+        for (int t = 0; t < 2; t++) {
+            double *nz = realloc(r->z[t], *cap * sizeof *nz);
+            if (!nz) return -1;
+            r->z[t] = nz;
+        }
+    }
+    r->s[r->n] = s;
+    r->z[0][r->n] = zl;
+    r->z[1][r->n] = zr;
+    r->n++;
+    return 0;
+}
+
+static int read_csv(rd_road *r, const char *path, char *err, size_t errlen) {
+    FILE *f = fopen(path, "r");
+    if (!f) { snprintf(err, errlen, "%s: cannot open road profile: %s", path, strerror(errno)); return -1; }
+    char buf[512];
+    size_t cap = 0;
+    int line = 0, rc = 0;
+    while (rc == 0 && fgets(buf, sizeof buf, f)) {
+        line++;
+        char *p = buf;
+        while (*p == ' ' || *p == '\t') p++;
+        if (*p == '#' || *p == '\n' || *p == '\r' || *p == '\0') continue;
+        double s, zl, zr;
+        if (sscanf(p, "%lf , %lf , %lf", &s, &zl, &zr) != 3) {
+            if (r->n == 0 && line == 1) continue; /* a header line */
+            snprintf(err, errlen, "%s:%d: expected three numbers distance_m,left_m,right_m", path, line);
+            rc = -1;
+        } else if (r->n > 0 && !(s > r->s[r->n - 1])) {
+            snprintf(err, errlen, "%s:%d: distance %g m is not greater than the previous %g m", path, line, s,
+                     r->s[r->n - 1]);
+            rc = -1;
+        } else if (!isfinite(s) || !isfinite(zl) || !isfinite(zr) || fabs(zl) > 10 || fabs(zr) > 10) {
+            snprintf(err, errlen, "%s:%d: heights must be finite and within +-10 m", path, line);
+            rc = -1;
+        } else if (csv_push(r, &cap, s, zl, zr) != 0) {
+            snprintf(err, errlen, "%s: out of memory", path);
+            rc = -1;
+        }
+    }
+    fclose(f);
+    if (rc == 0 && r->n < 2) { snprintf(err, errlen, "%s: a road profile needs at least two rows", path); rc = -1; }
+    return rc;
+}
+
+int rd_road_init(rd_road *r, const ih_road_def *def, char *err, size_t errlen) {
+    memset(r, 0, sizeof *r);
+    memcpy(r->bump, def->bump, sizeof r->bump);
+    r->nbump = def->nbump;
+    r->scale = def->csv_scale;
+    if (def->csv_path[0] && read_csv(r, def->csv_path, err, errlen) != 0) {
+        rd_road_free(r);
+        return -1;
+    }
+    return 0;
+}
+
+void rd_road_free(rd_road *r) {
+    free(r->s);
+    free(r->z[0]);
+    free(r->z[1]);
+    r->s = r->z[0] = r->z[1] = NULL;
+    r->n = 0;
+}

@@ -1,0 +1,79 @@
+/* Ride-core vehicle equations (MODEL.md 5; Gillespie, Fundamentals of Vehicle Dynamics, ch. 5).
+ * Invariants: small-angle kinematics z_b = z + y phi - x theta; strut forces act up on the body
+ * and down on the wheel; gravity acts on every mass; the tyre force is never negative. */
+#include "vehicle/vehicle.h"
+
+void vh_model_init(vh_model *vm, const ih_vehicle_def *v, const ih_suspension_def *s) {
+    vm->m = v->mass_kg;
+    vm->Ixx = v->Ixx_kg_m2;
+    vm->Iyy = v->Iyy_kg_m2;
+    double L = v->lf_m + v->lr_m;
+    for (int c = 0; c < IH_NCORNER; c++) {
+        int a = c / 2; /* 0 front, 1 rear */
+        const ih_axle_def *ax = &v->axle[a];
+        vm->x[c] = a == 0 ? v->lf_m : -v->lr_m;
+        vm->y[c] = (c % 2 == 0) ? ax->strut_half_m : -ax->strut_half_m;
+        vm->mu[c] = ax->unsprung_kg;
+        vm->kt[c] = ax->tyre_k_N_per_m;
+        vm->ct[c] = ax->tyre_c_Ns_per_m;
+        vm->bump[c] = s->strut[c].bump_m;
+        vm->rebound[c] = s->strut[c].rebound_m;
+        vm->stop_k[c] = s->strut[c].stop_k_N_per_m;
+        vm->stop_w[c] = s->strut[c].stop_ramp_m;
+        vm->s0[c] = a == 0 ? 0.0 : -L; /* front axle at road distance 0 at t = 0 */
+    }
+    for (int a = 0; a < 2; a++) {
+        vm->ts[a] = v->axle[a].strut_half_m;
+        vm->bar[a] = s->bar_Nm_per_rad[a];
+    }
+}
+
+void vh_corner_kinematics(const vh_model *vm, const double *pos, const double *vel, int c, double *defl, double *ddefl) {
+    double zb = pos[VH_Z] + vm->y[c] * pos[VH_PHI] - vm->x[c] * pos[VH_THETA];
+    double vb = vel[VH_Z] + vm->y[c] * vel[VH_PHI] - vm->x[c] * vel[VH_THETA];
+    *defl = pos[VH_ZU + c] - zb;
+    *ddefl = vel[VH_ZU + c] - vb;
+}
+
+/* Quadratic engagement over the ramp w, then linear: C1 and exactly zero before contact. */
+static double engage(double e, double w) {
+    if (e <= 0.0) return 0.0;
+    if (e < w) return 0.5 * e * e / w;
+    return e - 0.5 * w;
+}
+
+double vh_stop_force(const vh_model *vm, int c, double defl) {
+    double k = vm->stop_k[c], w = vm->stop_w[c];
+    return k * engage(defl - vm->bump[c], w) - k * engage(-defl - vm->rebound[c], w);
+}
+
+double vh_tyre_force(const vh_model *vm, int c, double delta, double ddelta) {
+    if (delta <= 0.0) return 0.0;
+    double f = vm->kt[c] * delta + vm->ct[c] * ddelta;
+    return f > 0.0 ? f : 0.0;
+}
+
+/* The bar resists the axle's relative roll angle (defl_l - defl_r) / (2 ts) with rate k_bar:
+ * moment k_bar * angle, carried by equal and opposite forces at the struts, lever 2 ts. */
+void vh_bar_forces(const vh_model *vm, const double defl[IH_NCORNER], double fbar[IH_NCORNER]) {
+    for (int a = 0; a < 2; a++) {
+        int l = 2 * a, r = 2 * a + 1;
+        double ts = vm->ts[a];
+        double f = vm->bar[a] * (defl[l] - defl[r]) / (4.0 * ts * ts);
+        fbar[l] = f;
+        fbar[r] = -f;
+    }
+}
+
+void vh_ride_accel(const vh_model *vm, const double fs[IH_NCORNER], const double fz[IH_NCORNER], double acc[VH_NPOS]) {
+    double F = 0.0, Mx = 0.0, My = 0.0;
+    for (int c = 0; c < IH_NCORNER; c++) {
+        F += fs[c];
+        Mx += fs[c] * vm->y[c];  /* up-force on the left lifts the left side: +roll */
+        My -= fs[c] * vm->x[c];  /* up-force at the front lifts the nose: -pitch */
+        acc[VH_ZU + c] = (fz[c] - fs[c]) / vm->mu[c] - IH_G_MPS2;
+    }
+    acc[VH_Z] = F / vm->m - IH_G_MPS2;
+    acc[VH_PHI] = Mx / vm->Ixx;
+    acc[VH_THETA] = My / vm->Iyy;
+}

@@ -1,0 +1,43 @@
+/* The vehicle: sprung body on four struts, unsprung masses on vertical tyres (MODEL.md 5).
+ * Ride core: 7 DOF (bounce, roll, pitch, four wheel hops). The mechanical state is addressed
+ * through vh_layout so the handling DOF can be added as further blocks. */
+#ifndef IH_VEHICLE_VEHICLE_H
+#define IH_VEHICLE_VEHICLE_H
+
+#include "ihsim/ihsim.h"
+
+/* Position block of the state; the velocity block follows with the same order. */
+enum { VH_Z = 0, VH_PHI = 1, VH_THETA = 2, VH_ZU = 3, VH_NPOS = 7 };
+
+typedef struct vh_model {
+    double m, Ixx, Iyy;
+    double x[IH_NCORNER], y[IH_NCORNER];   /* strut positions from the CG (x forward, y left) */
+    double mu[IH_NCORNER], kt[IH_NCORNER], ct[IH_NCORNER];
+    double ts[2], bar[2];                  /* strut half spacing and anti-roll bar rate per axle */
+    double bump[IH_NCORNER], rebound[IH_NCORNER], stop_k[IH_NCORNER], stop_w[IH_NCORNER];
+    double s0[IH_NCORNER];                 /* road distance of each wheel at t = 0 */
+} vh_model;
+
+/* Forces at one corner for the current state. */
+typedef struct vh_corner {
+    double defl, ddefl;     /* strut compression (m) and its rate (m/s) */
+    double tyre_defl;       /* tyre compression (m); negative: lifted */
+    double fz;              /* tyre load (N), >= 0 */
+    double fstop;           /* bump/rebound stop force (N, pushes the body up) */
+    double fbar;            /* anti-roll bar force at the strut (N, up on the body) */
+} vh_corner;
+
+void vh_model_init(vh_model *vm, const ih_vehicle_def *v, const ih_suspension_def *s);
+/* Strut compression and rate of corner c from the position and velocity blocks. */
+void vh_corner_kinematics(const vh_model *vm, const double *pos, const double *vel, int c, double *defl, double *ddefl);
+/* One-sided smooth stop force (N) at compression defl (m). */
+double vh_stop_force(const vh_model *vm, int c, double defl);
+/* Tyre load (N) at compression delta (m) and rate ddelta (m/s): a spring-damper that cannot pull. */
+double vh_tyre_force(const vh_model *vm, int c, double delta, double ddelta);
+/* Anti-roll bar forces on the body at the four struts (N). */
+void vh_bar_forces(const vh_model *vm, const double defl[IH_NCORNER], double fbar[IH_NCORNER]);
+/* Ride equations: accelerations of the 7 position DOF from the strut forces fs (N, up on body,
+ * all contributions) and tyre loads fz (N). */
+void vh_ride_accel(const vh_model *vm, const double fs[IH_NCORNER], const double fz[IH_NCORNER], double acc[VH_NPOS]);
+
+#endif
