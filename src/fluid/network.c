@@ -233,11 +233,14 @@ static double edge_flow(const fl_network *net, const fl_edge *e, const double *p
 static double node_capacitance(const fl_network *net, const fl_node *n, double p, double C, double Vg, fl_diag *diag) {
     const ih_fluid_def *f = &net->fluid;
     if (n->Vg0_m3 > 0.0) return n->oil0_m3 / f->beta_Pa + Vg / (f->gas_n * (p + IH_PATM_PA));
-    double cap = C / f->beta_Pa;
-    const double w = 2.0e3; /* Pa, width of the floor's blend */
+    /* Below the floor the oil releases vapour and gas: the compliance rises by a bounded factor
+     * (1 + K) over a blend of width w, so the pressure stays near p_cav while a void opens and
+     * recovers once the void is refilled. Bounded so the state stays well conditioned. */
+    const double w = 5.0e3, K = 1.0e4;
     double x = (f->p_cav_Pa - p) / w;
-    if (x > -5.0 && diag) diag->cavitation = 1;
-    return cap * (1.0 + exp(x < 50.0 ? x : 50.0));
+    if (x > -4.0 && diag) diag->cavitation = 1;
+    double sig = x > 40.0 ? 1.0 : (x < -40.0 ? 0.0 : 1.0 / (1.0 + exp(-x)));
+    return C / f->beta_Pa * (1.0 + K * sig);
 }
 
 int fl_network_rates(const fl_network *net, const double *p, const double *q, const double defl[IH_NCORNER],

@@ -20,7 +20,8 @@ int ini_fail(ini_ctx *ctx, int line, const char *fmt, ...) {
     va_start(ap, fmt);
     vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
-    if (line > 0) snprintf(ctx->err, sizeof ctx->err, "%s:%d: %s", ctx->file, line, msg);
+    if (line < 0) snprintf(ctx->err, sizeof ctx->err, "--set: %s (applied to %s)", msg, ctx->file);
+    else if (line > 0) snprintf(ctx->err, sizeof ctx->err, "%s:%d: %s", ctx->file, line, msg);
     else snprintf(ctx->err, sizeof ctx->err, "%s: %s", ctx->file, msg);
     ctx->failed = 1;
     return -1;
@@ -238,13 +239,9 @@ int ini_override(ini_ctx *ctx, const char *assignment) {
     memcpy(key, last + 1, nk);
     key[nk] = '\0';
     if (!ini_find_section(ctx->schema, section)) return 1;
-    const char *saved = ctx->file;
-    ctx->file = "--set";
     ctx->line = -1; /* overrides are "seen" at line -1: present, but with no line to point at */
     if (ini_line_of(ctx, section, NULL) == 0) seen_add(ctx, section, "", -1);
-    int rc = set_key(ctx, section, key, eq + 1);
-    ctx->file = saved;
-    return rc;
+    return set_key(ctx, section, key, eq + 1);
 }
 
 int ini_check_required(ini_ctx *ctx) {

@@ -254,8 +254,16 @@ static int integrate(run_ctx *R) {
     if (check_flag(CVodeSetStopTime(R->cv, tstop), "CVodeSetStopTime")) return -1;
     while (t < T) {
         int flag = CVode(R->cv, T, R->y, &t, CV_ONE_STEP);
+        long nst = 0;
+        CVodeGetNumSteps(R->cv, &nst);
+        int limit = flag >= 0 && nst > R->S.scn.solver.max_steps; /* the limit is per run, not per call */
+        if (limit) flag = CV_TOO_MUCH_WORK;
         if (flag < 0) {
             diagnose(R, t, flag);
+            if (limit)
+                snprintf(R->fail_msg, sizeof R->fail_msg,
+                         "solver failure at t = %.6f s: step limit solver.max_steps = %ld reached; trace kept up to "
+                         "the failure", t, R->S.scn.solver.max_steps);
             R->sum.fail_time_s = t;
             return 1;
         }

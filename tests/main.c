@@ -1,0 +1,43 @@
+/* Test runner: runs every registered test, prints failures, ends with "N passed, N failed". */
+#include <stdio.h>
+#include <string.h>
+
+#include "harness.h"
+
+int th_failures;
+
+#define TESTS(X)                              \
+    X(test_valve_area_continuity_symmetry)    \
+    X(test_orifice_regularisation)            \
+    X(test_polytropic_node)                   \
+    X(test_network_u1_c1)                     \
+    X(test_flat_road_at_rest)                 \
+    X(test_u1_bounce_frequency)               \
+    X(test_bump_convergence)                  \
+    X(test_road_delay_and_track)              \
+    X(test_events_and_lift)                   \
+    X(test_determinism)                       \
+    X(test_solver_failure_keeps_trace)        \
+    X(test_bad_inputs)
+
+#define DECLARE(name) void name(void);
+TESTS(DECLARE)
+
+typedef struct { const char *name; void (*fn)(void); } test_entry;
+#define ENTRY(name) { #name, name },
+static const test_entry tests[] = { TESTS(ENTRY) };
+
+int main(int argc, char **argv) {
+    int passed = 0, failed = 0;
+    for (size_t i = 0; i < sizeof tests / sizeof tests[0]; i++) {
+        if (argc > 1 && !strstr(tests[i].name, argv[1])) continue;
+        th_failures = 0;
+        tests[i].fn();
+        printf("%s %s\n", th_failures ? "FAIL" : "ok  ", tests[i].name);
+        fflush(stdout);
+        if (th_failures) failed++;
+        else passed++;
+    }
+    printf("%d passed, %d failed\n", passed, failed);
+    return failed ? 1 : 0;
+}
