@@ -34,8 +34,8 @@ static int trim_residual(N_Vector uv, N_Vector fv, void *user) {
     f[VH_PHI] = S->vm.Ixx * acc[VH_PHI];
     f[VH_THETA] = S->vm.Iyy * acc[VH_THETA];
     for (int c = 0; c < IH_NCORNER; c++) f[VH_ZU + c] = S->vm.mu[c] * acc[VH_ZU + c];
-    double defl[IH_NCORNER], ddefl, zero[IH_NCORNER] = { 0 };
-    for (int c = 0; c < IH_NCORNER; c++) vh_corner_kinematics(&S->vm, u, zero, c, &defl[c], &ddefl);
+    double defl[IH_NCORNER], ddefl, rest[VH_NPOS] = { 0 }, zero[IH_NCORNER] = { 0 };
+    for (int c = 0; c < IH_NCORNER; c++) vh_corner_kinematics(&S->vm, u, rest, c, &defl[c], &ddefl);
     for (int g = 0; g < S->net.ngroup; g++) f[VH_NPOS + g] = 0.0;
     for (int k = 0; k < S->net.nnode; k++) {
         const fl_node *n = &S->net.node[k];
