@@ -9,7 +9,7 @@ CFLAGS  ?= $(OPT) -g
 CFLAGS  += -std=c11 -D_DEFAULT_SOURCE -Wall -Wextra -Werror -Wshadow -Wno-unused-parameter \
            -Iinclude -Isrc -MMD -MP $(SAN)
 LDLIBS  = -lsundials_cvode -lsundials_kinsol -lsundials_nvecserial -lsundials_sunlinsoldense \
-          -lsundials_sunmatrixdense -linih -lm
+          -lsundials_sunmatrixdense -linih -llapack -lm
 LDFLAGS += $(SAN)
 
 LIB_SRC  := $(sort $(filter-out src/cli/%,$(wildcard src/*/*.c)))

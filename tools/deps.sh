@@ -5,6 +5,7 @@ set -eu
 need=()
 [ -f /usr/include/cvode/cvode.h ] && [ -f /usr/include/kinsol/kinsol.h ] || need+=(libsundials-dev)
 [ -f /usr/include/ini.h ] || need+=(libinih-dev)
+ls /usr/lib/*/liblapack.so >/dev/null 2>&1 || [ -e /usr/lib/liblapack.so ] || need+=(liblapack-dev)
 command -v cc >/dev/null 2>&1 || need+=(gcc)
 command -v make >/dev/null 2>&1 || need+=(make)
 if [ "${IHSIM_WITH_GNUPLOT:-0}" = 1 ]; then

@@ -72,9 +72,34 @@ typedef struct ih_fluid_def {
     double p_cav_Pa;      /* gauge pressure of the cavitation floor of oil nodes */
 } ih_fluid_def;
 
+/* The design a suspension file was sized for (its [design] section; written by `ihsim size`). */
+typedef struct ih_design_def {
+    int present;
+    double p0_Pa;              /* static charge pressure */
+    double area_ratio;         /* A3 / A1 */
+    double f_bounce_Hz;        /* target bounce frequency, suspension rate alone */
+    double m_corner_kg[2];     /* sprung mass per corner, front and rear */
+    double ts_m[2];            /* strut half spacing, front and rear */
+    double lf_m, lr_m;         /* CG to front and rear axle */
+    double zeta_crack, zeta_open; /* damping force as a share of critical at v_crack and v_open */
+    double v_crack_mps, v_open_mps;
+    double dead_length_m;      /* oil column lengths that set V10, V20 and (strut B) V30 */
+    double oil_pipe_d_m, gas_pipe_d_m;
+    char bar_match[IH_PATH_MAX]; /* sized suspension whose static roll stiffness the bars match */
+    char note[512];            /* reasoning behind the wiring */
+} ih_design_def;
+
+/* The paper's Table 1 qualitative stiffness scales (1 lowest .. 5 highest). */
+typedef struct ih_vpi_def {
+    int present;
+    double bounce, roll, pitch, warp;
+} ih_vpi_def;
+
 typedef struct ih_suspension_def {
     char name[64];
     char path[IH_PATH_MAX];
+    ih_design_def design;
+    ih_vpi_def vpi;
     ih_strut_def strut[IH_NCORNER];
     ih_pipe_def pipe[IH_MAX_PIPES];
     int npipe;
@@ -154,6 +179,8 @@ const char *ih_last_error(void);
  * the file (to whichever file owns the section), reported as "--set" on error. */
 ih_status ih_vehicle_load(const char *path, const char *const *overrides, int noverride, ih_vehicle_def *out);
 ih_status ih_suspension_load(const char *path, const char *const *overrides, int noverride, ih_suspension_def *out);
+/* Load a design input for `ihsim size`: strut types, pipes and [design] targets; sizes may be absent. */
+ih_status ih_suspension_load_design(const char *path, ih_suspension_def *out);
 ih_status ih_scenario_load(const char *path, const char *const *overrides, int noverride, ih_scenario_def *out);
 
 /* Result of a run: the headline metrics (also written to summary.json). */

@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cli/commands.h"
 #include "ihsim/ihsim.h"
 #include "io/model_files.h"
 
@@ -15,7 +16,15 @@ static int usage(FILE *f, int code) {
             "usage:\n"
             "  ihsim run SCENARIO [-o OUTDIR] [--set section.key=value]... [-v]\n"
             "      trim, integrate and write OUTDIR/trace.csv and OUTDIR/summary.json (default OUTDIR: out)\n"
+            "  ihsim analyze FILE [--json] [--vehicle V] [--vary SPEC]... [-o OUT]\n"
+            "      feasibility (DOF, LESIS order), VPI, mode stiffness, bounce frequencies of a suspension;\n"
+            "      for a scenario also the natural frequencies and damping ratios at trim\n"
+            "  ihsim props FILE --mode bounce|roll|pitch|warp [--defl MIN:MAX:N | --vel MIN:MAX:N]\n"
+            "        [--vehicle V] [--vary SPEC]... [-o OUT.csv]\n"
+            "      fixed-body stiffness (default --defl -0.1:0.1:201) or damping sweep as CSV\n"
+            "  ihsim size DESIGN [-o SUSPENSION.ini]   size a suspension from its design input\n"
             "  ihsim keys          print the reference of every file key (Markdown)\n"
+            "  SPEC for --vary: fl.A3,fr.A3=+20%% (A1, A3 or V40; load capacity and static pressure kept)\n"
             "  ihsim version\n",
             IH_VERSION);
     return code;
@@ -56,6 +65,9 @@ static int cmd_run(int argc, char **argv) {
 int main(int argc, char **argv) {
     if (argc < 2) return usage(stderr, 2);
     if (!strcmp(argv[1], "run")) return cmd_run(argc - 2, argv + 2);
+    if (!strcmp(argv[1], "analyze")) return cmd_analyze(argc - 2, argv + 2);
+    if (!strcmp(argv[1], "props")) return cmd_props(argc - 2, argv + 2);
+    if (!strcmp(argv[1], "size")) return cmd_size(argc - 2, argv + 2);
     if (!strcmp(argv[1], "keys")) { ih_write_key_reference(stdout); return 0; }
     if (!strcmp(argv[1], "version")) { printf("ihsim %s\n", IH_VERSION); return 0; }
     if (!strcmp(argv[1], "-h") || !strcmp(argv[1], "--help") || !strcmp(argv[1], "help")) return usage(stdout, 0);

@@ -57,6 +57,13 @@ ih_suspension_def ih_suspension_default_def(void) {
     d.fluid.gas_n = 1.4;
     d.fluid.dp_lam_Pa = 2.0e4;
     d.fluid.p_cav_Pa = -9.5e4;
+    d.design.zeta_crack = 0.5;
+    d.design.zeta_open = 0.15;
+    d.design.v_crack_mps = 0.08;
+    d.design.v_open_mps = 1.5;
+    d.design.dead_length_m = 0.25;
+    d.design.oil_pipe_d_m = 0.025;
+    d.design.gas_pipe_d_m = 0.015;
     return d;
 }
 
@@ -171,6 +178,43 @@ static void *bind_bar(ini_ctx *ctx, void *def, const char *name) {
     return NULL;
 }
 
+static void *bind_design(ini_ctx *ctx, void *def, const char *name) {
+    susp_stage *st = def;
+    st->def.design.present = 1;
+    return &st->def.design;
+}
+static void *bind_vpi(ini_ctx *ctx, void *def, const char *name) {
+    susp_stage *st = def;
+    st->def.vpi.present = 1;
+    return &st->def.vpi;
+}
+static const ini_key design_keys[] = {
+    NUM(ih_design_def, p0_Pa, 0, 1e8, POS | REQ, "Pa", "static charge pressure"),
+    NUM(ih_design_def, area_ratio, 0, 1, POS | INI_HI_OPEN | REQ, "-", "annulus to bore area A3/A1"),
+    NUM(ih_design_def, f_bounce_Hz, 0, 10, POS | REQ, "Hz", "target bounce frequency (suspension rate alone)"),
+    NUMK("sprung_mass_front_kg", ih_design_def, m_corner_kg[0], 0, 1e5, POS | REQ, "kg", "sprung mass per front corner"),
+    NUMK("sprung_mass_rear_kg", ih_design_def, m_corner_kg[1], 0, 1e5, POS | REQ, "kg", "sprung mass per rear corner"),
+    NUMK("strut_half_spacing_front_m", ih_design_def, ts_m[0], 0, 2.5, POS | REQ, "m", "front strut half spacing"),
+    NUMK("strut_half_spacing_rear_m", ih_design_def, ts_m[1], 0, 2.5, POS | REQ, "m", "rear strut half spacing"),
+    NUM(ih_design_def, lf_m, 0, 20, POS | REQ, "m", "CG to front axle"),
+    NUM(ih_design_def, lr_m, 0, 20, POS | REQ, "m", "CG to rear axle"),
+    NUM(ih_design_def, zeta_crack, 0, 5, POS, "-", "bounce damping force at v_crack as a share of critical (default 0.5)"),
+    NUM(ih_design_def, zeta_open, 0, 5, POS, "-", "bounce damping force at v_open as a share of critical (default 0.15)"),
+    NUM(ih_design_def, v_crack_mps, 0, 10, POS, "m/s", "strut speed where the valves crack (default 0.08)"),
+    NUM(ih_design_def, v_open_mps, 0, 20, POS, "m/s", "strut speed where the valves are fully open (default 1.5)"),
+    NUM(ih_design_def, dead_length_m, 0, 2, POS, "m", "oil column length giving V10, V20, V30 (default 0.25)"),
+    NUMK("oil_pipe_diameter_m", ih_design_def, oil_pipe_d_m, 0, 0.5, POS, "m", "diameter of oil pipes (default 0.025)"),
+    NUMK("gas_pipe_diameter_m", ih_design_def, gas_pipe_d_m, 0, 0.5, POS, "m", "diameter of gas pipes (default 0.015)"),
+    STR("bar_match", ih_design_def, bar_match, "sized suspension file whose static roll stiffness the bars match"),
+    STR("note", ih_design_def, note, "the reasoning behind the wiring"),
+    END };
+static const ini_key vpi_keys[] = {
+    NUM(ih_vpi_def, bounce, 1, 5, REQ, "-", "qualitative bounce stiffness scale (paper Table 1)"),
+    NUM(ih_vpi_def, roll, 1, 5, REQ, "-", "qualitative roll stiffness scale"),
+    NUM(ih_vpi_def, pitch, 1, 5, REQ, "-", "qualitative pitch stiffness scale"),
+    NUM(ih_vpi_def, warp, 1, 5, REQ, "-", "qualitative warp stiffness scale"),
+    END };
+
 static const char *const strut_types[] = { "B", "A", NULL };
 static const ini_key susp_keys[] = {
     STR("name", susp_stage, def.name, "configuration name (U1, C1, ...)"),
@@ -225,6 +269,8 @@ static const ini_section susp_sections[] = {
     { "strut.", strut_keys, bind_strut, "one per corner ([strut.fl] [strut.fr] [strut.rl] [strut.rr])" },
     { "pipe.", pipe_keys, bind_pipe, "any number of pipes ([pipe.NAME]) joining two ports" },
     { "bar.", bar_keys, bind_bar, "optional anti-roll bars ([bar.front], [bar.rear])" },
+    { "design", design_keys, bind_design, "the design the file was sized for (written by `ihsim size`)" },
+    { "vpi", vpi_keys, bind_vpi, "the paper's Table 1 qualitative stiffness scales" },
     { NULL, NULL, NULL, NULL } };
 const ini_schema ih_suspension_schema = { "suspension", susp_sections };
 
@@ -431,6 +477,30 @@ static int check_pipes(ini_ctx *ctx, susp_stage *st, int port3_piped[]) {
             if (pt[e] == 3) port3_piped[cs[e]] = 1;
     }
     return 0;
+}
+
+ih_status ih_suspension_load_design(const char *path, ih_suspension_def *out) {
+    static susp_stage st;
+    memset(&st, 0, sizeof st);
+    st.def = ih_suspension_default_def();
+    ini_ctx ctx;
+    int rc = ini_load(&ctx, &ih_suspension_schema, &st, path);
+    if (rc == 0 && !st.def.design.present) rc = ini_fail(&ctx, ctx.line, "a design input needs a [design] section");
+    int port3_piped[IH_NCORNER] = { 0 };
+    for (int i = 0; rc == 0 && i < st.def.npipe; i++) {
+        if (isnan(st.pipe[i].diameter_m)) st.pipe[i].diameter_m = 0.0; /* chosen by the sizing */
+        if (isnan(st.pipe[i].length_m))
+            rc = ini_fail(&ctx, where(&ctx, st.pipe_name[i], NULL), "[%s] missing required key 'length_m'", st.pipe_name[i]);
+    }
+    if (rc == 0) rc = check_pipes(&ctx, &st, port3_piped);
+    for (int c = 0; rc == 0 && c < IH_NCORNER; c++) {
+        char sec[32];
+        snprintf(sec, sizeof sec, "strut.%s", ih_corner_name[c]);
+        if (ini_line_of(&ctx, sec, NULL) == 0) rc = ini_fail(&ctx, ctx.line, "missing section [%s]", sec);
+    }
+    *out = st.def;
+    snprintf(out->path, sizeof out->path, "%s", path);
+    return finish(&ctx, rc);
 }
 
 ih_status ih_suspension_load(const char *path, const char *const *ov, int nov, ih_suspension_def *out) {

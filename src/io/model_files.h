@@ -11,6 +11,8 @@ extern const ini_schema ih_vehicle_schema, ih_suspension_schema, ih_scenario_sch
 
 /* Write the Markdown reference of every section and key of the three file kinds. */
 void ih_write_key_reference(FILE *out);
+/* Write a suspension definition as an INI file, after the comment lines (may be NULL). */
+void ih_suspension_write(FILE *f, const ih_suspension_def *s, const char *comment);
 /* Set the thread's error text (ih_last_error). */
 void ih_set_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 

@@ -1,0 +1,182 @@
+/* Fixed-body properties. Invariants: the body is held fixed and the struts are driven with the
+ * paper's mode shapes (Fig. 14); stiffness is the central-difference derivative of the quasi-static
+ * forces (incompressible oil, polytropic gas, no flow), damping the steady-flow dissipative force. */
+#include "analysis/props.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fluid/statics.h"
+#include "io/model_files.h"
+
+const char *const pm_mode_name[4] = { "bounce", "roll", "pitch", "warp" };
+
+/* Paper section 5.1: bounce all equal; roll fl, rl one way; pitch front one way; warp fl, rr. */
+static const double shape[4][IH_NCORNER] = { { 1, 1, 1, 1 }, { 1, -1, 1, -1 }, { 1, 1, -1, -1 }, { 1, -1, -1, 1 } };
+
+void pm_mode_shape(pm_mode mode, double x, double defl[IH_NCORNER]) {
+    for (int c = 0; c < IH_NCORNER; c++) defl[c] = shape[mode][c] * x;
+}
+
+int pm_model_init(pm_model *m, const ih_suspension_def *s, const ih_vehicle_def *veh) {
+    memset(m, 0, sizeof *m);
+    m->susp = *s;
+    char err[512];
+    int line;
+    if (fl_network_build(s, &m->net, err, sizeof err, &line) != 0) {
+        ih_set_error("%s:%d: %s", s->path, line, err);
+        return -1;
+    }
+    if (veh) {
+        double L = veh->lf_m + veh->lr_m;
+        m->m_corner[0] = 0.5 * veh->mass_kg * veh->lr_m / L;
+        m->m_corner[1] = 0.5 * veh->mass_kg * veh->lf_m / L;
+        for (int a = 0; a < 2; a++) m->ts[a] = veh->axle[a].strut_half_m;
+        m->lf = veh->lf_m;
+        m->lr = veh->lr_m;
+        m->has_geometry = 1;
+    } else if (s->design.present) {
+        for (int a = 0; a < 2; a++) {
+            m->m_corner[a] = s->design.m_corner_kg[a];
+            m->ts[a] = s->design.ts_m[a];
+        }
+        m->lf = s->design.lf_m;
+        m->lr = s->design.lr_m;
+        m->has_geometry = 1;
+    } else {
+        m->ts[0] = m->ts[1] = 1.0; /* moments per unit lever until the geometry is known */
+        m->lf = m->lr = 1.0;
+    }
+    return 0;
+}
+
+/* Anti-roll bar forces as in the vehicle model (src/vehicle/vehicle.c). */
+int pm_forces(const pm_model *m, const double defl[IH_NCORNER], double F[IH_NCORNER]) {
+    if (fl_static_forces(&m->net, defl, F) != 0) return -1;
+    for (int a = 0; a < 2; a++) {
+        double ts = m->ts[a], f = m->susp.bar_Nm_per_rad[a] * (defl[2 * a] - defl[2 * a + 1]) / (4.0 * ts * ts);
+        F[2 * a] += f;
+        F[2 * a + 1] -= f;
+    }
+    return 0;
+}
+
+/* d(mode force)/dx: front and rear "generalised forces" of the mode. */
+static int mode_derivs(const pm_model *m, pm_mode mode, double x, double d[IH_NCORNER]) {
+    const double h = 1e-6;
+    double dp[IH_NCORNER], dm[IH_NCORNER], Fp[IH_NCORNER], Fm[IH_NCORNER];
+    pm_mode_shape(mode, x + h, dp);
+    pm_mode_shape(mode, x - h, dm);
+    if (pm_forces(m, dp, Fp) != 0 || pm_forces(m, dm, Fm) != 0) return -1;
+    for (int c = 0; c < IH_NCORNER; c++) d[c] = (Fp[c] - Fm[c]) / (2 * h);
+    return 0;
+}
+
+int pm_stiffness_at(const pm_model *m, pm_mode mode, double x, pm_stiffness *o) {
+    double d[IH_NCORNER];
+    if (mode_derivs(m, mode, x, d) != 0) return -1;
+    double tf2 = m->ts[0] * m->ts[0], tr2 = m->ts[1] * m->ts[1];
+    o->rsdr = NAN;
+    switch (mode) {
+    case PM_BOUNCE: /* Eq. 5 */
+        o->k_front = d[IH_FL] + d[IH_FR];
+        o->k_rear = d[IH_RL] + d[IH_RR];
+        o->k_total = o->k_front + o->k_rear;
+        break;
+    case PM_ROLL: /* Eq. 6 */
+        o->k_front = (d[IH_FL] - d[IH_FR]) * tf2;
+        o->k_rear = (d[IH_RL] - d[IH_RR]) * tr2;
+        o->k_total = o->k_front + o->k_rear;
+        if (m->has_geometry) o->rsdr = (o->k_front / m->m_corner[0]) / (o->k_rear / m->m_corner[1]);
+        break;
+    case PM_PITCH: /* Eq. 7: rear forces enter with the rear deflection -x */
+        o->k_front = (d[IH_FL] + d[IH_FR]) * m->lf;
+        o->k_rear = -(d[IH_RL] + d[IH_RR]) * m->lr;
+        o->k_total = (o->k_front + o->k_rear) * 0.5 * (m->lf + m->lr);
+        break;
+    case PM_WARP: /* Eq. 8: front and rear warp rates in series; the rear axle's warp deflection
+                   * is opposite to the front's (rr compresses with fl), so its rate is taken about it */
+        o->k_front = (d[IH_FL] - d[IH_FR]) * tf2;
+        o->k_rear = (d[IH_RR] - d[IH_RL]) * tr2;
+        o->k_total = o->k_front * o->k_rear / (o->k_front + o->k_rear);
+        break;
+    }
+    return 0;
+}
+
+int pm_damping_at(const pm_model *m, pm_mode mode, double v, double out[2]) {
+    double vel[IH_NCORNER], Fd[IH_NCORNER];
+    pm_mode_shape(mode, v, vel);
+    if (fl_damping_forces(&m->net, vel, Fd) != 0) return -1;
+    switch (mode) {
+    case PM_BOUNCE:
+        out[0] = Fd[IH_FL] + Fd[IH_FR];
+        out[1] = Fd[IH_RL] + Fd[IH_RR];
+        break;
+    case PM_ROLL:
+    case PM_WARP:
+        out[0] = (Fd[IH_FL] - Fd[IH_FR]) * m->ts[0];
+        out[1] = (Fd[IH_RL] - Fd[IH_RR]) * m->ts[1];
+        break;
+    case PM_PITCH:
+        out[0] = (Fd[IH_FL] + Fd[IH_FR]) * m->lf - (Fd[IH_RL] + Fd[IH_RR]) * m->lr;
+        out[1] = NAN;
+        break;
+    }
+    return 0;
+}
+
+double pm_vpi(double kb, double kr, double kp, double kw) {
+    return 0.3 * fabs(kb - 3.0) + 0.5 * fabs(kr - 5.0) + 0.1 * fabs(kp - 5.0) + 0.1 * fabs(kw - 1.0);
+}
+
+static int vary_one(ih_suspension_def *s, const char *target, double factor) {
+    char cn[8], what[8];
+    if (sscanf(target, "%2[a-z].%3s", cn, what) != 2) goto bad;
+    int c = -1;
+    for (int i = 0; i < IH_NCORNER; i++)
+        if (!strcmp(cn, ih_corner_name[i])) c = i;
+    if (c < 0) goto bad;
+    ih_strut_def *t = &s->strut[c];
+    if (!strcmp(what, "A3")) {
+        double dA3 = t->A3_m2 * (factor - 1.0);
+        double p3 = t->type == IH_STRUT_A ? t->p3_Pa : t->p0_Pa;
+        t->A3_m2 += dA3;
+        t->A1_m2 += dA3 * p3 / t->p0_Pa; /* F0 = p0 A1 - p3 A3 unchanged */
+    } else if (!strcmp(what, "A1")) {
+        double dA1 = t->A1_m2 * (factor - 1.0);
+        double p3 = t->type == IH_STRUT_A ? t->p3_Pa : t->p0_Pa;
+        t->A1_m2 += dA1;
+        t->A3_m2 += dA1 * t->p0_Pa / p3;
+    } else if (!strcmp(what, "V40")) {
+        t->V40_m3 *= factor;
+    } else {
+        goto bad;
+    }
+    if (!(t->A3_m2 > 0 && t->A3_m2 < t->A1_m2)) {
+        ih_set_error("--vary: %s leaves A3 = %g outside (0, A1 = %g) m^2", target, t->A3_m2, t->A1_m2);
+        return -1;
+    }
+    return 0;
+bad:
+    ih_set_error("--vary: '%s' is not corner.PARAM with corner fl fr rl rr and PARAM A1, A3 or V40", target);
+    return -1;
+}
+
+int pm_apply_vary(ih_suspension_def *s, const char *spec) {
+    const char *eq = strchr(spec, '=');
+    char *end;
+    double pct = eq ? strtod(eq + 1, &end) : NAN;
+    if (!eq || end == eq + 1 || strcmp(end, "%") != 0 || !(pct > -100 && pct < 1000)) {
+        ih_set_error("--vary: '%s' is not TARGET[,TARGET]=+N%% (e.g. fl.A3,fr.A3=+20%%)", spec);
+        return -1;
+    }
+    char targets[256];
+    snprintf(targets, sizeof targets, "%.*s", (int)(eq - spec), spec);
+    char *save = NULL;
+    for (char *t = strtok_r(targets, ",", &save); t; t = strtok_r(NULL, ",", &save))
+        if (vary_one(s, t, 1.0 + pct / 100.0) != 0) return -1;
+    return 0;
+}

@@ -1,0 +1,51 @@
+/* Fixed-body suspension properties (paper section 5, Fig. 14): mode stiffness and damping of a
+ * suspension, its feasibility (DOF, LESIS order) and its vehicle property index (Eq. 1). */
+#ifndef IH_ANALYSIS_PROPS_H
+#define IH_ANALYSIS_PROPS_H
+
+#include "fluid/network.h"
+#include "ihsim/ihsim.h"
+
+typedef enum { PM_BOUNCE = 0, PM_ROLL = 1, PM_PITCH = 2, PM_WARP = 3 } pm_mode;
+extern const char *const pm_mode_name[4];
+
+/* A suspension on its design geometry: the network plus masses and lever arms. */
+typedef struct pm_model {
+    ih_suspension_def susp;
+    fl_network net;
+    double m_corner[2];  /* sprung mass per corner, front and rear (kg) */
+    double ts[2];        /* strut half spacing (m) */
+    double lf, lr;       /* CG to axles (m) */
+    int has_geometry;    /* masses and levers known (from [design] or a vehicle) */
+} pm_model;
+
+/* Mode stiffness at one amplitude (paper Eq. 5-8). */
+typedef struct pm_stiffness {
+    double k_front, k_rear;  /* bounce N/m, roll N m/rad, warp N m/rad (per axle) */
+    double k_total;          /* bounce: sum; roll: sum; pitch: Eq. 7; warp: Eq. 8 (series) */
+    double rsdr;             /* roll: (k_Rf/m_sf)/(k_Rr/m_sr), NAN without geometry */
+} pm_stiffness;
+
+/* Build from a suspension; geometry from veh (may be NULL) or else the file's [design].
+ * Returns 0 or -1 with ih_last_error set. */
+int pm_model_init(pm_model *m, const ih_suspension_def *s, const ih_vehicle_def *veh);
+/* Quasi-static strut forces incl. anti-roll bars at deflections defl. 0 or -1 (gas vanished). */
+int pm_forces(const pm_model *m, const double defl[IH_NCORNER], double F[IH_NCORNER]);
+/* Stiffness of a mode at amplitude x (m at the struts, compression positive at fl). 0 or -1. */
+int pm_stiffness_at(const pm_model *m, pm_mode mode, double x, pm_stiffness *out);
+/* Dissipative force/moment of a mode at strut speed v (m/s): out[0] front (or the pitch moment),
+ * out[1] rear. Bounce in N per axle, roll/warp in N m per axle, pitch in N m. 0 or -1. */
+int pm_damping_at(const pm_model *m, pm_mode mode, double v, double out[2]);
+/* Strut deflections of a mode at amplitude x. */
+void pm_mode_shape(pm_mode mode, double x, double defl[IH_NCORNER]);
+
+/* Vehicle property index, paper Eq. 1: weights bounce 0.3, roll 0.5, pitch 0.1, warp 0.1 and
+ * targets 3, 5, 5, 1 on the 1-5 stiffness scale. */
+double pm_vpi(double bounce, double roll, double pitch, double warp);
+
+/* Apply a sensitivity variation "fl.A3,fr.A3=+20%" keeping load capacity and static pressures:
+ * a change dA3 is matched by dA1 = dA3 (p3/p0 for type A) so F0 = p0 A1 - p3 A3 holds.
+ * Returns 0 or -1 with ih_last_error. */
+int pm_apply_vary(ih_suspension_def *s, const char *spec);
+
+#endif

@@ -1,0 +1,215 @@
+/* Sizing a suspension from its design targets (MODEL.md section 4, paper section 6).
+ * Invariants of the result: every strut carries its corner load at the design height with every
+ * static group at p0 (load capacity F0 = p0 A1 - p3 A3 with p3 = p0); the fixed-body bounce rate of
+ * each axle gives the target frequency with the design corner mass; the bounce damping force per
+ * axle at the cracking and full-open speeds is the target share of critical damping; anti-roll bars
+ * (if any) make the static roll stiffness of each axle equal that of the matched suspension. */
+#include "analysis/size.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "analysis/props.h"
+#include "fluid/statics.h"
+#include "io/model_files.h"
+
+#define A13_OPEN_M2 5.0e-4 /* a13 of an unpiped strut B: a wide passage, negligible loss (Eq. 19) */
+
+/* Two-variable Newton in log space: find u (2) with r(u) = 0, r scaled to O(1). */
+typedef int (*res2_fn)(void *user, const double u[2], double r[2]);
+
+static int newton2(res2_fn f, void *user, double u[2], int *single) {
+    double r[2], rp[2];
+    *single = 0;
+    for (int it = 0; it < 60; it++) {
+        if (f(user, u, r) != 0) return -1;
+        if (fabs(r[0]) < 1e-11 && fabs(r[1]) < 1e-11) return 0;
+        double J[2][2], h = 1e-6;
+        for (int j = 0; j < 2; j++) {
+            double s = u[j];
+            u[j] = s + h;
+            if (f(user, u, rp) != 0) return -1;
+            u[j] = s;
+            J[0][j] = (rp[0] - r[0]) / h;
+            J[1][j] = (rp[1] - r[1]) / h;
+        }
+        double det = J[0][0] * J[1][1] - J[0][1] * J[1][0];
+        double scale = fabs(J[0][0] * J[1][1]) + fabs(J[0][1] * J[1][0]);
+        double du[2];
+        if (fabs(det) < 1e-8 * scale) { /* front and rear cannot be set apart: match the sum */
+            *single = 1;
+            double g = J[0][0] + J[0][1] + J[1][0] + J[1][1];
+            du[0] = du[1] = -(r[0] + r[1]) / g;
+            if (fabs(r[0] + r[1]) < 1e-11) return 0;
+        } else {
+            du[0] = -(J[1][1] * r[0] - J[0][1] * r[1]) / det;
+            du[1] = -(-J[1][0] * r[0] + J[0][0] * r[1]) / det;
+        }
+        for (int j = 0; j < 2; j++) u[j] += fmax(-1.0, fmin(1.0, du[j]));
+    }
+    return *single ? 0 : -1;
+}
+
+typedef struct size_ctx {
+    ih_suspension_def s;
+    double k_target[2], f_target[2][2]; /* bounce rate per axle; damping force per axle at v_crack, v_open */
+    double V40_base[IH_NCORNER];
+    int stage; /* 0 crack (bleed only), 1 full open */
+} size_ctx;
+
+static int axle_of(int c) { return c / 2; }
+
+static void set_gas(size_ctx *z, const double u[2]) {
+    for (int c = 0; c < IH_NCORNER; c++) {
+        ih_strut_def *t = &z->s.strut[c];
+        t->V40_m3 = z->V40_base[c] * exp(u[axle_of(c)]);
+        /* strut A: gas 3 sized so A3/V30 = A1/V40 (equal relative volume change per unit stroke:
+         * the compression and rebound branches mirror each other near design height) */
+        if (t->type == IH_STRUT_A) t->V30_m3 = t->V40_m3 * t->A3_m2 / t->A1_m2;
+    }
+}
+
+static int bounce_res(void *user, const double u[2], double r[2]) {
+    size_ctx *z = user;
+    set_gas(z, u);
+    pm_model m;
+    if (pm_model_init(&m, &z->s, NULL) != 0) return -1;
+    pm_stiffness k;
+    if (pm_stiffness_at(&m, PM_BOUNCE, 0.0, &k) != 0) return -1;
+    r[0] = k.k_front / z->k_target[0] - 1.0;
+    r[1] = k.k_rear / z->k_target[1] - 1.0;
+    return 0;
+}
+
+static void set_bleed(size_ctx *z, const double u[2], const double base[2]) {
+    for (int c = 0; c < IH_NCORNER; c++) z->s.strut[c].a12.bleed_m2 = base[axle_of(c)] * exp(u[axle_of(c)]);
+}
+
+static int damp_res(void *user, const double u[2], double r[2]) {
+    size_ctx *z = user;
+    static const double base[2] = { 2e-5, 4e-5 };
+    set_bleed(z, u, base);
+    pm_model m;
+    if (pm_model_init(&m, &z->s, NULL) != 0) return -1;
+    double v = z->stage == 0 ? z->s.design.v_crack_mps : z->s.design.v_open_mps, F[2];
+    if (pm_damping_at(&m, PM_BOUNCE, v, F) != 0) return -1;
+    r[0] = F[0] / z->f_target[z->stage][0] - 1.0;
+    r[1] = F[1] / z->f_target[z->stage][1] - 1.0;
+    return 0;
+}
+
+/* |p1 - p2| across a12 of each strut in steady bounce at speed v. */
+static int valve_dp(size_ctx *z, double v, double dp[IH_NCORNER]) {
+    pm_model m;
+    if (pm_model_init(&m, &z->s, NULL) != 0) return -1;
+    double vel[IH_NCORNER] = { v, v, v, v }, p[FL_MAX_NODES];
+    if (fl_damping_pressures(&m.net, vel, p) != 0) return -1;
+    for (int c = 0; c < IH_NCORNER; c++) dp[c] = fabs(p[m.net.chamber[c][1]] - p[m.net.chamber[c][2]]);
+    return 0;
+}
+
+static void static_design(size_ctx *z) {
+    const ih_design_def *d = &z->s.design;
+    double pabs = d->p0_Pa + IH_PATM_PA, w = 2.0 * M_PI * d->f_bounce_Hz;
+    for (int c = 0; c < IH_NCORNER; c++) {
+        ih_strut_def *t = &z->s.strut[c];
+        int a = axle_of(c);
+        double F0 = d->m_corner_kg[a] * IH_G_MPS2, r = d->area_ratio, L = d->dead_length_m;
+        t->p0_Pa = d->p0_Pa;
+        t->p3_Pa = t->type == IH_STRUT_A ? d->p0_Pa : 0.0;
+        t->A1_m2 = F0 / (d->p0_Pa * (1.0 - r)); /* F0 = p0 A1 - p0 A3 */
+        t->A3_m2 = r * t->A1_m2;
+        t->V10_m3 = t->A1_m2 * L;
+        t->V20_m3 = t->A1_m2 * L;
+        t->V30_m3 = t->A3_m2 * L;
+        double A2 = t->A1_m2 - t->A3_m2, k = d->m_corner_kg[a] * w * w;
+        z->V40_base[c] = z->s.fluid.gas_n * pabs * A2 * A2 / k; /* Eq. 4 linearised: the U1 value */
+        memset(&t->a12, 0, sizeof t->a12);
+        memset(&t->a13, 0, sizeof t->a13);
+        t->a13.bleed_m2 = A13_OPEN_M2;
+    }
+    for (int a = 0; a < 2; a++) {
+        z->k_target[a] = 2.0 * d->m_corner_kg[a] * w * w;
+        double cc = 2.0 * sqrt(z->k_target[a] / 2.0 * d->m_corner_kg[a]); /* critical, per corner */
+        z->f_target[0][a] = 2.0 * d->zeta_crack * cc * d->v_crack_mps;
+        z->f_target[1][a] = 2.0 * d->zeta_open * cc * d->v_open_mps;
+    }
+    for (int k = 0; k < z->s.npipe; k++) {
+        ih_pipe_def *p = &z->s.pipe[k];
+        int gas = p->port_a == 4 || (p->port_a == 3 && z->s.strut[p->corner_a].type == IH_STRUT_A);
+        if (!(p->diameter_m > 0)) p->diameter_m = gas ? d->gas_pipe_d_m : d->oil_pipe_d_m;
+    }
+}
+
+static int size_valves(size_ctx *z, char *report, size_t len) {
+    double u[2] = { 0, 0 }, ac[IH_NCORNER], dpc[IH_NCORNER], dpo[IH_NCORNER];
+    int single;
+    z->stage = 0;
+    if (newton2(damp_res, z, u, &single) != 0) { ih_set_error("size: no bleed areas meet the crack damping"); return -1; }
+    if (valve_dp(z, z->s.design.v_crack_mps, dpc) != 0) return -1;
+    for (int c = 0; c < IH_NCORNER; c++) ac[c] = z->s.strut[c].a12.bleed_m2;
+    z->stage = 1;
+    if (newton2(damp_res, z, u, &single) != 0) { ih_set_error("size: no valve areas meet the full-open damping"); return -1; }
+    if (valve_dp(z, z->s.design.v_open_mps, dpo) != 0) return -1;
+    for (int c = 0; c < IH_NCORNER; c++) {
+        ih_valve_def *v = &z->s.strut[c].a12;
+        double full = v->bleed_m2;
+        if (!(full > ac[c] && dpo[c] > dpc[c])) {
+            ih_set_error("size: strut %s: the full-open damping target needs no extra valve area (check zeta_open)",
+                         ih_corner_name[c]);
+            return -1;
+        }
+        v->bleed_m2 = ac[c];
+        v->comp_m2 = v->reb_m2 = full - ac[c];
+        v->crack_comp_Pa = v->crack_reb_Pa = dpc[c];
+        v->open_comp_Pa = v->open_reb_Pa = dpo[c];
+    }
+    if (single) snprintf(report + strlen(report), len - strlen(report), "; damping: front and rear valves coupled, sum matched");
+    return 0;
+}
+
+static int size_bars(size_ctx *z, const char *design_path) {
+    const char *rel = z->s.design.bar_match;
+    if (!rel[0]) return 0;
+    char path[IH_PATH_MAX + 64];
+    const char *slash = strrchr(design_path, '/');
+    if (rel[0] == '/' || !slash) snprintf(path, sizeof path, "%s", rel);
+    else snprintf(path, sizeof path, "%.*s/%s", (int)(slash - design_path), design_path, rel);
+    ih_suspension_def ref;
+    if (ih_suspension_load(path, NULL, 0, &ref) != IH_OK) return -1;
+    pm_model mr, ms;
+    pm_stiffness kr, ks;
+    z->s.bar_Nm_per_rad[0] = z->s.bar_Nm_per_rad[1] = 0.0;
+    if (pm_model_init(&mr, &ref, NULL) != 0 || pm_model_init(&ms, &z->s, NULL) != 0) return -1;
+    if (pm_stiffness_at(&mr, PM_ROLL, 0.0, &kr) != 0 || pm_stiffness_at(&ms, PM_ROLL, 0.0, &ks) != 0) return -1;
+    double need[2] = { kr.k_front - ks.k_front, kr.k_rear - ks.k_rear };
+    for (int a = 0; a < 2; a++) {
+        if (need[a] < 0) {
+            ih_set_error("size: %s is already stiffer in roll than %s: no bar can match it", z->s.name, path);
+            return -1;
+        }
+        z->s.bar_Nm_per_rad[a] = need[a];
+    }
+    return 0;
+}
+
+int ih_size(const ih_suspension_def *design, ih_suspension_def *out, char *report, size_t len) {
+    static size_ctx z;
+    memset(&z, 0, sizeof z);
+    z.s = *design;
+    report[0] = '\0';
+    static_design(&z);
+    double u[2] = { 0, 0 };
+    int single;
+    if (newton2(bounce_res, &z, u, &single) != 0) {
+        ih_set_error("size: %s: no gas volumes give the target bounce rates", design->name);
+        return -1;
+    }
+    set_gas(&z, u);
+    snprintf(report, len, "gas: %s", single ? "front and rear share gas, total bounce rate matched" : "front and rear bounce rates matched");
+    if (size_valves(&z, report, len) != 0) return -1;
+    if (size_bars(&z, design->path) != 0) return -1;
+    *out = z.s;
+    return 0;
+}

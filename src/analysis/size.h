@@ -1,0 +1,13 @@
+/* `ihsim size`: a complete suspension from strut types, wiring and design targets. */
+#ifndef IH_ANALYSIS_SIZE_H
+#define IH_ANALYSIS_SIZE_H
+
+#include <stddef.h>
+
+#include "ihsim/ihsim.h"
+
+/* Size `design` (loaded with ih_suspension_load_design) into out; a one-line account of what could
+ * and could not be matched goes into report. 0 or -1 with ih_last_error. */
+int ih_size(const ih_suspension_def *design, ih_suspension_def *out, char *report, size_t len);
+
+#endif

@@ -1,0 +1,66 @@
+/* Writing a suspension definition back as an INI file (the output of `ihsim size`).
+ * Invariant: ih_suspension_load of the written file gives back the same definition to 9
+ * significant digits (every key the loader reads is written). */
+#include <stdio.h>
+#include <string.h>
+
+#include "io/model_files.h"
+
+static void valve(FILE *f, const char *pre, const ih_valve_def *v) {
+    fprintf(f, "%s_bleed_m2 = %.9g\n", pre, v->bleed_m2);
+    if (v->comp_m2 > 0 || v->reb_m2 > 0) {
+        fprintf(f, "%s_comp_m2 = %.9g\n%s_reb_m2 = %.9g\n", pre, v->comp_m2, pre, v->reb_m2);
+        fprintf(f, "%s_crack_comp_Pa = %.9g\n%s_open_comp_Pa = %.9g\n", pre, v->crack_comp_Pa, pre, v->open_comp_Pa);
+        fprintf(f, "%s_crack_reb_Pa = %.9g\n%s_open_reb_Pa = %.9g\n", pre, v->crack_reb_Pa, pre, v->open_reb_Pa);
+    }
+}
+
+static void design(FILE *f, const ih_design_def *d) {
+    fprintf(f, "[design]\np0_Pa = %.9g\narea_ratio = %.9g\nf_bounce_Hz = %.9g\n", d->p0_Pa, d->area_ratio, d->f_bounce_Hz);
+    fprintf(f, "sprung_mass_front_kg = %.9g\nsprung_mass_rear_kg = %.9g\n", d->m_corner_kg[0], d->m_corner_kg[1]);
+    fprintf(f, "strut_half_spacing_front_m = %.9g\nstrut_half_spacing_rear_m = %.9g\n", d->ts_m[0], d->ts_m[1]);
+    fprintf(f, "lf_m = %.9g\nlr_m = %.9g\nzeta_crack = %.9g\nzeta_open = %.9g\n", d->lf_m, d->lr_m, d->zeta_crack,
+            d->zeta_open);
+    fprintf(f, "v_crack_mps = %.9g\nv_open_mps = %.9g\ndead_length_m = %.9g\n", d->v_crack_mps, d->v_open_mps,
+            d->dead_length_m);
+    fprintf(f, "oil_pipe_diameter_m = %.9g\ngas_pipe_diameter_m = %.9g\n", d->oil_pipe_d_m, d->gas_pipe_d_m);
+    if (d->bar_match[0]) fprintf(f, "bar_match = %s\n", d->bar_match);
+    if (d->note[0]) fprintf(f, "note = %s\n", d->note);
+    fprintf(f, "\n");
+}
+
+void ih_suspension_write(FILE *f, const ih_suspension_def *s, const char *comment) {
+    if (comment && comment[0]) fprintf(f, "%s", comment);
+    fprintf(f, "[suspension]\nname = %s\n\n", s->name);
+    const ih_fluid_def *fl = &s->fluid;
+    fprintf(f, "[fluid]\nrho_kg_per_m3 = %.9g\nmu_Pa_s = %.9g\nbeta_Pa = %.9g\nCd = %.9g\ngas_n = %.9g\n", fl->rho_kg_per_m3,
+            fl->mu_Pa_s, fl->beta_Pa, fl->Cd, fl->gas_n);
+    fprintf(f, "dp_lam_Pa = %.9g\np_cav_Pa = %.9g\n\n", fl->dp_lam_Pa, fl->p_cav_Pa);
+    if (s->design.present) design(f, &s->design);
+    if (s->vpi.present)
+        fprintf(f, "[vpi]\nbounce = %g\nroll = %g\npitch = %g\nwarp = %g\n\n", s->vpi.bounce, s->vpi.roll, s->vpi.pitch,
+                s->vpi.warp);
+    for (int c = 0; c < IH_NCORNER; c++) {
+        const ih_strut_def *t = &s->strut[c];
+        fprintf(f, "[strut.%s]\ntype = %s\n", ih_corner_name[c], t->type == IH_STRUT_A ? "A" : "B");
+        fprintf(f, "A1_m2 = %.9g\nA3_m2 = %.9g\nV10_m3 = %.9g\nV20_m3 = %.9g\nV30_m3 = %.9g\nV40_m3 = %.9g\n", t->A1_m2,
+                t->A3_m2, t->V10_m3, t->V20_m3, t->V30_m3, t->V40_m3);
+        fprintf(f, "p0_Pa = %.9g\n", t->p0_Pa);
+        if (t->type == IH_STRUT_A) fprintf(f, "p3_Pa = %.9g\n", t->p3_Pa);
+        valve(f, "a12", &t->a12);
+        if (t->a13.bleed_m2 > 0) valve(f, "a13", &t->a13);
+        fprintf(f, "bump_stop_m = %.9g\nrebound_stop_m = %.9g\nstop_k_N_per_m = %.9g\nstop_ramp_m = %.9g\n\n", t->bump_m,
+                t->rebound_m, t->stop_k_N_per_m, t->stop_ramp_m);
+    }
+    for (int k = 0; k < s->npipe; k++) {
+        const ih_pipe_def *p = &s->pipe[k];
+        const char *a = ih_corner_name[p->corner_a], *b = ih_corner_name[p->corner_b];
+        fprintf(f, "[pipe.%s_%d-%s_%d]\nfrom = %s.%d\nto = %s.%d\nlength_m = %.9g\ndiameter_m = %.9g\n", a, p->port_a, b,
+                p->port_b, a, p->port_a, b, p->port_b, p->length_m, p->diameter_m);
+        if (p->inertance) fprintf(f, "inertance = true\n");
+        fprintf(f, "\n");
+    }
+    static const char *const axle[2] = { "front", "rear" };
+    for (int a = 0; a < 2; a++)
+        if (s->bar_Nm_per_rad[a] > 0) fprintf(f, "[bar.%s]\nk_Nm_per_rad = %.9g\n\n", axle[a], s->bar_Nm_per_rad[a]);
+}
