@@ -19,7 +19,7 @@ LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/obj/%.o)
 CLI_OBJ  := $(CLI_SRC:%.c=$(BUILD)/obj/%.o)
 TEST_OBJ := $(TEST_SRC:%.c=$(BUILD)/obj/%.o)
 
-.PHONY: all deps test demo asan clean
+.PHONY: all deps test demo asan clean models docs
 all: $(BUILD)/ihsim
 
 deps:
@@ -50,6 +50,15 @@ demo: deps
 asan: deps
 	@$(MAKE) --no-print-directory BUILD=build/asan OPT=-O1 \
 	  SAN="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer" test
+
+# Suspension files are the output of `ihsim size` on models/designs/ (the *bar files match C1).
+DESIGNS := $(sort $(wildcard models/designs/*.ini))
+models: $(BUILD)/ihsim
+	@for f in $(filter-out %bar.ini,$(DESIGNS)) $(filter %bar.ini,$(DESIGNS)); do \
+	  $(BUILD)/ihsim size $$f -o models/suspensions/$$(basename $$f) || exit 1; done
+
+docs: $(BUILD)/ihsim
+	$(BUILD)/ihsim keys > docs/FILES.md
 
 clean:
 	rm -rf build

@@ -84,6 +84,7 @@ typedef struct ih_design_def {
     double zeta_crack, zeta_open; /* damping force as a share of critical at v_crack and v_open */
     double v_crack_mps, v_open_mps;
     double dead_length_m;      /* oil column lengths that set V10, V20 and (strut B) V30 */
+    double gas3_length_m;      /* strut A: annulus gas column, V30 = A3 * gas3_length_m */
     double oil_pipe_d_m, gas_pipe_d_m;
     char bar_match[IH_PATH_MAX]; /* sized suspension whose static roll stiffness the bars match */
     char note[512];            /* reasoning behind the wiring */

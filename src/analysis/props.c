@@ -116,9 +116,12 @@ int pm_damping_at(const pm_model *m, pm_mode mode, double v, double out[2]) {
         out[1] = Fd[IH_RL] + Fd[IH_RR];
         break;
     case PM_ROLL:
-    case PM_WARP:
         out[0] = (Fd[IH_FL] - Fd[IH_FR]) * m->ts[0];
         out[1] = (Fd[IH_RL] - Fd[IH_RR]) * m->ts[1];
+        break;
+    case PM_WARP: /* rear taken about its own warp deflection, as in pm_stiffness_at */
+        out[0] = (Fd[IH_FL] - Fd[IH_FR]) * m->ts[0];
+        out[1] = (Fd[IH_RR] - Fd[IH_RL]) * m->ts[1];
         break;
     case PM_PITCH:
         out[0] = (Fd[IH_FL] + Fd[IH_FR]) * m->lf - (Fd[IH_RL] + Fd[IH_RR]) * m->lr;

@@ -64,9 +64,6 @@ static void set_gas(size_ctx *z, const double u[2]) {
     for (int c = 0; c < IH_NCORNER; c++) {
         ih_strut_def *t = &z->s.strut[c];
         t->V40_m3 = z->V40_base[c] * exp(u[axle_of(c)]);
-        /* strut A: gas 3 sized so A3/V30 = A1/V40 (equal relative volume change per unit stroke:
-         * the compression and rebound branches mirror each other near design height) */
-        if (t->type == IH_STRUT_A) t->V30_m3 = t->V40_m3 * t->A3_m2 / t->A1_m2;
     }
 }
 
@@ -79,6 +76,27 @@ static int bounce_res(void *user, const double u[2], double r[2]) {
     if (pm_stiffness_at(&m, PM_BOUNCE, 0.0, &k) != 0) return -1;
     r[0] = k.k_front / z->k_target[0] - 1.0;
     r[1] = k.k_rear / z->k_target[1] - 1.0;
+    return 0;
+}
+
+/* Secant on a common log scale u of every V40 so the total bounce rate meets the target. */
+static int common_scale(size_ctx *z, double u[2]) {
+    double a = 0.0, b = -0.5, fa, fb, r[2];
+    if (bounce_res(z, (double[2]){ a, a }, r) != 0) return -1;
+    fa = (r[0] * z->k_target[0] + r[1] * z->k_target[1]) / (z->k_target[0] + z->k_target[1]);
+    if (bounce_res(z, (double[2]){ b, b }, r) != 0) return -1;
+    fb = (r[0] * z->k_target[0] + r[1] * z->k_target[1]) / (z->k_target[0] + z->k_target[1]);
+    for (int it = 0; it < 80 && fabs(fb) > 1e-12; it++) {
+        double c = b - fb * (b - a) / (fb - fa);
+        c = fmax(b - 1.0, fmin(b + 1.0, c));
+        a = b;
+        fa = fb;
+        b = c;
+        if (bounce_res(z, (double[2]){ b, b }, r) != 0) return -1;
+        fb = (r[0] * z->k_target[0] + r[1] * z->k_target[1]) / (z->k_target[0] + z->k_target[1]);
+    }
+    if (fabs(fb) > 1e-9) return -1;
+    u[0] = u[1] = b;
     return 0;
 }
 
@@ -122,7 +140,9 @@ static void static_design(size_ctx *z) {
         t->A3_m2 = r * t->A1_m2;
         t->V10_m3 = t->A1_m2 * L;
         t->V20_m3 = t->A1_m2 * L;
-        t->V30_m3 = t->A3_m2 * L;
+        /* strut B: oil annulus; strut A: a gas column of gas3_length_m, comparable to gas 4's
+         * V40/A1, so compression and rebound harden alike (paper section 2) */
+        t->V30_m3 = t->A3_m2 * (t->type == IH_STRUT_A ? d->gas3_length_m : L);
         double A2 = t->A1_m2 - t->A3_m2, k = d->m_corner_kg[a] * w * w;
         z->V40_base[c] = z->s.fluid.gas_n * pabs * A2 * A2 / k; /* Eq. 4 linearised: the U1 value */
         memset(&t->a12, 0, sizeof t->a12);
@@ -150,6 +170,11 @@ static int size_valves(size_ctx *z, char *report, size_t len) {
     if (valve_dp(z, z->s.design.v_crack_mps, dpc) != 0) return -1;
     for (int c = 0; c < IH_NCORNER; c++) ac[c] = z->s.strut[c].a12.bleed_m2;
     z->stage = 1;
+    /* start from the area that keeps the orifice law's F ~ (v / a)^2 on target */
+    const ih_design_def *d = &z->s.design;
+    double grow = d->v_open_mps / d->v_crack_mps * sqrt(d->zeta_crack * d->v_crack_mps / (d->zeta_open * d->v_open_mps));
+    u[0] += log(grow);
+    u[1] += log(grow);
     if (newton2(damp_res, z, u, &single) != 0) { ih_set_error("size: no valve areas meet the full-open damping"); return -1; }
     if (valve_dp(z, z->s.design.v_open_mps, dpo) != 0) return -1;
     for (int c = 0; c < IH_NCORNER; c++) {
@@ -203,11 +228,24 @@ int ih_size(const ih_suspension_def *design, ih_suspension_def *out, char *repor
     double u[2] = { 0, 0 };
     int single;
     if (newton2(bounce_res, &z, u, &single) != 0) {
-        ih_set_error("size: %s: no gas volumes give the target bounce rates", design->name);
-        return -1;
+        /* the gas volumes cannot set front and rear apart here (shared gas): match the total rate
+         * with one common scale of every gas volume */
+        u[0] = u[1] = 0.0;
+        if (common_scale(&z, u) != 0) {
+            ih_set_error("size: %s: no gas volumes give the target bounce rate", design->name);
+            return -1;
+        }
+        single = 1;
     }
     set_gas(&z, u);
-    snprintf(report, len, "gas: %s", single ? "front and rear share gas, total bounce rate matched" : "front and rear bounce rates matched");
+    pm_model pm;
+    pm_stiffness kb;
+    if (pm_model_init(&pm, &z.s, NULL) != 0 || pm_stiffness_at(&pm, PM_BOUNCE, 0.0, &kb) != 0) return -1;
+    double ff = sqrt(kb.k_front / (2 * z.s.design.m_corner_kg[0])) / (2 * M_PI);
+    double fr = sqrt(kb.k_rear / (2 * z.s.design.m_corner_kg[1])) / (2 * M_PI);
+    snprintf(report, len, "gas: %s (bounce %.3f Hz front, %.3f Hz rear)",
+             single ? "front and rear rates cannot be set apart by the gas volumes, their sum matched"
+                    : "front and rear bounce rates matched", ff, fr);
     if (size_valves(&z, report, len) != 0) return -1;
     if (size_bars(&z, design->path) != 0) return -1;
     *out = z.s;

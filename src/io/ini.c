@@ -180,6 +180,9 @@ static char *read_line(char *str, int num, void *stream) {
     line_reader *r = stream;
     if (!fgets(str, num, r->f)) return NULL;
     r->ctx->line++;
+    size_t len = strlen(str);
+    if (len == (size_t)num - 1 && str[len - 1] != '\n' && !feof(r->f))
+        ini_fail(r->ctx, r->ctx->line, "line longer than %d characters (split it)", num - 2);
     const char *p = str;
     while (*p == ' ' || *p == '\t') p++;
     if (*p == '[') {

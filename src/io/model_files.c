@@ -62,8 +62,9 @@ ih_suspension_def ih_suspension_default_def(void) {
     d.design.v_crack_mps = 0.08;
     d.design.v_open_mps = 1.5;
     d.design.dead_length_m = 0.25;
+    d.design.gas3_length_m = 0.12;
     d.design.oil_pipe_d_m = 0.025;
-    d.design.gas_pipe_d_m = 0.015;
+    d.design.gas_pipe_d_m = 0.006;
     return d;
 }
 
@@ -203,8 +204,9 @@ static const ini_key design_keys[] = {
     NUM(ih_design_def, v_crack_mps, 0, 10, POS, "m/s", "strut speed where the valves crack (default 0.08)"),
     NUM(ih_design_def, v_open_mps, 0, 20, POS, "m/s", "strut speed where the valves are fully open (default 1.5)"),
     NUM(ih_design_def, dead_length_m, 0, 2, POS, "m", "oil column length giving V10, V20, V30 (default 0.25)"),
+    NUM(ih_design_def, gas3_length_m, 0, 2, POS, "m", "strut A annulus gas column: V30 = A3 x this (default 0.12)"),
     NUMK("oil_pipe_diameter_m", ih_design_def, oil_pipe_d_m, 0, 0.5, POS, "m", "diameter of oil pipes (default 0.025)"),
-    NUMK("gas_pipe_diameter_m", ih_design_def, gas_pipe_d_m, 0, 0.5, POS, "m", "diameter of gas pipes (default 0.015)"),
+    NUMK("gas_pipe_diameter_m", ih_design_def, gas_pipe_d_m, 0, 0.5, POS, "m", "diameter of gas pipes (default 0.006; their volume adds to the gas)"),
     STR("bar_match", ih_design_def, bar_match, "sized suspension file whose static roll stiffness the bars match"),
     STR("note", ih_design_def, note, "the reasoning behind the wiring"),
     END };

@@ -21,8 +21,8 @@ static void design(FILE *f, const ih_design_def *d) {
     fprintf(f, "strut_half_spacing_front_m = %.9g\nstrut_half_spacing_rear_m = %.9g\n", d->ts_m[0], d->ts_m[1]);
     fprintf(f, "lf_m = %.9g\nlr_m = %.9g\nzeta_crack = %.9g\nzeta_open = %.9g\n", d->lf_m, d->lr_m, d->zeta_crack,
             d->zeta_open);
-    fprintf(f, "v_crack_mps = %.9g\nv_open_mps = %.9g\ndead_length_m = %.9g\n", d->v_crack_mps, d->v_open_mps,
-            d->dead_length_m);
+    fprintf(f, "v_crack_mps = %.9g\nv_open_mps = %.9g\ndead_length_m = %.9g\ngas3_length_m = %.9g\n", d->v_crack_mps,
+            d->v_open_mps, d->dead_length_m, d->gas3_length_m);
     fprintf(f, "oil_pipe_diameter_m = %.9g\ngas_pipe_diameter_m = %.9g\n", d->oil_pipe_d_m, d->gas_pipe_d_m);
     if (d->bar_match[0]) fprintf(f, "bar_match = %s\n", d->bar_match);
     if (d->note[0]) fprintf(f, "note = %s\n", d->note);
