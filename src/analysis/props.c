@@ -63,8 +63,7 @@ int pm_forces(const pm_model *m, const double defl[IH_NCORNER], double F[IH_NCOR
     return 0;
 }
 
-/* d(mode force)/dx: front and rear "generalised forces" of the mode. */
-static int mode_derivs(const pm_model *m, pm_mode mode, double x, double d[IH_NCORNER]) {
+int pm_corner_rates(const pm_model *m, pm_mode mode, double x, double d[IH_NCORNER]) {
     const double h = 1e-6;
     double dp[IH_NCORNER], dm[IH_NCORNER], Fp[IH_NCORNER], Fm[IH_NCORNER];
     pm_mode_shape(mode, x + h, dp);
@@ -76,7 +75,7 @@ static int mode_derivs(const pm_model *m, pm_mode mode, double x, double d[IH_NC
 
 int pm_stiffness_at(const pm_model *m, pm_mode mode, double x, pm_stiffness *o) {
     double d[IH_NCORNER];
-    if (mode_derivs(m, mode, x, d) != 0) return -1;
+    if (pm_corner_rates(m, mode, x, d) != 0) return -1;
     double tf2 = m->ts[0] * m->ts[0], tr2 = m->ts[1] * m->ts[1];
     o->rsdr = NAN;
     switch (mode) {

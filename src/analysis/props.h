@@ -33,6 +33,8 @@ int pm_model_init(pm_model *m, const ih_suspension_def *s, const ih_vehicle_def 
 int pm_forces(const pm_model *m, const double defl[IH_NCORNER], double F[IH_NCORNER]);
 /* Stiffness of a mode at amplitude x (m at the struts, compression positive at fl). 0 or -1. */
 int pm_stiffness_at(const pm_model *m, pm_mode mode, double x, pm_stiffness *out);
+/* dF_c/dx of each strut force along the mode shape at amplitude x (N/m). 0 or -1. */
+int pm_corner_rates(const pm_model *m, pm_mode mode, double x, double d[IH_NCORNER]);
 /* Dissipative force/moment of a mode at strut speed v (m/s): out[0] front (or the pitch moment),
  * out[1] rear. Bounce in N per axle, roll/warp in N m per axle, pitch in N m. 0 or -1. */
 int pm_damping_at(const pm_model *m, pm_mode mode, double v, double out[2]);

@@ -16,105 +16,120 @@
 
 #define A13_OPEN_M2 5.0e-4 /* a13 of an unpiped strut B: a wide passage, negligible loss (Eq. 19) */
 
-/* Two-variable Newton in log space: find u (2) with r(u) = 0, r scaled to O(1). */
-typedef int (*res2_fn)(void *user, const double u[2], double r[2]);
+/* Newton in log space for n <= 4 unknowns u with residuals r(u) = 0 scaled to O(1); a finite-
+ * difference Jacobian, steps limited to a factor e per iteration. 0, or -1 (no convergence or a
+ * singular Jacobian: the unknowns cannot be set apart). */
+typedef int (*res_fn)(void *user, const double *u, double *r);
 
-static int newton2(res2_fn f, void *user, double u[2], int *single) {
-    double r[2], rp[2];
-    *single = 0;
-    for (int it = 0; it < 60; it++) {
+static int solve_lin(int n, double A[4][5], double *x) {
+    for (int c = 0; c < n; c++) {
+        int piv = c;
+        for (int a = c + 1; a < n; a++)
+            if (fabs(A[a][c]) > fabs(A[piv][c])) piv = a;
+        double big = 0;
+        for (int b = 0; b < n; b++) big = fmax(big, fabs(A[piv][b]));
+        if (fabs(A[piv][c]) < 1e-8 * big || big == 0) return -1;
+        for (int b = 0; b <= n; b++) { double t = A[c][b]; A[c][b] = A[piv][b]; A[piv][b] = t; }
+        for (int a = c + 1; a < n; a++) {
+            double f = A[a][c] / A[c][c];
+            for (int b = c; b <= n; b++) A[a][b] -= f * A[c][b];
+        }
+    }
+    for (int a = n - 1; a >= 0; a--) {
+        double v = A[a][n];
+        for (int b = a + 1; b < n; b++) v -= A[a][b] * x[b];
+        x[a] = v / A[a][a];
+    }
+    return 0;
+}
+
+static int newton(res_fn f, void *user, int n, double *u) {
+    double r[4], rp[4], A[4][5], du[4];
+    for (int it = 0; it < 80; it++) {
         if (f(user, u, r) != 0) return -1;
-        if (fabs(r[0]) < 1e-11 && fabs(r[1]) < 1e-11) return 0;
-        double J[2][2], h = 1e-6;
-        for (int j = 0; j < 2; j++) {
-            double s = u[j];
+        double norm = 0;
+        for (int i = 0; i < n; i++) norm = fmax(norm, fabs(r[i]));
+        if (norm < 1e-9) return 0; /* the rates are central differences good to ~1e-10 */
+        for (int j = 0; j < n; j++) {
+            double s = u[j], h = 1e-6;
             u[j] = s + h;
             if (f(user, u, rp) != 0) return -1;
             u[j] = s;
-            J[0][j] = (rp[0] - r[0]) / h;
-            J[1][j] = (rp[1] - r[1]) / h;
+            for (int i = 0; i < n; i++) A[i][j] = (rp[i] - r[i]) / h;
         }
-        double det = J[0][0] * J[1][1] - J[0][1] * J[1][0];
-        double scale = fabs(J[0][0] * J[1][1]) + fabs(J[0][1] * J[1][0]);
-        double du[2];
-        if (fabs(det) < 1e-8 * scale) { /* front and rear cannot be set apart: match the sum */
-            *single = 1;
-            double g = J[0][0] + J[0][1] + J[1][0] + J[1][1];
-            du[0] = du[1] = -(r[0] + r[1]) / g;
-            if (fabs(r[0] + r[1]) < 1e-11) return 0;
-        } else {
-            du[0] = -(J[1][1] * r[0] - J[0][1] * r[1]) / det;
-            du[1] = -(-J[1][0] * r[0] + J[0][0] * r[1]) / det;
-        }
-        for (int j = 0; j < 2; j++) u[j] += fmax(-1.0, fmin(1.0, du[j]));
+        for (int i = 0; i < n; i++) A[i][n] = -r[i];
+        if (solve_lin(n, A, du) != 0) return -1;
+        for (int j = 0; j < n; j++) u[j] += fmax(-1.0, fmin(1.0, du[j]));
     }
-    return *single ? 0 : -1;
+    return -1;
 }
 
 typedef struct size_ctx {
     ih_suspension_def s;
     double k_target[2], f_target[2][2]; /* bounce rate per axle; damping force per axle at v_crack, v_open */
     double V40_base[IH_NCORNER];
-    int stage; /* 0 crack (bleed only), 1 full open */
+    int stage;  /* 0 crack (bleed only), 1 full open */
+    int nvar;   /* 4: one unknown per corner; 2: per axle; 1: one for all */
 } size_ctx;
 
 static int axle_of(int c) { return c / 2; }
+/* The unknown that corner c's value follows for the current grouping. */
+static int var_of(const size_ctx *z, int c) { return z->nvar == 4 ? c : (z->nvar == 2 ? axle_of(c) : 0); }
 
-static void set_gas(size_ctx *z, const double u[2]) {
+/* Residuals per corner (nvar 4), per axle (2) or of the total (1), from corner values v and targets t. */
+static void group_residuals(const size_ctx *z, const double v[IH_NCORNER], const double t[IH_NCORNER], double *r) {
+    double num[4] = { 0 }, den[4] = { 0 };
     for (int c = 0; c < IH_NCORNER; c++) {
-        ih_strut_def *t = &z->s.strut[c];
-        t->V40_m3 = z->V40_base[c] * exp(u[axle_of(c)]);
+        num[var_of(z, c)] += v[c];
+        den[var_of(z, c)] += t[c];
     }
+    for (int i = 0; i < z->nvar; i++) r[i] = num[i] / den[i] - 1.0;
 }
 
-static int bounce_res(void *user, const double u[2], double r[2]) {
+static void set_gas(size_ctx *z, const double *u) {
+    for (int c = 0; c < IH_NCORNER; c++) z->s.strut[c].V40_m3 = z->V40_base[c] * exp(u[var_of(z, c)]);
+}
+
+/* Fixed-body bounce rate dF_c/dx of each strut against m_c w^2. */
+static int bounce_res(void *user, const double *u, double *r) {
     size_ctx *z = user;
     set_gas(z, u);
     pm_model m;
-    if (pm_model_init(&m, &z->s, NULL) != 0) return -1;
-    pm_stiffness k;
-    if (pm_stiffness_at(&m, PM_BOUNCE, 0.0, &k) != 0) return -1;
-    r[0] = k.k_front / z->k_target[0] - 1.0;
-    r[1] = k.k_rear / z->k_target[1] - 1.0;
+    double d[IH_NCORNER], t[IH_NCORNER];
+    if (pm_model_init(&m, &z->s, NULL) != 0 || pm_corner_rates(&m, PM_BOUNCE, 0.0, d) != 0) return -1;
+    for (int c = 0; c < IH_NCORNER; c++) t[c] = 0.5 * z->k_target[axle_of(c)];
+    group_residuals(z, d, t, r);
     return 0;
 }
 
-/* Secant on a common log scale u of every V40 so the total bounce rate meets the target. */
-static int common_scale(size_ctx *z, double u[2]) {
-    double a = 0.0, b = -0.5, fa, fb, r[2];
-    if (bounce_res(z, (double[2]){ a, a }, r) != 0) return -1;
-    fa = (r[0] * z->k_target[0] + r[1] * z->k_target[1]) / (z->k_target[0] + z->k_target[1]);
-    if (bounce_res(z, (double[2]){ b, b }, r) != 0) return -1;
-    fb = (r[0] * z->k_target[0] + r[1] * z->k_target[1]) / (z->k_target[0] + z->k_target[1]);
-    for (int it = 0; it < 80 && fabs(fb) > 1e-12; it++) {
-        double c = b - fb * (b - a) / (fb - fa);
-        c = fmax(b - 1.0, fmin(b + 1.0, c));
-        a = b;
-        fa = fb;
-        b = c;
-        if (bounce_res(z, (double[2]){ b, b }, r) != 0) return -1;
-        fb = (r[0] * z->k_target[0] + r[1] * z->k_target[1]) / (z->k_target[0] + z->k_target[1]);
-    }
-    if (fabs(fb) > 1e-9) return -1;
-    u[0] = u[1] = b;
-    return 0;
-}
-
-static void set_bleed(size_ctx *z, const double u[2], const double base[2]) {
-    for (int c = 0; c < IH_NCORNER; c++) z->s.strut[c].a12.bleed_m2 = base[axle_of(c)] * exp(u[axle_of(c)]);
-}
-
-static int damp_res(void *user, const double u[2], double r[2]) {
-    size_ctx *z = user;
+static void set_bleed(size_ctx *z, const double *u) {
     static const double base[2] = { 2e-5, 4e-5 };
-    set_bleed(z, u, base);
+    for (int c = 0; c < IH_NCORNER; c++) z->s.strut[c].a12.bleed_m2 = base[axle_of(c)] * exp(u[var_of(z, c)]);
+}
+
+/* Steady bounce damping force of each strut against its share of the axle target. */
+static int damp_res(void *user, const double *u, double *r) {
+    size_ctx *z = user;
+    set_bleed(z, u);
     pm_model m;
     if (pm_model_init(&m, &z->s, NULL) != 0) return -1;
-    double v = z->stage == 0 ? z->s.design.v_crack_mps : z->s.design.v_open_mps, F[2];
-    if (pm_damping_at(&m, PM_BOUNCE, v, F) != 0) return -1;
-    r[0] = F[0] / z->f_target[z->stage][0] - 1.0;
-    r[1] = F[1] / z->f_target[z->stage][1] - 1.0;
+    double v = z->stage == 0 ? z->s.design.v_crack_mps : z->s.design.v_open_mps;
+    double vel[IH_NCORNER] = { v, v, v, v }, Fd[IH_NCORNER], t[IH_NCORNER];
+    if (fl_damping_forces(&m.net, vel, Fd) != 0) return -1;
+    for (int c = 0; c < IH_NCORNER; c++) t[c] = 0.5 * z->f_target[z->stage][axle_of(c)];
+    group_residuals(z, Fd, t, r);
     return 0;
+}
+
+/* Solve with one unknown per corner, else per axle, else one for all; u is set on return. */
+static int solve_grouped(size_ctx *z, res_fn f, double u[4], const double start[4]) {
+    static const int tries[3] = { 4, 2, 1 };
+    for (int k = 0; k < 3; k++) {
+        z->nvar = tries[k];
+        for (int i = 0; i < 4; i++) u[i] = start[i];
+        if (newton(f, z, z->nvar, u) == 0) return 0;
+    }
+    return -1;
 }
 
 /* |p1 - p2| across a12 of each strut in steady bounce at speed v. */
@@ -162,20 +177,21 @@ static void static_design(size_ctx *z) {
     }
 }
 
+static const char *const grouping[5] = { "", "in total", "per axle", "", "per corner" };
+
 static int size_valves(size_ctx *z, char *report, size_t len) {
-    double u[2] = { 0, 0 }, ac[IH_NCORNER], dpc[IH_NCORNER], dpo[IH_NCORNER];
-    int single;
+    double u[4], zero[4] = { 0 }, start[4], ac[IH_NCORNER], dpc[IH_NCORNER], dpo[IH_NCORNER];
     z->stage = 0;
-    if (newton2(damp_res, z, u, &single) != 0) { ih_set_error("size: no bleed areas meet the crack damping"); return -1; }
+    if (solve_grouped(z, damp_res, u, zero) != 0) { ih_set_error("size: no bleed areas meet the crack damping"); return -1; }
+    int n0 = z->nvar;
     if (valve_dp(z, z->s.design.v_crack_mps, dpc) != 0) return -1;
     for (int c = 0; c < IH_NCORNER; c++) ac[c] = z->s.strut[c].a12.bleed_m2;
     z->stage = 1;
     /* start from the area that keeps the orifice law's F ~ (v / a)^2 on target */
     const ih_design_def *d = &z->s.design;
     double grow = d->v_open_mps / d->v_crack_mps * sqrt(d->zeta_crack * d->v_crack_mps / (d->zeta_open * d->v_open_mps));
-    u[0] += log(grow);
-    u[1] += log(grow);
-    if (newton2(damp_res, z, u, &single) != 0) { ih_set_error("size: no valve areas meet the full-open damping"); return -1; }
+    for (int i = 0; i < 4; i++) start[i] = u[i < n0 ? i : 0] + log(grow);
+    if (solve_grouped(z, damp_res, u, start) != 0) { ih_set_error("size: no valve areas meet the full-open damping"); return -1; }
     if (valve_dp(z, z->s.design.v_open_mps, dpo) != 0) return -1;
     for (int c = 0; c < IH_NCORNER; c++) {
         ih_valve_def *v = &z->s.strut[c].a12;
@@ -190,7 +206,8 @@ static int size_valves(size_ctx *z, char *report, size_t len) {
         v->crack_comp_Pa = v->crack_reb_Pa = dpc[c];
         v->open_comp_Pa = v->open_reb_Pa = dpo[c];
     }
-    if (single) snprintf(report + strlen(report), len - strlen(report), "; damping: front and rear valves coupled, sum matched");
+    size_t used = strlen(report);
+    snprintf(report + used, len - used, "; damping matched %s", grouping[z->nvar < n0 ? z->nvar : n0]);
     return 0;
 }
 
@@ -225,17 +242,10 @@ int ih_size(const ih_suspension_def *design, ih_suspension_def *out, char *repor
     z.s = *design;
     report[0] = '\0';
     static_design(&z);
-    double u[2] = { 0, 0 };
-    int single;
-    if (newton2(bounce_res, &z, u, &single) != 0) {
-        /* the gas volumes cannot set front and rear apart here (shared gas): match the total rate
-         * with one common scale of every gas volume */
-        u[0] = u[1] = 0.0;
-        if (common_scale(&z, u) != 0) {
-            ih_set_error("size: %s: no gas volumes give the target bounce rate", design->name);
-            return -1;
-        }
-        single = 1;
+    double u[4], zero[4] = { 0 };
+    if (solve_grouped(&z, bounce_res, u, zero) != 0) {
+        ih_set_error("size: %s: no gas volumes give the target bounce rates", design->name);
+        return -1;
     }
     set_gas(&z, u);
     pm_model pm;
@@ -243,9 +253,8 @@ int ih_size(const ih_suspension_def *design, ih_suspension_def *out, char *repor
     if (pm_model_init(&pm, &z.s, NULL) != 0 || pm_stiffness_at(&pm, PM_BOUNCE, 0.0, &kb) != 0) return -1;
     double ff = sqrt(kb.k_front / (2 * z.s.design.m_corner_kg[0])) / (2 * M_PI);
     double fr = sqrt(kb.k_rear / (2 * z.s.design.m_corner_kg[1])) / (2 * M_PI);
-    snprintf(report, len, "gas: %s (bounce %.3f Hz front, %.3f Hz rear)",
-             single ? "front and rear rates cannot be set apart by the gas volumes, their sum matched"
-                    : "front and rear bounce rates matched", ff, fr);
+    snprintf(report, len, "bounce rates matched %s%s (%.3f Hz front, %.3f Hz rear)", grouping[z.nvar],
+             z.nvar == 1 ? ": shared gas keeps front and rear from being set apart" : "", ff, fr);
     if (size_valves(&z, report, len) != 0) return -1;
     if (size_bars(&z, design->path) != 0) return -1;
     *out = z.s;
