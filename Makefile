@@ -19,7 +19,7 @@ LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/obj/%.o)
 CLI_OBJ  := $(CLI_SRC:%.c=$(BUILD)/obj/%.o)
 TEST_OBJ := $(TEST_SRC:%.c=$(BUILD)/obj/%.o)
 
-.PHONY: all deps test demo asan clean models docs
+.PHONY: all deps test demo asan clean models docs figures
 all: $(BUILD)/ihsim
 
 deps:
@@ -56,6 +56,11 @@ DESIGNS := $(sort $(wildcard models/designs/*.ini))
 models: $(BUILD)/ihsim
 	@for f in $(filter-out %bar.ini,$(DESIGNS)) $(filter %bar.ini,$(DESIGNS)); do \
 	  $(BUILD)/ihsim size $$f -o models/suspensions/$$(basename $$f) || exit 1; done
+
+figures: deps
+	@IHSIM_WITH_GNUPLOT=1 tools/deps.sh
+	@$(MAKE) --no-print-directory $(BUILD)/ihsim
+	@tools/figures.sh $(BUILD)/ihsim $(BUILD)/figures
 
 docs: $(BUILD)/ihsim
 	$(BUILD)/ihsim keys > docs/FILES.md

@@ -18,7 +18,15 @@ int th_failures;
     X(test_events_and_lift)                   \
     X(test_determinism)                       \
     X(test_solver_failure_keeps_trace)        \
-    X(test_bad_inputs)
+    X(test_bad_inputs)                        \
+    X(test_dof_all_configurations)            \
+    X(test_fig2_infeasible)                   \
+    X(test_vpi_table1)                        \
+    X(test_c1_u1_closed_forms)                \
+    X(test_paper_section6)                    \
+    X(test_a3f_sensitivity)                   \
+    X(test_size_reproduces_shipped)           \
+    X(test_props_cli)
 
 #define DECLARE(name) void name(void);
 TESTS(DECLARE)
