@@ -117,6 +117,11 @@ typedef struct ih_axle_def {
     double tyre_k_N_per_m;    /* vertical tyre rate per corner (duals: the pair) */
     double tyre_c_Ns_per_m;   /* vertical tyre damping per corner */
     double tyre_radius_m;     /* unloaded tyre radius */
+    char tyre_file[IH_PATH_MAX]; /* Magic Formula .tir file (handling), resolved against the vehicle file */
+    long tyres_per_wheel;     /* 2: duals as one equivalent tyre carrying twice the forces */
+    double wheel_inertia_kg_m2; /* spin inertia of the wheel (of the pair for duals) */
+    double relax_long_m, relax_lat_m; /* first-order relaxation lengths (0: none) */
+    double brake_gain_Nm_per_Pa; /* wheel brake torque per unit brake pressure */
 } ih_axle_def;
 
 typedef struct ih_vehicle_def {
@@ -126,6 +131,10 @@ typedef struct ih_vehicle_def {
     double Ixx_kg_m2, Iyy_kg_m2, Izz_kg_m2;
     double cg_height_m;      /* sprung-mass CG above ground */
     double lf_m, lr_m;       /* CG to front and rear axle */
+    double pitch_centre_m;   /* pitch-centre height: longitudinal forces reach the body there */
+    double steering_ratio;   /* handwheel angle / road-wheel angle */
+    double brake_lag_s;      /* first-order lag of the (air) brake torque */
+    int drive_axle;          /* 0 front, 1 rear */
     ih_axle_def axle[2];     /* 0 front, 1 rear */
 } ih_vehicle_def;
 
@@ -155,6 +164,40 @@ typedef struct ih_solver_def {
     long max_steps;
 } ih_solver_def;
 
+typedef enum { IH_MODEL_RIDE = 0, IH_MODEL_HANDLING = 1 } ih_model_kind;
+typedef enum { IH_STEER_NONE = 0, IH_STEER_TABLE, IH_STEER_CSV, IH_STEER_SIS, IH_STEER_FISHHOOK, IH_STEER_STEP } ih_steer_kind;
+typedef enum { IH_BRAKE_NONE = 0, IH_BRAKE_DECEL, IH_BRAKE_PRESSURE } ih_brake_kind;
+typedef enum { IH_SPEED_HOLD = 0, IH_SPEED_COAST = 1 } ih_speed_kind;
+#define IH_MAX_TABLE 64
+
+/* Handwheel input: a table, a CSV, or a generated manoeuvre (angles at the handwheel). */
+typedef struct ih_steer_def {
+    ih_steer_kind kind;
+    double start_s;          /* generated manoeuvres start here */
+    double rate_dps;         /* SIS ramp rate, fishhook rate, step ramp rate */
+    double amplitude_deg;    /* fishhook (0: 6.5 x the SIS angle at 0.3 g, found by an SIS run), step */
+    int right_first;         /* fishhook/step: 1 steers right first */
+    int dwell_fixed;         /* fishhook: 1 = fixed dwell_s, 0 = until the roll rate falls to roll_rate_dps */
+    double dwell_s, roll_rate_dps, hold_s;
+    double sis_speed_mps;    /* fishhook auto amplitude: the SIS speed (50 mph) */
+    int ntable;
+    double table_t[IH_MAX_TABLE], table_deg[IH_MAX_TABLE];
+    char csv_path[IH_PATH_MAX];
+} ih_steer_def;
+
+typedef struct ih_brake_def {
+    ih_brake_kind kind;
+    double start_s;
+    double decel_mps2;       /* IH_BRAKE_DECEL: demanded deceleration */
+    double pressure_Pa;      /* IH_BRAKE_PRESSURE: demanded brake pressure */
+    double front_share;      /* share of the brake force on the front axle (< 0: static axle load share) */
+} ih_brake_def;
+
+typedef struct ih_speed_def {
+    ih_speed_kind kind;      /* hold: PI drive torque on the driven axle; coast: no drive */
+    double kp_per_s, ki_per_s2;
+} ih_speed_def;
+
 typedef struct ih_scenario_def {
     char name[64];
     char path[IH_PATH_MAX];
@@ -165,6 +208,14 @@ typedef struct ih_scenario_def {
     double output_step_s;
     ih_road_def road;
     ih_solver_def solver;
+    ih_model_kind model;
+    double friction;         /* road friction scale on the tyres' peak friction */
+    ih_steer_def steer;
+    ih_brake_def brake;
+    ih_speed_def speed;
+    double rollover_deg;     /* the run stops when |roll| exceeds this */
+    double stopped_mps;      /* the run stops when braking has slowed the vehicle below this */
+    double lift_height_m;    /* two-wheel lift: both wheels of one side at least this far up */
 } ih_scenario_def;
 
 /* Default definitions: every field at a documented default (see docs/FILES.md). */
@@ -193,6 +244,11 @@ typedef struct ih_summary {
     long steps, rhs_evals, jac_evals, err_test_fails, nonlin_fails;
     double sim_s, wall_s, realtime_factor;
     double fail_time_s; /* time of a solver failure, or -1 */
+    /* handling */
+    double ltr_max, ay_max_mps2, yaw_rate_max_dps, lift_time_s, stopping_distance_m, mean_decel_mps2;
+    double delta_sw_0p3g_deg, rollover_time_s, fishhook_amplitude_deg;
+    int two_wheel_lift_height; /* both wheels of one side at least lift_height_m up at once */
+    int two_wheel_lift, rollover;
 } ih_summary;
 
 /* Run a scenario: trim, integrate, write OUTDIR/trace.csv and OUTDIR/summary.json.

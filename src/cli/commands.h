@@ -5,5 +5,6 @@
 int cmd_size(int argc, char **argv);
 int cmd_analyze(int argc, char **argv);
 int cmd_props(int argc, char **argv);
+int cmd_sweep(int argc, char **argv);
 
 #endif

@@ -23,6 +23,9 @@ static int usage(FILE *f, int code) {
             "        [--vehicle V] [--vary SPEC]... [-o OUT.csv]\n"
             "      fixed-body stiffness (default --defl -0.1:0.1:201) or damping sweep as CSV\n"
             "  ihsim size DESIGN [-o SUSPENSION.ini]   size a suspension from its design input\n"
+            "  ihsim sweep SCENARIO [--speed MIN:MAX:STEP] [--criterion load|height] [--resolution KMH]\n"
+            "        [--set section.key=value]... [-o OUTDIR]\n"
+            "      lowest entrance speed (km/h) giving two-wheel lift, e.g. on the fishhook\n"
             "  ihsim keys          print the reference of every file key (Markdown)\n"
             "  SPEC for --vary: fl.A3,fr.A3=+20%% (A1, A3 or V40; load capacity and static pressure kept)\n"
             "  ihsim version\n",
@@ -67,6 +70,7 @@ int main(int argc, char **argv) {
     if (!strcmp(argv[1], "run")) return cmd_run(argc - 2, argv + 2);
     if (!strcmp(argv[1], "analyze")) return cmd_analyze(argc - 2, argv + 2);
     if (!strcmp(argv[1], "props")) return cmd_props(argc - 2, argv + 2);
+    if (!strcmp(argv[1], "sweep")) return cmd_sweep(argc - 2, argv + 2);
     if (!strcmp(argv[1], "size")) return cmd_size(argc - 2, argv + 2);
     if (!strcmp(argv[1], "keys")) { ih_write_key_reference(stdout); return 0; }
     if (!strcmp(argv[1], "version")) { printf("ihsim %s\n", IH_VERSION); return 0; }

@@ -71,7 +71,14 @@ ih_suspension_def ih_suspension_default_def(void) {
 ih_vehicle_def ih_vehicle_default_def(void) {
     ih_vehicle_def v;
     memset(&v, 0, sizeof v);
-    for (int a = 0; a < 2; a++) v.axle[a].tyre_radius_m = 0.53;
+    for (int a = 0; a < 2; a++) {
+        v.axle[a].tyre_radius_m = 0.53;
+        v.axle[a].tyres_per_wheel = 1;
+        v.axle[a].wheel_inertia_kg_m2 = 12.0;
+    }
+    v.steering_ratio = 20.0;
+    v.brake_lag_s = 0.3;
+    v.drive_axle = 1;
     return v;
 }
 
@@ -89,6 +96,19 @@ ih_scenario_def ih_scenario_default_def(void) {
     s.solver.atol_q_m3ps = 1.0e-9;
     s.solver.max_step_s = 0.01;
     s.solver.max_steps = 10000000;
+    s.friction = 1.0;
+    s.steer.start_s = 1.0;
+    s.steer.dwell_s = 0.25;
+    s.steer.roll_rate_dps = 1.5;
+    s.steer.hold_s = 3.0;
+    s.steer.sis_speed_mps = 50.0 * 0.44704;
+    s.brake.start_s = 1.0;
+    s.brake.front_share = -1.0;
+    s.speed.kp_per_s = 2.0;
+    s.speed.ki_per_s2 = 0.5;
+    s.rollover_deg = 20.0;
+    s.stopped_mps = 0.3;
+    s.lift_height_m = 0.0508;
     return s;
 }
 
@@ -103,8 +123,12 @@ static void *bind_axle(ini_ctx *ctx, void *def, const char *name) {
     return NULL;
 }
 
+static const char *const axle_names[] = { "front", "rear", NULL };
 static const ini_key vehicle_keys[] = {
     STR("name", ih_vehicle_def, name, "vehicle name shown in outputs"),
+    NUMK("steering_ratio", ih_vehicle_def, steering_ratio, 1, 100, 0, "-", "handwheel angle / road-wheel angle (default 20)"),
+    NUMK("brake_lag_s", ih_vehicle_def, brake_lag_s, 0, 5, POS, "s", "first-order lag of the air brakes (default 0.3)"),
+    { "drive_axle", INI_ENUM, offsetof(ih_vehicle_def, drive_axle), 0, 0, 0, "-", "driven axle for speed control (default rear)", axle_names, 0 },
     END };
 static const ini_key body_keys[] = {
     NUMK("mass_kg", ih_vehicle_def, mass_kg, 0, 1e6, POS | REQ, "kg", "sprung mass"),
@@ -114,6 +138,7 @@ static const ini_key body_keys[] = {
     NUM(ih_vehicle_def, cg_height_m, 0, 10, POS | REQ, "m", "sprung-mass CG height above ground"),
     NUM(ih_vehicle_def, lf_m, 0, 20, POS | REQ, "m", "CG to front axle, longitudinal"),
     NUM(ih_vehicle_def, lr_m, 0, 20, POS | REQ, "m", "CG to rear axle, longitudinal"),
+    NUMK("pitch_centre_height_m", ih_vehicle_def, pitch_centre_m, 0, 5, 0, "m", "pitch-centre height: longitudinal tyre forces reach the body there (default 0)"),
     END };
 static const ini_key axle_keys[] = {
     NUMK("unsprung_mass_kg", ih_axle_def, unsprung_kg, 0, 1e5, POS | REQ, "kg", "unsprung mass per corner"),
@@ -122,7 +147,13 @@ static const ini_key axle_keys[] = {
     NUMK("roll_centre_height_m", ih_axle_def, roll_centre_m, 0, 5, REQ, "m", "roll-centre height above ground"),
     NUMK("tyre_k_N_per_m", ih_axle_def, tyre_k_N_per_m, 0, 1e9, POS | REQ, "N/m", "vertical tyre rate per corner (duals: the pair)"),
     NUMK("tyre_c_Ns_per_m", ih_axle_def, tyre_c_Ns_per_m, 0, 1e7, 0, "N s/m", "vertical tyre damping per corner (default 0)"),
-    NUMK("tyre_radius_m", ih_axle_def, tyre_radius_m, 0, 3, POS, "m", "unloaded tyre radius (default 0.53)"),
+    NUMK("tyre_radius_m", ih_axle_def, tyre_radius_m, 0, 3, POS, "m", "unloaded tyre radius (default 0.53; a tyre_file's UNLOADED_RADIUS wins)"),
+    STR("tyre_file", ih_axle_def, tyre_file, "Magic Formula .tir file for handling runs, relative to this file"),
+    { "tyres_per_wheel", INI_LONG, offsetof(ih_axle_def, tyres_per_wheel), 1, 2, 0, "-", "2 for duals: one equivalent tyre with twice the forces (default 1)", NULL, 0 },
+    NUMK("wheel_inertia_kg_m2", ih_axle_def, wheel_inertia_kg_m2, 0, 1e3, POS, "kg m^2", "spin inertia of the wheel or dual pair (default 12)"),
+    NUMK("relax_long_m", ih_axle_def, relax_long_m, 0, 10, 0, "m", "longitudinal relaxation length (0: none, default)"),
+    NUMK("relax_lat_m", ih_axle_def, relax_lat_m, 0, 10, 0, "m", "lateral relaxation length (0: none, default)"),
+    NUMK("brake_gain_Nm_per_Pa", ih_axle_def, brake_gain_Nm_per_Pa, 0, 1, 0, "N m/Pa", "wheel brake torque per unit brake pressure (pressure demand)"),
     END };
 static const ini_section vehicle_sections[] = {
     { "vehicle", vehicle_keys, bind_vehicle, "identification" },
@@ -281,6 +312,8 @@ const ini_schema ih_suspension_schema = { "suspension", susp_sections };
 typedef struct {
     ih_scenario_def def;
     char vehicle[IH_PATH_MAX], suspension[IH_PATH_MAX], csv[IH_PATH_MAX];
+    char steer_table[1024], steer_csv[IH_PATH_MAX];
+    double sis_speed_kmh;
     double speed_mps, speed_kmh;
     char bump_name[IH_MAX_BUMPS][64];
 } scen_stage;
@@ -306,6 +339,7 @@ static void *bind_bump(ini_ctx *ctx, void *def, const char *name) {
     return &r->bump[i];
 }
 
+static const char *const model_kinds[] = { "ride", "handling", NULL };
 static const char *const bump_shapes[] = { "half_sine", "haversine", "ramp_step", "trapezoid", NULL };
 static const char *const bump_tracks[] = { "left", "right", "both", NULL };
 static const ini_key scen_keys[] = {
@@ -315,8 +349,46 @@ static const ini_key scen_keys[] = {
     NUMK("duration_s", scen_stage, def.duration_s, 0, 3600, POS, "s", "simulated time (default 5)"),
     NUM(scen_stage, speed_mps, 0, 100, 0, "m/s", "constant forward speed (or speed_kmh)"),
     NUM(scen_stage, speed_kmh, 0, 360, 0, "km/h", "constant forward speed (or speed_mps)"),
+    { "model", INI_ENUM, offsetof(scen_stage, def.model), 0, 0, 0, "-", "ride (7 DOF, constant speed) or handling (14 DOF with tyres)", model_kinds, 0 },
+    END };
+static const char *const steer_kinds[] = { "none", "table", "csv", "sis", "fishhook", "step", NULL };
+static const char *const brake_kinds[] = { "none", "decel", "pressure", NULL };
+static const char *const speed_kinds[] = { "hold", "coast", NULL };
+static const char *const directions[] = { "left", "right", NULL };
+static const char *const dwell_kinds[] = { "roll_rate", "fixed", NULL };
+static const ini_key steer_keys[] = {
+    { "input", INI_ENUM, offsetof(scen_stage, def.steer.kind), 0, 0, 0, "-", "handwheel input", steer_kinds, 0 },
+    STR("table", scen_stage, steer_table, "input = table: time_s:handwheel_deg pairs, e.g. 0:0, 1:0, 1.5:90 (linear between)"),
+    STR("csv_file", scen_stage, steer_csv, "input = csv: CSV t_s,handwheel_deg, relative to this file"),
+    NUMK("start_s", scen_stage, def.steer.start_s, 0, 3600, 0, "s", "generated manoeuvres start here (default 1)"),
+    NUMK("rate_dps", scen_stage, def.steer.rate_dps, 0, 1e4, POS, "deg/s", "handwheel rate: SIS ramp (13.5), fishhook (720), step (default by input)"),
+    NUMK("amplitude_deg", scen_stage, def.steer.amplitude_deg, 0, 1440, 0, "deg", "fishhook (0: 6.5 x the SIS angle at 0.3 g) or step amplitude"),
+    { "direction", INI_ENUM, offsetof(scen_stage, def.steer.right_first), 0, 0, 0, "-", "first steer to the left or right (default left)", directions, 0 },
+    { "dwell", INI_ENUM, offsetof(scen_stage, def.steer.dwell_fixed), 0, 0, 0, "-", "fishhook: countersteer when the roll rate falls (roll_rate) or after dwell_s (fixed)", dwell_kinds, 0 },
+    NUMK("dwell_s", scen_stage, def.steer.dwell_s, 0, 10, 0, "s", "fishhook fixed dwell (default 0.25)"),
+    NUMK("roll_rate_dps", scen_stage, def.steer.roll_rate_dps, 0, 100, POS, "deg/s", "fishhook: countersteer when the roll rate falls to this (default 1.5)"),
+    NUMK("hold_s", scen_stage, def.steer.hold_s, 0, 100, 0, "s", "fishhook: hold the countersteer this long (default 3)"),
+    NUMK("sis_speed_kmh", scen_stage, sis_speed_kmh, 1, 200, 0, "km/h", "fishhook auto amplitude: speed of the SIS run (default 80.47 = 50 mph)"),
+    END };
+static const ini_key brake_keys[] = {
+    { "demand", INI_ENUM, offsetof(scen_stage, def.brake.kind), 0, 0, 0, "-", "brake demand", brake_kinds, 0 },
+    NUMK("start_s", scen_stage, def.brake.start_s, 0, 3600, 0, "s", "brake application time (default 1)"),
+    NUMK("decel_mps2", scen_stage, def.brake.decel_mps2, 0, 30, 0, "m/s^2", "demand = decel: demanded deceleration"),
+    NUMK("pressure_Pa", scen_stage, def.brake.pressure_Pa, 0, 2e6, 0, "Pa", "demand = pressure: brake pressure (torque = brake_gain_Nm_per_Pa x p)"),
+    NUMK("front_share", scen_stage, def.brake.front_share, -1, 1, 0, "-", "brake force share of the front axle (default: static axle load share)"),
+    END };
+static const ini_key speed_keys[] = {
+    { "control", INI_ENUM, offsetof(scen_stage, def.speed.kind), 0, 0, 0, "-", "hold the speed with a PI drive torque, or coast (default hold)", speed_kinds, 0 },
+    NUMK("kp_per_s", scen_stage, def.speed.kp_per_s, 0, 100, 0, "1/s", "PI gain: drive force / (mass x speed error) (default 2)"),
+    NUMK("ki_per_s2", scen_stage, def.speed.ki_per_s2, 0, 100, 0, "1/s^2", "PI integral gain (default 0.5)"),
+    END };
+static const ini_key stop_keys[] = {
+    NUMK("rollover_deg", scen_stage, def.rollover_deg, 1, 90, 0, "deg", "stop the run (rollover) past this roll angle (default 20)"),
+    NUMK("stopped_mps", scen_stage, def.stopped_mps, 0, 10, POS, "m/s", "stop a braking run below this speed (default 0.3)"),
+    NUMK("lift_height_m", scen_stage, def.lift_height_m, 0, 1, POS, "m", "two-wheel lift height (default 0.0508 = 2 in, NHTSA)"),
     END };
 static const ini_key road_keys[] = {
+    NUMK("friction", scen_stage, def.friction, 0, 2, POS, "-", "road friction scale on the tyres' peak friction (default 1)"),
     STR("csv_file", scen_stage, csv, "measured profile: CSV distance_m,left_m,right_m, relative to this file"),
     NUMK("csv_scale", scen_stage, def.road.csv_scale, -100, 100, 0, "-", "factor on the CSV heights (default 1)"),
     END };
@@ -346,11 +418,17 @@ static const ini_section scen_sections[] = {
     { "road", road_keys, bind_road, "road profile: an optional measured CSV (bumps add to it)" },
     { "bump.", bump_keys, bind_bump, "any number of bump features ([bump.NAME]); none: flat road" },
     { "solver", solver_keys, bind_solver, "CVODE tolerances and limits" },
+    { "steer", steer_keys, bind_scen, "handwheel input (handling runs)" },
+    { "brake", brake_keys, bind_scen, "brake demand (handling runs)" },
+    { "speed", speed_keys, bind_scen, "speed control (handling runs)" },
+    { "stop", stop_keys, bind_scen, "when a handling run ends early, and the lift criterion" },
     { "output", output_keys, bind_scen, "trace sampling" },
     { NULL, NULL, NULL, NULL } };
 const ini_schema ih_scenario_schema = { "scenario", scen_sections };
 
 /* ---------------------------------------------------------------- loading and validation */
+
+static int check_ref(ini_ctx *ctx, const char *sec, const char *key, const char *rel, char *out, size_t len);
 
 /* Apply the overrides whose section belongs to this schema. */
 static int apply_overrides(ini_ctx *ctx, const char *const *ov, int nov) {
@@ -388,6 +466,13 @@ ih_status ih_vehicle_load(const char *path, const char *const *ov, int nov, ih_v
             rc = ini_fail(&ctx, where(&ctx, sec, "strut_half_spacing_m"),
                           "[%s] strut_half_spacing_m = %g is more than the track %g m (valid: <= track_m)", sec,
                           ax->strut_half_m, ax->track_m);
+    }
+    for (int a = 0; rc == 0 && a < 2; a++) {
+        ih_axle_def *ax = &out->axle[a];
+        if (!ax->tyre_file[0]) continue;
+        char rel[IH_PATH_MAX];
+        snprintf(rel, sizeof rel, "%s", ax->tyre_file);
+        rc = check_ref(&ctx, a ? "axle.rear" : "axle.front", "tyre_file", rel, ax->tyre_file, sizeof ax->tyre_file);
     }
     if (rc == 0 && out->name[0] == '\0') snprintf(out->name, sizeof out->name, "vehicle");
     snprintf(out->path, sizeof out->path, "%s", path);
@@ -540,17 +625,60 @@ static int check_ref(ini_ctx *ctx, const char *sec, const char *key, const char 
     return 0;
 }
 
+static int parse_table(ini_ctx *ctx, scen_stage *st) {
+    ih_steer_def *sd = &st->def.steer;
+    char buf[1024];
+    snprintf(buf, sizeof buf, "%s", st->steer_table);
+    char *save = NULL;
+    sd->ntable = 0;
+    for (char *tok = strtok_r(buf, ", ", &save); tok; tok = strtok_r(NULL, ", ", &save)) {
+        double t, a;
+        char extra;
+        if (sscanf(tok, "%lf:%lf%c", &t, &a, &extra) != 2 || sd->ntable == IH_MAX_TABLE ||
+            (sd->ntable > 0 && !(t > sd->table_t[sd->ntable - 1])))
+            return ini_fail(ctx, where(ctx, "steer", "table"),
+                            "[steer] table: '%s' is not time_s:handwheel_deg with increasing times (at most %d pairs)", tok,
+                            IH_MAX_TABLE);
+        sd->table_t[sd->ntable] = t;
+        sd->table_deg[sd->ntable++] = a;
+    }
+    if (sd->ntable < 1) return ini_fail(ctx, where(ctx, "steer", "table"), "[steer] input = table needs table = t:deg, ...");
+    return 0;
+}
+
+/* Defaults that depend on the manoeuvre, the table and the CSV path. */
+static int check_steer(ini_ctx *ctx, scen_stage *st) {
+    ih_steer_def *sd = &st->def.steer;
+    if (st->sis_speed_kmh > 0) sd->sis_speed_mps = st->sis_speed_kmh / 3.6;
+    if (!(sd->rate_dps > 0)) sd->rate_dps = sd->kind == IH_STEER_SIS ? 13.5 : (sd->kind == IH_STEER_FISHHOOK ? 720.0 : 500.0);
+    if (sd->kind == IH_STEER_TABLE) return parse_table(ctx, st);
+    if (sd->kind == IH_STEER_CSV) return check_ref(ctx, "steer", "csv_file", st->steer_csv, sd->csv_path, sizeof sd->csv_path);
+    if (sd->kind == IH_STEER_STEP && !(sd->amplitude_deg > 0))
+        return ini_fail(ctx, where(ctx, "steer", "amplitude_deg"), "[steer] input = step needs amplitude_deg > 0");
+    if (st->def.brake.kind == IH_BRAKE_DECEL && !(st->def.brake.decel_mps2 > 0))
+        return ini_fail(ctx, where(ctx, "brake", "decel_mps2"), "[brake] demand = decel needs decel_mps2 > 0");
+    if (st->def.brake.kind == IH_BRAKE_PRESSURE && !(st->def.brake.pressure_Pa > 0))
+        return ini_fail(ctx, where(ctx, "brake", "pressure_Pa"), "[brake] demand = pressure needs pressure_Pa > 0");
+    return 0;
+}
+
 static int check_scenario(ini_ctx *ctx, scen_stage *st) {
     ih_scenario_def *d = &st->def;
     if (ini_line_of(ctx, "scenario", NULL) == 0) return ini_fail(ctx, ctx->line, "missing section [scenario]");
     if (check_ref(ctx, "scenario", "vehicle", st->vehicle, d->vehicle_path, sizeof d->vehicle_path)) return -1;
     if (check_ref(ctx, "scenario", "suspension", st->suspension, d->suspension_path, sizeof d->suspension_path)) return -1;
     if (st->csv[0] && check_ref(ctx, "road", "csv_file", st->csv, d->road.csv_path, sizeof d->road.csv_path)) return -1;
-    int has_mps = ini_line_of(ctx, "scenario", "speed_mps") != 0, has_kmh = ini_line_of(ctx, "scenario", "speed_kmh") != 0;
+    int lm = ini_line_of(ctx, "scenario", "speed_mps"), lk = ini_line_of(ctx, "scenario", "speed_kmh");
+    int has_mps = lm != 0, has_kmh = lk != 0;
+    if (has_mps && has_kmh && (lm < 0) != (lk < 0)) { /* a --set of one unit replaces the file's other one */
+        has_mps = lm < 0;
+        has_kmh = lk < 0;
+    }
     if (has_mps == has_kmh)
         return ini_fail(ctx, where(ctx, "scenario", has_mps ? "speed_kmh" : NULL),
                         "[scenario] give exactly one of speed_mps (0..100 m/s) and speed_kmh (0..360 km/h)");
     d->speed_mps = has_mps ? st->speed_mps : st->speed_kmh / 3.6;
+    if (check_steer(ctx, st) != 0) return -1;
     if (d->output_step_s > d->duration_s)
         return ini_fail(ctx, where(ctx, "output", "step_s"), "[output] step_s = %g is longer than duration_s = %g s",
                         d->output_step_s, d->duration_s);

@@ -38,6 +38,13 @@ typedef struct run_ctx {
     ih_summary sum;
     double phase_s[4];
     char fail_msg[512];
+    /* handling metrics */
+    int stop_now, stop_on_0p3g;
+    char end_reason[64];
+    double prev_t, prev_ay, prev_dsw, prev_u, prev_x, prev_X, prev_Y, path_m;
+    double brake_x0, brake_v0, x_at_08, x_at_01;
+    int lift_now;
+    double fishhook_amplitude_deg;
 } run_ctx;
 
 static const char *const phase_name[4] = { "load", "trim", "integrate", "write" };
@@ -73,6 +80,11 @@ static int cmp_double(const void *a, const void *b) {
 
 /* Times at which a wheel meets a kink of the road: CVODE stops there instead of stepping over. */
 static void find_breaks(run_ctx *R) {
+    if (R->S.handling) {
+        R->nbreak = dr_breaks(&R->S.dr, R->S.scn.duration_s, R->breaks, MAX_BREAKS);
+        qsort(R->breaks, (size_t)R->nbreak, sizeof(double), cmp_double);
+        return;
+    }
     double s[MAX_BREAKS / 2];
     int ns = rd_breaks(&R->S.road, s, MAX_BREAKS / 2);
     double T = R->S.scn.duration_s, u = R->S.speed_mps;
@@ -90,9 +102,16 @@ static void set_tolerances(run_ctx *R) {
     const ih_solver_def *sv = &R->S.scn.solver;
     const sim_layout *L = &R->S.L;
     double *a = N_VGetArrayPointer(R->atol);
-    for (int i = 0; i < VH_NPOS; i++) {
-        a[L->pos + i] = (i == VH_PHI || i == VH_THETA) ? sv->atol_ang_rad : sv->atol_pos_m;
+    for (int i = 0; i < L->npos; i++) {
+        a[L->pos + i] = (i == VH_PHI || i == VH_THETA || i == VH_PSI) ? sv->atol_ang_rad : sv->atol_pos_m;
         a[L->vel + i] = sv->atol_vel_mps;
+    }
+    if (R->S.handling) {
+        for (int c = 0; c < IH_NCORNER; c++) a[L->w + c] = sv->atol_vel_mps; /* rad/s */
+        a[L->brk] = a[L->brk + 1] = 1e-3;                                    /* N m */
+        a[L->pi] = sv->atol_pos_m;                                           /* m */
+        if (L->rel >= 0)
+            for (int i = 0; i < 2 * IH_NCORNER; i++) a[L->rel + i] = 1e-7;
     }
     for (int i = L->p; i < L->q; i++) a[i] = sv->atol_p_Pa;
     for (int i = L->q; i < L->n; i++) a[i] = sv->atol_q_m3ps;
@@ -120,7 +139,7 @@ static int setup_cvode(run_ctx *R) {
     if (check_flag(CVodeSetLinearSolver(R->cv, R->LS, R->A), "CVodeSetLinearSolver")) return -1;
     if (check_flag(CVodeSetMaxStep(R->cv, S->scn.solver.max_step_s), "CVodeSetMaxStep")) return -1;
     if (check_flag(CVodeSetMaxNumSteps(R->cv, S->scn.solver.max_steps), "CVodeSetMaxNumSteps")) return -1;
-    if (check_flag(CVodeRootInit(R->cv, SIM_NROOT, root_fn), "CVodeRootInit")) return -1;
+    if (check_flag(CVodeRootInit(R->cv, S->nroot, root_fn), "CVodeRootInit")) return -1;
     return 0;
 }
 
@@ -147,10 +166,83 @@ static void write_header(run_ctx *R) {
             fputc(',', f);
             fprintf(f, q[k], ih_corner_name[c]);
         }
+    if (S->handling) {
+        fprintf(f, ",x_m,y_m,yaw_deg,u_mps,v_mps,ax_mps2,ay_mps2,yaw_rate_dps,roll_rate_dps,delta_sw_deg,ltr");
+        static const char *const h[] = { "fx_%s_N", "fy_%s_N", "slip_%s", "alpha_%s_deg", "omega_%s_radps" };
+        for (size_t k = 0; k < sizeof h / sizeof h[0]; k++)
+            for (int c = 0; c < IH_NCORNER; c++) {
+                fputc(',', f);
+                fprintf(f, h[k], ih_corner_name[c]);
+            }
+        fprintf(f, ",drive_Nm,brake_front_Nm,brake_rear_Nm");
+    }
     for (int i = 0; i < S->net.nnode; i++) fprintf(f, ",p_%s_Pa", S->net.node[i].name);
     for (int k = 0; k < S->net.nedge; k++)
         if (S->net.edge[k].q >= 0) fprintf(f, ",q_%s_m3ps", S->net.edge[k].name);
     fputc('\n', f);
+}
+
+/* Handling columns and metrics of one row. */
+static void handling_row(run_ctx *R, double t, const double *y, const sim_sample *s) {
+    const sim *S = &R->S;
+    const sim_layout *L = &S->L;
+    FILE *f = R->trace.f;
+    const double *pos = y + L->pos, *vel = y + L->vel;
+    double fzl = s->corner[IH_FL].fz + s->corner[IH_RL].fz, fzr = s->corner[IH_FR].fz + s->corner[IH_RR].fz;
+    double ltr = (fzl + fzr) > 0 ? (fzr - fzl) / (fzl + fzr) : 0.0;
+    fprintf(f, ",%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", pos[VH_X], pos[VH_Y], pos[VH_PSI] * RAD2DEG,
+            vel[VH_X], vel[VH_Y], s->ax, s->ay, vel[VH_PSI] * RAD2DEG, vel[VH_PHI] * RAD2DEG, s->delta_sw_deg, ltr);
+    for (int c = 0; c < IH_NCORNER; c++) fprintf(f, ",%.9g", s->wheel[c].fx);
+    for (int c = 0; c < IH_NCORNER; c++) fprintf(f, ",%.9g", s->wheel[c].fy);
+    for (int c = 0; c < IH_NCORNER; c++) fprintf(f, ",%.9g", s->wheel[c].kappa);
+    for (int c = 0; c < IH_NCORNER; c++) fprintf(f, ",%.9g", s->wheel[c].alpha * RAD2DEG);
+    for (int c = 0; c < IH_NCORNER; c++) fprintf(f, ",%.9g", y[L->w + c]);
+    fprintf(f, ",%.9g,%.9g,%.9g", s->drive_Nm, s->brake_Nm[0], s->brake_Nm[1]);
+    ih_summary *m = &R->sum;
+    if (fabs(ltr) > m->ltr_max) m->ltr_max = fabs(ltr);
+    if (fabs(s->ay) > m->ay_max_mps2) m->ay_max_mps2 = fabs(s->ay);
+    if (fabs(vel[VH_PSI] * RAD2DEG) > m->yaw_rate_max_dps) m->yaw_rate_max_dps = fabs(vel[VH_PSI] * RAD2DEG);
+    /* two-wheel lift: both tyres of one side unloaded (the numerical criterion) */
+    int side_off = (s->corner[IH_FL].fz <= 0 && s->corner[IH_RL].fz <= 0) || (s->corner[IH_FR].fz <= 0 && s->corner[IH_RR].fz <= 0);
+    double hmin = S->scn.lift_height_m;
+    int side_up = (s->corner[IH_FL].tyre_defl <= -hmin && s->corner[IH_RL].tyre_defl <= -hmin) ||
+                  (s->corner[IH_FR].tyre_defl <= -hmin && s->corner[IH_RR].tyre_defl <= -hmin);
+    if (side_off) { m->two_wheel_lift = 1; if (R->nrows > 0) m->lift_time_s += t - R->prev_t; }
+    if (side_up) R->lift_now = m->two_wheel_lift_height = 1;
+    /* SIS: the handwheel angle where |ay| first reaches 0.3 g, interpolated between rows */
+    double g3 = 0.3 * IH_G_MPS2;
+    if (isnan(m->delta_sw_0p3g_deg) && fabs(s->ay) >= g3 && R->nrows > 0) {
+        double w = (g3 - fabs(R->prev_ay)) / (fabs(s->ay) - fabs(R->prev_ay));
+        m->delta_sw_0p3g_deg = fabs(R->prev_dsw + w * (s->delta_sw_deg - R->prev_dsw));
+        if (R->stop_on_0p3g) { R->stop_now = 1; snprintf(R->end_reason, sizeof R->end_reason, "0.3 g reached"); }
+    }
+    /* distance travelled along the path (the braking distances are path lengths, also in a turn) */
+    if (R->nrows > 0) R->path_m += hypot(pos[VH_X] - R->prev_X, pos[VH_Y] - R->prev_Y);
+    R->prev_X = pos[VH_X];
+    R->prev_Y = pos[VH_Y];
+    /* braking: distance from brake application, MFDD between 0.8 and 0.1 of the initial speed */
+    if (dr_braking(&S->dr, t)) {
+        double u = vel[VH_X], x = R->path_m;
+        if (R->brake_v0 < 0) { R->brake_v0 = u; R->brake_x0 = x; }
+        double v8 = 0.8 * R->brake_v0, v1 = 0.1 * R->brake_v0;
+        if (isnan(R->x_at_08) && u <= v8 && R->prev_u > v8) R->x_at_08 = R->prev_x + (x - R->prev_x) * (R->prev_u - v8) / (R->prev_u - u);
+        if (isnan(R->x_at_01) && u <= v1 && R->prev_u > v1) R->x_at_01 = R->prev_x + (x - R->prev_x) * (R->prev_u - v1) / (R->prev_u - u);
+        if (u < S->scn.stopped_mps && !R->stop_now) {
+            R->stop_now = 1;
+            snprintf(R->end_reason, sizeof R->end_reason, "stopped");
+            m->stopping_distance_m = x - R->brake_x0;
+        }
+    }
+    if (fabs(pos[VH_PHI]) * RAD2DEG > S->scn.rollover_deg && !m->rollover) {
+        m->rollover = 1;
+        m->rollover_time_s = t;
+        R->stop_now = 1;
+        snprintf(R->end_reason, sizeof R->end_reason, "rollover");
+    }
+    R->prev_ay = s->ay;
+    R->prev_dsw = s->delta_sw_deg;
+    R->prev_u = vel[VH_X];
+    R->prev_x = R->path_m;
 }
 
 /* Write one row at time t from state y, and fold it into the running metrics. */
@@ -173,8 +265,10 @@ static void write_row(run_ctx *R, double t, const double *y) {
     for (int c = 0; c < IH_NCORNER; c++) fprintf(f, ",%.9g", s.corner[c].fz);
     for (int c = 0; c < IH_NCORNER; c++) fprintf(f, ",%.9g", pos[VH_ZU + c] - p0[VH_ZU + c]);
     for (int c = 0; c < IH_NCORNER; c++) fprintf(f, ",%.9g", s.corner[c].tyre_defl + pos[VH_ZU + c]);
+    if (S->handling) handling_row(R, t, y, &s);
     for (int i = S->L.p; i < S->L.n; i++) fprintf(f, ",%.9g", y[i]);
     fputc('\n', f);
+    R->prev_t = t;
     ih_summary *m = &R->sum;
     R->az2_sum += az * az;
     R->nrows++;
@@ -191,10 +285,13 @@ static void write_row(run_ctx *R, double t, const double *y) {
 
 /* ---------------------------------------------------------------- integration */
 
-static void record_roots(run_ctx *R, double t) {
-    int info[SIM_NROOT];
+/* Returns 1 if the fishhook's countersteer was triggered (the input changes from here). */
+static int record_roots(run_ctx *R, double t) {
+    int info[SIM_NROOT + 1] = { 0 };
     sim *S = &R->S;
-    if (CVodeGetRootInfo(R->cv, info) < 0) return;
+    if (CVodeGetRootInfo(R->cv, info) < 0) return 0;
+    int trigger = S->handling && info[SIM_ROOT_FISHHOOK] && dr_waiting_for_roll_rate(&S->dr, t);
+    if (trigger) S->dr.t_switch = t;
     for (int i = 0; i < SIM_NROOT; i++) {
         if (!info[i]) continue;
         S->nevents_total++;
@@ -207,6 +304,7 @@ static void record_roots(run_ctx *R, double t) {
         e->on = e->kind == EV_TYRE ? info[i] < 0 : info[i] > 0;
         if (e->kind == EV_TYRE && e->on) R->sum.wheel_lift = 1;
     }
+    return trigger;
 }
 
 /* Name the state that dominated the local error estimate: where the solver diverged. */
@@ -236,7 +334,7 @@ static void diagnose(run_ctx *R, double t, int flag) {
 
 /* Emit every output time up to the integrator's current time tn. */
 static void emit_outputs(run_ctx *R, double tn, double dt, long *k, long kmax) {
-    while (*k <= kmax && (double)(*k) * dt <= tn + 1e-12) {
+    while (*k <= kmax && (double)(*k) * dt <= tn + 1e-12 && !R->stop_now) {
         double tout = (double)(*k) * dt;
         if (CVodeGetDky(R->cv, tout, 0, R->yout) < 0) break;
         write_row(R, tout, N_VGetArrayPointer(R->yout));
@@ -269,8 +367,19 @@ static int integrate(run_ctx *R) {
         }
         double tn = t;
         CVodeGetCurrentTime(R->cv, &tn);
-        if (flag == CV_ROOT_RETURN) record_roots(R, t);
+        if (flag == CV_ROOT_RETURN && record_roots(R, t)) {
+            /* the countersteer starts now: outputs up to t, then restart the integrator here */
+            emit_outputs(R, t, dt, &k, kmax);
+            if (check_flag(CVodeReInit(R->cv, t, R->y), "CVodeReInit")) return -1;
+            find_breaks(R);
+            ib = 0;
+            while (ib < R->nbreak && R->breaks[ib] <= t + 1e-12) ib++;
+            tstop = ib < R->nbreak ? R->breaks[ib] : T;
+            if (check_flag(CVodeSetStopTime(R->cv, tstop), "CVodeSetStopTime")) return -1;
+            continue;
+        }
         emit_outputs(R, tn, dt, &k, kmax);
+        if (R->stop_now) { R->sum.sim_s = R->prev_t; return 0; }
         if (flag == CV_TSTOP_RETURN && t < T) {
             while (ib < R->nbreak && R->breaks[ib] <= t + 1e-12) ib++;
             tstop = ib < R->nbreak ? R->breaks[ib] : T;
@@ -320,6 +429,8 @@ static void write_trim(FILE *f, const run_ctx *R) {
     fprintf(f, "},\n");
 }
 
+static void write_handling_summary(FILE *f, const run_ctx *R);
+
 static int write_summary(run_ctx *R, const char *outdir, const char *status) {
     io_file o;
     if (io_open(&o, outdir, "summary.json") != 0) return -1;
@@ -341,6 +452,7 @@ static int write_summary(run_ctx *R, const char *outdir, const char *status) {
             m->defl_max_m, m->defl_min_m, m->fz_min_N, m->wheel_lift ? "true" : "false");
     fprintf(f, "  \"cavitation\": %s,\n  \"pipe_reynolds_max\": %.6g,\n", S->diag.cavitation ? "true" : "false",
             S->diag.pipe_re_max);
+    if (S->handling) write_handling_summary(f, R);
     fprintf(f, "  \"events_total\": %d,\n", S->nevents_total);
     write_events(f, S);
     write_trim(f, R);
@@ -356,10 +468,13 @@ static int write_summary(run_ctx *R, const char *outdir, const char *status) {
 
 /* ---------------------------------------------------------------- pipeline */
 
-static ih_status load_all(run_ctx *R, const char *path, const char *const *ov, int nov) {
+typedef struct run_defs {
     ih_scenario_def scn;
     ih_vehicle_def veh;
     ih_suspension_def susp;
+} run_defs;
+
+static ih_status load_all(run_defs *D, const char *path, const char *const *ov, int nov) {
     for (int i = 0; i < nov; i++) {
         const char *eq = strchr(ov[i], '='), *dot = NULL;
         for (const char *c = ov[i]; eq && c < eq; c++)
@@ -372,19 +487,51 @@ static ih_status load_all(run_ctx *R, const char *path, const char *const *ov, i
             return IH_ERR_INPUT;
         }
     }
-    ih_status st = ih_scenario_load(path, ov, nov, &scn);
-    if (st == IH_OK) st = ih_vehicle_load(scn.vehicle_path, ov, nov, &veh);
-    if (st == IH_OK) st = ih_suspension_load(scn.suspension_path, ov, nov, &susp);
-    if (st == IH_OK && sim_init(&R->S, &veh, &susp, &scn) != 0) st = IH_ERR_INPUT;
+    ih_status st = ih_scenario_load(path, ov, nov, &D->scn);
+    if (st == IH_OK) st = ih_vehicle_load(D->scn.vehicle_path, ov, nov, &D->veh);
+    if (st == IH_OK) st = ih_suspension_load(D->scn.suspension_path, ov, nov, &D->susp);
     return st;
+}
+
+static void finish_metrics(run_ctx *R, int integ) {
+    ih_summary *m = &R->sum;
+    if (integ != 0) m->sim_s = m->fail_time_s;
+    else if (!R->stop_now) m->sim_s = R->S.scn.duration_s;
+    m->wall_s = R->phase_s[1] + R->phase_s[2];
+    m->realtime_factor = m->wall_s > 0 ? m->sim_s / m->wall_s : 0.0;
+    m->fishhook_amplitude_deg = R->fishhook_amplitude_deg;
+    /* mean fully developed deceleration, ECE R13 Annex 4: (vb^2 - ve^2) / (2 (se - sb)) between
+     * 0.8 and 0.1 of the speed at brake application */
+    if (!isnan(R->x_at_08) && !isnan(R->x_at_01) && R->x_at_01 > R->x_at_08) {
+        double vb = 0.8 * R->brake_v0, ve = 0.1 * R->brake_v0;
+        m->mean_decel_mps2 = (vb * vb - ve * ve) / (2.0 * (R->x_at_01 - R->x_at_08));
+    }
+}
+
+static void json_opt(FILE *f, const char *key, double v) {
+    if (isnan(v)) fprintf(f, "  \"%s\": null,\n", key);
+    else fprintf(f, "  \"%s\": %.9g,\n", key, v);
+}
+
+static void write_handling_summary(FILE *f, const run_ctx *R) {
+    const ih_summary *m = &R->sum;
+    fprintf(f, "  \"model\": \"handling\",\n  \"end_reason\": \"%s\",\n", R->end_reason[0] ? R->end_reason : "duration");
+    fprintf(f, "  \"ltr_max\": %.9g,\n  \"ay_max_mps2\": %.9g,\n  \"yaw_rate_max_dps\": %.9g,\n", m->ltr_max,
+            m->ay_max_mps2, m->yaw_rate_max_dps);
+    fprintf(f, "  \"two_wheel_lift\": %s,\n  \"two_wheel_lift_height\": %s,\n  \"lift_time_s\": %.9g,\n",
+            m->two_wheel_lift ? "true" : "false", R->lift_now ? "true" : "false", m->lift_time_s);
+    json_opt(f, "stopping_distance_m", m->stopping_distance_m);
+    json_opt(f, "mean_decel_mps2", m->mean_decel_mps2);
+    json_opt(f, "delta_sw_0p3g_deg", m->delta_sw_0p3g_deg);
+    json_opt(f, "fishhook_amplitude_deg", R->fishhook_amplitude_deg);
+    fprintf(f, "  \"rollover\": %s,\n", m->rollover ? "true" : "false");
+    json_opt(f, "rollover_time_s", m->rollover ? m->rollover_time_s : NAN);
 }
 
 static ih_status finish_run(run_ctx *R, const char *outdir, int integ, double t_start, int verbose) {
     double t_write = now_s();
     collect_stats(R);
-    R->sum.sim_s = integ == 0 ? R->S.scn.duration_s : R->sum.fail_time_s;
-    R->sum.wall_s = R->phase_s[1] + R->phase_s[2];
-    R->sum.realtime_factor = R->sum.wall_s > 0 ? R->sum.sim_s / R->sum.wall_s : 0.0;
+    finish_metrics(R, integ);
     ih_status st = IH_OK;
     if (io_commit(&R->trace) != 0) st = IH_ERR_IO;
     if (st == IH_OK && write_summary(R, outdir, integ == 0 ? "ok" : "solver_failure") != 0) st = IH_ERR_IO;
@@ -401,18 +548,30 @@ static ih_status finish_run(run_ctx *R, const char *outdir, int integ, double t_
     return st;
 }
 
-ih_status ih_run_scenario(const char *path, const char *const *ov, int nov, const char *outdir, ih_summary *out,
-                          int verbose) {
-    run_ctx *R = calloc(1, sizeof *R);
-    if (!R) { ih_set_error("out of memory"); return IH_ERR_IO; }
+static void init_metrics(run_ctx *R) {
     R->sum.fz_min_N = HUGE_VAL;
     R->sum.fail_time_s = -1.0;
-    double t0 = now_s();
-    ih_status st = load_all(R, path, ov, nov);
-    R->phase_s[0] = now_s() - t0;
+    R->sum.stopping_distance_m = R->sum.mean_decel_mps2 = R->sum.delta_sw_0p3g_deg = NAN;
+    R->brake_v0 = -1.0;
+    R->x_at_08 = R->x_at_01 = NAN;
+    R->fishhook_amplitude_deg = NAN;
+}
+
+/* Trim, integrate and write one loaded scenario. */
+static ih_status run_loaded(const run_defs *D, const char *outdir, ih_summary *out, int verbose, int stop_on_0p3g,
+                            double t0, double load_s, double fishhook_amp) {
+    run_ctx *R = calloc(1, sizeof *R);
+    if (!R) { ih_set_error("out of memory"); return IH_ERR_IO; }
+    init_metrics(R);
+    R->stop_on_0p3g = stop_on_0p3g;
+    R->phase_s[0] = load_s;
+    ih_status st = sim_init(&R->S, &D->veh, &D->susp, &D->scn) == 0 ? IH_OK : IH_ERR_INPUT;
+    if (st == IH_OK && !isnan(fishhook_amp)) R->S.dr.amplitude_deg = R->fishhook_amplitude_deg = fishhook_amp;
+    else if (st == IH_OK && D->scn.steer.kind == IH_STEER_FISHHOOK) R->fishhook_amplitude_deg = D->scn.steer.amplitude_deg;
     double t1 = now_s();
     if (st == IH_OK && !(R->y0 = calloc((size_t)R->S.L.n, sizeof(double)))) st = IH_ERR_IO;
     if (st == IH_OK && sim_trim(&R->S, R->y0) != 0) st = IH_ERR_INPUT;
+    if (st == IH_OK) sim_start_rolling(&R->S, R->y0, R->S.speed_mps);
     R->phase_s[1] = now_s() - t1;
     if (st == IH_OK && (io_mkdirs(outdir) != 0 || io_open(&R->trace, outdir, "trace.csv") != 0)) st = IH_ERR_IO;
     if (st == IH_OK) {
@@ -434,4 +593,42 @@ ih_status ih_run_scenario(const char *path, const char *const *ov, int nov, cons
     free(R->y0);
     free(R);
     return st;
+}
+
+/* NHTSA fishhook amplitude: 6.5 x the handwheel angle at 0.3 g in a slowly increasing steer at
+ * 50 mph (13.5 deg/s), found by an SIS run of the same vehicle into OUTDIR/sis/. */
+static ih_status fishhook_amplitude(const run_defs *D, const char *outdir, double *amp) {
+    run_defs sis = *D;
+    sis.scn.steer.kind = IH_STEER_SIS;
+    sis.scn.steer.rate_dps = 13.5;
+    sis.scn.steer.start_s = 1.0;
+    sis.scn.speed_mps = D->scn.steer.sis_speed_mps;
+    sis.scn.speed.kind = IH_SPEED_HOLD;
+    sis.scn.brake.kind = IH_BRAKE_NONE;
+    sis.scn.duration_s = 1.0 + 360.0 / 13.5;
+    char dir[1100];
+    snprintf(dir, sizeof dir, "%s/sis", outdir);
+    ih_summary m;
+    ih_status st = run_loaded(&sis, dir, &m, 0, 1, now_s(), 0.0, NAN);
+    if (st != IH_OK) return st;
+    if (isnan(m.delta_sw_0p3g_deg)) {
+        ih_set_error("fishhook: the SIS run (in %s) never reached 0.3 g: give [steer] amplitude_deg", dir);
+        return IH_ERR_INPUT;
+    }
+    *amp = 6.5 * m.delta_sw_0p3g_deg;
+    return IH_OK;
+}
+
+ih_status ih_run_scenario(const char *path, const char *const *ov, int nov, const char *outdir, ih_summary *out,
+                          int verbose) {
+    static run_defs D;
+    double t0 = now_s();
+    ih_status st = load_all(&D, path, ov, nov);
+    if (st != IH_OK) return st;
+    double load_s = now_s() - t0, amp = NAN;
+    if (D.scn.model == IH_MODEL_HANDLING && D.scn.steer.kind == IH_STEER_FISHHOOK && !(D.scn.steer.amplitude_deg > 0)) {
+        st = fishhook_amplitude(&D, outdir, &amp);
+        if (st != IH_OK) return st;
+    }
+    return run_loaded(&D, outdir, out, verbose, 0, t0, load_s, amp);
 }

@@ -9,12 +9,49 @@
 
 #include "io/model_files.h"
 
+static void set_layout(sim *S) {
+    sim_layout *L = &S->L;
+    int any_relax = S->handling && (S->veh.axle[0].relax_long_m > 0 || S->veh.axle[0].relax_lat_m > 0 ||
+                                    S->veh.axle[1].relax_long_m > 0 || S->veh.axle[1].relax_lat_m > 0);
+    L->npos = S->handling ? VH_NPOS_HANDLING : VH_NPOS;
+    L->pos = 0;
+    L->vel = L->npos;
+    int k = 2 * L->npos;
+    L->w = S->handling ? k : -1;
+    k += S->handling ? IH_NCORNER : 0;
+    L->brk = S->handling ? k : -1;
+    k += S->handling ? 2 : 0;
+    L->pi = S->handling ? k : -1;
+    k += S->handling ? 1 : 0;
+    L->rel = any_relax ? k : -1;
+    k += any_relax ? 2 * IH_NCORNER : 0;
+    L->p = k;
+    L->q = L->p + S->net.nnode;
+    L->n = L->q + S->net.nq;
+}
+
+/* Brake torque per wheel of each axle while braking (N m): the demanded deceleration shared by
+ * axle as the static loads are (or as front_share says), or pressure times the brake gain. */
+static void brake_torques(sim *S) {
+    const ih_brake_def *b = &S->scn.brake;
+    const hd_model *h = &S->hd;
+    double share_f = b->front_share >= 0 ? b->front_share : (h->ms_axle[0] + 2 * h->mu_axle[0]) / h->M;
+    for (int a = 0; a < 2; a++) {
+        double share = a == 0 ? share_f : 1.0 - share_f;
+        if (b->kind == IH_BRAKE_DECEL) S->brake_T[a] = 0.5 * share * h->M * b->decel_mps2 * h->R0[2 * a];
+        else if (b->kind == IH_BRAKE_PRESSURE) S->brake_T[a] = S->veh.axle[a].brake_gain_Nm_per_Pa * b->pressure_Pa;
+        else S->brake_T[a] = 0.0;
+    }
+}
+
 int sim_init(sim *S, const ih_vehicle_def *v, const ih_suspension_def *s, const ih_scenario_def *scn) {
     memset(S, 0, sizeof *S);
     S->veh = *v;
     S->susp = *s;
     S->scn = *scn;
     S->speed_mps = scn->speed_mps;
+    S->handling = scn->model == IH_MODEL_HANDLING;
+    S->nroot = SIM_NROOT + (S->handling ? 1 : 0);
     char err[512];
     int line = 0;
     if (fl_network_build(&S->susp, &S->net, err, sizeof err, &line) != 0) {
@@ -27,22 +64,108 @@ int sim_init(sim *S, const ih_vehicle_def *v, const ih_suspension_def *s, const 
         return -1;
     }
     vh_model_init(&S->vm, v, s);
-    S->L.pos = 0;
-    S->L.vel = VH_NPOS;
-    S->L.p = 2 * VH_NPOS;
-    S->L.q = S->L.p + S->net.nnode;
-    S->L.n = S->L.q + S->net.nq;
+    if (S->handling) {
+        if (hd_model_init(&S->hd, v) != 0 || dr_init(&S->dr, scn) != 0) return -1;
+        brake_torques(S);
+    }
+    set_layout(S);
     return 0;
 }
 
-void sim_free(sim *S) { rd_road_free(&S->road); }
+void sim_free(sim *S) {
+    rd_road_free(&S->road);
+    dr_free(&S->dr);
+}
 
-/* Road height and its time rate under wheel c at time t. */
-static double road_at(const sim *S, int c, double t, double *rate) {
-    double slope, s = S->vm.s0[c] + S->speed_mps * t;
+/* Road height and its time rate under wheel c: the wheel is at s0 + u t (ride, constant speed)
+ * or s0 + X (handling). */
+static double road_at(const sim *S, int c, double t, const double *y, double *rate) {
+    double slope, s, ds;
+    if (S->handling) {
+        double psi = y[S->L.pos + VH_PSI], u = y[S->L.vel + VH_X], v = y[S->L.vel + VH_Y];
+        s = S->vm.s0[c] + y[S->L.pos + VH_X];
+        ds = u * cos(psi) - v * sin(psi);
+    } else {
+        s = S->vm.s0[c] + S->speed_mps * t;
+        ds = S->speed_mps;
+    }
     double z = rd_height(&S->road, c % 2 == 0 ? RD_LEFT : RD_RIGHT, s, &slope);
-    *rate = slope * S->speed_mps;
+    *rate = slope * ds;
     return z;
+}
+
+/* Drive torque per driven wheel (N m) from the PI speed control, and the integral's rate. */
+static double drive_torque(const sim *S, double t, const double *y, double *dI) {
+    const ih_speed_def *sp = &S->scn.speed;
+    *dI = 0.0;
+    if (sp->kind == IH_SPEED_COAST || dr_braking(&S->dr, t)) return 0.0;
+    double e = S->speed_mps - y[S->L.vel + VH_X], I = y[S->L.pi];
+    double F = S->hd.M * (sp->kp_per_s * e + sp->ki_per_s2 * I);
+    /* a drive cannot brake: below zero the torque is zero and the integral holds (anti-windup) */
+    if (F <= 0.0) { *dI = e > 0 ? e : 0.0; return 0.0; }
+    *dI = e;
+    return 0.5 * F * S->hd.R0[2 * S->hd.drive_axle];
+}
+
+/* Tyre forces, planar motion, wheel spin and the loads the handling model puts on the ride core. */
+static void handling_terms(sim *S, double t, const double *y, double *ydot, sim_sample *smp, vh_ext *ext) {
+    const sim_layout *L = &S->L;
+    const hd_model *h = &S->hd;
+    const double *pos = y + L->pos, *vel = y + L->vel;
+    double u = vel[VH_X], v = vel[VH_Y], r = vel[VH_PSI], psi = pos[VH_PSI];
+    smp->delta_sw_deg = dr_handwheel_deg(&S->dr, t);
+    double delta = smp->delta_sw_deg * M_PI / 180.0 / h->steer_ratio;
+    double Fx = 0, Fy = 0, Mz = 0;
+    for (int c = 0; c < IH_NCORNER; c++) {
+        const double *kr = L->rel >= 0 ? &y[L->rel + c] : NULL, *ar = L->rel >= 0 ? &y[L->rel + IH_NCORNER + c] : NULL;
+        hd_wheel *w = &smp->wheel[c];
+        hd_wheel_eval(h, c, u, v, r, y[L->w + c], c < 2 ? delta : 0.0, smp->corner[c].fz, smp->corner[c].tyre_defl,
+                      S->scn.friction, kr, ar, w);
+        Fx += w->fxv;
+        Fy += w->fyv;
+        Mz += h->xw[c] * w->fyv - h->yw[c] * w->fxv;
+    }
+    double ax = Fx / h->M, ay = Fy / h->M; /* Newton in the moving frame: ax = du/dt - v r */
+    smp->ax = ax;
+    smp->ay = ay;
+    double hra = (h->h_rc[0] * h->ms_axle[0] + h->h_rc[1] * h->ms_axle[1]) / h->ms; /* roll axis at the CG */
+    /* lateral forces reach the body at the roll centres, longitudinal ones at the pitch centre; the
+     * struts carry the rest; gravity acts on the displaced CG (Gillespie, ch. 8 and 9) */
+    ext->Mx = (h->ms_axle[0] * (h->h_cg - h->h_rc[0]) + h->ms_axle[1] * (h->h_cg - h->h_rc[1])) * ay +
+              h->ms * IH_G_MPS2 * (h->h_cg - hra) * (pos[VH_PHI] - S->phi0);
+    ext->My = -h->ms * ax * (h->h_cg - h->h_pc) + h->ms * IH_G_MPS2 * (h->h_cg - h->h_pc) * (pos[VH_THETA] - S->theta0);
+    double dfx = -(h->ms * ax * h->h_pc + 2 * (h->mu_axle[0] * h->R0[0] + h->mu_axle[1] * h->R0[2]) * ax) / h->L;
+    for (int a = 0; a < 2; a++) {
+        /* geometric transfer: the roll-centre couple and the wheels' own inertia go straight to the tyres */
+        double dfy = (h->ms_axle[a] * ay * h->h_rc[a] + 2 * h->mu_axle[a] * ay * h->R0[2 * a]) / h->track[a];
+        ext->fw[2 * a] = dfy + (a == 0 ? -0.5 : 0.5) * dfx;
+        ext->fw[2 * a + 1] = -dfy + (a == 0 ? -0.5 : 0.5) * dfx;
+    }
+    double dI, Td = drive_torque(S, t, y, &dI);
+    smp->drive_Nm = Td;
+    for (int a = 0; a < 2; a++) smp->brake_Nm[a] = y[L->brk + a];
+    if (!ydot) return;
+    ydot[L->pos + VH_X] = u * cos(psi) - v * sin(psi);
+    ydot[L->pos + VH_Y] = u * sin(psi) + v * cos(psi);
+    ydot[L->pos + VH_PSI] = r;
+    ydot[L->vel + VH_X] = ax + v * r;
+    ydot[L->vel + VH_Y] = ay - u * r;
+    ydot[L->vel + VH_PSI] = Mz / h->Izz;
+    for (int c = 0; c < IH_NCORNER; c++) {
+        const hd_wheel *w = &smp->wheel[c];
+        double om = y[L->w + c], Tb = y[L->brk + c / 2] * tanh(om / 0.5); /* smooth Coulomb brake */
+        double T = (c / 2 == h->drive_axle ? Td : 0.0) - Tb - w->fx * w->Re;
+        ydot[L->w + c] = T / h->Iw[c];
+        if (L->rel >= 0) { /* first-order relaxation, Pacejka section 7.2 */
+            int a = c / 2;
+            double vt = fabs(w->vcx) + h->tyre[a].VXLOW;
+            ydot[L->rel + c] = h->relax_long[a] > 0 ? vt / h->relax_long[a] * (w->kappa_ss - w->kappa) : 0.0;
+            ydot[L->rel + IH_NCORNER + c] = h->relax_lat[a] > 0 ? vt / h->relax_lat[a] * (w->alpha_ss - w->alpha) : 0.0;
+        }
+    }
+    for (int a = 0; a < 2; a++)
+        ydot[L->brk + a] = ((dr_braking(&S->dr, t) ? S->brake_T[a] : 0.0) - y[L->brk + a]) / S->veh.brake_lag_s;
+    ydot[L->pi] = dI;
 }
 
 int sim_eval(sim *S, double t, const double *y, double *ydot, sim_sample *out) {
@@ -54,7 +177,7 @@ int sim_eval(sim *S, double t, const double *y, double *ydot, sim_sample *out) {
     for (int c = 0; c < IH_NCORNER; c++) vh_corner_kinematics(vm, pos, vel, c, &defl[c], &ddefl[c]);
     vh_bar_forces(vm, defl, fbar);
     for (int c = 0; c < IH_NCORNER; c++) {
-        double rate, zr = road_at(S, c, t, &rate);
+        double rate, zr = road_at(S, c, t, y, &rate);
         vh_corner *k = &smp->corner[c];
         k->defl = defl[c];
         k->ddefl = ddefl[c];
@@ -65,13 +188,30 @@ int sim_eval(sim *S, double t, const double *y, double *ydot, sim_sample *out) {
         smp->ffluid[c] = fl_strut_force(&S->net, p, c);
         smp->fstrut[c] = fs[c] = smp->ffluid[c] + k->fstop + k->fbar;
     }
-    vh_ride_accel(vm, fs, fz, smp->acc);
+    vh_ext ext = { 0, 0, { 0, 0, 0, 0 } };
+    int hand = S->handling && !S->trimming;
+    if (hand) handling_terms(S, t, y, ydot, smp, &ext);
+    vh_ride_accel(vm, fs, fz, hand ? &ext : NULL, smp->acc);
     if (!ydot) return 0;
+    if (S->handling && S->trimming)
+        for (int i = 0; i < S->L.p; i++) ydot[i] = 0.0;
     for (int i = 0; i < VH_NPOS; i++) {
         ydot[S->L.pos + i] = vel[i];
         ydot[S->L.vel + i] = smp->acc[i];
     }
     return fl_network_rates(&S->net, p, q, defl, ddefl, ydot + S->L.p, ydot + S->L.q, &S->diag);
+}
+
+void sim_start_rolling(sim *S, double *y, double u) {
+    if (!S->handling) return;
+    const sim_layout *L = &S->L;
+    S->phi0 = y[L->pos + VH_PHI];
+    S->theta0 = y[L->pos + VH_THETA];
+    y[L->vel + VH_X] = u;
+    for (int c = 0; c < IH_NCORNER; c++) {
+        double rate, d = road_at(S, c, 0.0, y, &rate) - y[L->pos + VH_ZU + c];
+        y[L->w + c] = u / hd_rolling_radius(&S->hd, c, d); /* free rolling: zero slip */
+    }
 }
 
 void sim_roots(sim *S, double t, const double *y, double *g) {
@@ -81,20 +221,34 @@ void sim_roots(sim *S, double t, const double *y, double *g) {
         vh_corner_kinematics(&S->vm, pos, vel, c, &defl, &ddefl);
         g[3 * c + EV_BUMP_STOP] = defl - S->vm.bump[c];
         g[3 * c + EV_REBOUND_STOP] = -defl - S->vm.rebound[c];
-        g[3 * c + EV_TYRE] = road_at(S, c, t, &rate) - pos[VH_ZU + c];
+        g[3 * c + EV_TYRE] = road_at(S, c, t, y, &rate) - pos[VH_ZU + c];
+    }
+    if (S->handling) { /* positive until the roll rate, in the first steer's direction, falls to the threshold */
+        double sign = S->scn.steer.right_first ? -1.0 : 1.0;
+        double thr = S->scn.steer.roll_rate_dps * M_PI / 180.0;
+        g[SIM_ROOT_FISHHOOK] = dr_waiting_for_roll_rate(&S->dr, t) ? sign * vel[VH_PHI] - thr : 1.0;
     }
 }
 
 void sim_state_name(const sim *S, int i, char *buf, size_t len) {
-    static const char *const posn[VH_NPOS] = { "z_m", "roll_rad", "pitch_rad", "zu_fl_m", "zu_fr_m", "zu_rl_m", "zu_rr_m" };
-    static const char *const veln[VH_NPOS] = { "vz_mps", "roll_rate_radps", "pitch_rate_radps", "vzu_fl_mps",
-                                               "vzu_fr_mps", "vzu_rl_mps", "vzu_rr_mps" };
-    if (i < S->L.vel) snprintf(buf, len, "%s", posn[i - S->L.pos]);
-    else if (i < S->L.p) snprintf(buf, len, "%s", veln[i - S->L.vel]);
-    else if (i < S->L.q) snprintf(buf, len, "p_%s_Pa", S->net.node[i - S->L.p].name);
+    static const char *const posn[VH_NPOS_HANDLING] = { "z_m", "roll_rad", "pitch_rad", "zu_fl_m", "zu_fr_m",
+                                                        "zu_rl_m", "zu_rr_m", "x_m", "y_m", "yaw_rad" };
+    static const char *const veln[VH_NPOS_HANDLING] = { "vz_mps", "roll_rate_radps", "pitch_rate_radps", "vzu_fl_mps",
+                                                        "vzu_fr_mps", "vzu_rl_mps", "vzu_rr_mps", "u_mps", "v_mps",
+                                                        "yaw_rate_radps" };
+    const sim_layout *L = &S->L;
+    if (i < L->vel) snprintf(buf, len, "%s", posn[i - L->pos]);
+    else if (i < L->vel + L->npos) snprintf(buf, len, "%s", veln[i - L->vel]);
+    else if (L->w >= 0 && i < L->w + IH_NCORNER) snprintf(buf, len, "omega_%s_radps", ih_corner_name[i - L->w]);
+    else if (L->brk >= 0 && i < L->brk + 2) snprintf(buf, len, "brake_%s_Nm", i == L->brk ? "front" : "rear");
+    else if (i == L->pi) snprintf(buf, len, "speed_error_integral_m");
+    else if (L->rel >= 0 && i < L->rel + 2 * IH_NCORNER)
+        snprintf(buf, len, "%s_%s", i < L->rel + IH_NCORNER ? "kappa_relaxed" : "alpha_relaxed_rad",
+                 ih_corner_name[(i - L->rel) % IH_NCORNER]);
+    else if (i < L->q) snprintf(buf, len, "p_%s_Pa", S->net.node[i - L->p].name);
     else {
         for (int k = 0; k < S->net.nedge; k++)
-            if (S->net.edge[k].q == i - S->L.q) { snprintf(buf, len, "q_%s_m3ps", S->net.edge[k].name); return; }
+            if (S->net.edge[k].q == i - L->q) { snprintf(buf, len, "q_%s_m3ps", S->net.edge[k].name); return; }
         snprintf(buf, len, "state_%d", i);
     }
 }

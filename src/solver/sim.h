@@ -6,14 +6,19 @@
 #include "fluid/network.h"
 #include "ihsim/ihsim.h"
 #include "road/road.h"
+#include "scenario/driver.h"
+#include "vehicle/handling.h"
 #include "vehicle/vehicle.h"
 
 #define SIM_NROOT (3 * IH_NCORNER)   /* bump stop, rebound stop, tyre contact per corner */
+#define SIM_ROOT_FISHHOOK SIM_NROOT  /* handling: the fishhook's roll-rate countersteer trigger */
 #define SIM_MAX_EVENTS 256
 
-/* State vector: [positions (VH_NPOS) | velocities (VH_NPOS) | node pressures | pipe flows]. */
+/* State vector: [positions | velocities | wheel spins | brake torques | PI integral |
+ * relaxed slips | node pressures | pipe flows]. Ride runs have npos = VH_NPOS and no wheel, brake,
+ * PI or slip states (their offsets are -1); handling runs have npos = VH_NPOS_HANDLING. */
 typedef struct sim_layout {
-    int pos, vel, p, q, n;
+    int npos, pos, vel, w, brk, pi, rel, p, q, n;
 } sim_layout;
 
 typedef enum { EV_BUMP_STOP = 0, EV_REBOUND_STOP = 1, EV_TYRE = 2 } sim_event_kind;
@@ -25,6 +30,9 @@ typedef struct sim_sample {
     double fstrut[IH_NCORNER];  /* fluid force + stop + bar (N, up on the body) */
     double ffluid[IH_NCORNER];  /* p1 A1 - p3 A3 */
     double acc[VH_NPOS];
+    /* handling */
+    hd_wheel wheel[IH_NCORNER];
+    double ax, ay, delta_sw_deg, drive_Nm, brake_Nm[2];
 } sim_sample;
 
 typedef struct sim {
@@ -40,6 +48,12 @@ typedef struct sim {
     sim_event events[SIM_MAX_EVENTS];
     int nevents, nevents_total;
     long rhs_calls;
+    /* handling */
+    int handling, trimming, nroot;
+    hd_model hd;
+    dr_driver dr;
+    double brake_T[2];          /* demanded brake torque per wheel of each axle when braking (N m) */
+    double phi0, theta0;        /* trim attitude: gravity moments act on the change from it */
 } sim;
 
 /* Build the model from loaded definitions. 0 or -1 with ih_last_error set (IH_ERR_INPUT). */
@@ -51,7 +65,10 @@ int sim_eval(sim *S, double t, const double *y, double *ydot, sim_sample *sample
 void sim_roots(sim *S, double t, const double *y, double *g);
 /* Name of state i for messages ("z_m", "p_fl_1_Pa"). */
 void sim_state_name(const sim *S, int i, char *buf, size_t len);
-/* Static equilibrium at t = 0 by KINSOL: fills y (velocities 0). 0 or -1 with ih_last_error. */
+/* Static equilibrium at t = 0 by KINSOL: fills y (velocities 0; handling: rolling straight at the
+ * scenario speed with free-rolling wheels). 0 or -1 with ih_last_error. */
 int sim_trim(sim *S, double *y);
+/* Handling: set the planar and wheel states of y for straight running at speed u (m/s). */
+void sim_start_rolling(sim *S, double *y, double u);
 
 #endif

@@ -82,6 +82,7 @@ static void set_scales(const sim *S, double *us, double *fs) {
 
 int sim_trim(sim *S, double *y) {
     int n = VH_NPOS + S->net.ngroup, rc = -1;
+    S->trimming = 1; /* the static equilibrium is the ride core's; handling terms start after it */
     SUNContext ctx = NULL;
     N_Vector u = NULL, us = NULL, fsc = NULL, yw = NULL, ydw = NULL;
     SUNMatrix J = NULL;
@@ -127,5 +128,6 @@ done:
     N_VDestroy(yw);
     N_VDestroy(ydw);
     SUNContext_Free(&ctx);
+    S->trimming = 0;
     return rc;
 }

@@ -65,13 +65,14 @@ void vh_bar_forces(const vh_model *vm, const double defl[IH_NCORNER], double fba
     }
 }
 
-void vh_ride_accel(const vh_model *vm, const double fs[IH_NCORNER], const double fz[IH_NCORNER], double acc[VH_NPOS]) {
-    double F = 0.0, Mx = 0.0, My = 0.0;
+void vh_ride_accel(const vh_model *vm, const double fs[IH_NCORNER], const double fz[IH_NCORNER], const vh_ext *ext,
+                   double acc[VH_NPOS]) {
+    double F = 0.0, Mx = ext ? ext->Mx : 0.0, My = ext ? ext->My : 0.0;
     for (int c = 0; c < IH_NCORNER; c++) {
         F += fs[c];
         Mx += fs[c] * vm->y[c];  /* up-force on the left lifts the left side: +roll */
         My -= fs[c] * vm->x[c];  /* up-force at the front lifts the nose: -pitch */
-        acc[VH_ZU + c] = (fz[c] - fs[c]) / vm->mu[c] - IH_G_MPS2;
+        acc[VH_ZU + c] = (fz[c] - fs[c] + (ext ? ext->fw[c] : 0.0)) / vm->mu[c] - IH_G_MPS2;
     }
     acc[VH_Z] = F / vm->m - IH_G_MPS2;
     acc[VH_PHI] = Mx / vm->Ixx;

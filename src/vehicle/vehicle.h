@@ -6,8 +6,14 @@
 
 #include "ihsim/ihsim.h"
 
-/* Position block of the state; the velocity block follows with the same order. */
-enum { VH_Z = 0, VH_PHI = 1, VH_THETA = 2, VH_ZU = 3, VH_NPOS = 7 };
+/* Position block of the state; the velocity block follows with the same order. The ride core has
+ * VH_NPOS positions; handling runs add the planar positions X, Y, psi (velocities u, v, r). */
+enum { VH_Z = 0, VH_PHI = 1, VH_THETA = 2, VH_ZU = 3, VH_NPOS = 7, VH_X = 7, VH_Y = 8, VH_PSI = 9, VH_NPOS_HANDLING = 10 };
+
+/* Loads from the handling model on the ride core: a roll and a pitch moment on the body (N m)
+ * and a vertical force on each wheel (N, up), the geometric load transfer through the roll and
+ * pitch centres. */
+typedef struct vh_ext { double Mx, My, fw[IH_NCORNER]; } vh_ext;
 
 typedef struct vh_model {
     double m, Ixx, Iyy;
@@ -38,6 +44,7 @@ double vh_tyre_force(const vh_model *vm, int c, double delta, double ddelta);
 void vh_bar_forces(const vh_model *vm, const double defl[IH_NCORNER], double fbar[IH_NCORNER]);
 /* Ride equations: accelerations of the 7 position DOF from the strut forces fs (N, up on body,
  * all contributions) and tyre loads fz (N). */
-void vh_ride_accel(const vh_model *vm, const double fs[IH_NCORNER], const double fz[IH_NCORNER], double acc[VH_NPOS]);
+void vh_ride_accel(const vh_model *vm, const double fs[IH_NCORNER], const double fz[IH_NCORNER], const vh_ext *ext,
+                   double acc[VH_NPOS]);
 
 #endif

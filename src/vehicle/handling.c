@@ -1,0 +1,82 @@
+/* Handling-model tyre kinematics and forces.
+ * Invariants: slips are regularised at low speed with the tyre file's VXLOW (the denominators
+ * never vanish); right-side tyres are the mirror image of the left (the usual mounting), so the
+ * files' ply-steer and conicity offsets cancel on a symmetric vehicle; duals carry the equivalent
+ * of two tyres each at half the load. */
+#include "vehicle/handling.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "io/model_files.h"
+
+int hd_model_init(hd_model *h, const ih_vehicle_def *v) {
+    memset(h, 0, sizeof *h);
+    char err[512];
+    for (int a = 0; a < 2; a++) {
+        const ih_axle_def *ax = &v->axle[a];
+        if (!ax->tyre_file[0]) {
+            ih_set_error("%s: [axle.%s] tyre_file is needed for a handling run", v->path, a ? "rear" : "front");
+            return -1;
+        }
+        if (mf_read_tir(ax->tyre_file, &h->tyre[a], err, sizeof err) != 0) {
+            ih_set_error("%s", err);
+            return -1;
+        }
+        h->ntyre[a] = (double)ax->tyres_per_wheel;
+        h->relax_long[a] = ax->relax_long_m;
+        h->relax_lat[a] = ax->relax_lat_m;
+        h->track[a] = ax->track_m;
+        h->h_rc[a] = ax->roll_centre_m;
+        h->mu_axle[a] = ax->unsprung_kg;
+    }
+    h->L = v->lf_m + v->lr_m;
+    h->ms = v->mass_kg;
+    h->ms_axle[0] = v->mass_kg * v->lr_m / h->L;
+    h->ms_axle[1] = v->mass_kg * v->lf_m / h->L;
+    h->M = v->mass_kg;
+    h->Izz = v->Izz_kg_m2;
+    for (int c = 0; c < IH_NCORNER; c++) {
+        int a = c / 2;
+        h->xw[c] = a == 0 ? v->lf_m : -v->lr_m;
+        h->yw[c] = (c % 2 == 0 ? 0.5 : -0.5) * v->axle[a].track_m;
+        h->Iw[c] = v->axle[a].wheel_inertia_kg_m2;
+        h->R0[c] = h->tyre[a].R0;
+        h->M += v->axle[a].unsprung_kg;
+        h->Izz += v->axle[a].unsprung_kg * (h->xw[c] * h->xw[c] + h->yw[c] * h->yw[c]);
+    }
+    h->h_cg = v->cg_height_m;
+    h->h_pc = v->pitch_centre_m;
+    h->steer_ratio = v->steering_ratio;
+    h->drive_axle = v->drive_axle;
+    return 0;
+}
+
+/* Loaded radius R0 - d; the effective rolling radius of a radial tyre is close to R0 - d/3
+ * (Pacejka, section 7.2: the rolling radius stays near the free radius). */
+double hd_rolling_radius(const hd_model *h, int c, double d) {
+    return h->R0[c] - (d > 0 ? d : 0.0) / 3.0;
+}
+
+void hd_wheel_eval(const hd_model *h, int c, double u, double v, double r, double omega, double delta, double Fz,
+                   double d, double mu, const double *kr, const double *ar, hd_wheel *w) {
+    int a = c / 2, right = c % 2 == 1;
+    const mf_tyre *t = &h->tyre[a];
+    w->delta = delta;
+    w->Re = hd_rolling_radius(h, c, d);
+    double vx = u - r * h->yw[c], vy = v + r * h->xw[c]; /* contact point velocity, vehicle frame */
+    double cd = cos(delta), sd = sin(delta);
+    w->vcx = cd * vx + sd * vy;
+    w->vcy = -sd * vx + cd * vy;
+    double den = sqrt(w->vcx * w->vcx + t->VXLOW * t->VXLOW);
+    w->kappa_ss = (omega * w->Re - w->vcx) / den; /* practical slip, Pacejka Eq. 2.11 */
+    w->alpha_ss = atan(w->vcy / den);             /* ISO slip angle: tan(alpha) = Vcy / |Vcx| */
+    w->kappa = kr ? *kr : w->kappa_ss;
+    w->alpha = ar ? *ar : w->alpha_ss;
+    double n = h->ntyre[a], fx, fy;
+    mf_forces(t, Fz / n, w->kappa, right ? -w->alpha : w->alpha, mu, &fx, &fy);
+    w->fx = n * fx;
+    w->fy = n * (right ? -fy : fy);
+    w->fxv = cd * w->fx - sd * w->fy;
+    w->fyv = sd * w->fx + cd * w->fy;
+}

@@ -1,0 +1,45 @@
+/* The handling extension of the ride core (MODEL.md 5; a 14-DOF full-vehicle model in the manner
+ * of Shim and Ghike, Vehicle System Dynamics 45, 2007): longitudinal, lateral and yaw motion,
+ * position and heading, four wheel spins, Magic Formula tyres. */
+#ifndef IH_VEHICLE_HANDLING_H
+#define IH_VEHICLE_HANDLING_H
+
+#include "ihsim/ihsim.h"
+#include "tyre/mf.h"
+#include "vehicle/vehicle.h"
+
+typedef struct hd_model {
+    mf_tyre tyre[2];            /* per axle */
+    double ntyre[2];            /* tyres per wheel (duals: 2) */
+    double M, Izz;              /* total mass, total yaw inertia (body + wheels) */
+    double ms, ms_axle[2];      /* sprung mass and its static share per axle */
+    double mu_axle[2];          /* unsprung mass per corner of each axle */
+    double xw[IH_NCORNER], yw[IH_NCORNER]; /* tyre contact positions from the CG */
+    double Iw[IH_NCORNER], R0[IH_NCORNER];
+    double relax_long[2], relax_lat[2];
+    double h_cg, h_rc[2], h_pc, track[2], L;
+    double steer_ratio;
+    int drive_axle;
+} hd_model;
+
+/* One wheel's tyre evaluation. */
+typedef struct hd_wheel {
+    double delta;           /* road-wheel steer angle (rad) */
+    double Re;              /* effective rolling radius (m) */
+    double vcx, vcy;        /* contact-point velocity in the wheel frame (m/s) */
+    double kappa, alpha;    /* practical slip and slip angle (rad) as seen by the tyre */
+    double kappa_ss, alpha_ss; /* steady-state slips from the kinematics (relaxation targets) */
+    double fx, fy;          /* tyre forces in the wheel frame (N) */
+    double fxv, fyv;        /* the same in the vehicle frame (N) */
+} hd_wheel;
+
+/* Build from the vehicle; reads the .tir files. 0 or -1 with ih_last_error. */
+int hd_model_init(hd_model *h, const ih_vehicle_def *v);
+/* Effective rolling radius at tyre compression d (m). */
+double hd_rolling_radius(const hd_model *h, int c, double d);
+/* Tyre kinematics and forces of wheel c: planar velocity (u, v, r), wheel spin omega, steer delta,
+ * load Fz, tyre compression d, road friction mu; relaxed slips (kr, ar) when relaxation is on. */
+void hd_wheel_eval(const hd_model *h, int c, double u, double v, double r, double omega, double delta, double Fz,
+                   double d, double mu, const double *kr, const double *ar, hd_wheel *w);
+
+#endif
