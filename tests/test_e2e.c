@@ -3,6 +3,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "harness.h"
 #include "ihsim/ihsim.h"
@@ -199,7 +200,14 @@ void test_bad_inputs(void) {
         snprintf(dst_s, sizeof dst_s, "%s", th_tmp("bad_suspension.ini"));
         snprintf(dst_c, sizeof dst_c, "%s", th_tmp("bad_scenario.ini"));
         int v = !strcmp(b->file, "vehicle"), s = !strcmp(b->file, "suspension");
-        CHECK(th_copy_edit("models/vehicles/truck_2axle.ini", dst_v, v ? b->from : NULL, b->to) == 0);
+        /* the copy lives elsewhere: point its tyre files back at models/tyres */
+        char cwd[900], tyres[1000], tmpv[1100];
+        CHECK(getcwd(cwd, sizeof cwd) != NULL);
+        snprintf(tyres, sizeof tyres, "tyre_file = %s/models/tyres/", cwd);
+        snprintf(tmpv, sizeof tmpv, "%s", th_tmp("bad_vehicle_t1.ini"));
+        CHECK(th_copy_edit("models/vehicles/truck_2axle.ini", tmpv, "tyre_file = ../tyres/", tyres) == 0);
+        CHECK(th_copy_edit(tmpv, th_tmp("bad_vehicle_t2.ini"), "tyre_file = ../tyres/", tyres) == 0);
+        CHECK(th_copy_edit(th_tmp("bad_vehicle_t2.ini"), dst_v, v ? b->from : NULL, b->to) == 0);
         CHECK(th_copy_edit("models/suspensions/C1.ini", dst_s, s ? b->from : NULL, b->to) == 0);
         CHECK(th_copy_edit("scenarios/bump.ini", dst_c, "../models/vehicles/truck_2axle.ini", "bad_vehicle.ini") == 0);
         char tmp[1100];
