@@ -26,7 +26,17 @@ int th_failures;
     X(test_paper_section6)                    \
     X(test_a3f_sensitivity)                   \
     X(test_size_reproduces_shipped)           \
-    X(test_props_cli)
+    X(test_props_cli)                         \
+    X(test_tir_measured_truck_tyre)           \
+    X(test_mf_combined_slip)                  \
+    X(test_tir_errors)                        \
+    X(test_straight_run)                      \
+    X(test_bicycle_model)                     \
+    X(test_steady_roll_and_load_transfer)     \
+    X(test_braking_pitch_and_transfer)        \
+    X(test_braking_limits)                    \
+    X(test_fishhook_convergence)              \
+    X(test_sis_fishhook_sweep)
 
 #define DECLARE(name) void name(void);
 TESTS(DECLARE)

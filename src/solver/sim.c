@@ -125,7 +125,12 @@ static void handling_terms(sim *S, double t, const double *y, double *ydot, sim_
         Fy += w->fyv;
         Mz += h->xw[c] * w->fyv - h->yw[c] * w->fxv;
     }
-    double ax = Fx / h->M, ay = Fy / h->M; /* Newton in the moving frame: ax = du/dt - v r */
+    /* Newton-Euler in the body frame at the sprung CG O, the mass centre xc ahead of it:
+     * M (ay + xc dr/dt) = sum Fy and M xc ay + I_O dr/dt = Mz, with ay = dv/dt + u r (the lateral
+     * acceleration of O); M (ax - xc r^2) = sum Fx with ax = du/dt - v r */
+    double det = h->M * h->Izz - h->M * h->M * h->xc * h->xc;
+    double ay = (h->Izz * Fy - h->M * h->xc * Mz) / det, rdot = (h->M * Mz - h->M * h->xc * Fy) / det;
+    double ax = Fx / h->M + h->xc * r * r;
     smp->ax = ax;
     smp->ay = ay;
     double hra = (h->h_rc[0] * h->ms_axle[0] + h->h_rc[1] * h->ms_axle[1]) / h->ms; /* roll axis at the CG */
@@ -150,7 +155,7 @@ static void handling_terms(sim *S, double t, const double *y, double *ydot, sim_
     ydot[L->pos + VH_PSI] = r;
     ydot[L->vel + VH_X] = ax + v * r;
     ydot[L->vel + VH_Y] = ay - u * r;
-    ydot[L->vel + VH_PSI] = Mz / h->Izz;
+    ydot[L->vel + VH_PSI] = rdot;
     for (int c = 0; c < IH_NCORNER; c++) {
         const hd_wheel *w = &smp->wheel[c];
         double om = y[L->w + c], Tb = y[L->brk + c / 2] * tanh(om / 0.5); /* smooth Coulomb brake */

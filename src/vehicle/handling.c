@@ -44,7 +44,9 @@ int hd_model_init(hd_model *h, const ih_vehicle_def *v) {
         h->R0[c] = h->tyre[a].R0;
         h->M += v->axle[a].unsprung_kg;
         h->Izz += v->axle[a].unsprung_kg * (h->xw[c] * h->xw[c] + h->yw[c] * h->yw[c]);
+        h->xc += v->axle[a].unsprung_kg * h->xw[c];
     }
+    h->xc /= h->M;
     h->h_cg = v->cg_height_m;
     h->h_pc = v->pitch_centre_m;
     h->steer_ratio = v->steering_ratio;

@@ -11,7 +11,8 @@
 typedef struct hd_model {
     mf_tyre tyre[2];            /* per axle */
     double ntyre[2];            /* tyres per wheel (duals: 2) */
-    double M, Izz;              /* total mass, total yaw inertia (body + wheels) */
+    double M, Izz;              /* total mass, yaw inertia about the sprung CG (body + wheels) */
+    double xc;                  /* mass centre of the whole vehicle ahead of the sprung CG */
     double ms, ms_axle[2];      /* sprung mass and its static share per axle */
     double mu_axle[2];          /* unsprung mass per corner of each axle */
     double xw[IH_NCORNER], yw[IH_NCORNER]; /* tyre contact positions from the CG */

@@ -24,6 +24,7 @@ void vh_model_init(vh_model *vm, const ih_vehicle_def *v, const ih_suspension_de
     }
     for (int a = 0; a < 2; a++) {
         vm->ts[a] = v->axle[a].strut_half_m;
+        vm->track[a] = v->axle[a].track_m;
         vm->bar[a] = s->bar_Nm_per_rad[a];
     }
 }
@@ -73,6 +74,15 @@ void vh_ride_accel(const vh_model *vm, const double fs[IH_NCORNER], const double
         Mx += fs[c] * vm->y[c];  /* up-force on the left lifts the left side: +roll */
         My -= fs[c] * vm->x[c];  /* up-force at the front lifts the nose: -pitch */
         acc[VH_ZU + c] = (fz[c] - fs[c] + (ext ? ext->fw[c] : 0.0)) / vm->mu[c] - IH_G_MPS2;
+    }
+    /* The tyres stand at +-track/2, the struts at +-ts: the axle carries the difference of the two
+     * levers, so the tyre load difference is the strut force difference times 2 ts / track (the
+     * moment balance (Fz_r - Fz_l) track/2 = (F_r - F_l) ts of a rigid axle). */
+    for (int a = 0; a < 2; a++) {
+        int l = 2 * a, r = 2 * a + 1;
+        double d = 0.5 * (fs[r] - fs[l]) * (1.0 - 2.0 * vm->ts[a] / vm->track[a]);
+        acc[VH_ZU + r] += d / vm->mu[r];
+        acc[VH_ZU + l] -= d / vm->mu[l];
     }
     acc[VH_Z] = F / vm->m - IH_G_MPS2;
     acc[VH_PHI] = Mx / vm->Ixx;

@@ -20,6 +20,7 @@ typedef struct vh_model {
     double x[IH_NCORNER], y[IH_NCORNER];   /* strut positions from the CG (x forward, y left) */
     double mu[IH_NCORNER], kt[IH_NCORNER], ct[IH_NCORNER];
     double ts[2], bar[2];                  /* strut half spacing and anti-roll bar rate per axle */
+    double track[2];                       /* tyre track per axle */
     double bump[IH_NCORNER], rebound[IH_NCORNER], stop_k[IH_NCORNER], stop_w[IH_NCORNER];
     double s0[IH_NCORNER];                 /* road distance of each wheel at t = 0 */
 } vh_model;

@@ -1,0 +1,324 @@
+/* Handling: the .tir reader and Magic Formula against hand calculations from the measured truck
+ * tyre, and the 14-DOF vehicle against the linear bicycle model and the static roll, pitch and
+ * load-transfer formulas (with the suspension's quasi-static forces from the analysis module). */
+#include <stdio.h>
+#include <string.h>
+
+#include "analysis/props.h"
+#include "harness.h"
+#include "ihsim/ihsim.h"
+#include "tyre/mf.h"
+
+#define TIR "../shared/data/tires/335_65R22_5_G275MSA_95psi.tir"
+#define G 9.80665
+#define D2R (M_PI / 180.0)
+
+/* The measured tyre loads; its cornering stiffness at FNOMIN and its peak friction agree with
+ * the values worked out by hand from the file's coefficients. */
+void test_tir_measured_truck_tyre(void) {
+    mf_tyre t;
+    char err[512];
+    CHECK_MSG(mf_read_tir(TIR, &t, err, sizeof err) == 0, "%s", err);
+    CHECK(t.fe_method == 1);           /* FE_METHOD = 'YES' */
+    CHECK_NEAR(t.FNOMIN, 29912, 1e-9);
+    CHECK_NEAR(t.R0, 0.4990, 1e-12);
+    /* by hand: Kya = |PKY1| FNOMIN sin(2 atan(1 / PKY2)) with PKY1 = -9.5432, PKY2 = 2.4559 */
+    double Ky = 9.5432 * 29912 * sin(2 * atan(1 / 2.4559));
+    CHECK_REL(mf_cornering_stiffness(&t, 29912), Ky, 0.01);
+    /* by hand: peak longitudinal friction = PDX1 = 0.84003 at FNOMIN (PCX1 = 1.4 > 1: the peak is reached) */
+    double mux = 0;
+    for (double k = 0; k < 1.0; k += 1e-4) mux = fmax(mux, mf_fx0(&t, 29912, k, 1.0) / 29912);
+    CHECK_REL(mux, 0.84003, 0.001);
+    /* slip stiffness by hand: FNOMIN PKX1 = 29912 x 6.3425 */
+    CHECK_REL(mf_slip_stiffness(&t, 29912), 29912 * 6.3425, 0.001);
+    /* Fy0 at alpha = 0.1 rad by hand (Eq. 4.E19-4.E30 with the file's values, dfz = 0, camber 0) */
+    double Cy = 0.54764, Dy = -1.1188 * 29912, SHy = 3.5499e-3, SVy = 29912 * 3.1041e-3;
+    double ay = 0.1 + SHy, Ey = 5.6372e-2 * (1 - (-2.8765e-1)), By = -Ky / (Cy * Dy);
+    double by = By * ay, fy = Dy * sin(Cy * atan(by - Ey * (by - atan(by)))) + SVy;
+    CHECK_REL(mf_fy0(&t, 29912, 0.1, 1.0), fy, 1e-6);
+    /* lateral peak friction: C < 1, so |Fy| approaches |Dy| sin(C pi/2) and never exceeds it */
+    double fmax = 0;
+    for (double a = 0; a < 1.5; a += 1e-3) fmax = fmax < fabs(mf_fy0(&t, 29912, a, 1.0) - SVy) ? fabs(mf_fy0(&t, 29912, a, 1.0) - SVy) : fmax;
+    CHECK(fmax <= fabs(Dy) * sin(Cy * M_PI / 2) * 1.0001);
+    CHECK(fmax > 0.9 * fabs(Dy) * sin(Cy * M_PI / 2));
+    /* road friction scales the peak */
+    CHECK_REL(mf_fx0(&t, 29912, 0.15, 0.5), 0.5 * mf_fx0(&t, 29912, 0.15, 1.0), 0.05);
+}
+
+/* Combined slip: pure slip when the other slip is zero; the friction ellipse bounds the force. */
+void test_mf_combined_slip(void) {
+    mf_tyre m, o;
+    char err[512];
+    CHECK(mf_read_tir(TIR, &m, err, sizeof err) == 0);
+    CHECK(mf_read_tir("models/tyres/ihsim_steer_315_80R22_5.tir", &o, err, sizeof err) == 0);
+    CHECK(o.fe_method == 0);
+    const mf_tyre *ts[2] = { &m, &o };
+    for (int i = 0; i < 2; i++) {
+        const mf_tyre *t = ts[i];
+        double Fz = 30000, fx, fy;
+        mf_forces(t, Fz, 0.08, 0.0, 1.0, &fx, &fy);
+        CHECK_REL(fx, mf_fx0(t, Fz, 0.08, 1.0), 1e-9);
+        mf_forces(t, Fz, 0.0, 0.06, 1.0, &fx, &fy);
+        CHECK_REL(fy, mf_fy0(t, Fz, 0.06, 1.0), 1e-9);
+        /* with both slips the force is below both pure-slip forces */
+        mf_forces(t, Fz, 0.08, 0.06, 1.0, &fx, &fy);
+        CHECK(fabs(fx) < fabs(mf_fx0(t, Fz, 0.08, 1.0)));
+        CHECK(fabs(fy) < fabs(mf_fy0(t, Fz, 0.06, 1.0)));
+    }
+    /* friction ellipse: (Fx/Fx0(s))^2 + (Fy/Fy0(s))^2 = 1 on the resultant slip s */
+    double fx, fy, k = 0.05, a = 0.04, s = sqrt(k * k + tan(a) * tan(a));
+    mf_forces(&m, 25000, k, a, 1.0, &fx, &fy);
+    double ex = fx / mf_fx0(&m, 25000, s, 1.0), ey = fy / mf_fy0(&m, 25000, atan(s), 1.0);
+    CHECK_NEAR(ex * ex + ey * ey, 1.0, 1e-9);
+    mf_forces(&m, 0.0, k, a, 1.0, &fx, &fy);
+    CHECK(fx == 0 && fy == 0); /* a lifted wheel carries nothing */
+}
+
+/* A malformed .tir line is reported with FILE:LINE; unknown sections and tables are skipped. */
+void test_tir_errors(void) {
+    const char *bad = th_tmp("bad.tir");
+    CHECK(th_copy_edit(TIR, bad, "PDX1                  =    8.4003e-001", "PDX1                  =    eight") == 0);
+    mf_tyre t;
+    char err[512];
+    CHECK(mf_read_tir(bad, &t, err, sizeof err) != 0);
+    CHECK_MSG(strstr(err, "bad.tir:136: PDX1 = 'eight' is not a number") != NULL, "%s", err);
+    CHECK(th_copy_edit(TIR, bad, "[VERTICAL]", "[VERTICAL]\r\nthis line is nonsense") == 0);
+    CHECK(mf_read_tir(bad, &t, err, sizeof err) != 0);
+    CHECK_MSG(strstr(err, "bad.tir:77: expected KEY = value") != NULL, "%s", err);
+}
+
+static double last(const th_csv *c, const char *col) { return th_csv_at(c, c->nrow - 1, th_csv_col(c, col)); }
+
+/* A straight run at constant speed on a flat road stays straight and level. */
+void test_straight_run(void) {
+    char cmd[512], err[2048];
+    snprintf(cmd, sizeof cmd, "run scenarios/step_steer.ini -o %s --set steer.input=none", th_tmp("straight"));
+    CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+    th_csv c;
+    CHECK(th_csv_read(th_tmp("straight/trace.csv"), &c) == 0);
+    CHECK(fabs(last(&c, "y_m")) < 1e-9 && fabs(last(&c, "yaw_deg")) < 1e-9);
+    CHECK(fabs(last(&c, "roll_deg")) < 1e-9 && fabs(last(&c, "pitch_deg")) < 1e-9);
+    CHECK_NEAR(last(&c, "u_mps"), 80 / 3.6, 1e-6); /* held by the PI speed control */
+    CHECK_NEAR(last(&c, "x_m"), 80 / 3.6 * 6.0, 1e-6);
+    th_csv_free(&c);
+}
+
+/* Steady state at low lateral acceleration: yaw-rate gain and understeer gradient of the linear
+ * bicycle model from the tyres' cornering stiffness at the static loads (Gillespie, Eq. 6-15). */
+void test_bicycle_model(void) {
+    char cmd[512], err[2048];
+    snprintf(cmd, sizeof cmd, "run scenarios/step_steer.ini -o %s --set steer.amplitude_deg=4 --set scenario.duration_s=10",
+             th_tmp("bicycle"));
+    CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+    th_csv c;
+    CHECK(th_csv_read(th_tmp("bicycle/trace.csv"), &c) == 0);
+    mf_tyre tf, tr;
+    char e2[256];
+    CHECK(mf_read_tir("models/tyres/ihsim_steer_315_80R22_5.tir", &tf, e2, sizeof e2) == 0);
+    CHECK(mf_read_tir("models/tyres/ihsim_drive_315_80R22_5.tir", &tr, e2, sizeof e2) == 0);
+    double Wf = 2 * th_csv_at(&c, 0, th_csv_col(&c, "fz_fl_N")), Wr = 2 * th_csv_at(&c, 0, th_csv_col(&c, "fz_rl_N"));
+    double Cf = 2 * mf_cornering_stiffness(&tf, Wf / 2), Cr = 4 * mf_cornering_stiffness(&tr, Wr / 4); /* rear duals */
+    double L = 5.0, K = Wf / G / Cf - Wr / G / Cr; /* understeer gradient, rad per m/s^2 */
+    double u = last(&c, "u_mps"), r = last(&c, "yaw_rate_dps") * D2R, ay = last(&c, "ay_mps2");
+    double delta = last(&c, "delta_sw_deg") * D2R / 20.0;
+    CHECK(ay < 0.05 * G);
+    CHECK_REL(r / delta, u / (L + K * u * u), 0.05);
+    CHECK_REL((delta - L * r / u) / ay, K, 0.05);
+    CHECK(K > 0); /* the default truck understeers */
+    th_csv_free(&c);
+}
+
+/* Quasi-static body equilibrium on rigid tyres: z, roll and pitch such that the struts (with the
+ * suspension's own static forces) balance the roll and pitch moments m (h - hc) a + m g (h - hc) angle. */
+typedef struct body_eq { pm_model m; double ms[2], hcg, hrc[2], hpc, ay, ax; double x[3]; } body_eq;
+
+static void eq_resid(body_eq *b, const double q[3], double r[3]) {
+    double defl[4], F[4], ys[4] = { 0.9, -0.9, 0.9, -0.9 }, xs[4] = { 3.265, 3.265, -1.735, -1.735 };
+    for (int c = 0; c < 4; c++) defl[c] = -(q[0] + ys[c] * q[1] - xs[c] * q[2]);
+    pm_forces(&b->m, defl, F);
+    double ms = b->ms[0] + b->ms[1], hra = (b->hrc[0] * b->ms[0] + b->hrc[1] * b->ms[1]) / ms;
+    double Mx = (b->ms[0] * (b->hcg - b->hrc[0]) + b->ms[1] * (b->hcg - b->hrc[1])) * b->ay + ms * G * (b->hcg - hra) * q[1];
+    double My = -ms * b->ax * (b->hcg - b->hpc) + ms * G * (b->hcg - b->hpc) * q[2];
+    double W = ms * G, sx = 0, sy = 0, sf = 0;
+    for (int c = 0; c < 4; c++) { sf += F[c]; sy += F[c] * ys[c]; sx -= F[c] * xs[c]; }
+    r[0] = (sf - W) / W;
+    r[1] = (sy + Mx) / W;
+    r[2] = (sx + My) / W;
+}
+
+static void body_solve(body_eq *b) {
+    double q[3] = { 0, 0, 0 }, r[3], rp[3], J[3][4];
+    for (int it = 0; it < 40; it++) {
+        eq_resid(b, q, r);
+        for (int j = 0; j < 3; j++) {
+            double s = q[j];
+            q[j] = s + 1e-7;
+            eq_resid(b, q, rp);
+            q[j] = s;
+            for (int i = 0; i < 3; i++) J[i][j] = (rp[i] - r[i]) / 1e-7;
+        }
+        for (int i = 0; i < 3; i++) J[i][3] = -r[i];
+        for (int c = 0; c < 3; c++)
+            for (int a = c + 1; a < 3; a++) {
+                double f = J[a][c] / J[c][c];
+                for (int k = c; k < 4; k++) J[a][k] -= f * J[c][k];
+            }
+        double dq[3];
+        for (int a = 2; a >= 0; a--) {
+            double s = J[a][3];
+            for (int k = a + 1; k < 3; k++) s -= J[a][k] * dq[k];
+            dq[a] = s / J[a][a];
+        }
+        for (int i = 0; i < 3; i++) q[i] += dq[i];
+    }
+    memcpy(b->x, q, sizeof q);
+}
+
+static int body_init(body_eq *b, const char *susp) {
+    memset(b, 0, sizeof *b);
+    ih_suspension_def s;
+    ih_vehicle_def v;
+    char path[256];
+    snprintf(path, sizeof path, "models/suspensions/%s.ini", susp);
+    if (ih_suspension_load(path, NULL, 0, &s) != IH_OK || ih_vehicle_load("models/vehicles/truck_2axle.ini", NULL, 0, &v) != IH_OK)
+        return -1;
+    b->ms[0] = v.mass_kg * v.lr_m / 5.0;
+    b->ms[1] = v.mass_kg * v.lf_m / 5.0;
+    b->hcg = v.cg_height_m;
+    b->hrc[0] = v.axle[0].roll_centre_m;
+    b->hrc[1] = v.axle[1].roll_centre_m;
+    b->hpc = v.pitch_centre_m;
+    return pm_model_init(&b->m, &s, &v);
+}
+
+/* the static formulas assume rigid tyres and, with the paper, incompressible oil */
+#define RIGID "--set axle.front.tyre_k_N_per_m=1e9 --set axle.rear.tyre_k_N_per_m=1e9 --set fluid.beta_Pa=1e11"
+
+/* Steady turn near 0.3 g on rigid tyres: roll angle and lateral load transfer per axle against the
+ * static formulas; C1's smaller roll angle than U1's in the ratio the static formulas give. */
+void test_steady_roll_and_load_transfer(void) {
+    const char *names[2] = { "U1", "C1" };
+    double roll[2], pred[2];
+    for (int i = 0; i < 2; i++) {
+        char cmd[1024], err[2048], dir[64];
+        snprintf(dir, sizeof dir, "turn_%s", names[i]);
+        snprintf(cmd, sizeof cmd, "run scenarios/step_steer.ini -o %s --set steer.amplitude_deg=40 --set scenario.duration_s=10 "
+                 "--set scenario.suspension=../models/suspensions/%s.ini " RIGID, th_tmp(dir), names[i]);
+        CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+        char path[1100];
+        snprintf(path, sizeof path, "%s/trace.csv", th_tmp(dir));
+        th_csv c;
+        CHECK(th_csv_read(path, &c) == 0);
+        static body_eq b;
+        CHECK(body_init(&b, names[i]) == 0);
+        b.ay = last(&c, "ay_mps2");
+        CHECK(b.ay > 0.25 * G && b.ay < 0.4 * G);
+        body_solve(&b);
+        roll[i] = last(&c, "roll_deg");
+        pred[i] = b.x[1] / D2R;
+        CHECK_REL(roll[i], pred[i], 0.05);
+        /* load transfer per axle: (Fz_r - Fz_l) t / 2 = strut moment + roll-centre couple + wheel inertia */
+        double ys[4] = { 0.9, -0.9, 0.9, -0.9 }, xs[4] = { 3.265, 3.265, -1.735, -1.735 }, defl[4], F[4];
+        for (int k = 0; k < 4; k++) defl[k] = -(b.x[0] + ys[k] * b.x[1] - xs[k] * b.x[2]);
+        pm_forces(&b.m, defl, F);
+        static const char *const fz[4] = { "fz_fl_N", "fz_fr_N", "fz_rl_N", "fz_rr_N" };
+        double t[2] = { 2.05, 1.85 }, mu[2] = { 500, 800 }, R0 = 0.538;
+        for (int a = 0; a < 2; a++) {
+            double moment = (F[2 * a + 1] - F[2 * a]) * 0.9 + b.ms[a] * b.ay * b.hrc[a] + 2 * mu[a] * b.ay * R0;
+            double llt = last(&c, fz[2 * a + 1]) - last(&c, fz[2 * a]);
+            CHECK_REL(llt, 2 * moment / t[a], 0.05);
+        }
+        th_csv_free(&c);
+    }
+    CHECK(roll[1] < 0.8 * roll[0]); /* C1's higher roll stiffness: less roll */
+    CHECK_REL(roll[1] / roll[0], pred[1] / pred[0], 0.05);
+}
+
+/* Steady braking at 0.3 g on rigid tyres: pitch angle and longitudinal load transfer against the
+ * static formulas; C1 pitches less than U1 in the ratio they give. */
+void test_braking_pitch_and_transfer(void) {
+    const char *names[2] = { "U1", "C1" };
+    double pitch[2], pred[2];
+    for (int i = 0; i < 2; i++) {
+        char cmd[1024], err[2048], dir[64], path[1100];
+        snprintf(dir, sizeof dir, "brake_%s", names[i]);
+        snprintf(cmd, sizeof cmd, "run scenarios/braking.ini -o %s --set brake.decel_mps2=2.942 --set scenario.duration_s=4 "
+                 "--set scenario.suspension=../models/suspensions/%s.ini " RIGID, th_tmp(dir), names[i]);
+        CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+        snprintf(path, sizeof path, "%s/trace.csv", th_tmp(dir));
+        th_csv c;
+        CHECK(th_csv_read(path, &c) == 0);
+        static body_eq b;
+        CHECK(body_init(&b, names[i]) == 0);
+        b.ax = last(&c, "ax_mps2");
+        CHECK_REL(-b.ax, 2.942, 0.02); /* below the friction limit the demand is met */
+        body_solve(&b);
+        pitch[i] = last(&c, "pitch_deg");
+        pred[i] = b.x[2] / D2R;
+        CHECK_REL(pitch[i], pred[i], 0.05);
+        CHECK(pitch[i] > 0); /* nose down */
+        /* whole-vehicle longitudinal load transfer: dFz_front = -(m_s h + sum m_u R) ax / L */
+        double dfront = last(&c, "fz_fl_N") + last(&c, "fz_fr_N") - th_csv_at(&c, 0, th_csv_col(&c, "fz_fl_N")) -
+                        th_csv_at(&c, 0, th_csv_col(&c, "fz_fr_N"));
+        CHECK_REL(dfront, -(13000 * 1.6 + 2 * (500 + 800) * 0.538) * b.ax / 5.0, 0.05);
+        th_csv_free(&c);
+    }
+    CHECK(pitch[1] < 0.8 * pitch[0]);
+    CHECK_REL(pitch[1] / pitch[0], pred[1] / pred[0], 0.05);
+}
+
+/* Braking: at 0.5 g the vehicle decelerates at the demand; above the friction limit the stopping
+ * distance is not shorter than v^2 / (2 mu g) with the tyres' highest peak friction. */
+void test_braking_limits(void) {
+    char cmd[1024], err[2048];
+    snprintf(cmd, sizeof cmd, "run scenarios/braking.ini -o %s", th_tmp("brake_05g"));
+    CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+    CHECK_REL(th_json_number(th_tmp("brake_05g/summary.json"), "mean_decel_mps2"), 0.5 * G, 0.01);
+    snprintf(cmd, sizeof cmd, "run scenarios/braking.ini -o %s --set road.friction=0.5 --set brake.decel_mps2=9.80665",
+             th_tmp("brake_slip"));
+    CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+    double v = 80 / 3.6, mu = 0.5 * (0.90 + 0.08); /* drive tyre PDX1 - PDX2 at zero load: the highest peak */
+    double dist = th_json_number(th_tmp("brake_slip/summary.json"), "stopping_distance_m");
+    CHECK(dist >= v * v / (2 * mu * G));
+    CHECK(th_json_number(th_tmp("brake_slip/summary.json"), "mean_decel_mps2") <= mu * G);
+}
+
+/* Fishhook below the critical speed: peak roll and LTR converge as the tolerances tighten. */
+void test_fishhook_convergence(void) {
+    double roll[2], ltr[2];
+    const char *tol[2] = { "--set solver.rtol=1e-5 --set solver.atol_p_Pa=10", "--set solver.rtol=1e-7 --set solver.atol_p_Pa=0.1" };
+    for (int i = 0; i < 2; i++) {
+        char cmd[1024], err[2048], dir[64], path[1100];
+        snprintf(dir, sizeof dir, "fish_%d", i);
+        snprintf(cmd, sizeof cmd, "run scenarios/fishhook.ini -o %s --set scenario.speed_kmh=40 --set steer.amplitude_deg=260 %s",
+                 th_tmp(dir), tol[i]);
+        CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+        snprintf(path, sizeof path, "%s/summary.json", th_tmp(dir));
+        roll[i] = th_json_number(path, "roll_max_deg");
+        ltr[i] = th_json_number(path, "ltr_max");
+    }
+    CHECK(roll[1] > 1.0 && ltr[1] > 0.5);
+    CHECK_REL(roll[0], roll[1], 0.01);
+    CHECK_REL(ltr[0], ltr[1], 0.01);
+}
+
+/* The SIS finds the 0.3 g angle; the fishhook uses 6.5 times it; the sweep brackets lift. */
+void test_sis_fishhook_sweep(void) {
+    char cmd[1024], err[4096];
+    snprintf(cmd, sizeof cmd, "run scenarios/fishhook.ini -o %s --set scenario.speed_kmh=35", th_tmp("fish_auto"));
+    CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+    double a03 = th_json_number(th_tmp("fish_auto/sis/summary.json"), "delta_sw_0p3g_deg");
+    CHECK(a03 > 10 && a03 < 200);
+    CHECK_REL(th_json_number(th_tmp("fish_auto/summary.json"), "fishhook_amplitude_deg"), 6.5 * a03, 1e-6);
+    snprintf(cmd, sizeof cmd, "sweep scenarios/fishhook.ini --speed 30:60:10 --resolution 2 -o %s", th_tmp("sweep"));
+    CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+    th_csv c;
+    CHECK(th_csv_read(th_tmp("sweep/sweep.csv"), &c) == 0);
+    int lift = th_csv_col(&c, "two_wheel_lift"), any = 0, none = 0;
+    for (long r = 0; r < c.nrow; r++) {
+        any |= th_csv_at(&c, r, lift) == 1;
+        none |= th_csv_at(&c, r, lift) == 0;
+    }
+    CHECK(any && none);
+    th_csv_free(&c);
+}
