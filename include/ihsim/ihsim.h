@@ -256,4 +256,16 @@ typedef struct ih_summary {
 ih_status ih_run_scenario(const char *scenario_path, const char *const *overrides, int noverride,
                           const char *outdir, ih_summary *summary, int verbose);
 
+/* A run with every option; fill with ih_run_default_def(). */
+typedef struct ih_run_def {
+    const char *scenario_path;
+    const char *const *overrides;
+    int noverride;
+    const char *outdir;
+    const char *tags;   /* "key=value;key=value" copied into summary.json "tags" (may be NULL) */
+    int verbose;
+} ih_run_def;
+ih_run_def ih_run_default_def(void);
+ih_status ih_run(const ih_run_def *def, ih_summary *summary);
+
 #endif

@@ -6,5 +6,6 @@ int cmd_size(int argc, char **argv);
 int cmd_analyze(int argc, char **argv);
 int cmd_props(int argc, char **argv);
 int cmd_sweep(int argc, char **argv);
+int cmd_batch(int argc, char **argv, const char *self);
 
 #endif

@@ -14,7 +14,7 @@ static int usage(FILE *f, int code) {
     fprintf(f,
             "ihsim %s - ride simulator for interconnected hydro-pneumatic suspensions\n"
             "usage:\n"
-            "  ihsim run SCENARIO [-o OUTDIR] [--set section.key=value]... [-v]\n"
+            "  ihsim run SCENARIO [-o OUTDIR] [--set section.key=value]... [--tag key=value]... [-v]\n"
             "      trim, integrate and write OUTDIR/trace.csv and OUTDIR/summary.json (default OUTDIR: out)\n"
             "  ihsim analyze FILE [--json] [--vehicle V] [--vary SPEC]... [-o OUT]\n"
             "      feasibility (DOF, LESIS order), VPI, mode stiffness, bounce frequencies of a suspension;\n"
@@ -26,6 +26,10 @@ static int usage(FILE *f, int code) {
             "  ihsim sweep SCENARIO [--speed MIN:MAX:STEP] [--criterion load|height] [--resolution KMH]\n"
             "        [--set section.key=value]... [-o OUTDIR]\n"
             "      lowest entrance speed (km/h) giving two-wheel lift, e.g. on the fishhook\n"
+            "  ihsim batch --scenarios LIST [--suspensions LIST] [--set k=v]... [--vary k=v1,v2]... [-j N]\n"
+            "        [-o OUTDIR] [--baseline NAME] [--resume] [--list] [--shard K/N] [--merge]\n"
+            "      every scenario x suspension x value; LIST: comma-separated paths or quoted globs;\n"
+            "      writes OUTDIR/summary.csv and OUTDIR/summary.md\n"
             "  ihsim keys          print the reference of every file key (Markdown)\n"
             "  SPEC for --vary: fl.A3,fr.A3=+20%% (A1, A3 or V40; load capacity and static pressure kept)\n"
             "  ihsim version\n",
@@ -47,8 +51,13 @@ static int cmd_run(int argc, char **argv) {
     const char *scenario = NULL, *outdir = "out";
     const char *sets[MAX_SETS];
     int nset = 0, verbose = 0;
+    char tags[1024] = "";
     for (int i = 0; i < argc; i++) {
         if (!strcmp(argv[i], "-o") && i + 1 < argc) outdir = argv[++i];
+        else if (!strcmp(argv[i], "--tag") && i + 1 < argc) {
+            size_t n = strlen(tags);
+            snprintf(tags + n, sizeof tags - n, "%s%s", n ? ";" : "", argv[++i]);
+        }
         else if (!strcmp(argv[i], "--set") && i + 1 < argc) {
             if (nset == MAX_SETS) { fprintf(stderr, "ihsim: at most %d --set options\n", MAX_SETS); return 2; }
             sets[nset++] = argv[++i];
@@ -59,7 +68,14 @@ static int cmd_run(int argc, char **argv) {
     }
     if (!scenario) { fprintf(stderr, "ihsim: run needs a scenario file\n"); return usage(stderr, 2); }
     ih_summary m;
-    ih_status st = ih_run_scenario(scenario, sets, nset, outdir, &m, verbose);
+    ih_run_def d = ih_run_default_def();
+    d.scenario_path = scenario;
+    d.overrides = sets;
+    d.noverride = nset;
+    d.outdir = outdir;
+    d.tags = tags;
+    d.verbose = verbose;
+    ih_status st = ih_run(&d, &m);
     if (st != IH_OK) fprintf(stderr, "ihsim: %s\n", ih_last_error());
     if (st == IH_OK || st == IH_ERR_SOLVER) print_summary(scenario, outdir, &m);
     return (int)st;
@@ -70,6 +86,7 @@ int main(int argc, char **argv) {
     if (!strcmp(argv[1], "run")) return cmd_run(argc - 2, argv + 2);
     if (!strcmp(argv[1], "analyze")) return cmd_analyze(argc - 2, argv + 2);
     if (!strcmp(argv[1], "props")) return cmd_props(argc - 2, argv + 2);
+    if (!strcmp(argv[1], "batch")) return cmd_batch(argc - 2, argv + 2, argv[0]);
     if (!strcmp(argv[1], "sweep")) return cmd_sweep(argc - 2, argv + 2);
     if (!strcmp(argv[1], "size")) return cmd_size(argc - 2, argv + 2);
     if (!strcmp(argv[1], "keys")) { ih_write_key_reference(stdout); return 0; }

@@ -430,6 +430,27 @@ static void write_trim(FILE *f, const run_ctx *R) {
 }
 
 static void write_handling_summary(FILE *f, const run_ctx *R);
+static _Thread_local char run_tags[1024];
+
+/* "a=1;b=x" as a JSON object. */
+static void write_tags(FILE *f) {
+    fprintf(f, "  \"tags\": {");
+    char buf[1024];
+    snprintf(buf, sizeof buf, "%s", run_tags);
+    char *save = NULL;
+    int first = 1;
+    for (char *kv = strtok_r(buf, ";", &save); kv; kv = strtok_r(NULL, ";", &save)) {
+        char *eq = strchr(kv, '=');
+        if (!eq) continue;
+        *eq = '\0';
+        fprintf(f, "%s", first ? "" : ", ");
+        io_json_string(f, kv);
+        fprintf(f, ": ");
+        io_json_string(f, eq + 1);
+        first = 0;
+    }
+    fprintf(f, "},\n");
+}
 
 static int write_summary(run_ctx *R, const char *outdir, const char *status) {
     io_file o;
@@ -445,7 +466,9 @@ static int write_summary(run_ctx *R, const char *outdir, const char *status) {
     io_json_string(f, S->veh.name);
     fprintf(f, ",\n  \"suspension\": ");
     io_json_string(f, S->susp.name);
-    fprintf(f, ",\n  \"dof_fluid\": %d,\n  \"nodes\": %d,\n  \"states\": %d,\n", S->net.ngroup, S->net.nnode, S->L.n);
+    fprintf(f, ",\n");
+    write_tags(f);
+    fprintf(f, "  \"dof_fluid\": %d,\n  \"nodes\": %d,\n  \"states\": %d,\n", S->net.ngroup, S->net.nnode, S->L.n);
     fprintf(f, "  \"az_rms_mps2\": %.9g,\n  \"az_max_mps2\": %.9g,\n  \"roll_max_deg\": %.9g,\n  \"pitch_max_deg\": %.9g,\n",
             m->az_rms_mps2, m->az_max_mps2, m->roll_max_deg, m->pitch_max_deg);
     fprintf(f, "  \"defl_max_m\": %.9g,\n  \"defl_min_m\": %.9g,\n  \"fz_min_N\": %.9g,\n  \"wheel_lift\": %s,\n",
@@ -619,16 +642,34 @@ static ih_status fishhook_amplitude(const run_defs *D, const char *outdir, doubl
     return IH_OK;
 }
 
-ih_status ih_run_scenario(const char *path, const char *const *ov, int nov, const char *outdir, ih_summary *out,
-                          int verbose) {
+ih_run_def ih_run_default_def(void) {
+    ih_run_def d;
+    memset(&d, 0, sizeof d);
+    d.outdir = "out";
+    return d;
+}
+
+ih_status ih_run(const ih_run_def *def, ih_summary *out) {
     static run_defs D;
     double t0 = now_s();
-    ih_status st = load_all(&D, path, ov, nov);
+    ih_status st = load_all(&D, def->scenario_path, def->overrides, def->noverride);
     if (st != IH_OK) return st;
+    snprintf(run_tags, sizeof run_tags, "%s", def->tags ? def->tags : "");
     double load_s = now_s() - t0, amp = NAN;
     if (D.scn.model == IH_MODEL_HANDLING && D.scn.steer.kind == IH_STEER_FISHHOOK && !(D.scn.steer.amplitude_deg > 0)) {
-        st = fishhook_amplitude(&D, outdir, &amp);
+        st = fishhook_amplitude(&D, def->outdir, &amp);
         if (st != IH_OK) return st;
     }
-    return run_loaded(&D, outdir, out, verbose, 0, t0, load_s, amp);
+    return run_loaded(&D, def->outdir, out, def->verbose, 0, t0, load_s, amp);
+}
+
+ih_status ih_run_scenario(const char *path, const char *const *ov, int nov, const char *outdir, ih_summary *out,
+                          int verbose) {
+    ih_run_def d = ih_run_default_def();
+    d.scenario_path = path;
+    d.overrides = ov;
+    d.noverride = nov;
+    d.outdir = outdir;
+    d.verbose = verbose;
+    return ih_run(&d, out);
 }
