@@ -44,6 +44,7 @@ test: deps
 	@IHSIM_BIN=$(BUILD)/ihsim IHSIM_TMP=$(BUILD)/test_tmp $(BUILD)/test_ihsim
 
 demo: deps
+	@IHSIM_WITH_GNUPLOT=1 tools/deps.sh
 	@$(MAKE) --no-print-directory $(BUILD)/ihsim
 	@tools/demo.sh $(BUILD)/ihsim
 

@@ -12,3 +12,8 @@ printf '%-18s %14s %14s\n' metric U1 C1
 for k in az_rms_mps2 az_max_mps2 pitch_max_deg defl_max_m defl_min_m fz_min_N wheel_lift steps realtime_factor; do
   printf '%-18s %14s %14s\n' "$k" "$(metric U1 $k)" "$(metric C1 $k)"
 done
+if command -v gnuplot >/dev/null 2>&1; then
+  png=$(tools/plot_traces -o "$out/bump_pitch.png" -c pitch_deg -t "bump.ini: body pitch, U1 against C1" \
+        "$out/bump_U1/trace.csv=U1" "$out/bump_C1/trace.csv=C1")
+  printf '\nplot: %s\n' "$png"
+fi

@@ -35,7 +35,7 @@ plot() { # png title xlabel ylabel column file-pattern labels...
     cmd+="$sep'$data/${pat//@/$lab}' using 1:'$col' with lines lw 2 title '$lab'"; sep=", "
   done
   gnuplot <<GP
-set terminal pngcairo size 900,600 font 'Sans,11'
+set terminal pngcairo noenhanced size 900,600 font 'Sans,11'
 set output '$out/$png'
 set datafile separator ','
 set title "$title"
