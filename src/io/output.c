@@ -2,6 +2,7 @@
 #include "io/output.h"
 
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -69,4 +70,56 @@ void io_json_string(FILE *f, const char *s) {
         else fputc(*s, f);
     }
     fputc('"', f);
+}
+
+/* 10^k for |k| <= 22 exactly, beyond by pow (only reached for extreme values). */
+static double pow10i(int k) {
+    static const double t[23] = { 1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11,
+                                  1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22 };
+    if (k >= 0 && k <= 22) return t[k];
+    if (k < 0 && k >= -22) return 1.0 / t[-k];
+    return pow(10.0, k);
+}
+
+size_t io_fmt_num(double x, char *out) {
+    char *p = out;
+    if (x == 0.0) { *p++ = '0'; return 1; }
+    if (isnan(x)) { memcpy(out, "nan", 3); return 3; }
+    if (x < 0) { *p++ = '-'; x = -x; }
+    if (isinf(x)) { memcpy(p, "inf", 3); return (size_t)(p - out) + 3; }
+    int e = (int)floor(log10(x));
+    double s = e >= 8 ? x / pow10i(e - 8) : x * pow10i(8 - e);
+    unsigned long long m = (unsigned long long)llround(s);
+    if (m >= 1000000000ULL) { m = (m + 5) / 10; e++; }
+    if (m < 100000000ULL) { m *= 10; e--; }
+    char d[9];
+    for (int i = 8; i >= 0; i--) { d[i] = (char)('0' + m % 10); m /= 10; }
+    int nd = 9;
+    while (nd > 1 && d[nd - 1] == '0') nd--;
+    if (e < -5 || e >= 9) { /* d.ddde+XX like %g */
+        *p++ = d[0];
+        if (nd > 1) { *p++ = '.'; memcpy(p, d + 1, (size_t)nd - 1); p += nd - 1; }
+        *p++ = 'e';
+        *p++ = e < 0 ? '-' : '+';
+        int ae = e < 0 ? -e : e;
+        if (ae >= 100) *p++ = (char)('0' + ae / 100);
+        *p++ = (char)('0' + ae / 10 % 10);
+        *p++ = (char)('0' + ae % 10);
+    } else if (e >= 0) {
+        for (int i = 0; i <= e; i++) *p++ = i < nd ? d[i] : '0';
+        if (nd > e + 1) { *p++ = '.'; memcpy(p, d + e + 1, (size_t)(nd - e - 1)); p += nd - e - 1; }
+    } else {
+        *p++ = '0';
+        *p++ = '.';
+        for (int i = 0; i < -e - 1; i++) *p++ = '0';
+        memcpy(p, d, (size_t)nd);
+        p += nd;
+    }
+    return (size_t)(p - out);
+}
+
+void io_row_num(io_row *r, double x) {
+    if (r->len + 40 > sizeof r->buf) return; /* rows are sized for every column ihsim writes */
+    if (r->len > 0) r->buf[r->len++] = ',';
+    r->len += io_fmt_num(x, r->buf + r->len);
 }

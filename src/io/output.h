@@ -3,6 +3,7 @@
 #ifndef IH_IO_OUTPUT_H
 #define IH_IO_OUTPUT_H
 
+#include <stddef.h>
 #include <stdio.h>
 
 typedef struct io_file {
@@ -18,6 +19,14 @@ int io_open(io_file *o, const char *dir, const char *name);
 int io_commit(io_file *o);
 /* Close and remove the temporary file (the final name is untouched). */
 void io_abort(io_file *o);
+/* A number with 9 significant digits in the shape of printf's %.9g (shortest of fixed and
+ * exponent form), deterministic and about ten times faster. Returns the length; no terminator. */
+size_t io_fmt_num(double x, char *out);
+
+/* One CSV row being built: numbers are appended with commas between. */
+typedef struct io_row { char buf[16384]; size_t len; } io_row;
+void io_row_num(io_row *r, double x);
+
 /* Write a JSON string literal (quoted, escaped). */
 void io_json_string(FILE *f, const char *s);
 

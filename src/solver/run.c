@@ -16,6 +16,7 @@
 
 #include "io/model_files.h"
 #include "io/output.h"
+#include "solver/lu.h"
 #include "solver/sim.h"
 
 #define RAD2DEG (180.0 / M_PI)
@@ -134,7 +135,7 @@ static int setup_cvode(run_ctx *R) {
     if (check_flag(CVodeSetUserData(R->cv, S), "CVodeSetUserData")) return -1;
     if (check_flag(CVodeSVtolerances(R->cv, S->scn.solver.rtol, R->atol), "CVodeSVtolerances")) return -1;
     R->A = SUNDenseMatrix(n, n, R->sun);
-    R->LS = SUNLinSol_Dense(R->y, R->A, R->sun);
+    R->LS = ih_lu_solver(n, R->sun);
     if (!R->A || !R->LS) { ih_set_error("out of memory"); return -1; }
     if (check_flag(CVodeSetLinearSolver(R->cv, R->LS, R->A), "CVodeSetLinearSolver")) return -1;
     if (check_flag(CVodeSetMaxStep(R->cv, S->scn.solver.max_step_s), "CVodeSetMaxStep")) return -1;
@@ -183,21 +184,23 @@ static void write_header(run_ctx *R) {
 }
 
 /* Handling columns and metrics of one row. */
-static void handling_row(run_ctx *R, double t, const double *y, const sim_sample *s) {
+static void handling_row(run_ctx *R, double t, const double *y, const sim_sample *s, io_row *row) {
     const sim *S = &R->S;
     const sim_layout *L = &S->L;
-    FILE *f = R->trace.f;
     const double *pos = y + L->pos, *vel = y + L->vel;
     double fzl = s->corner[IH_FL].fz + s->corner[IH_RL].fz, fzr = s->corner[IH_FR].fz + s->corner[IH_RR].fz;
     double ltr = (fzl + fzr) > 0 ? (fzr - fzl) / (fzl + fzr) : 0.0;
-    fprintf(f, ",%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", pos[VH_X], pos[VH_Y], pos[VH_PSI] * RAD2DEG,
-            vel[VH_X], vel[VH_Y], s->ax, s->ay, vel[VH_PSI] * RAD2DEG, vel[VH_PHI] * RAD2DEG, s->delta_sw_deg, ltr);
-    for (int c = 0; c < IH_NCORNER; c++) fprintf(f, ",%.9g", s->wheel[c].fx);
-    for (int c = 0; c < IH_NCORNER; c++) fprintf(f, ",%.9g", s->wheel[c].fy);
-    for (int c = 0; c < IH_NCORNER; c++) fprintf(f, ",%.9g", s->wheel[c].kappa);
-    for (int c = 0; c < IH_NCORNER; c++) fprintf(f, ",%.9g", s->wheel[c].alpha * RAD2DEG);
-    for (int c = 0; c < IH_NCORNER; c++) fprintf(f, ",%.9g", y[L->w + c]);
-    fprintf(f, ",%.9g,%.9g,%.9g", s->drive_Nm, s->brake_Nm[0], s->brake_Nm[1]);
+    double head[11] = { pos[VH_X], pos[VH_Y], pos[VH_PSI] * RAD2DEG, vel[VH_X], vel[VH_Y], s->ax, s->ay,
+                        vel[VH_PSI] * RAD2DEG, vel[VH_PHI] * RAD2DEG, s->delta_sw_deg, ltr };
+    for (int i = 0; i < 11; i++) io_row_num(row, head[i]);
+    for (int c = 0; c < IH_NCORNER; c++) io_row_num(row, s->wheel[c].fx);
+    for (int c = 0; c < IH_NCORNER; c++) io_row_num(row, s->wheel[c].fy);
+    for (int c = 0; c < IH_NCORNER; c++) io_row_num(row, s->wheel[c].kappa);
+    for (int c = 0; c < IH_NCORNER; c++) io_row_num(row, s->wheel[c].alpha * RAD2DEG);
+    for (int c = 0; c < IH_NCORNER; c++) io_row_num(row, y[L->w + c]);
+    io_row_num(row, s->drive_Nm);
+    io_row_num(row, s->brake_Nm[0]);
+    io_row_num(row, s->brake_Nm[1]);
     ih_summary *m = &R->sum;
     if (fabs(ltr) > m->ltr_max) m->ltr_max = fabs(ltr);
     if (fabs(s->ay) > m->ay_max_mps2) m->ay_max_mps2 = fabs(s->ay);
@@ -256,18 +259,20 @@ static void write_row(run_ctx *R, double t, const double *y) {
     const double *pos = y + S->L.pos, *p0 = R->y0 + S->L.pos;
     double roll = (pos[VH_PHI] - p0[VH_PHI]) * RAD2DEG, pitch = (pos[VH_THETA] - p0[VH_THETA]) * RAD2DEG;
     double az = s.acc[VH_Z];
-    FILE *f = R->trace.f;
-    fprintf(f, "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", t, pos[VH_Z] - p0[VH_Z], roll, pitch, az, s.acc[VH_PHI],
-            s.acc[VH_THETA]);
-    for (int c = 0; c < IH_NCORNER; c++) fprintf(f, ",%.9g", s.corner[c].defl);
-    for (int c = 0; c < IH_NCORNER; c++) fprintf(f, ",%.9g", s.corner[c].ddefl);
-    for (int c = 0; c < IH_NCORNER; c++) fprintf(f, ",%.9g", s.ffluid[c] + s.corner[c].fstop);
-    for (int c = 0; c < IH_NCORNER; c++) fprintf(f, ",%.9g", s.corner[c].fz);
-    for (int c = 0; c < IH_NCORNER; c++) fprintf(f, ",%.9g", pos[VH_ZU + c] - p0[VH_ZU + c]);
-    for (int c = 0; c < IH_NCORNER; c++) fprintf(f, ",%.9g", s.corner[c].tyre_defl + pos[VH_ZU + c]);
-    if (S->handling) handling_row(R, t, y, &s);
-    for (int i = S->L.p; i < S->L.n; i++) fprintf(f, ",%.9g", y[i]);
-    fputc('\n', f);
+    static io_row row;
+    row.len = 0;
+    double head[7] = { t, pos[VH_Z] - p0[VH_Z], roll, pitch, az, s.acc[VH_PHI], s.acc[VH_THETA] };
+    for (int i = 0; i < 7; i++) io_row_num(&row, head[i]);
+    for (int c = 0; c < IH_NCORNER; c++) io_row_num(&row, s.corner[c].defl);
+    for (int c = 0; c < IH_NCORNER; c++) io_row_num(&row, s.corner[c].ddefl);
+    for (int c = 0; c < IH_NCORNER; c++) io_row_num(&row, s.ffluid[c] + s.corner[c].fstop);
+    for (int c = 0; c < IH_NCORNER; c++) io_row_num(&row, s.corner[c].fz);
+    for (int c = 0; c < IH_NCORNER; c++) io_row_num(&row, pos[VH_ZU + c] - p0[VH_ZU + c]);
+    for (int c = 0; c < IH_NCORNER; c++) io_row_num(&row, s.corner[c].tyre_defl + pos[VH_ZU + c]);
+    if (S->handling) handling_row(R, t, y, &s, &row);
+    for (int i = S->L.p; i < S->L.n; i++) io_row_num(&row, y[i]);
+    row.buf[row.len++] = '\n';
+    fwrite(row.buf, 1, row.len, R->trace.f);
     R->prev_t = t;
     ih_summary *m = &R->sum;
     R->az2_sum += az * az;
