@@ -36,7 +36,10 @@ int th_failures;
     X(test_braking_pitch_and_transfer)        \
     X(test_braking_limits)                    \
     X(test_fishhook_convergence)              \
-    X(test_sis_fishhook_sweep)
+    X(test_sis_fishhook_sweep)                \
+    X(test_number_format)                     \
+    X(test_default_tolerances)                \
+    X(test_batch)
 
 #define DECLARE(name) void name(void);
 TESTS(DECLARE)

@@ -191,8 +191,10 @@ static int body_init(body_eq *b, const char *susp) {
     return pm_model_init(&b->m, &s, &v);
 }
 
-/* the static formulas assume rigid tyres and, with the paper, incompressible oil */
-#define RIGID "--set axle.front.tyre_k_N_per_m=1e9 --set axle.rear.tyre_k_N_per_m=1e9 --set fluid.beta_Pa=1e11"
+/* the static formulas assume rigid tyres and, with the paper, incompressible oil; a 1e9 N/m tyre
+ * turns a 1e-6 m position error into a kN, so the positions get a tolerance to match */
+#define RIGID "--set axle.front.tyre_k_N_per_m=1e9 --set axle.rear.tyre_k_N_per_m=1e9 --set fluid.beta_Pa=1e11 " \
+              "--set solver.atol_pos_m=1e-9 --set solver.rtol=1e-6 --set solver.atol_vel_mps=1e-7"
 
 /* Steady turn near 0.3 g on rigid tyres: roll angle and lateral load transfer per axle against the
  * static formulas; C1's smaller roll angle than U1's in the ratio the static formulas give. */

@@ -96,7 +96,7 @@ size_t io_fmt_num(double x, char *out) {
     for (int i = 8; i >= 0; i--) { d[i] = (char)('0' + m % 10); m /= 10; }
     int nd = 9;
     while (nd > 1 && d[nd - 1] == '0') nd--;
-    if (e < -5 || e >= 9) { /* d.ddde+XX like %g */
+    if (e < -4 || e >= 9) { /* d.ddde+XX like %g */
         *p++ = d[0];
         if (nd > 1) { *p++ = '.'; memcpy(p, d + 1, (size_t)nd - 1); p += nd - 1; }
         *p++ = 'e';

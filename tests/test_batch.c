@@ -1,0 +1,123 @@
+/* Batch runs, the trace number format, and the default tolerances. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "harness.h"
+#include "io/output.h"
+
+/* The trace's number format: 9 significant digits, read back within half a unit in the last one. */
+void test_number_format(void) {
+    char buf[64], ref[64];
+    unsigned long long st = 88172645463325252ULL;
+    int same = 0, n = 20000;
+    for (int i = 0; i < n; i++) {
+        st ^= st << 13; st ^= st >> 7; st ^= st << 17;
+        double mant = (double)(st % 1000000007ULL) / 1000000007.0 + 0.05;
+        int e = (int)(st >> 40) % 40 - 20;
+        double x = ((st >> 20) & 1 ? -1 : 1) * mant * pow(10.0, e);
+        size_t len = io_fmt_num(x, buf);
+        buf[len] = '\0';
+        double back = strtod(buf, NULL);
+        CHECK_MSG(fabs(back - x) <= 5.01e-9 * fabs(x), "%s for %.17g", buf, x);
+        snprintf(ref, sizeof ref, "%.9g", x);
+        same += !strcmp(ref, buf);
+    }
+    CHECK(same > 0.99 * n); /* the shape of %.9g, digits almost always identical */
+    size_t l = io_fmt_num(0.0, buf);
+    CHECK(l == 1 && buf[0] == '0');
+    l = io_fmt_num(1e-7, buf);
+    buf[l] = '\0';
+    CHECK(!strcmp(buf, "1e-07"));
+    l = io_fmt_num(123456789.0, buf);
+    buf[l] = '\0';
+    CHECK(!strcmp(buf, "123456789"));
+}
+
+static double metric(const char *dir, const char *key) {
+    char p[1200];
+    snprintf(p, sizeof p, "%s/summary.json", dir);
+    return th_json_number(p, key);
+}
+
+/* The shipped default tolerances agree with a 100x tighter run within 1 % on the peak metrics. */
+void test_default_tolerances(void) {
+    static const char *const runs[][3] = {
+        { "scenarios/bump.ini", "", "az_max_mps2,pitch_max_deg,defl_max_m,defl_min_m" },
+        { "scenarios/fishhook.ini", "--set scenario.speed_kmh=40 --set steer.amplitude_deg=343",
+          "roll_max_deg,ltr_max,ay_max_mps2,yaw_rate_max_dps" },
+        { "scenarios/braking.ini", "", "pitch_max_deg,stopping_distance_m,mean_decel_mps2" } };
+    const char *tight = "--set solver.rtol=1e-6 --set solver.atol_pos_m=1e-8 --set solver.atol_ang_rad=1e-8 "
+                        "--set solver.atol_vel_mps=1e-7 --set solver.atol_p_Pa=1 --set solver.atol_q_m3ps=1e-10 "
+                        "--set solver.max_step_s=0.0005";
+    for (int i = 0; i < 3; i++) {
+        char cmd[2048], err[2048], a[64], b[64];
+        snprintf(a, sizeof a, "tol_default_%d", i);
+        snprintf(b, sizeof b, "tol_tight_%d", i);
+        char da[1100], db[1100];
+        snprintf(da, sizeof da, "%s", th_tmp(a));
+        snprintf(db, sizeof db, "%s", th_tmp(b));
+        snprintf(cmd, sizeof cmd, "run %s -o %s %s", runs[i][0], da, runs[i][1]);
+        CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+        snprintf(cmd, sizeof cmd, "run %s -o %s %s %s", runs[i][0], db, runs[i][1], tight);
+        CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+        char keys[256];
+        snprintf(keys, sizeof keys, "%s", runs[i][2]);
+        char *save = NULL;
+        for (char *k = strtok_r(keys, ",", &save); k; k = strtok_r(NULL, ",", &save)) {
+            double x = metric(da, k), y = metric(db, k);
+            CHECK_MSG(fabs(x - y) <= 0.01 * fabs(y), "%s %s: default %g, tight %g", runs[i][0], k, x, y);
+        }
+    }
+}
+
+static int count_lines(const char *path) {
+    FILE *f = fopen(path, "r");
+    if (!f) return -1;
+    int n = 0, c;
+    while ((c = fgetc(f)) != EOF) n += c == '\n';
+    fclose(f);
+    return n;
+}
+
+/* A batch records failures without stopping, exits non-zero, and its tables have one row per run;
+ * --resume skips unchanged runs; two shards merged give the same summary as one batch. */
+void test_batch(void) {
+    char cmd[2048], err[4096];
+    const char *plan = "--scenarios scenarios/flat.ini,scenarios/bump_left.ini "
+                       "--suspensions 'models/suspensions/U1.ini,models/suspensions/C1.ini' "
+                       "--vary body.mass_kg=13000,-5 --baseline U1";
+    snprintf(cmd, sizeof cmd, "batch %s -j 2 -o %s", plan, th_tmp("batch"));
+    CHECK(th_run(cmd, err, sizeof err) == 1); /* the mass -5 runs fail */
+    CHECK(count_lines(th_tmp("batch/summary.csv")) == 1 + 8);
+    th_csv c;
+    CHECK(th_csv_read(th_tmp("batch/summary.csv"), &c) == 0);
+    th_csv_free(&c);
+    FILE *f = fopen(th_tmp("batch/summary.csv"), "r");
+    char line[8192];
+    int ok = 0, bad = 0;
+    while (f && fgets(line, sizeof line, f)) {
+        ok += strstr(line, ",13000,ok,") != NULL;
+        bad += strstr(line, ",-5,bad_input,--set: [body] mass_kg = -5 is out of range") != NULL;
+    }
+    if (f) fclose(f);
+    CHECK(ok == 4 && bad == 4);
+    CHECK(count_lines(th_tmp("batch/summary.md")) > 10);
+    /* resume: the four good runs are skipped (their traces are not rewritten) */
+    unsigned long long h = th_file_hash(th_tmp("batch/bump_left/C1__body.mass_kg=13000/trace.csv"));
+    snprintf(cmd, sizeof cmd, "batch %s -j 2 -o %s --resume", plan, th_tmp("batch"));
+    CHECK(th_run(cmd, err, sizeof err) == 1);
+    CHECK(h != 0 && th_file_hash(th_tmp("batch/bump_left/C1__body.mass_kg=13000/trace.csv")) == h);
+    /* shards 1/2 and 2/2 into one folder, merged, give the same table */
+    for (int k = 1; k <= 2; k++) {
+        snprintf(cmd, sizeof cmd, "batch %s -j 1 -o %s --shard %d/2", plan, th_tmp("shards"), k);
+        th_run(cmd, err, sizeof err);
+    }
+    snprintf(cmd, sizeof cmd, "batch %s -o %s --merge", plan, th_tmp("shards"));
+    CHECK(th_run(cmd, err, sizeof err) == 1);
+    CHECK(count_lines(th_tmp("shards/summary.csv")) == 9);
+    /* --list prints one self-contained command per run */
+    snprintf(cmd, sizeof cmd, "batch %s --list", plan);
+    CHECK(th_run(cmd, err, sizeof err) == 0);
+    CHECK(count_lines(th_tmp("last_stderr.txt.out")) == 8);
+}
