@@ -19,7 +19,7 @@ LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/obj/%.o)
 CLI_OBJ  := $(CLI_SRC:%.c=$(BUILD)/obj/%.o)
 TEST_OBJ := $(TEST_SRC:%.c=$(BUILD)/obj/%.o)
 
-.PHONY: all deps test demo asan clean models docs figures
+.PHONY: all deps test demo asan clean models docs figures bench
 all: $(BUILD)/ihsim
 
 deps:
@@ -36,12 +36,20 @@ $(BUILD)/libihsim.a: $(LIB_OBJ)
 $(BUILD)/ihsim: $(CLI_OBJ) $(BUILD)/libihsim.a
 	$(CC) $(LDFLAGS) $^ $(LDLIBS) -o $@
 
+$(BUILD)/bench: $(BUILD)/obj/bench/bench.o $(BUILD)/libihsim.a
+	$(CC) $(LDFLAGS) $^ $(LDLIBS) -o $@
+
 $(BUILD)/test_ihsim: $(TEST_OBJ) $(BUILD)/libihsim.a
 	$(CC) $(LDFLAGS) $^ $(LDLIBS) -o $@
 
 test: deps
 	@$(MAKE) --no-print-directory $(BUILD)/ihsim $(BUILD)/test_ihsim
 	@IHSIM_BIN=$(BUILD)/ihsim IHSIM_TMP=$(BUILD)/test_tmp $(BUILD)/test_ihsim
+
+# Speed and memory on one core per run (release build, shipped default tolerances); never in `make test`.
+bench: deps
+	@$(MAKE) --no-print-directory $(BUILD)/ihsim $(BUILD)/bench
+	@$(BUILD)/bench
 
 demo: deps
 	@IHSIM_WITH_GNUPLOT=1 tools/deps.sh
@@ -69,4 +77,4 @@ docs: $(BUILD)/ihsim
 clean:
 	rm -rf build
 
--include $(LIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(TEST_OBJ:.o=.d)
+-include $(LIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(TEST_OBJ:.o=.d) $(BUILD)/obj/bench/bench.d

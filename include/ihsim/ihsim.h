@@ -241,8 +241,10 @@ typedef struct ih_summary {
     double fz_min_N;
     int wheel_lift;
     int nevents;
-    long steps, rhs_evals, jac_evals, err_test_fails, nonlin_fails;
-    double sim_s, wall_s, realtime_factor;
+    long steps, rhs_evals, rhs_evals_jac, jac_evals, err_test_fails, nonlin_fails;
+    double sim_s, wall_s, output_s;
+    double realtime_factor;        /* simulated s per wall s of trim and integration, trace writing excluded */
+    double realtime_factor_total;  /* the same with the trace writing included */
     double fail_time_s; /* time of a solver failure, or -1 */
     /* handling */
     double ltr_max, ay_max_mps2, yaw_rate_max_dps, lift_time_s, stopping_distance_m, mean_decel_mps2;

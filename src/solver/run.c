@@ -46,6 +46,7 @@ typedef struct run_ctx {
     double brake_x0, brake_v0, x_at_08, x_at_01;
     int lift_now;
     double fishhook_amplitude_deg;
+    double output_s;            /* wall time spent interpolating and writing trace rows */
 } run_ctx;
 
 static const char *const phase_name[4] = { "load", "trim", "integrate", "write" };
@@ -339,12 +340,15 @@ static void diagnose(run_ctx *R, double t, int flag) {
 
 /* Emit every output time up to the integrator's current time tn. */
 static void emit_outputs(run_ctx *R, double tn, double dt, long *k, long kmax) {
+    double t0 = -1.0;
     while (*k <= kmax && (double)(*k) * dt <= tn + 1e-12 && !R->stop_now) {
+        if (t0 < 0) t0 = now_s();
         double tout = (double)(*k) * dt;
         if (CVodeGetDky(R->cv, tout, 0, R->yout) < 0) break;
         write_row(R, tout, N_VGetArrayPointer(R->yout));
         (*k)++;
     }
+    if (t0 >= 0) R->output_s += now_s() - t0; /* the trace's share of the integrate phase */
 }
 
 static int integrate(run_ctx *R) {
@@ -402,6 +406,7 @@ static void collect_stats(run_ctx *R) {
     if (CVodeGetNumSteps(R->cv, &v) >= 0) m->steps = v;
     if (CVodeGetNumRhsEvals(R->cv, &v) >= 0) m->rhs_evals = v;
     if (CVodeGetNumJacEvals(R->cv, &v) >= 0) m->jac_evals = v;
+    if (CVodeGetNumLinRhsEvals(R->cv, &v) >= 0) m->rhs_evals_jac = v;
     if (CVodeGetNumErrTestFails(R->cv, &v) >= 0) m->err_test_fails = v;
     if (CVodeGetNumNonlinSolvConvFails(R->cv, &v) >= 0) m->nonlin_fails = v;
     m->az_rms_mps2 = R->nrows ? sqrt(R->az2_sum / (double)R->nrows) : 0.0;
@@ -490,7 +495,9 @@ static int write_summary(run_ctx *R, const char *outdir, const char *status) {
     fprintf(f, "  \"fail_time_s\": %.9g,\n", m->fail_time_s);
     fprintf(f, "  \"phase_wall_s\": {\"%s\": %.6f, \"%s\": %.6f, \"%s\": %.6f},\n", phase_name[0], R->phase_s[0],
             phase_name[1], R->phase_s[1], phase_name[2], R->phase_s[2]);
-    fprintf(f, "  \"wall_s\": %.6f,\n  \"realtime_factor\": %.6g\n}\n", m->wall_s, m->realtime_factor);
+    fprintf(f, "  \"rhs_evals_jac\": %ld,\n  \"output_s\": %.6f,\n", m->rhs_evals_jac, m->output_s);
+    fprintf(f, "  \"wall_s\": %.6f,\n  \"realtime_factor\": %.6g,\n  \"realtime_factor_total\": %.6g\n}\n", m->wall_s,
+            m->realtime_factor, m->realtime_factor_total);
     return io_commit(&o);
 }
 
@@ -526,7 +533,11 @@ static void finish_metrics(run_ctx *R, int integ) {
     if (integ != 0) m->sim_s = m->fail_time_s;
     else if (!R->stop_now) m->sim_s = R->S.scn.duration_s;
     m->wall_s = R->phase_s[1] + R->phase_s[2];
-    m->realtime_factor = m->wall_s > 0 ? m->sim_s / m->wall_s : 0.0;
+    m->output_s = R->output_s;
+    /* the solver's speed: trim and integration, without formatting and writing the trace rows */
+    double solve = m->wall_s - R->output_s;
+    m->realtime_factor = solve > 0 ? m->sim_s / solve : 0.0;
+    m->realtime_factor_total = m->wall_s > 0 ? m->sim_s / m->wall_s : 0.0;
     m->fishhook_amplitude_deg = R->fishhook_amplitude_deg;
     /* mean fully developed deceleration, ECE R13 Annex 4: (vb^2 - ve^2) / (2 (se - sb)) between
      * 0.8 and 0.1 of the speed at brake application */
