@@ -68,26 +68,33 @@ static int file_is_scenario(const char *path) {
     return yes;
 }
 
-/* The suspension (after --vary) and the vehicle (if given or from a scenario). */
-static int load_model(const opts *o, pm_model *m, ih_suspension_def *s, ih_vehicle_def *v, int *have_v,
-                      ih_scenario_def *scn, int *is_scn) {
-    *have_v = 0;
-    *is_scn = file_is_scenario(o->file);
+/* What analyze and props work on: the suspension (after --vary), the vehicle if one is known. */
+typedef struct loaded {
+    pm_model m;
+    ih_suspension_def s;
+    ih_vehicle_def v;
+    ih_scenario_def scn;
+    int have_v, is_scn;
+} loaded;
+
+static int load_model(const opts *o, loaded *L) {
+    L->have_v = 0;
+    L->is_scn = file_is_scenario(o->file);
     const char *spath = o->file;
-    if (*is_scn) {
-        if (ih_scenario_load(o->file, NULL, 0, scn) != IH_OK) return -1;
-        spath = scn->suspension_path;
-        if (ih_vehicle_load(scn->vehicle_path, NULL, 0, v) != IH_OK) return -1;
-        *have_v = 1;
+    if (L->is_scn) {
+        if (ih_scenario_load(o->file, NULL, 0, &L->scn) != IH_OK) return -1;
+        spath = L->scn.suspension_path;
+        if (ih_vehicle_load(L->scn.vehicle_path, NULL, 0, &L->v) != IH_OK) return -1;
+        L->have_v = 1;
     }
     if (o->vehicle) {
-        if (ih_vehicle_load(o->vehicle, NULL, 0, v) != IH_OK) return -1;
-        *have_v = 1;
+        if (ih_vehicle_load(o->vehicle, NULL, 0, &L->v) != IH_OK) return -1;
+        L->have_v = 1;
     }
-    if (ih_suspension_load(spath, NULL, 0, s) != IH_OK) return -1;
+    if (ih_suspension_load(spath, NULL, 0, &L->s) != IH_OK) return -1;
     for (int i = 0; i < o->nvary; i++)
-        if (pm_apply_vary(s, o->vary[i]) != 0) return -1;
-    return pm_model_init(m, s, *have_v ? v : NULL);
+        if (pm_apply_vary(&L->s, o->vary[i]) != 0) return -1;
+    return pm_model_init(&L->m, &L->s, L->have_v ? &L->v : NULL);
 }
 
 static int fail(void) {
@@ -298,20 +305,16 @@ static int scenario_modes(const ih_scenario_def *scn, const ih_vehicle_def *v, c
 int cmd_analyze(int argc, char **argv) {
     opts o;
     if (parse_opts(argc, argv, &o) != 0) return 2;
-    static pm_model m;
-    ih_suspension_def s;
-    ih_vehicle_def v;
-    ih_scenario_def scn;
-    int have_v, is_scn;
-    if (load_model(&o, &m, &s, &v, &have_v, &scn, &is_scn) != 0) return fail();
+    static loaded L;
+    if (load_model(&o, &L) != 0) return fail();
     report r;
-    if (build_report(&m, &r) != 0) return fail();
+    if (build_report(&L.m, &r) != 0) return fail();
     int nmodes = -1;
-    if (is_scn && (nmodes = scenario_modes(&scn, &v, &s, r.modes)) < 0) return fail();
+    if (L.is_scn && (nmodes = scenario_modes(&L.scn, &L.v, &L.s, r.modes)) < 0) return fail();
     sink k;
     if (sink_open(&k, o.out) != 0) return fail();
-    if (o.json) write_json(k.fp, &m, &r, r.modes, nmodes);
-    else write_text(k.fp, &m, &r, r.modes, nmodes);
+    if (o.json) write_json(k.fp, &L.m, &r, r.modes, nmodes);
+    else write_text(k.fp, &L.m, &r, r.modes, nmodes);
     return sink_close(&k) != 0 ? fail() : 0;
 }
 
@@ -382,20 +385,15 @@ int cmd_props(int argc, char **argv) {
     double lo = -0.1, hi = 0.1;
     int n = 201;
     if ((o.defl && parse_range(o.defl, &lo, &hi, &n) != 0) || (o.vel && parse_range(o.vel, &lo, &hi, &n) != 0)) return fail();
-    if (o.vel && !o.defl && !strchr(o.vel, ':')) return fail();
-    static pm_model m;
-    ih_suspension_def s;
-    ih_vehicle_def v;
-    ih_scenario_def scn;
-    int have_v, is_scn;
-    if (load_model(&o, &m, &s, &v, &have_v, &scn, &is_scn) != 0) return fail();
-    if (mode == PM_ROLL && !m.has_geometry) {
+    static loaded L;
+    if (load_model(&o, &L) != 0) return fail();
+    if (mode == PM_ROLL && !L.m.has_geometry) {
         fprintf(stderr, "ihsim: %s has no [design] geometry: give --vehicle FILE for the roll lever and RSDR\n", o.file);
         return 2;
     }
     sink k;
     if (sink_open(&k, o.out) != 0) return fail();
-    int gaps = o.vel ? damping_sweep(k.fp, &m, (pm_mode)mode, lo, hi, n) : stiffness_sweep(k.fp, &m, (pm_mode)mode, lo, hi, n);
+    int gaps = o.vel ? damping_sweep(k.fp, &L.m, (pm_mode)mode, lo, hi, n) : stiffness_sweep(k.fp, &L.m, (pm_mode)mode, lo, hi, n);
     if (sink_close(&k) != 0) return fail();
     if (gaps)
         fprintf(stderr, "ihsim: %d of %d points are nan: a gas volume reaches zero there (the struts would be on their "
