@@ -39,7 +39,12 @@ int th_failures;
     X(test_sis_fishhook_sweep)                \
     X(test_number_format)                     \
     X(test_default_tolerances)                \
-    X(test_batch)
+    X(test_batch)                             \
+    X(test_road_shapes)                       \
+    X(test_csv_road_matches_bump)             \
+    X(test_docs_in_sync)                      \
+    X(test_size_all_shipped)                  \
+    X(test_relaxation_and_inputs)
 
 #define DECLARE(name) void name(void);
 TESTS(DECLARE)

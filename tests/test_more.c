@@ -1,0 +1,159 @@
+/* Road profiles, documentation drift, tyre relaxation and the other driver inputs. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "harness.h"
+#include "ihsim/ihsim.h"
+#include "road/road.h"
+
+/* Bump shapes: closed-form heights at their key points; continuity at the edges; the CSV profile
+ * interpolates linearly and holds its end heights. */
+void test_road_shapes(void) {
+    ih_road_def d;
+    memset(&d, 0, sizeof d);
+    d.csv_scale = 1;
+    ih_bump_def b[4] = { { IH_BUMP_HALF_SINE, IH_TRACK_LEFT, 10, 2, 0.1, 0 }, { IH_BUMP_HAVERSINE, IH_TRACK_RIGHT, 10, 2, 0.1, 0 },
+                         { IH_BUMP_RAMP_STEP, IH_TRACK_BOTH, 20, 1, 0.05, 0 }, { IH_BUMP_TRAPEZOID, IH_TRACK_LEFT, 30, 4, 0.2, 1 } };
+    memcpy(d.bump, b, sizeof b);
+    d.nbump = 4;
+    rd_road r;
+    char err[256];
+    CHECK(rd_road_init(&r, &d, err, sizeof err) == 0);
+    double sl;
+    CHECK_NEAR(rd_height(&r, RD_LEFT, 11.0, &sl), 0.1, 1e-12);          /* half-sine peak */
+    CHECK_NEAR(sl, 0.0, 1e-12);
+    CHECK_NEAR(rd_height(&r, RD_RIGHT, 11.0, &sl), 0.1, 1e-12);         /* haversine peak */
+    CHECK_NEAR(rd_height(&r, RD_RIGHT, 10.5, &sl), 0.05, 1e-12);        /* haversine quarter */
+    CHECK_NEAR(rd_height(&r, RD_LEFT, 10.5, &sl), 0.1 * sin(M_PI / 4), 1e-12);
+    CHECK_NEAR(rd_height(&r, RD_LEFT, 20.5, &sl), 0.025, 1e-12);        /* ramp midway */
+    CHECK_NEAR(rd_height(&r, RD_RIGHT, 25.0, &sl), 0.05, 1e-12);        /* step holds */
+    CHECK_NEAR(rd_height(&r, RD_LEFT, 32.0, &sl), 0.05 + 0.2, 1e-12);   /* trapezoid top + step */
+    for (double s = 9; s < 36; s += 0.001) { /* continuity */
+        double a = rd_height(&r, RD_LEFT, s, &sl), c = rd_height(&r, RD_LEFT, s + 1e-7, &sl);
+        CHECK(fabs(a - c) < 1e-6);
+    }
+    rd_road_free(&r);
+    const char *csv = th_tmp("road.csv");
+    FILE *f = fopen(csv, "w");
+    fprintf(f, "distance_m,left_m,right_m\n0,0,0\n10,0.1,-0.1\n20,0.1,0\n");
+    fclose(f);
+    snprintf(d.csv_path, sizeof d.csv_path, "%s", csv);
+    d.nbump = 0;
+    CHECK(rd_road_init(&r, &d, err, sizeof err) == 0);
+    CHECK_NEAR(rd_height(&r, RD_LEFT, 5, &sl), 0.05, 1e-12);
+    CHECK_NEAR(sl, 0.01, 1e-12);
+    CHECK_NEAR(rd_height(&r, RD_RIGHT, 15, &sl), -0.05, 1e-12);
+    CHECK_NEAR(rd_height(&r, RD_LEFT, 50, &sl), 0.1, 1e-12);
+    rd_road_free(&r);
+    f = fopen(csv, "w");
+    fprintf(f, "0,0,0\n10,0.1,0.1\n5,0,0\n");
+    fclose(f);
+    CHECK(rd_road_init(&r, &d, err, sizeof err) != 0);
+    CHECK_MSG(strstr(err, "road.csv:3: distance 5 m is not greater") != NULL, "%s", err);
+}
+
+/* A measured profile in CSV that samples the analytic bump gives the same run (1 %). */
+void test_csv_road_matches_bump(void) {
+    const char *csv = th_tmp("bump_profile.csv");
+    FILE *f = fopen(csv, "w");
+    fprintf(f, "distance_m,left_m,right_m\n");
+    for (int i = 0; i <= 4000; i++) {
+        double s = 8.0 + i * 0.001, h = (s > 10 && s < 12) ? 0.1 * sin(M_PI * (s - 10) / 2) : 0.0;
+        fprintf(f, "%.4f,%.9f,%.9f\n", s, h, h);
+    }
+    fclose(f);
+    char cwd[900], cmd[2048], err[2048];
+    CHECK(getcwd(cwd, sizeof cwd) != NULL);
+    snprintf(cmd, sizeof cmd, "run scenarios/bump.ini -o %s --set bump.1.height_m=0 --set road.csv_file=%s/%s",
+             th_tmp("csv_bump"), cwd, csv);
+    CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+    snprintf(cmd, sizeof cmd, "run scenarios/bump.ini -o %s", th_tmp("ana_bump"));
+    CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+    const char *keys[] = { "az_max_mps2", "pitch_max_deg", "defl_max_m" };
+    for (int k = 0; k < 3; k++)
+        CHECK_REL(th_json_number(th_tmp("csv_bump/summary.json"), keys[k]), th_json_number(th_tmp("ana_bump/summary.json"), keys[k]), 0.01);
+}
+
+/* docs/FILES.md is what `ihsim keys` prints: the key reference cannot drift from the parser. */
+void test_docs_in_sync(void) {
+    char err[256];
+    CHECK(th_run("keys", err, sizeof err) == 0);
+    CHECK_MSG(th_file_hash(th_tmp("last_stderr.txt.out")) == th_file_hash("docs/FILES.md"), "run make docs");
+}
+
+/* Every shipped suspension is what `ihsim size` makes of its design input. */
+void test_size_all_shipped(void) {
+    static const char *const names[] = { "U1", "U2", "U3", "U4", "U1bar", "U2bar", "U3bar", "U4bar", "C1", "C2", "C3", "C4",
+                                         "C5", "C6", "C7", "C8", "C9", "C10", "C11", "C12", "C13", "C14", "C15", "C16",
+                                         "C17", "C18" };
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
+        char cmd[512], err[1024], out[64], ship[128];
+        snprintf(out, sizeof out, "sized_%s.ini", names[i]);
+        snprintf(cmd, sizeof cmd, "size models/designs/%s.ini -o %s", names[i], th_tmp(out));
+        CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+        snprintf(ship, sizeof ship, "models/suspensions/%s.ini", names[i]);
+        CHECK_MSG(th_file_hash(th_tmp(out)) == th_file_hash(ship), "%s differs from ihsim size output (run make models)", ship);
+    }
+}
+
+static double final(const char *dir, const char *col) {
+    char p[1200];
+    snprintf(p, sizeof p, "%s/trace.csv", dir);
+    th_csv c;
+    if (th_csv_read(p, &c) != 0) return NAN;
+    double v = th_csv_at(&c, c.nrow - 1, th_csv_col(&c, col));
+    th_csv_free(&c);
+    return v;
+}
+
+static double at_time(const char *dir, const char *col, double t) {
+    char p[1200];
+    snprintf(p, sizeof p, "%s/trace.csv", dir);
+    th_csv c;
+    if (th_csv_read(p, &c) != 0) return NAN;
+    int tc = th_csv_col(&c, "t_s"), k = th_csv_col(&c, col);
+    double v = NAN;
+    for (long r = 0; r < c.nrow; r++)
+        if (th_csv_at(&c, r, tc) >= t - 1e-9) { v = th_csv_at(&c, r, k); break; }
+    th_csv_free(&c);
+    return v;
+}
+
+/* Relaxation lengths delay the lateral response but leave the steady state alone; a CSV handwheel
+ * input equal to a table gives the same run; a pressure brake demand decelerates by gain x p. */
+void test_relaxation_and_inputs(void) {
+    char cmd[2048], err[2048];
+    const char *base = "run scenarios/step_steer.ini --set steer.amplitude_deg=10 --set scenario.duration_s=8";
+    snprintf(cmd, sizeof cmd, "%s -o %s", base, th_tmp("relax0"));
+    CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+    snprintf(cmd, sizeof cmd, "%s -o %s --set axle.front.relax_lat_m=1.5 --set axle.rear.relax_lat_m=1.5", base, th_tmp("relax1"));
+    CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+    CHECK_REL(final(th_tmp("relax1"), "yaw_rate_dps"), final(th_tmp("relax0"), "yaw_rate_dps"), 0.005);
+    CHECK(at_time(th_tmp("relax1"), "yaw_rate_dps", 1.1) < 0.8 * at_time(th_tmp("relax0"), "yaw_rate_dps", 1.1));
+    /* table and CSV steering */
+    const char *csv = th_tmp("steer.csv");
+    FILE *f = fopen(csv, "w");
+    fprintf(f, "t_s,handwheel_deg\n0,0\n1,0\n2,20\n6,20\n");
+    fclose(f);
+    char cwd[900];
+    CHECK(getcwd(cwd, sizeof cwd) != NULL);
+    snprintf(cmd, sizeof cmd, "run scenarios/step_steer.ini -o %s --set steer.input=table --set 'steer.table=0:0, 1:0, 2:20, 6:20'",
+             th_tmp("steer_table"));
+    CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+    snprintf(cmd, sizeof cmd, "run scenarios/step_steer.ini -o %s --set steer.input=csv --set steer.csv_file=%s/%s",
+             th_tmp("steer_csv"), cwd, csv);
+    CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+    /* the table's times are integrator stop times, the CSV's are not: equal to the tolerances */
+    CHECK_REL(final(th_tmp("steer_csv"), "yaw_rate_dps"), final(th_tmp("steer_table"), "yaw_rate_dps"), 1e-3);
+    CHECK_REL(at_time(th_tmp("steer_csv"), "delta_sw_deg", 1.5), 10.0, 1e-9);
+    CHECK_REL(th_json_number(th_tmp("steer_csv/summary.json"), "roll_max_deg"),
+              th_json_number(th_tmp("steer_table/summary.json"), "roll_max_deg"), 1e-3);
+    /* pressure braking: 4 bar with gains 0.025 and 0.04 N m/Pa per wheel, no wheel lock */
+    snprintf(cmd, sizeof cmd, "run scenarios/braking.ini -o %s --set brake.demand=pressure --set brake.pressure_Pa=4e5",
+             th_tmp("brake_p"));
+    CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+    double F = 2 * (0.025 + 0.04) * 4e5 / 0.538, M = 13000 + 2 * 500 + 2 * 800;
+    CHECK_REL(th_json_number(th_tmp("brake_p/summary.json"), "mean_decel_mps2"), F / M, 0.03);
+}
