@@ -167,7 +167,7 @@ void test_solver_failure_keeps_trace(void) {
     CHECK_MSG(strstr(err, "largest local error in ") != NULL, "%s", err);
     th_csv c;
     CHECK(th_csv_read(th_tmp("fail/trace.csv"), &c) == 0);
-    CHECK(c.nrow >= 900 && c.nrow < 4000); /* rows up to 0.9 s at 1 ms */
+    CHECK(c.nrow >= 450 && c.nrow < 2000); /* rows up to 0.9 s at 2 ms */
     th_csv_free(&c);
     CHECK_NEAR(th_json_number(th_tmp("fail/summary.json"), "fail_time_s"), 0.9, 1e-3);
     snprintf(cmd, sizeof cmd, "run scenarios/bump.ini -o %s --set solver.max_steps=300", th_tmp("fail2"));

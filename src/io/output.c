@@ -87,9 +87,24 @@ size_t io_fmt_num(double x, char *out) {
     if (isnan(x)) { memcpy(out, "nan", 3); return 3; }
     if (x < 0) { *p++ = '-'; x = -x; }
     if (isinf(x)) { memcpy(p, "inf", 3); return (size_t)(p - out) + 3; }
-    int e = (int)floor(log10(x));
+    int e;
+    if (x >= 1e-22 && x < 1e22) { /* the decade by a search of the exact powers, no log10 */
+        static const double p10[45] = { 1e-22, 1e-21, 1e-20, 1e-19, 1e-18, 1e-17, 1e-16, 1e-15, 1e-14, 1e-13, 1e-12,
+                                        1e-11, 1e-10, 1e-9, 1e-8, 1e-7, 1e-6, 1e-5, 1e-4, 1e-3, 1e-2, 1e-1, 1e0,
+                                        1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14,
+                                        1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22 };
+        int lo = 0, hi = 44;
+        while (hi - lo > 1) {
+            int mid = (lo + hi) / 2;
+            if (p10[mid] <= x) lo = mid;
+            else hi = mid;
+        }
+        e = lo - 22;
+    } else {
+        e = (int)floor(log10(x));
+    }
     double s = e >= 8 ? x / pow10i(e - 8) : x * pow10i(8 - e);
-    unsigned long long m = (unsigned long long)llround(s);
+    unsigned long long m = (unsigned long long)(s + 0.5);
     if (m >= 1000000000ULL) { m = (m + 5) / 10; e++; }
     if (m < 100000000ULL) { m *= 10; e--; }
     char d[9];
