@@ -9,7 +9,7 @@
 #include "ihsim/ihsim.h"
 #include "tyre/mf.h"
 
-#define TIR "../shared/data/tires/335_65R22_5_G275MSA_95psi.tir"
+#define TIR "tests/fixtures/335_65R22_5_G275MSA_95psi.tir"
 #define G 9.80665
 #define D2R (M_PI / 180.0)
 
@@ -31,9 +31,10 @@ void test_tir_measured_truck_tyre(void) {
     CHECK_REL(mux, 0.84003, 0.001);
     /* slip stiffness by hand: FNOMIN PKX1 = 29912 x 6.3425 */
     CHECK_REL(mf_slip_stiffness(&t, 29912), 29912 * 6.3425, 0.001);
-    /* Fy0 at alpha = 0.1 rad by hand (Eq. 4.E19-4.E30 with the file's values, dfz = 0, camber 0) */
+    /* Fy0 at alpha = 0.1 rad by hand (Eq. 4.E19-4.E30 with the file's values, dfz = 0, camber 0,
+     * alpha* = tan(alpha) by Eq. 4.E3) */
     double Cy = 0.54764, Dy = -1.1188 * 29912, SHy = 3.5499e-3, SVy = 29912 * 3.1041e-3;
-    double ay = 0.1 + SHy, Ey = 5.6372e-2 * (1 - (-2.8765e-1)), By = -Ky / (Cy * Dy);
+    double ay = tan(0.1) + SHy, Ey = 5.6372e-2 * (1 - (-2.8765e-1)), By = -Ky / (Cy * Dy);
     double by = By * ay, fy = Dy * sin(Cy * atan(by - Ey * (by - atan(by)))) + SVy;
     CHECK_REL(mf_fy0(&t, 29912, 0.1, 1.0), fy, 1e-6);
     /* lateral peak friction: C < 1, so |Fy| approaches |Dy| sin(C pi/2) and never exceeds it */

@@ -12,7 +12,7 @@
 void dgeev_(const char *jobvl, const char *jobvr, const int *n, double *a, const int *lda, double *wr, double *wi,
             double *vl, const int *ldvl, double *vr, const int *ldvr, double *work, const int *lwork, int *info);
 
-static const char *const dof_name[VH_NPOS] = { "bounce", "roll", "pitch", "hop_fl", "hop_fr", "hop_rl", "hop_rr" };
+static const char *const dof_name[VH_ZU] = { "bounce", "roll", "pitch" };
 
 static int cmp_mode(const void *a, const void *b) {
     double x = ((const md_mode *)a)->f_Hz, y = ((const md_mode *)b)->f_Hz;
@@ -39,17 +39,21 @@ static int jacobian(sim *S, const double *y0, double *J) {
     return rc;
 }
 
-/* Mechanical position with the largest (lever-scaled) eigenvector magnitude. */
-static const char *dominant(const sim *S, const double *vr, int n, int col) {
-    double best = -1;
+/* Mechanical position with the largest (lever-scaled) eigenvector magnitude; a wheel-hop mode is
+ * named by its axle and whether the two wheels move together (bounce) or against each other (roll). */
+static void dominant(const sim *S, const double *vr, int n, int col, char *out, size_t len) {
+    double best = -1, mag[VH_NPOS];
     int k = 0;
     for (int i = 0; i < VH_NPOS; i++) {
         double re = vr[(size_t)col * n + i], im = vr[(size_t)(col + 1) * n + i];
         double lever = i == VH_PHI ? S->vm.ts[0] : (i == VH_THETA ? 0.5 * (S->veh.lf_m + S->veh.lr_m) : 1.0);
-        double mag = hypot(re, im) * lever;
-        if (mag > best) { best = mag; k = i; }
+        mag[i] = hypot(re, im) * lever;
+        if (mag[i] > best) { best = mag[i]; k = i; }
     }
-    return dof_name[k];
+    if (k < VH_ZU) { snprintf(out, len, "%s", dof_name[k]); return; }
+    int axle = (k - VH_ZU) / 2, l = VH_ZU + 2 * axle, r = l + 1;
+    double dot = vr[(size_t)col * n + l] * vr[(size_t)col * n + r] + vr[(size_t)(col + 1) * n + l] * vr[(size_t)(col + 1) * n + r];
+    snprintf(out, len, "hop_%s_%s", axle ? "rear" : "front", dot >= 0 ? "bounce" : "roll");
 }
 
 int md_modes(sim *S, const double *y0, double fmax, md_mode *out, int max) {
@@ -68,7 +72,7 @@ int md_modes(sim *S, const double *y0, double fmax, md_mode *out, int max) {
         if (w / (2 * M_PI) > fmax) { i++; continue; }
         out[count].f_Hz = w / (2 * M_PI);
         out[count].zeta = -wr[i] / w;
-        snprintf(out[count].dof, sizeof out[count].dof, "%s", dominant(S, vr, n, i));
+        dominant(S, vr, n, i, out[count].dof, sizeof out[count].dof);
         count++;
         i++; /* skip the conjugate */
     }

@@ -9,7 +9,7 @@
 typedef struct md_mode {
     double f_Hz;      /* undamped natural frequency |lambda| / (2 pi) */
     double zeta;      /* damping ratio -Re(lambda) / |lambda| */
-    char dof[16];     /* dominant mechanical DOF: bounce, roll, pitch, hop_fl, ... */
+    char dof[24];     /* dominant mechanical DOF: bounce, roll, pitch, hop_front_bounce, hop_rear_roll, ... */
 } md_mode;
 
 /* Eigenvalues of the Jacobian of the full model (mechanics + fluid) at the trim state y0;

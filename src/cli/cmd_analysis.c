@@ -60,6 +60,7 @@ static int sink_close(sink *s) { return s->file ? io_commit(&s->f) : (fflush(std
 
 static int file_is_scenario(const char *path) {
     FILE *f = fopen(path, "r");
+    if (!f) return 0; /* the suspension loader reports the missing file */
     char line[512];
     int yes = 0;
     while (f && fgets(line, sizeof line, f))
@@ -156,7 +157,8 @@ static int build_report(const pm_model *m, report *r) {
     memset(r, 0, sizeof *r);
     for (int mode = 0; mode < 4; mode++)
         if (pm_stiffness_at(m, (pm_mode)mode, 0.0, &r->k[mode]) != 0) {
-            ih_set_error("analyze: the quasi-static network has no solution at design height (a group without gas?)");
+            ih_set_error("%s: the quasi-static network has no solution at design height: a static group without gas "
+                         "(hydraulic lock) or a gas volume that vanishes", m->susp.path);
             return -1;
         }
     const ih_design_def *d = &m->susp.design;
@@ -288,7 +290,7 @@ static void write_text(FILE *f, const pm_model *m, const report *r, const md_mod
                 ih_corner_name[c], t->type == IH_STRUT_A ? "A" : "B", t->A1_m2, t->A3_m2, t->V40_m3, t->p0_Pa, F0);
     }
     for (int i = 0; i < nmodes; i++)
-        fprintf(f, "  mode %-7s %7.3f Hz, damping ratio %.3f\n", modes[i].dof, modes[i].f_Hz, modes[i].zeta);
+        fprintf(f, "  mode %-17s %7.3f Hz, damping ratio %.3f\n", modes[i].dof, modes[i].f_Hz, modes[i].zeta);
 }
 
 static int scenario_modes(const ih_scenario_def *scn, const ih_vehicle_def *v, const ih_suspension_def *s, md_mode *md) {

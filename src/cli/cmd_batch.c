@@ -241,6 +241,8 @@ static void write_failure(const run_item *r, const char *status, const char *msg
 
 static void child(const batch *b, const run_item *r) {
     signal(SIGINT, SIG_DFL);
+    signal(SIGTERM, SIG_DFL);
+    io_remove_temps_on_signal();
     const char *sets[MAX_SETS + MAX_VARY + 1];
     char store[MAX_VARY + 1][1200];
     ih_run_def d = ih_run_default_def();
@@ -525,7 +527,11 @@ static int parse(batch *b, int argc, char **argv) {
         else if (!strcmp(a, "--scenarios") && more) { if (expand(argv[++i], b->scen, &b->nscen)) return -1; }
         else if (!strcmp(a, "--set") && more && b->nset < MAX_SETS) b->sets[b->nset++] = argv[++i];
         else if (!strcmp(a, "--vary") && more) { if (parse_vary(b, argv[++i])) return -1; }
-        else if (!strcmp(a, "-j") && more) b->jobs = atoi(argv[++i]);
+        else if (!strcmp(a, "-j") && more) {
+            char *end;
+            b->jobs = (int)strtol(argv[++i], &end, 10);
+            if (*end) b->jobs = 0;
+        }
         else if (!strcmp(a, "-o") && more) b->outdir = argv[++i];
         else if (!strcmp(a, "--baseline") && more) b->baseline = argv[++i];
         else if (!strcmp(a, "--resume")) b->resume = 1;
@@ -540,7 +546,16 @@ static int parse(batch *b, int argc, char **argv) {
         } else { fprintf(stderr, "ihsim: batch: unknown option '%s' (or its value is missing)\n", a); return -1; }
     }
     if (b->nscen == 0) { fprintf(stderr, "ihsim: batch needs --scenarios\n"); return -1; }
-    if (b->jobs < 1) b->jobs = 1;
+    if (b->jobs < 1 || b->jobs > 256) { fprintf(stderr, "ihsim: batch: -j takes 1..256 workers\n"); return -1; }
+    if (b->baseline) {
+        int found = 0;
+        for (int i = 0; i < b->nsusp; i++) {
+            char st[128];
+            stem(b->susp[i], st, sizeof st);
+            found |= !strcmp(st, b->baseline);
+        }
+        if (!found) { fprintf(stderr, "ihsim: batch: --baseline %s is none of the --suspensions\n", b->baseline); return -1; }
+    }
     return 0;
 }
 

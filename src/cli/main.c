@@ -7,6 +7,7 @@
 #include "cli/commands.h"
 #include "ihsim/ihsim.h"
 #include "io/model_files.h"
+#include "io/output.h"
 
 #define MAX_SETS 64
 
@@ -62,7 +63,10 @@ static int cmd_run(int argc, char **argv) {
             if (nset == MAX_SETS) { fprintf(stderr, "ihsim: at most %d --set options\n", MAX_SETS); return 2; }
             sets[nset++] = argv[++i];
         } else if (!strcmp(argv[i], "-v")) verbose = 1;
-        else if (argv[i][0] == '-') { fprintf(stderr, "ihsim: unknown option '%s'\n", argv[i]); return usage(stderr, 2); }
+        else if (!strcmp(argv[i], "-o") || !strcmp(argv[i], "--set") || !strcmp(argv[i], "--tag")) {
+            fprintf(stderr, "ihsim: option %s needs a value\n", argv[i]);
+            return 2;
+        } else if (argv[i][0] == '-') { fprintf(stderr, "ihsim: unknown option '%s'\n", argv[i]); return usage(stderr, 2); }
         else if (!scenario) scenario = argv[i];
         else { fprintf(stderr, "ihsim: more than one scenario given ('%s')\n", argv[i]); return 2; }
     }
@@ -83,6 +87,7 @@ static int cmd_run(int argc, char **argv) {
 
 int main(int argc, char **argv) {
     if (argc < 2) return usage(stderr, 2);
+    if (strcmp(argv[1], "batch") != 0) io_remove_temps_on_signal(); /* batch handles its own signals */
     if (!strcmp(argv[1], "run")) return cmd_run(argc - 2, argv + 2);
     if (!strcmp(argv[1], "analyze")) return cmd_analyze(argc - 2, argv + 2);
     if (!strcmp(argv[1], "props")) return cmd_props(argc - 2, argv + 2);

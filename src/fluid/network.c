@@ -130,6 +130,7 @@ static void add_oil_pipe(fl_network *net, const ih_pipe_def *p) {
     const ih_fluid_def *f = &net->fluid;
     double D = p->diameter_m, L = p->length_m;
     e->diameter_m = D;
+    e->line = p->line;
     e->area_m2 = M_PI * 0.25 * D * D;
     e->R_Pa_s_per_m3 = 128.0 * f->mu_Pa_s * L / (M_PI * pow(D, 4)); /* Hagen-Poiseuille */
     if (p->inertance) {
@@ -160,7 +161,7 @@ static void add_edges(fl_network *net, const ih_suspension_def *def) {
 }
 
 /* Static groups: nodes joined by any open edge share one pressure at rest (MODEL.md 7). */
-static int find_groups(fl_network *net, char *err, size_t errlen) {
+static int find_groups(fl_network *net, char *err, size_t errlen, int *line) {
     int parent[FL_MAX_NODES];
     for (int i = 0; i < net->nnode; i++) parent[i] = i;
     for (int k = 0; k < net->nedge; k++) {
@@ -168,7 +169,9 @@ static int find_groups(fl_network *net, char *err, size_t errlen) {
         double pa = net->node[e->a].p_design_Pa, pb = net->node[e->b].p_design_Pa;
         if (fabs(pa - pb) > 1e-9 * fabs(pa)) {
             snprintf(err, errlen, "%s joins %s (%g Pa) and %s (%g Pa): chambers that share a static pressure need "
-                     "the same design pressure", e->name, net->node[e->a].name, pa, net->node[e->b].name, pb);
+                     "the same design pressure (check p0_Pa / p3_Pa of the struts)", e->name, net->node[e->a].name, pa,
+                     net->node[e->b].name, pb);
+            *line = e->line;
             return -1;
         }
         int ra = uf_find(parent, e->a), rb = uf_find(parent, e->b);
@@ -197,7 +200,7 @@ int fl_network_build(const ih_suspension_def *def, fl_network *net, char *err, s
     for (int c = 0; c < IH_NCORNER; c++) add_strut_nodes(net, &def->strut[c], c);
     if (apply_gas_merges(net, def, err, errlen, line) != 0) return -1;
     add_edges(net, def);
-    return find_groups(net, err, errlen);
+    return find_groups(net, err, errlen, line);
 }
 
 double fl_node_volume(const fl_node *n, const double defl[IH_NCORNER]) {

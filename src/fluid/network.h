@@ -35,6 +35,7 @@ typedef struct fl_edge {
     double I_kg_per_m4;     /* FL_EDGE_PIPE with inertance: rho L / A; 0 otherwise */
     double area_m2, diameter_m;
     int q;                  /* index of the flow state, or -1 */
+    int line;               /* pipes: line of the definition in the suspension file */
     char name[48];
 } fl_edge;
 

@@ -152,6 +152,9 @@ static int set_key(ini_ctx *ctx, const char *section, const char *name, const ch
         }
         return ini_fail(ctx, ctx->line, "[%s] unknown key '%s' (valid keys:%s)", section, name, list);
     }
+    int prev = ini_line_of(ctx, section, name);
+    if (prev > 0 && ctx->line > 0)
+        return ini_fail(ctx, ctx->line, "[%s] %s is set twice (first at line %d)", section, name, prev);
     void *obj = s->bind ? s->bind(ctx, ctx->def, section) : ctx->def;
     if (!obj) return -1;
     if (store_value(ctx, section, k, obj, value) != 0) return -1;
@@ -187,6 +190,7 @@ static char *read_line(char *str, int num, void *stream) {
     while (*p == ' ' || *p == '\t') p++;
     if (*p == '[') {
         const char *end = strchr(p, ']');
+        if (!end) ini_fail(r->ctx, r->ctx->line, "section header without ']'");
         if (end && end - p - 1 < (int)sizeof r->ctx->section) {
             char name[64];
             memcpy(name, p + 1, (size_t)(end - p - 1));

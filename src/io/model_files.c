@@ -523,6 +523,13 @@ static int check_strut(ini_ctx *ctx, const ih_suspension_def *d, int c, const in
     if (s->type == IH_STRUT_A && !(s->p3_Pa > 0))
         return ini_fail(ctx, where(ctx, sec, "p3_Pa"),
                         "[%s] a type A strut needs p3_Pa, the static annulus gas pressure (valid: > 0 Pa)", sec);
+    /* the chambers must hold the stroke to the stops: oil volumes stay positive */
+    if (!(s->V10_m3 > s->A1_m2 * (s->bump_m + s->stop_ramp_m)))
+        return ini_fail(ctx, where(ctx, sec, "V10_m3"), "[%s] V10_m3 = %g m^3 must exceed A1_m2 x (bump_stop_m + stop_ramp_m) = %g m^3 "
+                        "(the bore would run out of oil before the bump stop)", sec, s->V10_m3, s->A1_m2 * (s->bump_m + s->stop_ramp_m));
+    if (s->type == IH_STRUT_B && !(s->V30_m3 > s->A3_m2 * (s->rebound_m + s->stop_ramp_m)))
+        return ini_fail(ctx, where(ctx, sec, "V30_m3"), "[%s] V30_m3 = %g m^3 must exceed A3_m2 x (rebound_stop_m + stop_ramp_m) = %g m^3 "
+                        "(the annulus would run out of oil before the rebound stop)", sec, s->V30_m3, s->A3_m2 * (s->rebound_m + s->stop_ramp_m));
     if (!(s->a12.bleed_m2 > 0))
         return ini_fail(ctx, where(ctx, sec, "a12_bleed_m2"), "[%s] a12_bleed_m2 must be > 0 m^2 (the bleed orifice)", sec);
     if (s->type == IH_STRUT_B && !port3_piped[c] && !(s->a13.bleed_m2 > 0))
@@ -680,6 +687,10 @@ static int check_scenario(ini_ctx *ctx, scen_stage *st) {
                         "[scenario] give exactly one of speed_mps (0..100 m/s) and speed_kmh (0..360 km/h)");
     d->speed_mps = has_mps ? st->speed_mps : st->speed_kmh / 3.6;
     if (check_steer(ctx, st) != 0) return -1;
+    if (d->duration_s / d->output_step_s > 1e7)
+        return ini_fail(ctx, where(ctx, "output", "step_s"),
+                        "[output] step_s = %g gives %.3g trace rows over duration_s = %g s (valid: at most 1e7 rows)",
+                        d->output_step_s, d->duration_s / d->output_step_s, d->duration_s);
     if (d->output_step_s > d->duration_s)
         return ini_fail(ctx, where(ctx, "output", "step_s"), "[output] step_s = %g is longer than duration_s = %g s",
                         d->output_step_s, d->duration_s);

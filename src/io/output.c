@@ -2,6 +2,7 @@
 #include "io/output.h"
 
 #include <errno.h>
+#include <signal.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -28,6 +29,30 @@ int io_mkdirs(const char *dir) {
     return 0;
 }
 
+/* Temporary names of the open outputs, for the signal handler (plain arrays: async-signal-safe). */
+#define IO_MAX_OPEN 8
+static char open_tmp[IO_MAX_OPEN][1100];
+static volatile sig_atomic_t open_used[IO_MAX_OPEN];
+
+static void track(const char *tmp, int on) {
+    for (int i = 0; i < IO_MAX_OPEN; i++) {
+        if (on && !open_used[i]) { snprintf(open_tmp[i], sizeof open_tmp[i], "%s", tmp); open_used[i] = 1; return; }
+        if (!on && open_used[i] && !strcmp(open_tmp[i], tmp)) { open_used[i] = 0; return; }
+    }
+}
+
+static void on_signal(int sig) {
+    for (int i = 0; i < IO_MAX_OPEN; i++)
+        if (open_used[i]) unlink(open_tmp[i]);
+    signal(sig, SIG_DFL);
+    raise(sig);
+}
+
+void io_remove_temps_on_signal(void) {
+    signal(SIGINT, on_signal);
+    signal(SIGTERM, on_signal);
+}
+
 int io_open(io_file *o, const char *dir, const char *name) {
     snprintf(o->path, sizeof o->path, "%s/%s", dir, name);
     snprintf(o->tmp, sizeof o->tmp, "%s/.%s.tmp.%ld", dir, name, (long)getpid());
@@ -36,10 +61,12 @@ int io_open(io_file *o, const char *dir, const char *name) {
         ih_set_error("%s: cannot write: %s", o->tmp, strerror(errno));
         return -1;
     }
+    track(o->tmp, 1);
     return 0;
 }
 
 int io_commit(io_file *o) {
+    track(o->tmp, 0);
     int bad = ferror(o->f);
     if (fclose(o->f) != 0) bad = 1;
     o->f = NULL;
@@ -57,6 +84,7 @@ int io_commit(io_file *o) {
 }
 
 void io_abort(io_file *o) {
+    track(o->tmp, 0);
     if (o->f) fclose(o->f);
     o->f = NULL;
     remove(o->tmp);

@@ -27,6 +27,10 @@ size_t io_fmt_num(double x, char *out);
 typedef struct io_row { char buf[16384]; size_t len; } io_row;
 void io_row_num(io_row *r, double x);
 
+/* Install SIGINT/SIGTERM handlers that remove the temporary files of outputs still open, then die
+ * of the signal as before: an interrupted run leaves no half-written file behind. */
+void io_remove_temps_on_signal(void);
+
 /* Write a JSON string literal (quoted, escaped). */
 void io_json_string(FILE *f, const char *s);
 

@@ -12,6 +12,20 @@
 
 #include "io/model_files.h"
 
+/* "t, a" as two finite numbers: 0; not numbers at all: -1; numbers with junk or non-finite: 1. */
+static int parse_pair(const char *s, double *t, double *a) {
+    char *end;
+    *t = strtod(s, &end);
+    if (end == s) return -1;
+    while (*end == ' ' || *end == '\t') end++;
+    if (*end++ != ',') return 1;
+    const char *q = end;
+    *a = strtod(q, &end);
+    if (end == q) return 1;
+    while (*end == ' ' || *end == '\t' || *end == '\r' || *end == '\n') end++;
+    return (*end == '\0' && isfinite(*t) && isfinite(*a)) ? 0 : 1;
+}
+
 static int read_csv(dr_driver *d, const char *path) {
     FILE *f = fopen(path, "r");
     if (!f) { ih_set_error("%s: cannot open steering CSV: %s", path, strerror(errno)); return -1; }
@@ -21,10 +35,11 @@ static int read_csv(dr_driver *d, const char *path) {
     while (fgets(buf, sizeof buf, f)) {
         line++;
         double t, a;
-        if (sscanf(buf, "%lf , %lf", &t, &a) != 2) {
-            if (line == 1) continue;
+        int got = parse_pair(buf, &t, &a);
+        if (got != 0) {
+            if (line == 1 && got < 0) continue; /* a header */
             if (buf[strspn(buf, " \t\r\n")] == '\0' || buf[0] == '#') continue;
-            ih_set_error("%s:%d: expected t_s,handwheel_deg", path, line);
+            ih_set_error("%s:%d: expected t_s,handwheel_deg as two finite numbers", path, line);
             fclose(f);
             return -1;
         }

@@ -44,7 +44,7 @@ double mf_fy0(const mf_tyre *t, double Fz, double alpha, double mu) {
     if (Fz <= 0) return 0.0;
     double fz0 = t->FNOMIN * t->LFZO, dfz = dfz_of(t, Fz);
     double SHy = (t->PHY1 + t->PHY2 * dfz) * t->LHY;
-    double ay = alpha + SHy;
+    double ay = tan(alpha) + SHy; /* MF 5.2 takes alpha* = tan(alpha) (Eq. 4.E3) */
     double Cy = t->PCY1 * t->LCY;
     double muy = (t->PDY1 + t->PDY2 * dfz) * t->LMUY * mu;
     double Dy = muy * Fz;
@@ -60,16 +60,16 @@ double mf_fy0(const mf_tyre *t, double Fz, double alpha, double mu) {
 static void weighted(const mf_tyre *t, double Fz, double kappa, double alpha, double mu, double *Fx, double *Fy) {
     double dfz = dfz_of(t, Fz);
     double Bxa = t->RBX1 * cos(atan(t->RBX2 * kappa)) * t->LXAL, Cxa = t->RCX1, Exa = t->REX1 + t->REX2 * dfz;
-    double SHxa = t->RHX1, as = alpha + SHxa;
+    double SHxa = t->RHX1, as = tan(alpha) + SHxa;
     double Gxa = cos(Cxa * atan(Bxa * as - Exa * (Bxa * as - atan(Bxa * as)))) /
                  cos(Cxa * atan(Bxa * SHxa - Exa * (Bxa * SHxa - atan(Bxa * SHxa))));
     *Fx = Gxa * mf_fx0(t, Fz, kappa, mu);
-    double Byk = t->RBY1 * cos(atan(t->RBY2 * (alpha - t->RBY3))) * t->LYKA, Cyk = t->RCY1;
+    double Byk = t->RBY1 * cos(atan(t->RBY2 * (tan(alpha) - t->RBY3))) * t->LYKA, Cyk = t->RCY1;
     double Eyk = t->REY1 + t->REY2 * dfz, SHyk = t->RHY1 + t->RHY2 * dfz, ks = kappa + SHyk;
     double Gyk = cos(Cyk * atan(Byk * ks - Eyk * (Byk * ks - atan(Byk * ks)))) /
                  cos(Cyk * atan(Byk * SHyk - Eyk * (Byk * SHyk - atan(Byk * SHyk))));
     double muy = (t->PDY1 + t->PDY2 * dfz) * t->LMUY * mu;
-    double DVyk = muy * Fz * (t->RVY1 + t->RVY2 * dfz) * cos(atan(t->RVY4 * alpha));
+    double DVyk = muy * Fz * (t->RVY1 + t->RVY2 * dfz) * cos(atan(t->RVY4 * tan(alpha)));
     double SVyk = DVyk * sin(t->RVY5 * atan(t->RVY6 * kappa)) * t->LVYKA;
     *Fy = Gyk * mf_fy0(t, Fz, alpha, mu) + SVyk;
 }
