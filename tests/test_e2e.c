@@ -122,16 +122,20 @@ void test_road_delay_and_track(void) {
     CHECK(col_absmax(&c, "road_fr_m", 0) == 0.0);
     CHECK(col_absmax(&c, "roll_deg", 0) > 0.1);
     th_csv_free(&c);
-    double roll_both = th_json_number(th_tmp("bump_rtol_1/summary.json"), "roll_max_deg");
-    CHECK(roll_both < 1e-6);
+    snprintf(cmd, sizeof cmd, "run scenarios/bump.ini -o %s", th_tmp("bump_both"));
+    CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+    CHECK(th_json_number(th_tmp("bump_both/summary.json"), "roll_max_deg") < 1e-6); /* both tracks: no roll */
 }
 
 /* Lift-off events are found by root finding and agree with the tyre loads in the trace. */
 void test_events_and_lift(void) {
-    const char *sum = th_tmp("bump_rtol_1/summary.json");
+    char cmd[512], err[2048];
+    snprintf(cmd, sizeof cmd, "run scenarios/bump.ini -o %s", th_tmp("bump_events"));
+    CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+    const char *sum = th_tmp("bump_events/summary.json");
     double lift = th_json_number(sum, "wheel_lift"), n = th_json_number(sum, "events_total");
     th_csv c;
-    CHECK(th_csv_read(th_tmp("bump_rtol_1/trace.csv"), &c) == 0);
+    CHECK(th_csv_read(th_tmp("bump_events/trace.csv"), &c) == 0);
     double fzmin = 1e30;
     const char *cols[] = { "fz_fl_N", "fz_fr_N", "fz_rl_N", "fz_rr_N" };
     for (int k = 0; k < 4; k++) {
@@ -190,8 +194,12 @@ void test_bad_inputs(void) {
         { "A3 >= A1", "suspension", "A3_m2 = ", "A3_m2 = 0.01 ; ", "A3_m2 = 0.01 must be less than A1_m2" },
         { "zero pipe diameter", "suspension", "diameter_m = ", "diameter_m = 0 ; ", "diameter_m = 0 is out of range" },
         { "oil to gas pipe", "suspension", "to = rr.3", "to = rr.4", "a pipe joins oil to oil or gas to gas" },
-        { "missing file", "scenario", "../models/vehicles/truck_2axle.ini", "nothere.ini", "cannot open" },
+        { "missing file", "scenario", "bad_vehicle.ini", "nothere.ini", "cannot open" },
         { "bad enum", "suspension", "type = B", "type = Q", "is not valid (valid: one of: B A)" },
+        { "duplicate key", "vehicle", "mass_kg = 13000", "mass_kg = 13000\nmass_kg = 14000", "mass_kg is set twice (first at line" },
+        { "unterminated section", "vehicle", "[axle.rear]", "[axle.rear", "section header without ']'" },
+        { "too small bore", "suspension", "V10_m3 = ", "V10_m3 = 1e-6 ; ", "V10_m3 = 1e-06 m^3 must exceed A1_m2 x (bump_stop_m" },
+        { "trace too long", "scenario", "step_s = 0.002", "step_s = 1e-9", "valid: at most 1e7 rows" },
     };
     char dst_v[1100], dst_s[1100], dst_c[1100], cmd[4096], err[4096];
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
@@ -213,7 +221,7 @@ void test_bad_inputs(void) {
         char tmp[1100];
         snprintf(tmp, sizeof tmp, "%s", th_tmp("bad_scenario2.ini"));
         CHECK(th_copy_edit(dst_c, tmp, "../models/suspensions/C1.ini", "bad_suspension.ini") == 0);
-        if (!strcmp(b->file, "scenario")) CHECK(th_copy_edit(tmp, dst_c, "bad_vehicle.ini", b->to) == 0);
+        if (!strcmp(b->file, "scenario")) CHECK(th_copy_edit(tmp, dst_c, b->from, b->to) == 0);
         else CHECK(th_copy_edit(tmp, dst_c, NULL, NULL) == 0);
         snprintf(cmd, sizeof cmd, "run %s -o %s", dst_c, th_tmp("bad_out"));
         int rc = th_run(cmd, err, sizeof err);

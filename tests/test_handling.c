@@ -66,12 +66,28 @@ void test_mf_combined_slip(void) {
         CHECK(fabs(fx) < fabs(mf_fx0(t, Fz, 0.08, 1.0)));
         CHECK(fabs(fy) < fabs(mf_fy0(t, Fz, 0.06, 1.0)));
     }
-    /* friction ellipse: (Fx/Fx0(s))^2 + (Fy/Fy0(s))^2 = 1 on the resultant slip s */
-    double fx, fy, k = 0.05, a = 0.04, s = sqrt(k * k + tan(a) * tan(a));
-    mf_forces(&m, 25000, k, a, 1.0, &fx, &fy);
-    double ex = fx / mf_fx0(&m, 25000, s, 1.0), ey = fy / mf_fy0(&m, 25000, atan(s), 1.0);
-    CHECK_NEAR(ex * ex + ey * ey, 1.0, 1e-9);
-    mf_forces(&m, 0.0, k, a, 1.0, &fx, &fy);
+    /* friction ellipse (the measured tyre): over combined slips the force never leaves the ellipse
+     * of the peak friction factors from the file, mu_x = PDX1 + PDX2 dfz, mu_y = |PDY1 + PDY2 dfz| */
+    double fx, fy, Fz = 25000, dfz = (Fz - 29912) / 29912.0;
+    double mx = (0.84003 - 0.065962 * dfz) * Fz, my = fabs(-1.1188 + 0.072812 * dfz) * Fz;
+    double worst = 0;
+    for (double k = -0.5; k <= 0.5; k += 0.02)
+        for (double a = -0.3; a <= 0.3; a += 0.02) {
+            mf_forces(&m, Fz, k, a, 1.0, &fx, &fy);
+            double fy0 = fy - Fz * 3.1041e-3 * fabs(tan(a)) / fmax(1e-12, sqrt(k * k + tan(a) * tan(a))); /* less SVy */
+            worst = fmax(worst, (fx / mx) * (fx / mx) + (fy0 / my) * (fy0 / my));
+        }
+    CHECK(worst <= 1.0 + 1e-3);
+    /* weighting function of the ihsim drive tyre by hand (Eq. 4.E54-4.E57): Fx = Gxa Fx0 with
+     * Gxa = cos(RCX1 atan(Bxa tan(alpha))) and Bxa = RBX1 cos(atan(RBX2 kappa)), RBX1 = 12, RBX2 = 10 */
+    mf_tyre d;
+    CHECK(mf_read_tir("models/tyres/ihsim_drive_315_80R22_5.tir", &d, err, sizeof err) == 0);
+    double kap = 0.05, al = 0.05, Bxa = 12.0 * cos(atan(10.0 * kap)), Gxa = cos(1.0 * atan(Bxa * tan(al)));
+    mf_forces(&d, 30000, kap, al, 1.0, &fx, &fy);
+    CHECK_REL(fx, Gxa * mf_fx0(&d, 30000, kap, 1.0), 1e-9);
+    double Byk = 10.0 * cos(atan(8.0 * tan(al))), Gyk = cos(1.0 * atan(Byk * kap));
+    CHECK_REL(fy, Gyk * mf_fy0(&d, 30000, al, 1.0), 1e-9);
+    mf_forces(&m, 0.0, 0.05, 0.04, 1.0, &fx, &fy);
     CHECK(fx == 0 && fy == 0); /* a lifted wheel carries nothing */
 }
 
@@ -219,6 +235,9 @@ void test_steady_roll_and_load_transfer(void) {
         body_solve(&b);
         roll[i] = last(&c, "roll_deg");
         pred[i] = b.x[1] / D2R;
+        /* a left turn (ay > 0): the body rolls right side down (ISO: positive), load moves right */
+        CHECK(roll[i] > 0 && last(&c, "ltr") > 0 && last(&c, "fz_fr_N") > last(&c, "fz_fl_N"));
+        CHECK(last(&c, "defl_fr_m") > last(&c, "defl_fl_m"));
         CHECK_REL(roll[i], pred[i], 0.05);
         /* load transfer per axle: (Fz_r - Fz_l) t / 2 = strut moment + roll-centre couple + wheel inertia */
         double ys[4] = { 0.9, -0.9, 0.9, -0.9 }, xs[4] = { 3.265, 3.265, -1.735, -1.735 }, defl[4], F[4];
@@ -260,6 +279,7 @@ void test_braking_pitch_and_transfer(void) {
         pred[i] = b.x[2] / D2R;
         CHECK_REL(pitch[i], pred[i], 0.05);
         CHECK(pitch[i] > 0); /* nose down */
+        CHECK(last(&c, "defl_fl_m") > 0 && last(&c, "defl_rl_m") < 0); /* front struts compress, rear extend */
         /* whole-vehicle longitudinal load transfer: dFz_front = -(m_s h + sum m_u R) ax / L */
         double dfront = last(&c, "fz_fl_N") + last(&c, "fz_fr_N") - th_csv_at(&c, 0, th_csv_col(&c, "fz_fl_N")) -
                         th_csv_at(&c, 0, th_csv_col(&c, "fz_fr_N"));
