@@ -3,6 +3,7 @@
  * keeping the row permutation; solve applies it and the two triangular solves; a zero pivot is
  * reported as a recoverable failure (CVODE then retries with a smaller step). Column-major storage
  * as SUNDIALS' dense matrix has it, inner loops contiguous so the compiler vectorises them. */
+#pragma GCC optimize("O3") /* vectorise the inner loops of the factorisation and the solves */
 #include "solver/lu.h"
 
 #include <math.h>
