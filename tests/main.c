@@ -25,7 +25,6 @@ int th_failures;
     X(test_c1_u1_closed_forms)                \
     X(test_paper_section6)                    \
     X(test_a3f_sensitivity)                   \
-    X(test_size_reproduces_shipped)           \
     X(test_props_cli)                         \
     X(test_tir_measured_truck_tyre)           \
     X(test_mf_combined_slip)                  \

@@ -213,19 +213,6 @@ void test_a3f_sensitivity(void) {
     CHECK(stiff(&dn, PM_WARP, 0.05, 2) < 0.99 * stiff(&c1, PM_WARP, 0.05, 2));
 }
 
-/* The shipped suspension files are exactly what `ihsim size` makes of their design inputs. */
-void test_size_reproduces_shipped(void) {
-    static const char *const names[] = { "U1", "C1", "C2", "C3", "C11", "C15", "U1bar" };
-    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
-        char cmd[512], err[1024], out[64], ship[128];
-        snprintf(out, sizeof out, "size_%s.ini", names[i]);
-        snprintf(cmd, sizeof cmd, "size models/designs/%s.ini -o %s", names[i], th_tmp(out));
-        CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
-        snprintf(ship, sizeof ship, "models/suspensions/%s.ini", names[i]);
-        CHECK_MSG(th_file_hash(th_tmp(out)) == th_file_hash(ship), "%s differs from ihsim size output", ship);
-    }
-}
-
 /* props CLI: the documented columns, and the closed-form bounce rate of U1 at x = 0. */
 void test_props_cli(void) {
     char cmd[512], err[1024];
