@@ -9,7 +9,7 @@ ls /usr/lib/*/liblapack.so >/dev/null 2>&1 || [ -e /usr/lib/liblapack.so ] || ne
 command -v cc >/dev/null 2>&1 || need+=(gcc)
 command -v make >/dev/null 2>&1 || need+=(make)
 if [ "${IHSIM_WITH_GNUPLOT:-0}" = 1 ]; then
-  command -v gnuplot >/dev/null 2>&1 || need+=(gnuplot-nox)
+  command -v gnuplot >/dev/null 2>&1 || need+=(gnuplot-nox fonts-dejavu-core)
 fi
 [ ${#need[@]} -eq 0 ] && exit 0
 echo "deps: installing ${need[*]} (Debian packages)" >&2
