@@ -53,7 +53,16 @@ typedef struct batch {
 } batch;
 
 static volatile sig_atomic_t interrupted = 0;
-static void on_sigint(int sig) { (void)sig; interrupted = 1; }
+static pid_t *volatile g_pids; /* the workers, for the signal handler */
+static volatile int g_npids;
+
+/* Stop: no new runs, and every running worker is told to end (kill is async-signal-safe). */
+static void on_sigint(int sig) {
+    (void)sig;
+    interrupted = 1;
+    for (int i = 0; i < g_npids; i++)
+        if (g_pids && g_pids[i] > 0) kill(g_pids[i], SIGTERM);
+}
 
 /* ---------------------------------------------------------------- the plan */
 
@@ -239,10 +248,11 @@ static void write_failure(const run_item *r, const char *status, const char *msg
     io_commit(&o);
 }
 
-static void child(const batch *b, const run_item *r) {
+static void child(const batch *b, const run_item *r, const sigset_t *old) {
     signal(SIGINT, SIG_DFL);
     signal(SIGTERM, SIG_DFL);
     io_remove_temps_on_signal();
+    sigprocmask(SIG_SETMASK, old, NULL); /* signals were blocked across the fork */
     const char *sets[MAX_SETS + MAX_VARY + 1];
     char store[MAX_VARY + 1][1200];
     ih_run_def d = ih_run_default_def();
@@ -300,6 +310,12 @@ static void reap(const batch *b, pid_t pid, int status, pid_t *pids, int *runnin
 static int execute(batch *b) {
     pid_t *pids = calloc((size_t)b->nruns, sizeof *pids);
     if (!pids) return -1;
+    g_pids = pids;
+    g_npids = b->nruns;
+    sigset_t block, old;
+    sigemptyset(&block);
+    sigaddset(&block, SIGINT);
+    sigaddset(&block, SIGTERM);
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_sigint;
@@ -313,25 +329,23 @@ static int execute(batch *b) {
             run_item *r = &b->runs[next];
             if (b->resume && up_to_date(b, r)) { next++; done++; progress(done, b->nruns, t0); continue; }
             if (io_mkdirs(r->dir) != 0) { fprintf(stderr, "ihsim: %s\n", ih_last_error()); next++; continue; }
+            sigprocmask(SIG_BLOCK, &block, &old); /* a signal now waits until the pid is recorded */
             pid_t pid = fork();
-            if (pid == 0) child(b, r);
+            if (pid == 0) child(b, r, &old);
+            if (pid > 0) { pids[next++] = pid; running++; }
+            sigprocmask(SIG_SETMASK, &old, NULL);
             if (pid < 0) { fprintf(stderr, "ihsim: batch: fork failed: %s\n", strerror(errno)); break; }
-            pids[next++] = pid;
-            running++;
         }
         if (running == 0) break;
         int status;
         pid_t pid = waitpid(-1, &status, 0);
-        if (pid < 0 && errno == EINTR) {
-            if (interrupted)
-                for (int i = 0; i < b->nruns; i++)
-                    if (pids[i] > 0) kill(pids[i], SIGTERM);
-            continue;
-        }
+        if (pid < 0 && errno == EINTR) continue; /* the handler has told the workers to stop */
         if (pid < 0) break;
         reap(b, pid, status, pids, &running);
         progress(++done, b->nruns, t0);
     }
+    g_npids = 0;
+    g_pids = NULL;
     free(pids);
     return interrupted ? -1 : 0;
 }
@@ -491,9 +505,13 @@ static int summarise(const batch *b) {
         free(t.rows);
         return -1;
     }
-    for (int r = 0; r < b->nruns; r++)
+    int missing = 0;
+    for (int r = 0; r < b->nruns; r++) {
+        if (!strcmp(t.rows[r].status, "missing")) { missing++; continue; }
         if (strcmp(t.rows[r].status, "ok") != 0)
             fprintf(stderr, "  %s: %s %s\n", b->runs[r].dir, t.rows[r].status, t.rows[r].message);
+    }
+    if (missing) fprintf(stderr, "  %d runs have no results yet (missing)\n", missing);
     free(t.rows);
     return bad;
 }

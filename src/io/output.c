@@ -66,20 +66,22 @@ int io_open(io_file *o, const char *dir, const char *name) {
 }
 
 int io_commit(io_file *o) {
-    track(o->tmp, 0);
     int bad = ferror(o->f);
     if (fclose(o->f) != 0) bad = 1;
     o->f = NULL;
     if (bad) {
         ih_set_error("%s: write failed", o->tmp);
         remove(o->tmp);
+        track(o->tmp, 0);
         return -1;
     }
     if (rename(o->tmp, o->path) != 0) {
         ih_set_error("%s: cannot rename to %s: %s", o->tmp, o->path, strerror(errno));
         remove(o->tmp);
+        track(o->tmp, 0);
         return -1;
     }
+    track(o->tmp, 0); /* only now: a signal before the rename still removes the temporary file */
     return 0;
 }
 
