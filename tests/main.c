@@ -43,7 +43,8 @@ int th_failures;
     X(test_csv_road_matches_bump)             \
     X(test_docs_in_sync)                      \
     X(test_size_all_shipped)                  \
-    X(test_relaxation_and_inputs)
+    X(test_relaxation_and_inputs)             \
+    X(test_iso2631_wk)
 
 #define DECLARE(name) void name(void);
 TESTS(DECLARE)

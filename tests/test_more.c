@@ -6,6 +6,7 @@
 
 #include "harness.h"
 #include "ihsim/ihsim.h"
+#include "analysis/iso2631.h"
 #include "road/road.h"
 
 /* Bump shapes: closed-form heights at their key points; continuity at the edges; the CSV profile
@@ -156,4 +157,29 @@ void test_relaxation_and_inputs(void) {
     CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
     double F = 2 * (0.025 + 0.04) * 4e5 / 0.538, M = 13000 + 2 * 500 + 2 * 800;
     CHECK_REL(th_json_number(th_tmp("brake_p/summary.json"), "mean_decel_mps2"), F / M, 0.03);
+}
+
+/* ISO 2631-1 Wk: the weighting against the standard's Table 3 values, and the digital filter's
+ * steady sine gain at a 2 ms sample interval (the bump trace's) against it. */
+void test_iso2631_wk(void) {
+    static const double f[] = { 0.5, 1, 2, 4, 8, 16, 31.5, 63 };
+    static const double table[] = { 0.418, 0.482, 0.531, 0.967, 1.036, 0.768, 0.405, 0.186 }; /* ISO 2631-1 Table 3 */
+    for (int i = 0; i < 8; i++) {
+        CHECK_REL(wk_gain(f[i]), table[i], 0.005);
+        if (f[i] > 20) continue;
+        wk_filter w;
+        double dt = 0.002, peak = 0;
+        wk_init(&w, dt);
+        int n = (int)(30.0 / (f[i] * dt)) + 10000;
+        for (int k = 0; k < n; k++) {
+            double y = wk_step(&w, sin(2 * M_PI * f[i] * k * dt));
+            if (k > n / 2 && fabs(y) > peak) peak = fabs(y);
+        }
+        CHECK_REL(peak, table[i], 0.01);
+    }
+    char cmd[512], err[1024];
+    snprintf(cmd, sizeof cmd, "run scenarios/bump.ini -o %s", th_tmp("wk_bump"));
+    CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+    double wk = th_json_number(th_tmp("wk_bump/summary.json"), "az_wk_rms_mps2"), rms = th_json_number(th_tmp("wk_bump/summary.json"), "az_rms_mps2");
+    CHECK(wk > 0.3 * rms && wk < rms); /* the weighting takes energy away below 4 Hz and above 10 Hz */
 }

@@ -9,7 +9,7 @@ done
 metric() { awk -v k="\"$2\":" '$1 == k { v = $2; sub(/,$/, "", v); print v; exit }' "$out/bump_$1/summary.json"; }
 printf '\nscenarios/bump.ini (0.1 m half-sine bump, both tracks, 40 km/h), traces in %s/\n' "$out"
 printf '%-18s %14s %14s\n' metric U1 C1
-for k in az_rms_mps2 az_max_mps2 pitch_max_deg defl_max_m defl_min_m fz_min_N wheel_lift steps realtime_factor; do
+for k in az_wk_rms_mps2 az_rms_mps2 az_max_mps2 pitch_max_deg defl_max_m defl_min_m fz_min_N wheel_lift steps realtime_factor; do
   printf '%-18s %14s %14s\n' "$k" "$(metric U1 $k)" "$(metric C1 $k)"
 done
 if command -v gnuplot >/dev/null 2>&1; then

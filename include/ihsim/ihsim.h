@@ -237,6 +237,7 @@ ih_status ih_scenario_load(const char *path, const char *const *overrides, int n
 
 /* Result of a run: the headline metrics (also written to summary.json). */
 typedef struct ih_summary {
+    double az_wk_rms_mps2; /* ISO 2631-1 Wk-weighted RMS of az (NaN when the output step exceeds 5 ms) */
     double az_rms_mps2, az_max_mps2, roll_max_deg, pitch_max_deg, defl_max_m, defl_min_m;
     double fz_min_N;
     int wheel_lift;

@@ -437,7 +437,7 @@ static int write_csv(const batch *b, const table *t) {
 
 /* The headline metrics of the Markdown tables; +1 higher is better, -1 lower is better, 0 neither. */
 static const struct { const char *key; int better; } md_metrics[] = {
-    { "az_rms_mps2", -1 }, { "az_max_mps2", -1 }, { "roll_max_deg", -1 }, { "pitch_max_deg", -1 },
+    { "az_wk_rms_mps2", -1 }, { "az_rms_mps2", -1 }, { "az_max_mps2", -1 }, { "roll_max_deg", -1 }, { "pitch_max_deg", -1 },
     { "defl_max_m", -1 }, { "fz_min_N", +1 }, { "ltr_max", -1 }, { "ay_max_mps2", 0 }, { "yaw_rate_max_dps", 0 },
     { "lift_time_s", -1 }, { "stopping_distance_m", -1 }, { "mean_decel_mps2", +1 }, { "realtime_factor", +1 },
 };

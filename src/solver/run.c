@@ -14,6 +14,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include <time.h>
 
+#include "analysis/iso2631.h"
 #include "io/model_files.h"
 #include "io/output.h"
 #include "solver/lu.h"
@@ -47,6 +48,8 @@ typedef struct run_ctx {
     int lift_now;
     double fishhook_amplitude_deg;
     double output_s;            /* wall time spent interpolating and writing trace rows */
+    wk_filter wk;               /* ISO 2631-1 Wk weighting of az on the output grid */
+    double wk2_sum;
 } run_ctx;
 
 static const char *const phase_name[4] = { "load", "trim", "integrate", "write" };
@@ -277,6 +280,8 @@ static void write_row(run_ctx *R, double t, const double *y) {
     R->prev_t = t;
     ih_summary *m = &R->sum;
     R->az2_sum += az * az;
+    double aw = wk_step(&R->wk, az);
+    R->wk2_sum += aw * aw;
     R->nrows++;
     if (fabs(az) > m->az_max_mps2) m->az_max_mps2 = fabs(az);
     if (fabs(roll) > m->roll_max_deg) m->roll_max_deg = fabs(roll);
@@ -410,6 +415,8 @@ static void collect_stats(run_ctx *R) {
     if (CVodeGetNumErrTestFails(R->cv, &v) >= 0) m->err_test_fails = v;
     if (CVodeGetNumNonlinSolvConvFails(R->cv, &v) >= 0) m->nonlin_fails = v;
     m->az_rms_mps2 = R->nrows ? sqrt(R->az2_sum / (double)R->nrows) : 0.0;
+    /* the weighting needs at least 200 samples per second to reach 80 Hz */
+    m->az_wk_rms_mps2 = R->nrows && R->S.scn.output_step_s <= 0.005 ? sqrt(R->wk2_sum / (double)R->nrows) : NAN;
     m->nevents = R->S.nevents_total;
 }
 
@@ -479,6 +486,8 @@ static int write_summary(run_ctx *R, const char *outdir, const char *status) {
     fprintf(f, ",\n");
     write_tags(f);
     fprintf(f, "  \"dof_fluid\": %d,\n  \"nodes\": %d,\n  \"states\": %d,\n", S->net.ngroup, S->net.nnode, S->L.n);
+    if (isnan(m->az_wk_rms_mps2)) fprintf(f, "  \"az_wk_rms_mps2\": null,\n");
+    else fprintf(f, "  \"az_wk_rms_mps2\": %.9g,\n", m->az_wk_rms_mps2);
     fprintf(f, "  \"az_rms_mps2\": %.9g,\n  \"az_max_mps2\": %.9g,\n  \"roll_max_deg\": %.9g,\n  \"pitch_max_deg\": %.9g,\n",
             m->az_rms_mps2, m->az_max_mps2, m->roll_max_deg, m->pitch_max_deg);
     fprintf(f, "  \"defl_max_m\": %.9g,\n  \"defl_min_m\": %.9g,\n  \"fz_min_N\": %.9g,\n  \"wheel_lift\": %s,\n",
@@ -615,6 +624,7 @@ static ih_status run_loaded(const run_defs *D, const char *outdir, ih_summary *o
     if (st == IH_OK && (io_mkdirs(outdir) != 0 || io_open(&R->trace, outdir, "trace.csv") != 0)) st = IH_ERR_IO;
     if (st == IH_OK) {
         write_header(R);
+        wk_init(&R->wk, R->S.scn.output_step_s);
         find_breaks(R);
         double t2 = now_s();
         int integ = setup_cvode(R) != 0 ? -1 : integrate(R);
