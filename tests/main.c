@@ -44,7 +44,8 @@ int th_failures;
     X(test_docs_in_sync)                      \
     X(test_size_all_shipped)                  \
     X(test_relaxation_and_inputs)             \
-    X(test_iso2631_wk)
+    X(test_iso2631_wk)                        \
+    X(test_iso8608_random_road)
 
 #define DECLARE(name) void name(void);
 TESTS(DECLARE)

@@ -183,3 +183,42 @@ void test_iso2631_wk(void) {
     double wk = th_json_number(th_tmp("wk_bump/summary.json"), "az_wk_rms_mps2"), rms = th_json_number(th_tmp("wk_bump/summary.json"), "az_rms_mps2");
     CHECK(wk > 0.3 * rms && wk < rms); /* the weighting takes energy away below 4 Hz and above 10 Hz */
 }
+
+/* ISO 8608 random road: the profile's variance equals the integral of the class's displacement PSD
+ * Gd(n0) (n/n0)^-2 over 0.011..2.83 cycles/m, Gd(n0) = 256e-6 m^3 for class C (ISO 8608 Table 1);
+ * one class up is 4x the variance; the same seed gives the same road. */
+void test_iso8608_random_road(void) {
+    ih_road_def d;
+    memset(&d, 0, sizeof d);
+    d.csv_scale = 1.0;
+    d.random_length_m = 5000;
+    d.random_seed = 7;
+    double var[2];
+    for (int i = 0; i < 2; i++) {
+        d.random_class = 3 + i; /* C, D */
+        rd_road r;
+        char err[256];
+        CHECK(rd_road_init(&r, &d, err, sizeof err) == 0);
+        double sum = 0, sum2 = 0, sl;
+        long n = 0;
+        for (double s = 0; s < 4990; s += 0.05, n++) {
+            double z = rd_height(&r, RD_LEFT, s, &sl);
+            sum += z;
+            sum2 += z * z;
+        }
+        var[i] = sum2 / n - (sum / n) * (sum / n);
+        rd_road_free(&r);
+    }
+    double theory = 256e-6 * 0.1 * 0.1 * (1 / 0.011 - 1 / 2.83);
+    CHECK_REL(var[0], theory, 0.05);
+    CHECK_REL(var[1], 4 * var[0], 1e-6);
+    /* the scenario runs and gives a plausible weighted ride value, the same for the same seed */
+    char cmd[512], err[1024];
+    snprintf(cmd, sizeof cmd, "run scenarios/random_road.ini -o %s --set scenario.duration_s=5", th_tmp("rr1"));
+    CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+    snprintf(cmd, sizeof cmd, "run scenarios/random_road.ini -o %s --set scenario.duration_s=5", th_tmp("rr2"));
+    CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+    CHECK(th_file_hash(th_tmp("rr1/trace.csv")) == th_file_hash(th_tmp("rr2/trace.csv")));
+    double wk = th_json_number(th_tmp("rr1/summary.json"), "az_wk_rms_mps2");
+    CHECK(wk > 0.05 && wk < 5.0);
+}

@@ -155,6 +155,10 @@ typedef struct ih_road_def {
     int nbump;
     char csv_path[IH_PATH_MAX]; /* "" or a CSV profile: distance_m,left_m,right_m */
     double csv_scale;            /* multiplies the CSV heights */
+    int random_class;            /* ISO 8608 class 1..8 (A..H) of a generated random profile, 0: none */
+    double random_length_m;      /* length of the generated profile (from road distance -10 m) */
+    long random_seed;            /* seed of the phases: the same seed, the same road */
+    int random_same_tracks;      /* 1: both tracks identical; 0: independent phases */
 } ih_road_def;
 
 typedef struct ih_solver_def {

@@ -88,6 +88,8 @@ ih_scenario_def ih_scenario_default_def(void) {
     s.duration_s = 5.0;
     s.output_step_s = 1.0e-3;
     s.road.csv_scale = 1.0;
+    s.road.random_length_m = 1000.0;
+    s.road.random_seed = 1;
     /* defaults that agree with a 100x tighter run within 1 % on the peak metrics (make test) */
     s.solver.rtol = 1.0e-4;
     s.solver.atol_pos_m = 1.0e-6;
@@ -341,6 +343,8 @@ static void *bind_bump(ini_ctx *ctx, void *def, const char *name) {
 }
 
 static const char *const model_kinds[] = { "ride", "handling", NULL };
+static const char *const iso8608_classes[] = { "none", "A", "B", "C", "D", "E", "F", "G", "H", NULL };
+static const char *const track_modes[] = { "independent", "same", NULL };
 static const char *const bump_shapes[] = { "half_sine", "haversine", "ramp_step", "trapezoid", NULL };
 static const char *const bump_tracks[] = { "left", "right", "both", NULL };
 static const ini_key scen_keys[] = {
@@ -392,6 +396,12 @@ static const ini_key road_keys[] = {
     NUMK("friction", scen_stage, def.friction, 0, 2, POS, "-", "road friction scale on the tyres' peak friction (default 1)"),
     STR("csv_file", scen_stage, csv, "measured profile: CSV distance_m,left_m,right_m, relative to this file"),
     NUMK("csv_scale", scen_stage, def.road.csv_scale, -100, 100, 0, "-", "factor on the CSV heights (default 1)"),
+    { "random_class", INI_ENUM, offsetof(scen_stage, def.road.random_class), 0, 0, 0, "-",
+      "ISO 8608 roughness class of a generated random profile (none: no random road)", iso8608_classes, 0 },
+    NUMK("random_length_m", scen_stage, def.road.random_length_m, 10, 1e5, 0, "m", "length of the random profile (default 1000)"),
+    { "random_seed", INI_LONG, offsetof(scen_stage, def.road.random_seed), 0, 4e9, 0, "-", "seed of the random phases (default 1)", NULL, 0 },
+    { "random_tracks", INI_ENUM, offsetof(scen_stage, def.road.random_same_tracks), 0, 0, 0, "-",
+      "independent or same profile on the two tracks (default independent)", track_modes, 0 },
     END };
 static const ini_key bump_keys[] = {
     { "shape", INI_ENUM, offsetof(ih_bump_def, shape), 0, 0, REQ, "-", "bump shape", bump_shapes, 0 },
@@ -676,6 +686,8 @@ static int check_scenario(ini_ctx *ctx, scen_stage *st) {
     if (check_ref(ctx, "scenario", "vehicle", st->vehicle, d->vehicle_path, sizeof d->vehicle_path)) return -1;
     if (check_ref(ctx, "scenario", "suspension", st->suspension, d->suspension_path, sizeof d->suspension_path)) return -1;
     if (st->csv[0] && check_ref(ctx, "road", "csv_file", st->csv, d->road.csv_path, sizeof d->road.csv_path)) return -1;
+    if (st->csv[0] && d->road.random_class > 0)
+        return ini_fail(ctx, where(ctx, "road", "random_class"), "[road] give csv_file or random_class, not both");
     int lm = ini_line_of(ctx, "scenario", "speed_mps"), lk = ini_line_of(ctx, "scenario", "speed_kmh");
     int has_mps = lm != 0, has_kmh = lk != 0;
     if (has_mps && has_kmh && (lm < 0) != (lk < 0)) { /* a --set of one unit replaces the file's other one */

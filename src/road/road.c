@@ -131,16 +131,61 @@ static int read_csv(rd_road *r, const char *path, char *err, size_t errlen) {
     return rc;
 }
 
+/* ISO 8608 displacement PSD at the reference n0 = 0.1 cycles/m (geometric mean of the class), m^3. */
+static double iso8608_gd0(int cls) { return 16e-6 * pow(4.0, cls - 1); }
+
+static unsigned long long xorshift(unsigned long long *st) {
+    *st ^= *st << 13;
+    *st ^= *st >> 7;
+    *st ^= *st << 17;
+    return *st;
+}
+
+/* A random profile of ISO 8608 class cls as a sum of cosines (Cebon, Handbook of Vehicle-Road
+ * Interaction, ch. 2): components at log-spaced spatial frequencies n_k over 0.011..2.83 cycles/m
+ * with amplitude sqrt(2 Gd(n_k) dn_k), Gd(n) = Gd(n0) (n/n0)^-2, random phases; sampled every
+ * 0.05 m and then read like a measured CSV profile. */
+static int random_profile(rd_road *r, const ih_road_def *def, char *err, size_t errlen) {
+    enum { NK = 300 };
+    const double n_lo = 0.011, n_hi = 2.83, n0 = 0.1, ds = 0.05; /* 7 samples on the shortest wave */
+    double nk[NK], ak[NK], ph[2][NK], gd0 = iso8608_gd0(def->random_class);
+    double step = log(n_hi / n_lo) / NK;
+    unsigned long long st = 0x9E3779B97F4A7C15ULL ^ (unsigned long long)(def->random_seed + 1);
+    for (int k = 0; k < NK; k++) {
+        nk[k] = n_lo * exp((k + 0.5) * step);
+        double dn = nk[k] * step; /* d(ln n) = dn / n */
+        ak[k] = sqrt(2.0 * gd0 * pow(nk[k] / n0, -2.0) * dn);
+        for (int t = 0; t < 2; t++) ph[t][k] = 2.0 * M_PI * (double)(xorshift(&st) >> 11) / 9007199254740992.0;
+    }
+    if (def->random_same_tracks)
+        for (int k = 0; k < NK; k++) ph[1][k] = ph[0][k];
+    size_t n = (size_t)(def->random_length_m / ds) + 1, cap = n;
+    r->s = malloc(cap * sizeof *r->s);
+    r->z[0] = malloc(cap * sizeof *r->z[0]);
+    r->z[1] = malloc(cap * sizeof *r->z[1]);
+    if (!r->s || !r->z[0] || !r->z[1]) { snprintf(err, errlen, "random road: out of memory"); return -1; }
+    for (size_t i = 0; i < n; i++) {
+        double s = -10.0 + (double)i * ds, z[2] = { 0, 0 };
+        for (int t = 0; t < 2; t++)
+            for (int k = 0; k < NK; k++) z[t] += ak[k] * cos(2.0 * M_PI * nk[k] * s + ph[t][k]);
+        r->s[i] = s;
+        r->z[0][i] = z[0];
+        r->z[1][i] = z[1];
+    }
+    r->n = n;
+    return 0;
+}
+
 int rd_road_init(rd_road *r, const ih_road_def *def, char *err, size_t errlen) {
     memset(r, 0, sizeof *r);
     memcpy(r->bump, def->bump, sizeof r->bump);
     r->nbump = def->nbump;
     r->scale = def->csv_scale;
-    if (def->csv_path[0] && read_csv(r, def->csv_path, err, errlen) != 0) {
-        rd_road_free(r);
-        return -1;
-    }
-    return 0;
+    int rc = 0;
+    if (def->csv_path[0]) rc = read_csv(r, def->csv_path, err, errlen);
+    else if (def->random_class > 0) rc = random_profile(r, def, err, errlen);
+    if (rc != 0) rd_road_free(r);
+    return rc;
 }
 
 void rd_road_free(rd_road *r) {

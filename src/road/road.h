@@ -1,4 +1,5 @@
-/* Road profile per wheel track: analytic bumps plus an optional measured CSV profile. */
+/* Road profile per wheel track: analytic bumps plus an optional measured CSV profile or a generated
+ * ISO 8608 random profile. */
 #ifndef IH_ROAD_ROAD_H
 #define IH_ROAD_ROAD_H
 
