@@ -11,7 +11,7 @@
 #include <stdlib.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
-typedef struct lu_content { sunindextype n; sunindextype *piv; double *work; int last; } lu_content;
+typedef struct lu_content { sunindextype n; sunindextype *piv; int last; } lu_content;
 
 static SUNLinearSolver_Type lu_type(SUNLinearSolver S) { (void)S; return SUNLINEARSOLVER_DIRECT; }
 static SUNLinearSolver_ID lu_id(SUNLinearSolver S) { (void)S; return SUNLINEARSOLVER_CUSTOM; }
@@ -74,7 +74,7 @@ static int lu_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, doub
 static int lu_free(SUNLinearSolver S) {
     if (!S) return SUNLS_SUCCESS;
     lu_content *c = S->content;
-    if (c) { free(c->piv); free(c->work); free(c); }
+    if (c) { free(c->piv); free(c); }
     S->content = NULL;
     SUNLinSolFreeEmpty(S);
     return SUNLS_SUCCESS;

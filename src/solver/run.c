@@ -45,7 +45,6 @@ typedef struct run_ctx {
     char end_reason[64];
     double prev_t, prev_ay, prev_dsw, prev_u, prev_x, prev_X, prev_Y, path_m;
     double brake_x0, brake_v0, x_at_08, x_at_01;
-    int lift_now;
     double fishhook_amplitude_deg;
     double output_s;            /* wall time spent interpolating and writing trace rows */
     wk_filter wk;               /* ISO 2631-1 Wk weighting of az on the output grid */
@@ -69,7 +68,6 @@ static int check_flag(int flag, const char *call) {
 
 static int rhs_fn(sunrealtype t, N_Vector y, N_Vector ydot, void *user) {
     sim *S = user;
-    S->rhs_calls++;
     return sim_eval(S, t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot), NULL);
 }
 
@@ -215,7 +213,7 @@ static void handling_row(run_ctx *R, double t, const double *y, const sim_sample
     int side_up = (s->corner[IH_FL].tyre_defl <= -hmin && s->corner[IH_RL].tyre_defl <= -hmin) ||
                   (s->corner[IH_FR].tyre_defl <= -hmin && s->corner[IH_RR].tyre_defl <= -hmin);
     if (side_off) { m->two_wheel_lift = 1; if (R->nrows > 0) m->lift_time_s += t - R->prev_t; }
-    if (side_up) R->lift_now = m->two_wheel_lift_height = 1;
+    if (side_up) m->two_wheel_lift_height = 1;
     /* SIS: the handwheel angle where |ay| first reaches 0.3 g, interpolated between rows */
     double g3 = 0.3 * IH_G_MPS2;
     if (isnan(m->delta_sw_0p3g_deg) && fabs(s->ay) >= g3 && R->nrows > 0) {
@@ -567,7 +565,7 @@ static void write_handling_summary(FILE *f, const run_ctx *R) {
     fprintf(f, "  \"ltr_max\": %.9g,\n  \"ay_max_mps2\": %.9g,\n  \"yaw_rate_max_dps\": %.9g,\n", m->ltr_max,
             m->ay_max_mps2, m->yaw_rate_max_dps);
     fprintf(f, "  \"two_wheel_lift\": %s,\n  \"two_wheel_lift_height\": %s,\n  \"lift_time_s\": %.9g,\n",
-            m->two_wheel_lift ? "true" : "false", R->lift_now ? "true" : "false", m->lift_time_s);
+            m->two_wheel_lift ? "true" : "false", m->two_wheel_lift_height ? "true" : "false", m->lift_time_s);
     json_opt(f, "stopping_distance_m", m->stopping_distance_m);
     json_opt(f, "mean_decel_mps2", m->mean_decel_mps2);
     json_opt(f, "delta_sw_0p3g_deg", m->delta_sw_0p3g_deg);

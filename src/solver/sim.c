@@ -77,20 +77,22 @@ void sim_free(sim *S) {
     dr_free(&S->dr);
 }
 
-/* Road height and its time rate under wheel c: the wheel is at s0 + u t (ride, constant speed)
- * or s0 + X (handling). */
-static double road_at(const sim *S, int c, double t, const double *y, double *rate) {
-    double slope, s, ds;
-    if (S->handling) {
-        double psi = y[S->L.pos + VH_PSI], u = y[S->L.vel + VH_X], v = y[S->L.vel + VH_Y];
-        s = S->vm.s0[c] + y[S->L.pos + VH_X];
-        ds = u * cos(psi) - v * sin(psi);
-    } else {
-        s = S->vm.s0[c] + S->speed_mps * t;
-        ds = S->speed_mps;
+/* Distance travelled (m) and its rate (m/s): u t at constant speed (ride) or X (handling). The
+ * wheels are at s0 + this distance on the road. Computed once per evaluation. */
+static double travel(const sim *S, double t, const double *y, double *ds) {
+    if (!S->handling) {
+        *ds = S->speed_mps;
+        return S->speed_mps * t;
     }
-    double z = rd_height(&S->road, c % 2 == 0 ? RD_LEFT : RD_RIGHT, s, &slope);
-    *rate = slope * ds;
+    double psi = y[S->L.pos + VH_PSI], u = y[S->L.vel + VH_X], v = y[S->L.vel + VH_Y];
+    *ds = u * cos(psi) - v * sin(psi);
+    return y[S->L.pos + VH_X];
+}
+
+/* Road height and its time rate under wheel c for the travelled distance x and its rate dx. */
+static double road_at(const sim *S, int c, double x, double dx, double *rate) {
+    double slope, z = rd_height(&S->road, c % 2 == 0 ? RD_LEFT : RD_RIGHT, S->vm.s0[c] + x, &slope);
+    *rate = slope * dx;
     return z;
 }
 
@@ -133,11 +135,10 @@ static void handling_terms(sim *S, double t, const double *y, double *ydot, sim_
     double ax = Fx / h->M + h->xc * r * r;
     smp->ax = ax;
     smp->ay = ay;
-    double hra = (h->h_rc[0] * h->ms_axle[0] + h->h_rc[1] * h->ms_axle[1]) / h->ms; /* roll axis at the CG */
     /* lateral forces reach the body at the roll centres, longitudinal ones at the pitch centre; the
      * struts carry the rest; gravity acts on the displaced CG (Gillespie, ch. 8 and 9) */
     ext->Mx = (h->ms_axle[0] * (h->h_cg - h->h_rc[0]) + h->ms_axle[1] * (h->h_cg - h->h_rc[1])) * ay +
-              h->ms * IH_G_MPS2 * (h->h_cg - hra) * (pos[VH_PHI] - S->phi0);
+              h->ms * IH_G_MPS2 * (h->h_cg - h->h_ra) * (pos[VH_PHI] - S->phi0);
     ext->My = -h->ms * ax * (h->h_cg - h->h_pc) + h->ms * IH_G_MPS2 * (h->h_cg - h->h_pc) * (pos[VH_THETA] - S->theta0);
     double dfx = -(h->ms * ax * h->h_pc + 2 * (h->mu_axle[0] * h->R0[0] + h->mu_axle[1] * h->R0[2]) * ax) / h->L;
     for (int a = 0; a < 2; a++) {
@@ -181,8 +182,9 @@ int sim_eval(sim *S, double t, const double *y, double *ydot, sim_sample *out) {
     sim_sample *smp = out ? out : &local;
     for (int c = 0; c < IH_NCORNER; c++) vh_corner_kinematics(vm, pos, vel, c, &defl[c], &ddefl[c]);
     vh_bar_forces(vm, defl, fbar);
+    double dx, x = travel(S, t, y, &dx);
     for (int c = 0; c < IH_NCORNER; c++) {
-        double rate, zr = road_at(S, c, t, y, &rate);
+        double rate, zr = road_at(S, c, x, dx, &rate);
         vh_corner *k = &smp->corner[c];
         k->defl = defl[c];
         k->ddefl = ddefl[c];
@@ -213,20 +215,22 @@ void sim_start_rolling(sim *S, double *y, double u) {
     S->phi0 = y[L->pos + VH_PHI];
     S->theta0 = y[L->pos + VH_THETA];
     y[L->vel + VH_X] = u;
+    double dx, x = travel(S, 0.0, y, &dx);
     for (int c = 0; c < IH_NCORNER; c++) {
-        double rate, d = road_at(S, c, 0.0, y, &rate) - y[L->pos + VH_ZU + c];
+        double rate, d = road_at(S, c, x, dx, &rate) - y[L->pos + VH_ZU + c];
         y[L->w + c] = u / hd_rolling_radius(&S->hd, c, d); /* free rolling: zero slip */
     }
 }
 
 void sim_roots(sim *S, double t, const double *y, double *g) {
     const double *pos = y + S->L.pos, *vel = y + S->L.vel;
+    double dx, x = travel(S, t, y, &dx);
     for (int c = 0; c < IH_NCORNER; c++) {
         double defl, ddefl, rate;
         vh_corner_kinematics(&S->vm, pos, vel, c, &defl, &ddefl);
         g[3 * c + EV_BUMP_STOP] = defl - S->vm.bump[c];
         g[3 * c + EV_REBOUND_STOP] = -defl - S->vm.rebound[c];
-        g[3 * c + EV_TYRE] = road_at(S, c, t, y, &rate) - pos[VH_ZU + c];
+        g[3 * c + EV_TYRE] = road_at(S, c, x, dx, &rate) - pos[VH_ZU + c];
     }
     if (S->handling) { /* positive until the roll rate, in the first steer's direction, falls to the threshold */
         double sign = S->scn.steer.right_first ? -1.0 : 1.0;

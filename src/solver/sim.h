@@ -47,7 +47,6 @@ typedef struct sim {
     fl_diag diag;               /* accumulated over RHS calls */
     sim_event events[SIM_MAX_EVENTS];
     int nevents, nevents_total;
-    long rhs_calls;
     /* handling */
     int handling, trimming, nroot;
     hd_model hd;

@@ -48,6 +48,7 @@ int hd_model_init(hd_model *h, const ih_vehicle_def *v) {
     }
     h->xc /= h->M;
     h->h_cg = v->cg_height_m;
+    h->h_ra = (h->h_rc[0] * h->ms_axle[0] + h->h_rc[1] * h->ms_axle[1]) / h->ms;
     h->h_pc = v->pitch_centre_m;
     h->steer_ratio = v->steering_ratio;
     h->drive_axle = v->drive_axle;

@@ -19,6 +19,7 @@ typedef struct hd_model {
     double Iw[IH_NCORNER], R0[IH_NCORNER];
     double relax_long[2], relax_lat[2];
     double h_cg, h_rc[2], h_pc, track[2], L;
+    double h_ra;                /* roll-axis height at the CG (the roll centres weighted by axle load) */
     double steer_ratio;
     int drive_axle;
 } hd_model;
