@@ -25,7 +25,7 @@ double fl_valve_area(const ih_valve_def *v, double dp) {
  * regularised as dp / (dp^2 + dp_lam^2)^(1/4): equal to sqrt(|dp|) sign(dp) for |dp| >> dp_lam,
  * linear (laminar-like) for |dp| << dp_lam, and C-infinity, so the Jacobian stays finite. */
 double fl_orifice_flow(double area, double dp, double Cd, double rho, double dp_lam) {
-    return Cd * area * sqrt(2.0 / rho) * dp / pow(dp * dp + dp_lam * dp_lam, 0.25);
+    return Cd * area * sqrt(2.0 / rho) * dp / sqrt(sqrt(dp * dp + dp_lam * dp_lam)); /* (.)^(1/4) */
 }
 
 double fl_valve_flow(const ih_valve_def *v, double dp, double Cd, double rho, double dp_lam) {

@@ -3,6 +3,8 @@
 
 #include <errno.h>
 #include <signal.h>
+#include <stdint.h>
+#include <stdlib.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -102,62 +104,75 @@ void io_json_string(FILE *f, const char *s) {
     fputc('"', f);
 }
 
-/* 10^k for |k| <= 22 exactly, beyond by pow (only reached for extreme values). */
-static double pow10i(int k) {
-    static const double t[23] = { 1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11,
-                                  1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22 };
-    if (k >= 0 && k <= 22) return t[k];
-    if (k < 0 && k >= -22) return 1.0 / t[-k];
-    return pow(10.0, k);
+/* 10^k for -44 <= k <= 44 (decimal literals, correctly rounded; exact for 0 <= k <= 22). */
+static const double p10[89] = { 1e-44, 1e-43, 1e-42, 1e-41, 1e-40, 1e-39, 1e-38, 1e-37, 1e-36, 1e-35, 1e-34, 1e-33, 1e-32, 1e-31, 1e-30, 1e-29, 1e-28, 1e-27, 1e-26, 1e-25, 1e-24, 1e-23, 1e-22, 1e-21, 1e-20, 1e-19, 1e-18, 1e-17, 1e-16, 1e-15, 1e-14, 1e-13, 1e-12, 1e-11, 1e-10, 1e-9, 1e-8, 1e-7, 1e-6, 1e-5, 1e-4, 1e-3, 1e-2, 1e-1, 1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22, 1e23, 1e24, 1e25, 1e26, 1e27, 1e28, 1e29, 1e30, 1e31, 1e32, 1e33, 1e34, 1e35, 1e36, 1e37, 1e38, 1e39, 1e40, 1e41, 1e42, 1e43, 1e44 };
+static double pow10i(int k) { return k >= -44 && k <= 44 ? p10[k + 44] : pow(10.0, k); }
+
+/* "00" "01" ... "99" */
+static const char dig2[201] = "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+                              "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+                              "8081828384858687888990919293949596979899";
+
+/* The nine significant digits of m (1e8 <= m < 1e9) into d[0..8]. */
+static void digits9(uint32_t m, char *d) {
+    uint32_t hi = m / 100000000u, r = m % 100000000u;
+    d[0] = (char)('0' + hi);
+    uint32_t a = r / 10000u, b = r % 10000u;
+    memcpy(d + 1, dig2 + 2 * (a / 100u), 2);
+    memcpy(d + 3, dig2 + 2 * (a % 100u), 2);
+    memcpy(d + 5, dig2 + 2 * (b / 100u), 2);
+    memcpy(d + 7, dig2 + 2 * (b % 100u), 2);
 }
 
+/* Nine significant digits, shortest form without trailing zeros, as printf's %.9g chooses between
+ * fixed and exponent notation (ties rounded half up). The decade comes from the binary exponent
+ * (floor(e2 log10 2) is the decade or one below it), so no log10 and no search. */
 size_t io_fmt_num(double x, char *out) {
     char *p = out;
     if (x == 0.0) { *p++ = '0'; return 1; }
     if (isnan(x)) { memcpy(out, "nan", 3); return 3; }
     if (x < 0) { *p++ = '-'; x = -x; }
     if (isinf(x)) { memcpy(p, "inf", 3); return (size_t)(p - out) + 3; }
-    int e;
-    if (x >= 1e-22 && x < 1e22) { /* the decade by a search of the exact powers, no log10 */
-        static const double p10[45] = { 1e-22, 1e-21, 1e-20, 1e-19, 1e-18, 1e-17, 1e-16, 1e-15, 1e-14, 1e-13, 1e-12,
-                                        1e-11, 1e-10, 1e-9, 1e-8, 1e-7, 1e-6, 1e-5, 1e-4, 1e-3, 1e-2, 1e-1, 1e0,
-                                        1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14,
-                                        1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22 };
-        int lo = 0, hi = 44;
-        while (hi - lo > 1) {
-            int mid = (lo + hi) / 2;
-            if (p10[mid] <= x) lo = mid;
-            else hi = mid;
-        }
-        e = lo - 22;
-    } else {
-        e = (int)floor(log10(x));
-    }
+    if (x < 1e-280 || x > 1e280) return (size_t)(p - out) + (size_t)snprintf(p, 32, "%.9g", x); /* 10^(8-e) would overflow */
+    uint64_t bits;
+    memcpy(&bits, &x, sizeof bits);
+    int e2 = (int)(bits >> 52) - 1023;     /* 2^e2 <= x < 2^(e2+1): x is normal here */
+    int e = (e2 * 78913) >> 18;            /* floor(e2 log10 2), exact for |e2| < 2^11 */
+    if (x >= pow10i(e + 1)) e++;
+    if (x >= pow10i(e + 1)) e++;
     double s = e >= 8 ? x / pow10i(e - 8) : x * pow10i(8 - e);
-    unsigned long long m = (unsigned long long)(s + 0.5);
-    if (m >= 1000000000ULL) { m = (m + 5) / 10; e++; }
-    if (m < 100000000ULL) { m *= 10; e--; }
+    int64_t m = (int64_t)(s + 0.5);
+    if (m >= 1000000000u) { m = (m + 5) / 10; e++; }
+    if (m < 100000000u) { m *= 10; e--; }
     char d[9];
-    for (int i = 8; i >= 0; i--) { d[i] = (char)('0' + m % 10); m /= 10; }
+    digits9((uint32_t)m, d);
+    /* below, whole 9-digit blocks are copied (fixed-size copies compile inline) and p advanced by
+     * the digits that count: the caller's buffer has 40 bytes of room per number */
     int nd = 9;
-    while (nd > 1 && d[nd - 1] == '0') nd--;
+    while (d[nd - 1] == '0') nd--; /* d[0] is not '0' */
     if (e < -4 || e >= 9) { /* d.ddde+XX like %g */
         *p++ = d[0];
-        if (nd > 1) { *p++ = '.'; memcpy(p, d + 1, (size_t)nd - 1); p += nd - 1; }
+        if (nd > 1) { *p++ = '.'; memcpy(p, d + 1, 8); p += nd - 1; }
         *p++ = 'e';
         *p++ = e < 0 ? '-' : '+';
         int ae = e < 0 ? -e : e;
         if (ae >= 100) *p++ = (char)('0' + ae / 100);
-        *p++ = (char)('0' + ae / 10 % 10);
-        *p++ = (char)('0' + ae % 10);
+        memcpy(p, dig2 + 2 * (ae % 100), 2);
+        p += 2;
     } else if (e >= 0) {
-        for (int i = 0; i <= e; i++) *p++ = i < nd ? d[i] : '0';
-        if (nd > e + 1) { *p++ = '.'; memcpy(p, d + e + 1, (size_t)(nd - e - 1)); p += nd - e - 1; }
-    } else {
-        *p++ = '0';
-        *p++ = '.';
-        for (int i = 0; i < -e - 1; i++) *p++ = '0';
-        memcpy(p, d, (size_t)nd);
+        memcpy(p, d, 9);
+        if (nd > e + 1) { /* the integer digits, '.', the rest */
+            p[e + 1] = '.';
+            memcpy(p + e + 2, d + e + 1, 8);
+            p += nd + 1;
+        } else { /* an integer: trailing zeros up to the decimal point */
+            memcpy(p + nd, "000000000", 9);
+            p += e + 1;
+        }
+    } else { /* "0." then -e-1 zeros (-e <= 4) */
+        memcpy(p, "0.000", 5);
+        p += 1 - e;
+        memcpy(p, d, 9);
         p += nd;
     }
     return (size_t)(p - out);

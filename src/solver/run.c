@@ -17,6 +17,7 @@
 #include "analysis/iso2631.h"
 #include "io/model_files.h"
 #include "io/output.h"
+#include "solver/fastops.h"
 #include "solver/lu.h"
 #include "solver/sim.h"
 
@@ -129,6 +130,8 @@ static int setup_cvode(run_ctx *R) {
     R->ydot = N_VNew_Serial(n, R->sun);
     R->atol = N_VNew_Serial(n, R->sun);
     if (!R->y || !R->yout || !R->ydot || !R->atol) { ih_set_error("out of memory"); return -1; }
+    N_Vector vs[4] = { R->y, R->yout, R->ydot, R->atol };
+    for (int i = 0; i < 4; i++) ih_nvec_fast(vs[i]); /* before CVodeInit, which clones y */
     memcpy(N_VGetArrayPointer(R->y), R->y0, (size_t)n * sizeof(double));
     set_tolerances(R);
     R->cv = CVodeCreate(CV_BDF, R->sun);
@@ -139,6 +142,7 @@ static int setup_cvode(run_ctx *R) {
     R->A = SUNDenseMatrix(n, n, R->sun);
     R->LS = ih_lu_solver(n, R->sun);
     if (!R->A || !R->LS) { ih_set_error("out of memory"); return -1; }
+    ih_dense_fast(R->A);
     if (check_flag(CVodeSetLinearSolver(R->cv, R->LS, R->A), "CVodeSetLinearSolver")) return -1;
     if (check_flag(CVodeSetMaxStep(R->cv, S->scn.solver.max_step_s), "CVodeSetMaxStep")) return -1;
     if (check_flag(CVodeSetMaxNumSteps(R->cv, S->scn.solver.max_steps), "CVodeSetMaxNumSteps")) return -1;
