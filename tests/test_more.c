@@ -222,3 +222,74 @@ void test_iso8608_random_road(void) {
     double wk = th_json_number(th_tmp("rr1/summary.json"), "az_wk_rms_mps2");
     CHECK(wk > 0.05 && wk < 5.0);
 }
+
+/* A splined profile (road.interpolation = spline) through samples of a sine 7 samples long: passes
+ * through every sample, keeps slope continuous across the samples, and between them is within the
+ * cubic-spline error bound (5/384) h^4 max|z''''| (de Boor, A Practical Guide to Splines, ch. IV)
+ * away from the natural end conditions; the CSV default stays linear. */
+void test_road_spline(void) {
+    const char *csv = th_tmp("sine.csv");
+    const double h = 0.05, lambda = 7 * h, A = 0.01, k = 2 * M_PI / lambda;
+    FILE *f = fopen(csv, "w");
+    CHECK(f != NULL);
+    if (!f) return;
+    fprintf(f, "distance_m,left_m,right_m\n");
+    for (int i = 0; i <= 400; i++) fprintf(f, "%.17g,%.17g,%.17g\n", i * h, A * sin(k * i * h), 0.0);
+    fclose(f);
+    ih_road_def d;
+    memset(&d, 0, sizeof d);
+    d.csv_scale = 1.0;
+    snprintf(d.csv_path, sizeof d.csv_path, "%s", csv);
+    rd_road lin, spl;
+    char err[256];
+    CHECK(rd_road_init(&lin, &d, err, sizeof err) == 0);
+    d.interpolation = IH_INTERP_SPLINE;
+    CHECK(rd_road_init(&spl, &d, err, sizeof err) == 0);
+    double bound = 5.0 / 384.0 * pow(h, 4) * A * pow(k, 4), worst = 0, worst_lin = 0, sl, sr;
+    for (int i = 40; i < 360; i++) {
+        double s = i * h;
+        CHECK_NEAR(rd_height(&spl, RD_LEFT, s, &sl), A * sin(k * s), 1e-15);
+        rd_height(&spl, RD_LEFT, s - 1e-9, &sl);
+        rd_height(&spl, RD_LEFT, s + 1e-9, &sr);
+        CHECK_NEAR(sl, sr, 1e-6 * A * k);
+        double m = s + 0.5 * h;
+        worst = fmax(worst, fabs(rd_height(&spl, RD_LEFT, m, &sl) - A * sin(k * m)));
+        worst_lin = fmax(worst_lin, fabs(rd_height(&lin, RD_LEFT, m, &sl) - A * sin(k * m)));
+    }
+    CHECK_MSG(worst <= bound, "spline error %g > bound %g", worst, bound);
+    CHECK(worst_lin > 5 * worst); /* linear (the CSV default) is much worse: h^2 k^2 A / 8 */
+    rd_road_free(&lin);
+    rd_road_free(&spl);
+}
+
+/* Cavitation floor: chamber pressures never fall below p_cav, equal the state above the floor and
+ * approach max(p_s, p_cav) within the blend. U1 over the bump cavitates in rebound; with a 10x
+ * looser pressure tolerance it must still give the tight run's peaks (a compliance raised near the
+ * floor instead held an overshot step far below it: 31.9 instead of 10.3 m/s^2). */
+void test_cavitation_floor(void) {
+    char cmd[1024], err[2048];
+    const char *runs[2] = { "cav_loose", "cav_tight" };
+    const char *sets[2] = { "--set solver.atol_p_Pa=1000",
+                            "--set solver.rtol=1e-6 --set solver.atol_p_Pa=1 --set solver.atol_vel_mps=1e-7" };
+    for (int i = 0; i < 2; i++) {
+        snprintf(cmd, sizeof cmd, "run scenarios/bump.ini -o %s --set scenario.suspension=../models/suspensions/U1.ini %s",
+                 th_tmp(runs[i]), sets[i]);
+        CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+    }
+    char path[1100];
+    snprintf(path, sizeof path, "%s/summary.json", th_tmp(runs[0]));
+    double az0 = th_json_number(path, "az_max_mps2"), pitch0 = th_json_number(path, "pitch_max_deg");
+    snprintf(path, sizeof path, "%s/summary.json", th_tmp(runs[1]));
+    CHECK_REL(az0, th_json_number(path, "az_max_mps2"), 0.01);
+    CHECK_REL(pitch0, th_json_number(path, "pitch_max_deg"), 0.01);
+    snprintf(path, sizeof path, "%s/trace.csv", th_tmp(runs[0]));
+    th_csv c;
+    CHECK(th_csv_read(path, &c) == 0);
+    double pmin = 1e30;
+    for (int j = 0; j < c.ncol; j++)
+        if (!strncmp(c.names[j], "p_", 2))
+            for (long r = 0; r < c.nrow; r++) pmin = fmin(pmin, th_csv_at(&c, r, j));
+    th_csv_free(&c);
+    const double pcav = -9.5e4; /* the shipped fluid.p_cav_Pa */
+    CHECK_MSG(pmin >= pcav - 1e-6 && pmin < pcav + 1e3, "lowest chamber pressure %g Pa", pmin);
+}

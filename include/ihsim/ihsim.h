@@ -159,7 +159,10 @@ typedef struct ih_road_def {
     double random_length_m;      /* length of the generated profile (from road distance -10 m) */
     long random_seed;            /* seed of the phases: the same seed, the same road */
     int random_same_tracks;      /* 1: both tracks identical; 0: independent phases */
+    int interpolation;           /* between profile samples: IH_INTERP_AUTO (spline for random, linear
+                                    for CSV profiles), IH_INTERP_LINEAR or IH_INTERP_SPLINE */
 } ih_road_def;
+typedef enum { IH_INTERP_AUTO = 0, IH_INTERP_LINEAR = 1, IH_INTERP_SPLINE = 2 } ih_interp_kind;
 
 typedef struct ih_solver_def {
     double rtol;

@@ -230,20 +230,33 @@ static double edge_flow(const fl_network *net, const fl_edge *e, const double *p
     return Q;
 }
 
-/* Capacitance dV/dp of a node (m^3/Pa): oil compressibility plus gas polytropic compliance. An oil
- * node approaching the cavitation floor becomes very compliant, so its pressure cannot fall through
- * it (a smooth vapour-pressure limit; reported in diag). */
+/* Cavitation floor of oil nodes (MODEL.md 3, "Floors"). The state of an oil-only node is its
+ * liquid pressure p_s, linear in the oil's volume strain (C dp_s/dt = beta (Q_in - dV/dt) always);
+ * the chamber's pressure is p = p_cav + w ln(1 + exp((p_s - p_cav) / w)), a smooth maximum of p_s
+ * and the vapour pressure. Below the floor the chamber holds a vapour void of volume
+ * (p - p_s) V / beta at p_cav; inflow refills it before the pressure builds again. Because the
+ * state keeps the liquid's compliance, an integration step that overshoots is corrected at the
+ * liquid's rate (a compliance raised near the floor would instead hold such an error). */
+#define FL_CAV_BLEND_PA 5.0e3
+
+static double floor_pressure(double ps, double pcav) {
+    double x = (ps - pcav) / FL_CAV_BLEND_PA;
+    if (x > 40.0) return ps; /* exp(-40) w is 2e-14 Pa */
+    return pcav + FL_CAV_BLEND_PA * (x > 0.0 ? x + log1p(exp(-x)) : log1p(exp(x)));
+}
+
+void fl_pressures(const fl_network *net, const double *ps, double *p) {
+    for (int i = 0; i < net->nnode; i++)
+        p[i] = net->node[i].Vg0_m3 > 0.0 ? ps[i] : floor_pressure(ps[i], net->fluid.p_cav_Pa);
+}
+
+/* Capacitance dV/dp of a node (m^3/Pa): oil compressibility plus gas polytropic compliance; for an
+ * oil-only node, of its liquid pressure state (see floor_pressure). */
 static double node_capacitance(const fl_network *net, const fl_node *n, double p, double C, double Vg, fl_diag *diag) {
     const ih_fluid_def *f = &net->fluid;
     if (n->Vg0_m3 > 0.0) return n->oil0_m3 / f->beta_Pa + Vg / (f->gas_n * (p + IH_PATM_PA));
-    /* Below the floor the oil releases vapour and gas: the compliance rises by a bounded factor
-     * (1 + K) over a blend of width w, so the pressure stays near p_cav while a void opens and
-     * recovers once the void is refilled. Bounded so the state stays well conditioned. */
-    const double w = 5.0e3, K = 1.0e4;
-    double x = (f->p_cav_Pa - p) / w;
-    if (x > -4.0 && diag) diag->cavitation = 1;
-    double sig = x > 40.0 ? 1.0 : (x < -40.0 ? 0.0 : 1.0 / (1.0 + exp(-x)));
-    return C / f->beta_Pa * (1.0 + K * sig);
+    if (diag && p < f->p_cav_Pa + 4.0 * FL_CAV_BLEND_PA) diag->cavitation = 1;
+    return C / f->beta_Pa;
 }
 
 int fl_network_rates(const fl_network *net, const double *p, const double *q, const double defl[IH_NCORNER],

@@ -54,7 +54,7 @@ typedef struct fl_network {
 
 /* Diagnostics gathered while evaluating rates. */
 typedef struct fl_diag {
-    int cavitation;        /* an oil node came within the floor's blend of p_cav */
+    int cavitation;        /* an oil node's pressure came within 4 blend widths (20 kPa) of p_cav */
     double pipe_re_max;    /* largest pipe Reynolds number */
 } fl_diag;
 
@@ -64,10 +64,14 @@ int fl_network_build(const ih_suspension_def *def, fl_network *net, char *err, s
 double fl_node_volume(const fl_node *n, const double defl[IH_NCORNER]);
 /* Gas volume of node n (m^3) at gauge pressure p (polytropic from its design state); -1 if p_abs <= 0. */
 double fl_gas_volume(const fl_network *net, const fl_node *n, double p);
-/* Strut force p1 A1 - p3 A3 (N, pushes the body up) of corner c from the node pressures p. */
+/* Chamber pressures p (Pa) from the pressure states ps: gas nodes are their state; an oil-only
+ * node's state is its liquid pressure, floored smoothly at the cavitation pressure p_cav. */
+void fl_pressures(const fl_network *net, const double *ps, double *p);
+/* Strut force p1 A1 - p3 A3 (N, pushes the body up) of corner c from the chamber pressures p. */
 double fl_strut_force(const fl_network *net, const double *p, int c);
-/* Pressure and flow rates: dp (per node, Pa/s), dq (per flow state). 0, or 1 if a gas pressure
- * is non-physical (the caller's step is too large). */
+/* Rates of the pressure states, dp (per node, Pa/s), and of the flow states, dq, from the chamber
+ * pressures p (fl_pressures). 0, or 1 if a gas pressure is non-physical (the caller's step is too
+ * large). */
 int fl_network_rates(const fl_network *net, const double *p, const double *q, const double defl[IH_NCORNER],
                      const double ddefl[IH_NCORNER], double *dp, double *dq, fl_diag *diag);
 /* Fluid inventory of node n at (p, defl), in m^3 of oil at design density (gas nodes: oil volume). */

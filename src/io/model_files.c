@@ -343,6 +343,7 @@ static void *bind_bump(ini_ctx *ctx, void *def, const char *name) {
 }
 
 static const char *const model_kinds[] = { "ride", "handling", NULL };
+static const char *const interp_kinds[] = { "auto", "linear", "spline", NULL };
 static const char *const iso8608_classes[] = { "none", "A", "B", "C", "D", "E", "F", "G", "H", NULL };
 static const char *const track_modes[] = { "independent", "same", NULL };
 static const char *const bump_shapes[] = { "half_sine", "haversine", "ramp_step", "trapezoid", NULL };
@@ -402,6 +403,9 @@ static const ini_key road_keys[] = {
     { "random_seed", INI_LONG, offsetof(scen_stage, def.road.random_seed), 0, 4e9, 0, "-", "seed of the random phases (default 1)", NULL, 0 },
     { "random_tracks", INI_ENUM, offsetof(scen_stage, def.road.random_same_tracks), 0, 0, 0, "-",
       "independent or same profile on the two tracks (default independent)", track_modes, 0 },
+    { "interpolation", INI_ENUM, offsetof(scen_stage, def.road.interpolation), 0, 0, 0, "-",
+      "between profile samples: linear, or a natural cubic spline (C2: continuous road acceleration); "
+      "default auto: spline for random profiles, linear for CSV profiles", interp_kinds, 0 },
     END };
 static const ini_key bump_keys[] = {
     { "shape", INI_ENUM, offsetof(ih_bump_def, shape), 0, 0, REQ, "-", "bump shape", bump_shapes, 0 },

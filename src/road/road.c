@@ -1,6 +1,7 @@
 /* Road profiles.
  * Invariants: heights are continuous in s for every shape (a ramp_step is a linear ramp, then
- * level); the CSV distances are strictly increasing; outside the CSV range the end heights hold. */
+ * level); the CSV distances are strictly increasing; outside the CSV range the end heights hold;
+ * a splined profile passes through every sample with continuous slope and curvature. */
 #include "road/road.h"
 
 #include <errno.h>
@@ -37,20 +38,58 @@ static double bump_height(const ih_bump_def *b, double s, double *slope) {
     return 0.0;
 }
 
-static double csv_height(const rd_road *r, int track, double s, double *slope) {
-    *slope = 0.0;
-    if (!r->n) return 0.0;
-    if (s <= r->s[0]) return r->scale * r->z[track][0];
-    if (s >= r->s[r->n - 1]) return r->scale * r->z[track][r->n - 1];
+/* Index lo of the sample interval [s[lo], s[lo+1]] holding s (s strictly inside the range). */
+static size_t interval(const rd_road *r, double s) {
     size_t lo = 0, hi = r->n - 1;
     while (hi - lo > 1) {
         size_t mid = (lo + hi) / 2;
         if (r->s[mid] <= s) lo = mid;
         else hi = mid;
     }
-    double w = (s - r->s[lo]) / (r->s[hi] - r->s[lo]);
-    *slope = r->scale * (r->z[track][hi] - r->z[track][lo]) / (r->s[hi] - r->s[lo]);
-    return r->scale * ((1.0 - w) * r->z[track][lo] + w * r->z[track][hi]);
+    return lo;
+}
+
+static double csv_height(const rd_road *r, int track, double s, double *slope) {
+    *slope = 0.0;
+    if (!r->n) return 0.0;
+    if (s <= r->s[0]) return r->scale * r->z[track][0];
+    if (s >= r->s[r->n - 1]) return r->scale * r->z[track][r->n - 1];
+    size_t lo = interval(r, s), hi = lo + 1;
+    double h = r->s[hi] - r->s[lo], zl = r->z[track][lo], zh = r->z[track][hi];
+    double b = (s - r->s[lo]) / h, a = 1.0 - b;
+    if (!r->m[track]) {
+        *slope = r->scale * (zh - zl) / h;
+        return r->scale * (a * zl + b * zh);
+    }
+    /* cubic spline on the interval (Press et al., Numerical Recipes, 2nd ed., Eq. 3.3.3 and 3.3.5) */
+    double ml = r->m[track][lo], mh = r->m[track][hi];
+    *slope = r->scale * ((zh - zl) / h - (3.0 * a * a - 1.0) / 6.0 * h * ml + (3.0 * b * b - 1.0) / 6.0 * h * mh);
+    return r->scale * (a * zl + b * zh + ((a * a * a - a) * ml + (b * b * b - b) * mh) * h * h / 6.0);
+}
+
+/* Natural cubic spline through the samples: the second derivatives m solve the tridiagonal system
+ * of slope continuity (Numerical Recipes Eq. 3.3.7) with m = 0 at both ends. */
+static int spline_fit(rd_road *r) {
+    size_t n = r->n;
+    double *c = malloc(n * sizeof *c); /* the eliminated super-diagonal */
+    if (!c) return -1;
+    for (int t = 0; t < 2; t++) {
+        double *m = r->m[t] = malloc(n * sizeof *m);
+        if (!m) { free(c); return -1; }
+        const double *s = r->s, *z = r->z[t];
+        m[0] = c[0] = 0.0;
+        for (size_t i = 1; i + 1 < n; i++) { /* forward elimination (Thomas algorithm) */
+            double hl = s[i] - s[i - 1], hr = s[i + 1] - s[i];
+            double rhs = 6.0 * ((z[i + 1] - z[i]) / hr - (z[i] - z[i - 1]) / hl);
+            double den = 2.0 * (hl + hr) - hl * c[i - 1];
+            c[i] = hr / den;
+            m[i] = (rhs - hl * m[i - 1]) / den;
+        }
+        m[n - 1] = 0.0;
+        for (size_t i = n - 2; i > 0; i--) m[i] -= c[i] * m[i + 1];
+    }
+    free(c);
+    return 0;
 }
 
 double rd_height(const rd_road *r, int track, double s, double *slope) {
@@ -144,7 +183,8 @@ static unsigned long long xorshift(unsigned long long *st) {
 /* A random profile of ISO 8608 class cls as a sum of cosines (Cebon, Handbook of Vehicle-Road
  * Interaction, ch. 2): components at log-spaced spatial frequencies n_k over 0.011..2.83 cycles/m
  * with amplitude sqrt(2 Gd(n_k) dn_k), Gd(n) = Gd(n0) (n/n0)^-2, random phases; sampled every
- * 0.05 m and then read like a measured CSV profile. */
+ * 0.05 m and then read like a measured CSV profile, splined by default (the sum is smooth; the
+ * spline's error on the shortest wave, 7 samples long, is about 0.3 % of its amplitude). */
 static int random_profile(rd_road *r, const ih_road_def *def, char *err, size_t errlen) {
     enum { NK = 300 };
     const double n_lo = 0.011, n_hi = 2.83, n0 = 0.1, ds = 0.05; /* 7 samples on the shortest wave */
@@ -184,6 +224,11 @@ int rd_road_init(rd_road *r, const ih_road_def *def, char *err, size_t errlen) {
     int rc = 0;
     if (def->csv_path[0]) rc = read_csv(r, def->csv_path, err, errlen);
     else if (def->random_class > 0) rc = random_profile(r, def, err, errlen);
+    int spline = def->interpolation == IH_INTERP_SPLINE || (def->interpolation == IH_INTERP_AUTO && def->random_class > 0);
+    if (rc == 0 && r->n > 2 && spline && spline_fit(r) != 0) {
+        snprintf(err, errlen, "road profile: out of memory");
+        rc = -1;
+    }
     if (rc != 0) rd_road_free(r);
     return rc;
 }
@@ -192,6 +237,8 @@ void rd_road_free(rd_road *r) {
     free(r->s);
     free(r->z[0]);
     free(r->z[1]);
-    r->s = r->z[0] = r->z[1] = NULL;
+    free(r->m[0]);
+    free(r->m[1]);
+    r->s = r->z[0] = r->z[1] = r->m[0] = r->m[1] = NULL;
     r->n = 0;
 }

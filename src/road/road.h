@@ -11,6 +11,7 @@ typedef struct rd_road {
     ih_bump_def bump[IH_MAX_BUMPS];
     int nbump;
     double *s, *z[2];   /* CSV samples: distance, left, right (NULL: none) */
+    double *m[2];       /* spline second derivatives d2z/ds2 at the samples (NULL: linear) */
     size_t n;
     double scale;
 } rd_road;

@@ -140,7 +140,11 @@ static int setup_cvode(run_ctx *R) {
     if (check_flag(CVodeSetUserData(R->cv, S), "CVodeSetUserData")) return -1;
     if (check_flag(CVodeSVtolerances(R->cv, S->scn.solver.rtol, R->atol), "CVodeSVtolerances")) return -1;
     R->A = SUNDenseMatrix(n, n, R->sun);
-    R->LS = ih_lu_solver(n, R->sun);
+    /* the kinematic rows x' = v (all ride positions; in handling also the heading, not X and Y) */
+    int px[VH_NPOS_HANDLING], pv[VH_NPOS_HANDLING], npair = 0;
+    for (int i = 0; i < S->L.npos; i++)
+        if (i != VH_X && i != VH_Y) { px[npair] = S->L.pos + i; pv[npair++] = S->L.vel + i; }
+    R->LS = ih_lu_solver(n, npair, px, pv, R->sun);
     if (!R->A || !R->LS) { ih_set_error("out of memory"); return -1; }
     ih_dense_fast(R->A);
     if (check_flag(CVodeSetLinearSolver(R->cv, R->LS, R->A), "CVodeSetLinearSolver")) return -1;
@@ -276,7 +280,10 @@ static void write_row(run_ctx *R, double t, const double *y) {
     for (int c = 0; c < IH_NCORNER; c++) io_row_num(&row, pos[VH_ZU + c] - p0[VH_ZU + c]);
     for (int c = 0; c < IH_NCORNER; c++) io_row_num(&row, s.corner[c].tyre_defl + pos[VH_ZU + c]);
     if (S->handling) handling_row(R, t, y, &s, &row);
-    for (int i = S->L.p; i < S->L.n; i++) io_row_num(&row, y[i]);
+    double pc[FL_MAX_NODES];
+    fl_pressures(&S->net, y + S->L.p, pc); /* chamber pressures, not the liquid-pressure states */
+    for (int i = 0; i < S->net.nnode; i++) io_row_num(&row, pc[i]);
+    for (int i = S->L.q; i < S->L.n; i++) io_row_num(&row, y[i]);
     row.buf[row.len++] = '\n';
     fwrite(row.buf, 1, row.len, R->trace.f);
     R->prev_t = t;
