@@ -9,6 +9,11 @@
 
 #define EPS 1e-9
 
+/* cos(atan x) = 1 / sqrt(1 + x^2) and sin(2 atan x) = 2 x / (1 + x^2): the MF's transcendental
+ * compositions in closed form (exact identities; fewer libm calls per wheel). */
+static double cos_atan(double x) { return 1.0 / sqrt(1.0 + x * x); }
+static double sin_2atan(double x) { return 2.0 * x / (1.0 + x * x); }
+
 static double sgn(double x) { return x > 0 ? 1.0 : (x < 0 ? -1.0 : 0.0); }
 
 /* The Magic Formula y = D sin(C atan(B x - E (B x - atan(B x)))) */
@@ -50,7 +55,7 @@ double mf_fy0(const mf_tyre *t, double Fz, double alpha, double mu) {
     double Dy = muy * Fz;
     double Ey = (t->PEY1 + t->PEY2 * dfz) * (1.0 - t->PEY3 * sgn(ay)) * t->LEY;
     if (Ey > 1.0) Ey = 1.0;
-    double Ky = t->PKY1 * fz0 * sin(2.0 * atan(Fz / (t->PKY2 * fz0))) * t->LKY;
+    double Ky = t->PKY1 * fz0 * sin_2atan(Fz / (t->PKY2 * fz0)) * t->LKY;
     double By = Ky / (Cy * Dy + (Dy >= 0 ? EPS : -EPS));
     double SVy = Fz * (t->PVY1 + t->PVY2 * dfz) * t->LVY * t->LMUY * mu;
     return magic(By, Cy, Dy, Ey, ay) + SVy;
@@ -59,17 +64,18 @@ double mf_fy0(const mf_tyre *t, double Fz, double alpha, double mu) {
 /* Combined slip weighting functions, Eq. 4.E50-4.E67 */
 static void weighted(const mf_tyre *t, double Fz, double kappa, double alpha, double mu, double *Fx, double *Fy) {
     double dfz = dfz_of(t, Fz);
-    double Bxa = t->RBX1 * cos(atan(t->RBX2 * kappa)) * t->LXAL, Cxa = t->RCX1, Exa = t->REX1 + t->REX2 * dfz;
-    double SHxa = t->RHX1, as = tan(alpha) + SHxa;
+    double ta = tan(alpha);
+    double Bxa = t->RBX1 * cos_atan(t->RBX2 * kappa) * t->LXAL, Cxa = t->RCX1, Exa = t->REX1 + t->REX2 * dfz;
+    double SHxa = t->RHX1, as = ta + SHxa;
     double Gxa = cos(Cxa * atan(Bxa * as - Exa * (Bxa * as - atan(Bxa * as)))) /
                  cos(Cxa * atan(Bxa * SHxa - Exa * (Bxa * SHxa - atan(Bxa * SHxa))));
     *Fx = Gxa * mf_fx0(t, Fz, kappa, mu);
-    double Byk = t->RBY1 * cos(atan(t->RBY2 * (tan(alpha) - t->RBY3))) * t->LYKA, Cyk = t->RCY1;
+    double Byk = t->RBY1 * cos_atan(t->RBY2 * (ta - t->RBY3)) * t->LYKA, Cyk = t->RCY1;
     double Eyk = t->REY1 + t->REY2 * dfz, SHyk = t->RHY1 + t->RHY2 * dfz, ks = kappa + SHyk;
     double Gyk = cos(Cyk * atan(Byk * ks - Eyk * (Byk * ks - atan(Byk * ks)))) /
                  cos(Cyk * atan(Byk * SHyk - Eyk * (Byk * SHyk - atan(Byk * SHyk))));
     double muy = (t->PDY1 + t->PDY2 * dfz) * t->LMUY * mu;
-    double DVyk = muy * Fz * (t->RVY1 + t->RVY2 * dfz) * cos(atan(t->RVY4 * tan(alpha)));
+    double DVyk = muy * Fz * (t->RVY1 + t->RVY2 * dfz) * cos_atan(t->RVY4 * ta);
     double SVyk = DVyk * sin(t->RVY5 * atan(t->RVY6 * kappa)) * t->LVYKA;
     *Fy = Gyk * mf_fy0(t, Fz, alpha, mu) + SVyk;
 }
