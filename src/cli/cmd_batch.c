@@ -180,12 +180,26 @@ static unsigned long long fnv(unsigned long long h, const void *p, size_t n) {
     return h;
 }
 
+/* FNV-1a over 8-byte little-endian words, then the tail bytes: the fingerprint of large files
+ * (traces of megabytes) at an eighth of the multiplications. */
+static unsigned long long fnv_words(unsigned long long h, const void *p, size_t n) {
+    const unsigned char *c = p;
+    size_t i = 0;
+    for (; i + 8 <= n; i += 8) {
+        unsigned long long w = 0;
+        for (int k = 7; k >= 0; k--) w = (w << 8) | c[i + (size_t)k];
+        h ^= w;
+        h *= 1099511628211ULL;
+    }
+    return fnv(h, c + i, n - i);
+}
+
 static unsigned long long hash_file(unsigned long long h, const char *path) {
     FILE *f = fopen(path, "rb");
     if (!f) return fnv(h, "missing", 7);
     char buf[65536];
     size_t n;
-    while ((n = fread(buf, 1, sizeof buf, f)) > 0) h = fnv(h, buf, n);
+    while ((n = fread(buf, 1, sizeof buf, f)) > 0) h = fnv_words(h, buf, n); /* blocks of 64 KiB, so a multiple of 8 */
     fclose(f);
     return h;
 }

@@ -38,8 +38,16 @@ static double bump_height(const ih_bump_def *b, double s, double *slope) {
     return 0.0;
 }
 
-/* Index lo of the sample interval [s[lo], s[lo+1]] holding s (s strictly inside the range). */
+/* Index lo of the sample interval [s[lo], s[lo+1]] holding s (s strictly inside the range):
+ * directly for evenly spaced samples (random profiles, most measured ones), else by bisection. */
 static size_t interval(const rd_road *r, double s) {
+    if (r->ds > 0.0) {
+        size_t i = (size_t)((s - r->s[0]) / r->ds);
+        if (i > r->n - 2) i = r->n - 2;
+        while (i > 0 && r->s[i] > s) i--;          /* rounding of the division */
+        while (i + 2 < r->n && r->s[i + 1] <= s) i++;
+        return i;
+    }
     size_t lo = 0, hi = r->n - 1;
     while (hi - lo > 1) {
         size_t mid = (lo + hi) / 2;
@@ -205,13 +213,39 @@ static int random_profile(rd_road *r, const ih_road_def *def, char *err, size_t 
     r->z[1] = malloc(cap * sizeof *r->z[1]);
     if (!r->s || !r->z[0] || !r->z[1]) { snprintf(err, errlen, "random road: out of memory"); return -1; }
     for (size_t i = 0; i < n; i++) {
-        double s = -10.0 + (double)i * ds, z[2] = { 0, 0 };
-        for (int t = 0; t < 2; t++)
-            for (int k = 0; k < NK; k++) z[t] += ak[k] * cos(2.0 * M_PI * nk[k] * s + ph[t][k]);
-        r->s[i] = s;
-        r->z[0][i] = z[0];
-        r->z[1][i] = z[1];
+        r->s[i] = -10.0 + (double)i * ds;
+        r->z[0][i] = r->z[1][i] = 0.0;
     }
+    /* each cosine by the angle-addition recurrence along the evenly spaced samples, restarted from
+     * cos/sin every 256 samples so rounding cannot accumulate (error below 1e-13 of the amplitude);
+     * four components per pass (independent recurrences), added to z in the order of k */
+    enum { B = 4 };
+    for (int t = 0; t < 2; t++)
+        for (int k0 = 0; k0 < NK; k0 += B) {
+            double w[B], cd[B], sd[B], c[B] = { 0 }, sn[B] = { 0 };
+            for (int j = 0; j < B; j++) {
+                w[j] = 2.0 * M_PI * nk[k0 + j];
+                cd[j] = cos(w[j] * ds);
+                sd[j] = sin(w[j] * ds);
+            }
+            double *z = r->z[t];
+            for (size_t i = 0; i < n; i++) {
+                if (i % 256 == 0)
+                    for (int j = 0; j < B; j++) {
+                        double arg = w[j] * r->s[i] + ph[t][k0 + j];
+                        c[j] = cos(arg);
+                        sn[j] = sin(arg);
+                    }
+                double zi = z[i];
+                for (int j = 0; j < B; j++) zi += ak[k0 + j] * c[j];
+                z[i] = zi;
+                for (int j = 0; j < B; j++) {
+                    double c1 = c[j] * cd[j] - sn[j] * sd[j];
+                    sn[j] = sn[j] * cd[j] + c[j] * sd[j];
+                    c[j] = c1;
+                }
+            }
+        }
     r->n = n;
     return 0;
 }
@@ -224,6 +258,12 @@ int rd_road_init(rd_road *r, const ih_road_def *def, char *err, size_t errlen) {
     int rc = 0;
     if (def->csv_path[0]) rc = read_csv(r, def->csv_path, err, errlen);
     else if (def->random_class > 0) rc = random_profile(r, def, err, errlen);
+    if (rc == 0 && r->n > 1) { /* evenly spaced samples: a direct interval lookup */
+        double ds = (r->s[r->n - 1] - r->s[0]) / (double)(r->n - 1);
+        r->ds = ds;
+        for (size_t i = 1; i < r->n && r->ds > 0.0; i++)
+            if (fabs(r->s[i] - r->s[0] - (double)i * ds) > 1e-9 * ds) r->ds = 0.0;
+    }
     int spline = def->interpolation == IH_INTERP_SPLINE || (def->interpolation == IH_INTERP_AUTO && def->random_class > 0);
     if (rc == 0 && r->n > 2 && spline && spline_fit(r) != 0) {
         snprintf(err, errlen, "road profile: out of memory");

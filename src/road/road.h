@@ -13,6 +13,7 @@ typedef struct rd_road {
     double *s, *z[2];   /* CSV samples: distance, left, right (NULL: none) */
     double *m[2];       /* spline second derivatives d2z/ds2 at the samples (NULL: linear) */
     size_t n;
+    double ds;          /* sample spacing when even (m), else 0 */
     double scale;
 } rd_road;
 
