@@ -220,6 +220,7 @@ static int random_profile(rd_road *r, const ih_road_def *def, char *err, size_t 
      * cos/sin every 256 samples so rounding cannot accumulate (error below 1e-13 of the amplitude);
      * four components per pass (independent recurrences), added to z in the order of k */
     enum { B = 4 };
+    _Static_assert(NK % B == 0, "whole blocks of components");
     for (int t = 0; t < 2; t++)
         for (int k0 = 0; k0 < NK; k0 += B) {
             double w[B], cd[B], sd[B], c[B] = { 0 }, sn[B] = { 0 };

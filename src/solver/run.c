@@ -28,7 +28,7 @@ typedef struct run_ctx {
     sim S;
     SUNContext sun;
     void *cv;
-    N_Vector y, yout, ydot, atol;
+    N_Vector y, yout, atol;
     SUNMatrix A;
     SUNLinearSolver LS;
     double *y0;                 /* trim state */
@@ -127,11 +127,10 @@ static int setup_cvode(run_ctx *R) {
     if (SUNContext_Create(NULL, &R->sun) != 0) { ih_set_error("cannot create a SUNDIALS context"); return -1; }
     R->y = N_VNew_Serial(n, R->sun);
     R->yout = N_VNew_Serial(n, R->sun);
-    R->ydot = N_VNew_Serial(n, R->sun);
     R->atol = N_VNew_Serial(n, R->sun);
-    if (!R->y || !R->yout || !R->ydot || !R->atol) { ih_set_error("out of memory"); return -1; }
-    N_Vector vs[4] = { R->y, R->yout, R->ydot, R->atol };
-    for (int i = 0; i < 4; i++) ih_nvec_fast(vs[i]); /* before CVodeInit, which clones y */
+    if (!R->y || !R->yout || !R->atol) { ih_set_error("out of memory"); return -1; }
+    N_Vector vs[3] = { R->y, R->yout, R->atol };
+    for (int i = 0; i < 3; i++) ih_nvec_fast(vs[i]); /* before CVodeInit, which clones y */
     memcpy(N_VGetArrayPointer(R->y), R->y0, (size_t)n * sizeof(double));
     set_tolerances(R);
     R->cv = CVodeCreate(CV_BDF, R->sun);
@@ -160,7 +159,6 @@ static void free_cvode(run_ctx *R) {
     SUNMatDestroy(R->A);
     N_VDestroy(R->y);
     N_VDestroy(R->yout);
-    N_VDestroy(R->ydot);
     N_VDestroy(R->atol);
     SUNContext_Free(&R->sun);
 }
@@ -262,10 +260,7 @@ static void handling_row(run_ctx *R, double t, const double *y, const sim_sample
 static void write_row(run_ctx *R, double t, const double *y) {
     sim *S = &R->S;
     sim_sample s;
-    double *yd = N_VGetArrayPointer(R->ydot);
-    fl_diag keep = S->diag;
-    sim_eval(S, t, y, yd, &s);
-    S->diag = keep; /* diagnostics count what the solver saw, not the output evaluation */
+    sim_eval(S, t, y, NULL, &s); /* the sample only: no state rates, and no change to S->diag */
     const double *pos = y + S->L.pos, *p0 = R->y0 + S->L.pos;
     double roll = (pos[VH_PHI] - p0[VH_PHI]) * RAD2DEG, pitch = (pos[VH_THETA] - p0[VH_THETA]) * RAD2DEG;
     double az = s.acc[VH_Z];
