@@ -44,13 +44,22 @@ static double metric(const char *dir, const char *key) {
 void test_default_tolerances(void) {
     static const char *const runs[][3] = {
         { "scenarios/bump.ini", "", "az_max_mps2,pitch_max_deg,defl_max_m,defl_min_m" },
+        { "scenarios/bump.ini", "--set scenario.suspension=../models/suspensions/U1.ini",
+          "az_max_mps2,pitch_max_deg,defl_max_m,defl_min_m" },
+        { "scenarios/bump.ini", "--set scenario.suspension=../models/suspensions/C9.ini", "az_max_mps2,pitch_max_deg" },
+        { "scenarios/bump_left.ini", "--set scenario.suspension=../models/suspensions/C17.ini", "az_max_mps2,roll_max_deg" },
         { "scenarios/fishhook.ini", "--set scenario.speed_kmh=40 --set steer.amplitude_deg=343",
           "roll_max_deg,ltr_max,ay_max_mps2,yaw_rate_max_dps" },
-        { "scenarios/braking.ini", "", "pitch_max_deg,stopping_distance_m,mean_decel_mps2" } };
+        { "scenarios/fishhook.ini", "--set scenario.speed_kmh=40 --set steer.amplitude_deg=343 "
+          "--set scenario.suspension=../models/suspensions/U1.ini", "roll_max_deg,ltr_max,ay_max_mps2,yaw_rate_max_dps" },
+        { "scenarios/braking.ini", "", "pitch_max_deg,stopping_distance_m,mean_decel_mps2" },
+        { "scenarios/random_road.ini", "--set scenario.duration_s=10", "az_wk_rms_mps2,az_max_mps2,pitch_max_deg,defl_max_m" } };
+    const int nruns = (int)(sizeof runs / sizeof runs[0]);
     const char *tight = "--set solver.rtol=1e-6 --set solver.atol_pos_m=1e-8 --set solver.atol_ang_rad=1e-8 "
+                        "--set solver.atol_rate_radps=1e-7 "
                         "--set solver.atol_vel_mps=1e-7 --set solver.atol_p_Pa=1 --set solver.atol_q_m3ps=1e-10 "
                         "--set solver.max_step_s=0.0005";
-    for (int i = 0; i < 3; i++) {
+    for (int i = 0; i < nruns; i++) {
         char cmd[2048], err[2048], a[64], b[64];
         snprintf(a, sizeof a, "tol_default_%d", i);
         snprintf(b, sizeof b, "tol_tight_%d", i);
@@ -66,7 +75,7 @@ void test_default_tolerances(void) {
         char *save = NULL;
         for (char *k = strtok_r(keys, ",", &save); k; k = strtok_r(NULL, ",", &save)) {
             double x = metric(da, k), y = metric(db, k);
-            CHECK_MSG(fabs(x - y) <= 0.01 * fabs(y), "%s %s: default %g, tight %g", runs[i][0], k, x, y);
+            CHECK_MSG(fabs(x - y) <= 0.01 * fabs(y), "%s %s %s: default %g, tight %g", runs[i][0], runs[i][1], k, x, y);
         }
     }
 }

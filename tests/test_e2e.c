@@ -124,7 +124,9 @@ void test_road_delay_and_track(void) {
     th_csv_free(&c);
     snprintf(cmd, sizeof cmd, "run scenarios/bump.ini -o %s", th_tmp("bump_both"));
     CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
-    CHECK(th_json_number(th_tmp("bump_both/summary.json"), "roll_max_deg") < 1e-6); /* both tracks: no roll */
+    /* both tracks: no roll beyond numerical noise within the angle tolerance (atol_ang 1e-6 rad =
+     * 5.7e-5 deg); the one-sided bump above rolls more than 0.1 deg */
+    CHECK(th_json_number(th_tmp("bump_both/summary.json"), "roll_max_deg") < 1e-3);
 }
 
 /* Lift-off events are found by root finding and agree with the tyre loads in the trace. */

@@ -166,7 +166,7 @@ typedef enum { IH_INTERP_AUTO = 0, IH_INTERP_LINEAR = 1, IH_INTERP_SPLINE = 2 } 
 
 typedef struct ih_solver_def {
     double rtol;
-    double atol_pos_m, atol_vel_mps, atol_p_Pa, atol_q_m3ps, atol_ang_rad;
+    double atol_pos_m, atol_vel_mps, atol_p_Pa, atol_q_m3ps, atol_ang_rad, atol_rate_radps;
     double max_step_s;
     long max_steps;
 } ih_solver_def;

@@ -92,10 +92,11 @@ ih_scenario_def ih_scenario_default_def(void) {
     s.road.random_seed = 1;
     /* defaults that agree with a 100x tighter run within 1 % on the peak metrics (make test) */
     s.solver.rtol = 1.0e-4;
-    s.solver.atol_pos_m = 1.0e-6;
+    s.solver.atol_pos_m = 3.0e-7;
     s.solver.atol_ang_rad = 1.0e-6;
-    s.solver.atol_vel_mps = 1.0e-5;
-    s.solver.atol_p_Pa = 100.0;
+    s.solver.atol_rate_radps = 1.0e-5;
+    s.solver.atol_vel_mps = 1.0e-4;
+    s.solver.atol_p_Pa = 1000.0;
     s.solver.atol_q_m3ps = 1.0e-8;
     s.solver.max_step_s = 0.05;
     s.solver.max_steps = 10000000;
@@ -417,10 +418,11 @@ static const ini_key bump_keys[] = {
     END };
 static const ini_key solver_keys[] = {
     NUM(ih_solver_def, rtol, 1e-12, 1e-2, 0, "-", "relative tolerance (default 1e-4)"),
-    NUM(ih_solver_def, atol_pos_m, 0, 1, POS, "m", "absolute tolerance of displacements (default 1e-6)"),
+    NUM(ih_solver_def, atol_pos_m, 0, 1, POS, "m", "absolute tolerance of displacements (default 3e-7)"),
     NUM(ih_solver_def, atol_ang_rad, 0, 1, POS, "rad", "absolute tolerance of angles (default 1e-6)"),
-    NUM(ih_solver_def, atol_vel_mps, 0, 10, POS, "m/s", "absolute tolerance of velocities and wheel spins (default 1e-5)"),
-    NUM(ih_solver_def, atol_p_Pa, 0, 1e6, POS, "Pa", "absolute tolerance of pressures (default 100)"),
+    NUM(ih_solver_def, atol_rate_radps, 0, 10, POS, "rad/s", "absolute tolerance of roll, pitch and yaw rates (default 1e-5)"),
+    NUM(ih_solver_def, atol_vel_mps, 0, 10, POS, "m/s", "absolute tolerance of linear velocities and wheel spins (default 1e-4)"),
+    NUM(ih_solver_def, atol_p_Pa, 0, 1e6, POS, "Pa", "absolute tolerance of pressures (default 1000)"),
     NUM(ih_solver_def, atol_q_m3ps, 0, 1, POS, "m^3/s", "absolute tolerance of pipe flows (default 1e-8)"),
     NUM(ih_solver_def, max_step_s, 0, 10, POS, "s", "largest step CVODE may take (default 0.05)"),
     { "max_steps", INI_LONG, offsetof(ih_solver_def, max_steps), 1, 1e12, 0, "-", "limit on the number of steps (default 1e7)", NULL, 0 },

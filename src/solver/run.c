@@ -107,8 +107,9 @@ static void set_tolerances(run_ctx *R) {
     const sim_layout *L = &R->S.L;
     double *a = N_VGetArrayPointer(R->atol);
     for (int i = 0; i < L->npos; i++) {
-        a[L->pos + i] = (i == VH_PHI || i == VH_THETA || i == VH_PSI) ? sv->atol_ang_rad : sv->atol_pos_m;
-        a[L->vel + i] = sv->atol_vel_mps;
+        int ang = i == VH_PHI || i == VH_THETA || i == VH_PSI;
+        a[L->pos + i] = ang ? sv->atol_ang_rad : sv->atol_pos_m;
+        a[L->vel + i] = ang ? sv->atol_rate_radps : sv->atol_vel_mps;
     }
     if (R->S.handling) {
         for (int c = 0; c < IH_NCORNER; c++) a[L->w + c] = sv->atol_vel_mps; /* rad/s */
