@@ -10,7 +10,7 @@ CFLAGS  += -std=c11 -D_DEFAULT_SOURCE -Wall -Wextra -Werror -Wshadow -Wno-unused
            -Iinclude -Isrc -MMD -MP $(SAN)
 LDLIBS  = -lsundials_cvode -lsundials_kinsol -lsundials_nvecserial -lsundials_sunlinsoldense \
           -lsundials_sunmatrixdense -linih -llapack -lm
-LDFLAGS += $(SAN)
+LDFLAGS += $(SAN) -Wl,-z,now   # bind shared-library symbols at start-up, not inside the first timed run
 
 LIB_SRC  := $(sort $(filter-out src/cli/%,$(wildcard src/*/*.c)))
 CLI_SRC  := $(sort $(wildcard src/cli/*.c))

@@ -263,16 +263,16 @@ void test_road_spline(void) {
     rd_road_free(&spl);
 }
 
-/* Cavitation floor: chamber pressures never fall below p_cav, equal the state above the floor and
- * approach max(p_s, p_cav) within the blend. U1 over the bump cavitates in rebound; with a 10x
- * looser pressure tolerance it must still give the tight run's peaks (a compliance raised near the
- * floor instead held an overshot step far below it: 31.9 instead of 10.3 m/s^2). */
+/* Cavitation floor: chamber pressures never fall below p_cav. U1 over the bump cavitates in
+ * rebound; at the default pressure tolerance (1000 Pa) and 10x looser it must still give the tight
+ * run's peaks (a compliance raised near the floor instead held an overshot step far below it: at
+ * 1000 Pa that model gave 31.9 instead of 10.3 m/s^2). */
 void test_cavitation_floor(void) {
     char cmd[1024], err[2048];
-    const char *runs[2] = { "cav_loose", "cav_tight" };
-    const char *sets[2] = { "--set solver.atol_p_Pa=1000",
-                            "--set solver.rtol=1e-6 --set solver.atol_p_Pa=1 --set solver.atol_vel_mps=1e-7" };
-    for (int i = 0; i < 2; i++) {
+    const char *runs[3] = { "cav_loose", "cav_tight", "cav_default" };
+    const char *sets[3] = { "--set solver.atol_p_Pa=1e4",
+                            "--set solver.rtol=1e-6 --set solver.atol_p_Pa=1 --set solver.atol_vel_mps=1e-7", "" };
+    for (int i = 0; i < 3; i++) {
         snprintf(cmd, sizeof cmd, "run scenarios/bump.ini -o %s --set scenario.suspension=../models/suspensions/U1.ini %s",
                  th_tmp(runs[i]), sets[i]);
         CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
@@ -280,9 +280,13 @@ void test_cavitation_floor(void) {
     char path[1100];
     snprintf(path, sizeof path, "%s/summary.json", th_tmp(runs[0]));
     double az0 = th_json_number(path, "az_max_mps2"), pitch0 = th_json_number(path, "pitch_max_deg");
+    snprintf(path, sizeof path, "%s/summary.json", th_tmp(runs[2]));
+    double az2 = th_json_number(path, "az_max_mps2"), pitch2 = th_json_number(path, "pitch_max_deg");
     snprintf(path, sizeof path, "%s/summary.json", th_tmp(runs[1]));
     CHECK_REL(az0, th_json_number(path, "az_max_mps2"), 0.01);
     CHECK_REL(pitch0, th_json_number(path, "pitch_max_deg"), 0.01);
+    CHECK_REL(az2, th_json_number(path, "az_max_mps2"), 0.01);
+    CHECK_REL(pitch2, th_json_number(path, "pitch_max_deg"), 0.01);
     snprintf(path, sizeof path, "%s/trace.csv", th_tmp(runs[0]));
     th_csv c;
     CHECK(th_csv_read(path, &c) == 0);

@@ -55,14 +55,19 @@ void io_remove_temps_on_signal(void) {
     signal(SIGTERM, on_signal);
 }
 
+#define IO_BUF_BYTES (1 << 18)
+
 int io_open(io_file *o, const char *dir, const char *name) {
     snprintf(o->path, sizeof o->path, "%s/%s", dir, name);
     snprintf(o->tmp, sizeof o->tmp, "%s/.%s.tmp.%ld", dir, name, (long)getpid());
+    o->buf = NULL;
     o->f = fopen(o->tmp, "w");
     if (!o->f) {
         ih_set_error("%s: cannot write: %s", o->tmp, strerror(errno));
         return -1;
     }
+    o->buf = malloc(IO_BUF_BYTES); /* a trace of megabytes in few write calls; unbuffered sizes otherwise */
+    if (o->buf) setvbuf(o->f, o->buf, _IOFBF, IO_BUF_BYTES);
     track(o->tmp, 1);
     return 0;
 }
@@ -71,6 +76,8 @@ int io_commit(io_file *o) {
     int bad = ferror(o->f);
     if (fclose(o->f) != 0) bad = 1;
     o->f = NULL;
+    free(o->buf);
+    o->buf = NULL;
     if (bad) {
         ih_set_error("%s: write failed", o->tmp);
         remove(o->tmp);
@@ -91,6 +98,8 @@ void io_abort(io_file *o) {
     track(o->tmp, 0);
     if (o->f) fclose(o->f);
     o->f = NULL;
+    free(o->buf);
+    o->buf = NULL;
     remove(o->tmp);
 }
 

@@ -8,6 +8,7 @@
 
 typedef struct io_file {
     FILE *f;
+    char *buf; /* the stream's buffer (glibc ignores a size without one), freed on commit or abort */
     char path[1100], tmp[1100];
 } io_file;
 
