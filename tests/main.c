@@ -47,7 +47,10 @@ int th_failures;
     X(test_iso2631_wk)                        \
     X(test_iso8608_random_road)               \
     X(test_road_spline)                       \
-    X(test_cavitation_floor)
+    X(test_cavitation_floor)                  \
+    X(test_fast_vector_ops)                   \
+    X(test_fast_dense_ops)                    \
+    X(test_condensed_lu)
 
 #define DECLARE(name) void name(void);
 TESTS(DECLARE)
