@@ -153,7 +153,7 @@ size_t io_fmt_num(double x, char *out) {
     int64_t m = (int64_t)(s + 0.5);
     if (m >= 1000000000u) { m = (m + 5) / 10; e++; }
     if (m < 100000000u) { m *= 10; e--; }
-    char d[9];
+    char d[24] = { 0 }; /* nine digits; the copies below may read up to d[17] */
     digits9((uint32_t)m, d);
     /* below, whole 9-digit blocks are copied (fixed-size copies compile inline) and p advanced by
      * the digits that count: the caller's buffer has 40 bytes of room per number */
