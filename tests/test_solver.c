@@ -95,7 +95,8 @@ static void newton_matrix(SUNMatrix A, sunindextype n, int npair, double gamma) 
 }
 
 /* The LU with the kinematic rows eliminated solves what SUNDIALS' dense LU solves (to rounding), also
- * in place, and falls back to the full factorisation when a declared row is not kinematic. */
+ * in place, falls back to the full factorisation when a declared row is not kinematic, and refuses
+ * inconsistent pairs. */
 void test_condensed_lu(void) {
     SUNContext ctx;
     CHECK(SUNContext_Create(NULL, &ctx) == 0);
@@ -116,7 +117,7 @@ void test_condensed_lu(void) {
         CHECK(SUNLinSolSolve(ours, A, x, b, 0.0) == 0 && SUNLinSolSolve(ref, B, xr, b, 0.0) == 0);
         CHECK_MSG(vdiff(x, xr) < 1e-12, "variant %d: %g", variant, vdiff(x, xr));
         N_VScale(1.0, b, xi);
-        CHECK(SUNLinSolSolve(ours, A, xi, xi, 0.0) == 0); /* x and b the same vector, as CVODE calls it */
+        CHECK(SUNLinSolSolve(ours, A, xi, xi, 0.0) == 0); /* x and b the same vector (allowed by the API) */
         CHECK(vdiff(xi, xr) < 1e-12);
         SUNLinSolFree(ours);
         SUNLinSolFree(ref);
@@ -129,6 +130,8 @@ void test_condensed_lu(void) {
     }
     int bad_px[2] = { 3, 3 }, bad_pv[2] = { 10, 11 }; /* a position row declared twice */
     CHECK(ih_lu_solver(n, 2, bad_px, bad_pv, ctx) == NULL);
+    int two_px[2] = { 3, 4 }, two_pv[2] = { 10, 10 }; /* one velocity for two positions */
+    CHECK(ih_lu_solver(n, 2, two_px, two_pv, ctx) == NULL);
     SUNContext_Free(&ctx);
 }
 

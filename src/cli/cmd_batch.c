@@ -180,28 +180,35 @@ static unsigned long long fnv(unsigned long long h, const void *p, size_t n) {
     return h;
 }
 
-/* FNV-1a over 8-byte little-endian words, then the tail bytes: the fingerprint of large files
- * (traces of megabytes) at an eighth of the multiplications. */
-static unsigned long long fnv_words(unsigned long long h, const void *p, size_t n) {
-    const unsigned char *c = p;
-    size_t i = 0;
-    for (; i + 8 <= n; i += 8) {
-        unsigned long long w = 0;
-        for (int k = 7; k >= 0; k--) w = (w << 8) | c[i + (size_t)k];
-        h ^= w;
-        h *= 1099511628211ULL;
-    }
-    return fnv(h, c + i, n - i);
+/* File fingerprint: FNV-1a style over 8-byte little-endian words, each multiply followed by an
+ * xor-shift that folds the high bytes of a word back into the low bits; bytes are carried across
+ * reads, so the result does not depend on how the file arrives in chunks. */
+typedef struct fp_hash { unsigned long long h; unsigned char tail[8]; size_t nt; } fp_hash;
+
+static void fp_word(fp_hash *f, const unsigned char *c) {
+    unsigned long long w = 0;
+    for (int k = 7; k >= 0; k--) w = (w << 8) | c[k];
+    f->h ^= w;
+    f->h *= 1099511628211ULL;
+    f->h ^= f->h >> 32;
+}
+
+static void fp_add(fp_hash *f, const unsigned char *c, size_t n) {
+    while (n > 0 && f->nt > 0 && f->nt < 8) { f->tail[f->nt++] = *c++; n--; }
+    if (f->nt == 8) { fp_word(f, f->tail); f->nt = 0; }
+    for (; n >= 8; c += 8, n -= 8) fp_word(f, c);
+    while (n > 0) { f->tail[f->nt++] = *c++; n--; }
 }
 
 static unsigned long long hash_file(unsigned long long h, const char *path) {
     FILE *f = fopen(path, "rb");
     if (!f) return fnv(h, "missing", 7);
-    char buf[65536];
+    unsigned char buf[65536];
+    fp_hash fp = { h, { 0 }, 0 };
     size_t n;
-    while ((n = fread(buf, 1, sizeof buf, f)) > 0) h = fnv_words(h, buf, n); /* blocks of 64 KiB, so a multiple of 8 */
+    while ((n = fread(buf, 1, sizeof buf, f)) > 0) fp_add(&fp, buf, n);
     fclose(f);
-    return h;
+    return fnv(fp.h, fp.tail, fp.nt);
 }
 
 /* Hash of everything a run reads: its files (scenario, vehicle, suspension, tyres, road and steering

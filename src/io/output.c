@@ -133,8 +133,10 @@ static void digits9(uint32_t m, char *d) {
     memcpy(d + 7, dig2 + 2 * (b % 100u), 2);
 }
 
-/* Nine significant digits, shortest form without trailing zeros, as printf's %.9g chooses between
- * fixed and exponent notation (ties rounded half up). The decade comes from the binary exponent
+/* Nine significant digits, shortest form without trailing zeros, in the fixed or exponent notation
+ * printf's %.9g would choose. Rounding is half up on the value scaled by a power of ten, so near a
+ * rounding tie (within about 1e-7 of a unit in the ninth digit) that digit can differ by one from
+ * printf's correctly rounded result; -0 prints as 0. The decade comes from the binary exponent
  * (floor(e2 log10 2) is the decade or one below it), so no log10 and no search. */
 size_t io_fmt_num(double x, char *out) {
     char *p = out;

@@ -41,6 +41,7 @@ static double bump_height(const ih_bump_def *b, double s, double *slope) {
 /* Index lo of the sample interval [s[lo], s[lo+1]] holding s (s strictly inside the range):
  * directly for evenly spaced samples (random profiles, most measured ones), else by bisection. */
 static size_t interval(const rd_road *r, double s) {
+    if (isnan(s)) return 0; /* no interval; the caller's result is NaN anyway */
     if (r->ds > 0.0) {
         size_t i = (size_t)((s - r->s[0]) / r->ds);
         if (i > r->n - 2) i = r->n - 2;

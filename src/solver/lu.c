@@ -175,7 +175,8 @@ static int alloc_pairs(lu_content *c, int npair, const int *px, const int *pv) {
     int *is_x = c->keep; /* scratch before keep is filled */
     for (sunindextype i = 0; i < n; i++) is_x[i] = 0;
     for (int k = 0; k < npair; k++) {
-        if (px[k] < 0 || px[k] >= n || pv[k] < 0 || pv[k] >= n || is_x[px[k]]) return -1;
+        if (px[k] < 0 || px[k] >= n || pv[k] < 0 || pv[k] >= n || is_x[px[k]] || c->pair_of_v[pv[k]] >= 0)
+            return -1; /* out of range, a position declared twice, or a velocity shared by two pairs */
         c->px[k] = px[k];
         c->pv[k] = pv[k];
         is_x[px[k]] = 1;
