@@ -89,8 +89,8 @@ int main(void) {
     FILE *js = fopen("build/bench.json", "w");
     if (!js) { perror("build/bench.json"); return 1; }
     fprintf(js, "[\n");
-    printf("%-13s %9s %9s %7s %8s %8s %6s %8s %6s %8s\n", "case", "RTF", "RTF+out", "steps", "RHS", "RHS(J)", "Jacs",
-           "us/RHS", "RHS%", "peak MB");
+    printf("%-13s %9s %11s %9s %7s %8s %8s %6s %8s %6s %8s\n", "case", "RTF", "(min-max)", "RTF+out", "steps", "RHS",
+           "RHS(J)", "Jacs", "us/RHS", "RHS%", "peak MB");
     double rtf_of[4] = { 0 };
     long rss_max = 0;
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
@@ -111,12 +111,16 @@ int main(void) {
         double share = us * 1e-6 * nrhs / (m.sim_s / rtf[REPS / 2]);
         rtf_of[i] = rtf[REPS / 2];
         if (rss > rss_max) rss_max = rss;
-        printf("%-13s %9.0f %9.0f %7ld %8ld %8ld %6ld %8.2f %5.0f%% %8.1f\n", c->name, rtf[REPS / 2], rtft[REPS / 2],
-               m.steps, m.rhs_evals, m.rhs_evals_jac, m.jac_evals, us, 100 * share, rss / 1024.0);
-        fprintf(js, "  {\"case\": \"%s\", \"realtime_factor\": %.6g, \"realtime_factor_total\": %.6g, \"sim_s\": %g, "
+        char range[32];
+        snprintf(range, sizeof range, "(%.0f-%.0f)", rtf[0], rtf[REPS - 1]);
+        printf("%-13s %9.0f %11s %9.0f %7ld %8ld %8ld %6ld %8.2f %5.0f%% %8.1f\n", c->name, rtf[REPS / 2], range,
+               rtft[REPS / 2], m.steps, m.rhs_evals, m.rhs_evals_jac, m.jac_evals, us, 100 * share, rss / 1024.0);
+        fprintf(js, "  {\"case\": \"%s\", \"realtime_factor\": %.6g, \"realtime_factor_min\": %.6g, "
+                    "\"realtime_factor_max\": %.6g, \"realtime_factor_total\": %.6g, \"sim_s\": %g, "
                     "\"steps\": %ld, \"rhs_evals\": %ld, \"rhs_evals_jac\": %ld, \"jac_evals\": %ld, \"us_per_rhs\": %.4g, "
                     "\"rhs_share\": %.4g, \"peak_rss_MB\": %.2f, \"repetitions\": %d},\n",
-                c->name, rtf[REPS / 2], rtft[REPS / 2], m.sim_s, m.steps, m.rhs_evals, m.rhs_evals_jac, m.jac_evals, us, share,
+                c->name, rtf[REPS / 2], rtf[0], rtf[REPS - 1], rtft[REPS / 2], m.sim_s, m.steps, m.rhs_evals,
+                m.rhs_evals_jac, m.jac_evals, us, share,
                 rss / 1024.0, REPS);
     }
     const char *cmd = "build/ihsim batch --scenarios 'scenarios/*.ini' --suspensions 'models/suspensions/*.ini' -j 2 "
