@@ -276,9 +276,7 @@ static void write_row(run_ctx *R, double t, const double *y) {
     for (int c = 0; c < IH_NCORNER; c++) io_row_num(&row, pos[VH_ZU + c] - p0[VH_ZU + c]);
     for (int c = 0; c < IH_NCORNER; c++) io_row_num(&row, s.corner[c].tyre_defl + pos[VH_ZU + c]);
     if (S->handling) handling_row(R, t, y, &s, &row);
-    double pc[FL_MAX_NODES];
-    fl_pressures(&S->net, y + S->L.p, pc); /* chamber pressures, not the liquid-pressure states */
-    for (int i = 0; i < S->net.nnode; i++) io_row_num(&row, pc[i]);
+    for (int i = 0; i < S->net.nnode; i++) io_row_num(&row, s.p[i]); /* chamber pressures, not the states */
     for (int i = S->L.q; i < S->L.n; i++) io_row_num(&row, y[i]);
     row.buf[row.len++] = '\n';
     fwrite(row.buf, 1, row.len, R->trace.f);

@@ -177,10 +177,11 @@ static void handling_terms(sim *S, double t, const double *y, double *ydot, sim_
 int sim_eval(sim *S, double t, const double *y, double *ydot, sim_sample *out) {
     const vh_model *vm = &S->vm;
     const double *pos = y + S->L.pos, *vel = y + S->L.vel, *q = y + S->L.q;
-    double defl[IH_NCORNER], ddefl[IH_NCORNER], fs[IH_NCORNER], fz[IH_NCORNER], fbar[IH_NCORNER], p[FL_MAX_NODES];
-    fl_pressures(&S->net, y + S->L.p, p); /* chamber pressures from the states (cavitation floor) */
+    double defl[IH_NCORNER], ddefl[IH_NCORNER], fs[IH_NCORNER], fz[IH_NCORNER], fbar[IH_NCORNER];
     sim_sample local;
     sim_sample *smp = out ? out : &local;
+    double *p = smp->p;
+    fl_pressures(&S->net, y + S->L.p, p); /* chamber pressures from the states (cavitation floor) */
     for (int c = 0; c < IH_NCORNER; c++) vh_corner_kinematics(vm, pos, vel, c, &defl[c], &ddefl[c]);
     vh_bar_forces(vm, defl, fbar);
     double dx, x = travel(S, t, y, &dx);

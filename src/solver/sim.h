@@ -29,6 +29,7 @@ typedef struct sim_sample {
     vh_corner corner[IH_NCORNER];
     double fstrut[IH_NCORNER];  /* fluid force + stop + bar (N, up on the body) */
     double ffluid[IH_NCORNER];  /* p1 A1 - p3 A3 */
+    double p[FL_MAX_NODES];     /* chamber pressures (Pa) from the pressure states (cavitation floor) */
     double acc[VH_NPOS];
     /* handling */
     hd_wheel wheel[IH_NCORNER];
