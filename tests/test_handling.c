@@ -213,23 +213,32 @@ static int body_init(body_eq *b, const char *susp) {
 #define RIGID "--set axle.front.tyre_k_N_per_m=1e9 --set axle.rear.tyre_k_N_per_m=1e9 --set fluid.beta_Pa=1e11 " \
               "--set solver.atol_pos_m=1e-9 --set solver.rtol=1e-6 --set solver.atol_vel_mps=1e-7"
 
+/* Run SCENARIO_AND_SETS on rigid tyres with suspension susp into test folder "TAG_susp", read its
+ * trace into c and the static-formula model of susp into b; -1 (with the check failed) if any step fails. */
+static int rigid_run(const char *tag, const char *scenario_and_sets, const char *susp, th_csv *c, body_eq *b) {
+    char cmd[1024], err[2048], dir[64], path[1100];
+    snprintf(dir, sizeof dir, "%s_%s", tag, susp);
+    snprintf(cmd, sizeof cmd, "run %s -o %s --set scenario.suspension=../models/suspensions/%s.ini " RIGID,
+             scenario_and_sets, th_tmp(dir), susp);
+    int rc = th_run(cmd, err, sizeof err);
+    CHECK_MSG(rc == 0, "%s", err);
+    snprintf(path, sizeof path, "%s/trace.csv", th_tmp(dir));
+    if (rc != 0 || th_csv_read(path, c) != 0) { CHECK(!"trace readable"); return -1; }
+    if (body_init(b, susp) != 0) { CHECK(!"static model"); th_csv_free(c); return -1; }
+    return 0;
+}
+
 /* Steady turn near 0.3 g on rigid tyres: roll angle and lateral load transfer per axle against the
  * static formulas; C1's smaller roll angle than U1's in the ratio the static formulas give. */
 void test_steady_roll_and_load_transfer(void) {
     const char *names[2] = { "U1", "C1" };
-    double roll[2], pred[2];
+    double roll[2] = { NAN, NAN }, pred[2] = { NAN, NAN }; /* a failed run leaves NaN: the checks below fail */
     for (int i = 0; i < 2; i++) {
-        char cmd[1024], err[2048], dir[64];
-        snprintf(dir, sizeof dir, "turn_%s", names[i]);
-        snprintf(cmd, sizeof cmd, "run scenarios/step_steer.ini -o %s --set steer.amplitude_deg=40 --set scenario.duration_s=10 "
-                 "--set scenario.suspension=../models/suspensions/%s.ini " RIGID, th_tmp(dir), names[i]);
-        CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
-        char path[1100];
-        snprintf(path, sizeof path, "%s/trace.csv", th_tmp(dir));
         th_csv c;
-        CHECK(th_csv_read(path, &c) == 0);
         static body_eq b;
-        CHECK(body_init(&b, names[i]) == 0);
+        if (rigid_run("turn", "scenarios/step_steer.ini --set steer.amplitude_deg=40 --set scenario.duration_s=10",
+                      names[i], &c, &b) != 0)
+            continue;
         b.ay = last(&c, "ay_mps2");
         CHECK(b.ay > 0.25 * G && b.ay < 0.4 * G);
         body_solve(&b);
@@ -260,18 +269,13 @@ void test_steady_roll_and_load_transfer(void) {
  * static formulas; C1 pitches less than U1 in the ratio they give. */
 void test_braking_pitch_and_transfer(void) {
     const char *names[2] = { "U1", "C1" };
-    double pitch[2], pred[2];
+    double pitch[2] = { NAN, NAN }, pred[2] = { NAN, NAN };
     for (int i = 0; i < 2; i++) {
-        char cmd[1024], err[2048], dir[64], path[1100];
-        snprintf(dir, sizeof dir, "brake_%s", names[i]);
-        snprintf(cmd, sizeof cmd, "run scenarios/braking.ini -o %s --set brake.decel_mps2=2.942 --set scenario.duration_s=4 "
-                 "--set scenario.suspension=../models/suspensions/%s.ini " RIGID, th_tmp(dir), names[i]);
-        CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
-        snprintf(path, sizeof path, "%s/trace.csv", th_tmp(dir));
         th_csv c;
-        CHECK(th_csv_read(path, &c) == 0);
         static body_eq b;
-        CHECK(body_init(&b, names[i]) == 0);
+        if (rigid_run("brake", "scenarios/braking.ini --set brake.decel_mps2=2.942 --set scenario.duration_s=4", names[i],
+                      &c, &b) != 0)
+            continue;
         b.ax = last(&c, "ax_mps2");
         CHECK_REL(-b.ax, 2.942, 0.02); /* below the friction limit the demand is met */
         body_solve(&b);
