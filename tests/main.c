@@ -50,7 +50,9 @@ int th_failures;
     X(test_cavitation_floor)                  \
     X(test_fast_vector_ops)                   \
     X(test_fast_dense_ops)                    \
-    X(test_condensed_lu)
+    X(test_condensed_lu)                      \
+    X(test_sparse_lu)                         \
+    X(test_analytic_jacobian)
 
 #define DECLARE(name) void name(void);
 TESTS(DECLARE)

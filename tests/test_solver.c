@@ -11,6 +11,7 @@
 #include "harness.h"
 #include "solver/fastops.h"
 #include "solver/lu.h"
+#include "solver/splu.h"
 
 static unsigned long long rng = 88172645463325252ULL;
 static double urand(void) { /* xorshift64, uniform in [-1, 1) */
@@ -111,7 +112,7 @@ void test_condensed_lu(void) {
         SUNMatCopy(A, B);
         N_Vector b = N_VNew_Serial(n, ctx), x = N_VClone(b), xr = N_VClone(b), xi = N_VClone(b);
         fill(b);
-        SUNLinearSolver ours = ih_lu_solver(n, npair, px, pv, ctx), ref = SUNLinSol_Dense(b, B, ctx);
+        SUNLinearSolver ours = ih_lu_solver(n, npair, px, pv, 0, ctx), ref = SUNLinSol_Dense(b, B, ctx);
         CHECK(ours != NULL && ref != NULL);
         CHECK(SUNLinSolSetup(ours, A) == 0 && SUNLinSolSetup(ref, B) == 0);
         CHECK(SUNLinSolSolve(ours, A, x, b, 0.0) == 0 && SUNLinSolSolve(ref, B, xr, b, 0.0) == 0);
@@ -129,9 +130,9 @@ void test_condensed_lu(void) {
         SUNMatDestroy(B);
     }
     int bad_px[2] = { 3, 3 }, bad_pv[2] = { 10, 11 }; /* a position row declared twice */
-    CHECK(ih_lu_solver(n, 2, bad_px, bad_pv, ctx) == NULL);
+    CHECK(ih_lu_solver(n, 2, bad_px, bad_pv, 0, ctx) == NULL);
     int two_px[2] = { 3, 4 }, two_pv[2] = { 10, 10 }; /* one velocity for two positions */
-    CHECK(ih_lu_solver(n, 2, two_px, two_pv, ctx) == NULL);
+    CHECK(ih_lu_solver(n, 2, two_px, two_pv, 0, ctx) == NULL);
     SUNContext_Free(&ctx);
 }
 
@@ -155,5 +156,71 @@ void test_fast_dense_ops(void) {
     SUNMatDestroy(A);
     SUNMatDestroy(R);
     SUNMatDestroy(C);
+    SUNContext_Free(&ctx);
+}
+
+/* Solve A x = b with ih_lu_solver (sparse first) and with SUNLinSol_Dense; max relative difference. */
+static double solve_both(SUNContext ctx, const double *a, sunindextype n, double *err_sparse_used) {
+    SUNMatrix A = SUNDenseMatrix(n, n, ctx), B = SUNDenseMatrix(n, n, ctx);
+    memcpy(SM_DATA_D(A), a, sizeof(double) * (size_t)(n * n));
+    SUNMatCopy(A, B);
+    N_Vector b = N_VNew_Serial(n, ctx), x = N_VClone(b), xr = N_VClone(b);
+    fill(b);
+    SUNLinearSolver ours = ih_lu_solver(n, 0, NULL, NULL, 1, ctx), ref = SUNLinSol_Dense(b, B, ctx);
+    double d = 1.0;
+    if (ours && ref && SUNLinSolSetup(ours, A) == 0 && SUNLinSolSetup(ref, B) == 0 &&
+        SUNLinSolSolve(ours, A, x, b, 0.0) == 0 && SUNLinSolSolve(ref, B, xr, b, 0.0) == 0)
+        d = vdiff(x, xr);
+    *err_sparse_used = d;
+    SUNLinSolFree(ours);
+    SUNLinSolFree(ref);
+    N_VDestroy(b);
+    N_VDestroy(x);
+    N_VDestroy(xr);
+    SUNMatDestroy(A);
+    SUNMatDestroy(B);
+    return d;
+}
+
+/* The sparse LU against SUNDIALS' dense LU on sparse matrices of ihsim's shape (an arrow of
+ * kinematic rows, mass rows and a banded pressure block, scaled over 12 decades as the Newton
+ * matrices are), through a pattern that grows between factorisations, and a matrix whose zero
+ * diagonal it must decline (the solver then uses the dense LU and still solves it). */
+void test_sparse_lu(void) {
+    SUNContext ctx;
+    CHECK(SUNContext_Create(NULL, &ctx) == 0);
+    enum { N = 26 };
+    double a[N * N];
+    for (int variant = 0; variant < 3; variant++) {
+        memset(a, 0, sizeof a);
+        for (int i = 0; i < N; i++) a[i + i * N] = 1.0 + fabs(urand());
+        for (int k = 0; k < 7; k++) a[k + (7 + k) * N] = -1e-3;                     /* x - gamma v */
+        for (int i = 14; i < N; i++) {                                              /* pressures */
+            int k = (i - 14) % 7;
+            a[i + i * N] = 1e4 * (1.0 + fabs(urand()));
+            a[i + (7 + k) * N] = 1e7 * urand();                                     /* volume rate */
+            a[(7 + k) + i * N] = 1e-6 * urand();                                    /* strut force */
+            if (i + 1 < N) a[i + (i + 1) * N] = a[(i + 1) + i * N] = -3e3 * fabs(urand());
+        }
+        if (variant >= 1) a[3 + 20 * N] = 0.5;  /* a new entry: the pattern grows */
+        if (variant == 2) a[9 + 9 * N] = 0.0, a[9 + 10 * N] = 1.0, a[10 + 9 * N] = 1.0; /* zero pivot in order */
+        ih_splu *f = splu_new(N);
+        CHECK(f != NULL);
+        int rc = f ? splu_factor(f, a) : -1;
+        CHECK_MSG(variant == 2 ? rc == 1 || rc == 0 : rc == 0, "variant %d: splu_factor %d", variant, rc);
+        splu_free(f);
+        double e;
+        solve_both(ctx, a, N, &e);
+        CHECK_MSG(e < 1e-12, "variant %d: %g", variant, e);
+    }
+    memset(a, 0, sizeof a); /* a permutation matrix: no diagonal pivot at all */
+    for (int i = 0; i < N; i++) a[i + ((i + 1) % N) * N] = 1.0 + fabs(urand());
+    ih_splu *f = splu_new(N);
+    CHECK(f && splu_factor(f, a) == 1);
+    splu_free(f);
+    double e;
+    solve_both(ctx, a, N, &e);
+    CHECK_MSG(e < 1e-14, "permutation: %g", e);
+    CHECK(splu_new(SPLU_MAX + 1) == NULL);
     SUNContext_Free(&ctx);
 }

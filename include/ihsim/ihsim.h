@@ -169,7 +169,12 @@ typedef struct ih_solver_def {
     double atol_pos_m, atol_vel_mps, atol_p_Pa, atol_q_m3ps, atol_ang_rad, atol_rate_radps;
     double max_step_s;
     long max_steps;
+    int jacobian;                /* Newton matrix: IH_JAC_ANALYTIC (ride models; handling runs use
+                                    difference quotients) or IH_JAC_DIFFERENCE (CVODE's quotients) */
+    int linear_solver;           /* IH_LINSOL_SPARSE (sparse LU, dense where it declines) or IH_LINSOL_DENSE */
 } ih_solver_def;
+typedef enum { IH_LINSOL_SPARSE = 0, IH_LINSOL_DENSE = 1 } ih_linsol_kind;
+typedef enum { IH_JAC_ANALYTIC = 0, IH_JAC_DIFFERENCE = 1 } ih_jacobian_kind;
 
 typedef enum { IH_MODEL_RIDE = 0, IH_MODEL_HANDLING = 1 } ih_model_kind;
 typedef enum { IH_STEER_NONE = 0, IH_STEER_TABLE, IH_STEER_CSV, IH_STEER_SIS, IH_STEER_FISHHOOK, IH_STEER_STEP } ih_steer_kind;

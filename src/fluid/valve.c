@@ -16,6 +16,13 @@ static double opening(double adp, double crack, double open, double area) {
     return area * (s - sin(2.0 * M_PI * s) / (2.0 * M_PI));
 }
 
+/* d(opening)/d|dp| of the same law: area (1 - cos(2 pi s)) / (P_h - P_l), zero outside. */
+static double opening_slope(double adp, double crack, double open, double area) {
+    if (area <= 0.0 || adp <= crack || adp >= open) return 0.0;
+    double s = (adp - crack) / (open - crack);
+    return area * (1.0 - cos(2.0 * M_PI * s)) / (open - crack);
+}
+
 double fl_valve_area(const ih_valve_def *v, double dp) {
     if (dp >= 0.0) return v->bleed_m2 + opening(dp, v->crack_comp_Pa, v->open_comp_Pa, v->comp_m2);
     return v->bleed_m2 + opening(-dp, v->crack_reb_Pa, v->open_reb_Pa, v->reb_m2);
@@ -30,6 +37,21 @@ double fl_orifice_flow(double area, double dp, double Cd, double rho, double dp_
 
 double fl_valve_flow(const ih_valve_def *v, double dp, double Cd, double rho, double dp_lam) {
     return fl_orifice_flow(fl_valve_area(v, dp), dp, Cd, rho, dp_lam);
+}
+
+/* dQ/d(dp) of fl_orifice_flow at fixed area: with g = dp (dp^2 + l^2)^(-1/4),
+ * g' = (dp^2 / 2 + l^2) (dp^2 + l^2)^(-5/4), positive everywhere. */
+static double orifice_shape(double dp, double dp_lam, double *slope) {
+    double r = dp * dp + dp_lam * dp_lam, q = 1.0 / sqrt(sqrt(r)); /* r^(-1/4) */
+    *slope = (0.5 * dp * dp + dp_lam * dp_lam) * q / r;
+    return dp * q;
+}
+
+double fl_valve_conductance(const ih_valve_def *v, double dp, double Cd, double rho, double dp_lam) {
+    double gs, g = orifice_shape(dp, dp_lam, &gs);
+    double da = dp >= 0.0 ? opening_slope(dp, v->crack_comp_Pa, v->open_comp_Pa, v->comp_m2)
+                          : -opening_slope(-dp, v->crack_reb_Pa, v->open_reb_Pa, v->reb_m2); /* d a / d dp */
+    return Cd * sqrt(2.0 / rho) * (da * g + fl_valve_area(v, dp) * gs); /* product rule on a(dp) g(dp) */
 }
 
 double fl_valve_dp(const ih_valve_def *v, double q, double Cd, double rho, double dp_lam) {

@@ -10,6 +10,8 @@ double fl_valve_area(const ih_valve_def *v, double dp);
 double fl_orifice_flow(double area, double dp, double Cd, double rho, double dp_lam);
 /* Flow through a valve: fl_orifice_flow(fl_valve_area(v, dp), dp, ...). */
 double fl_valve_flow(const ih_valve_def *v, double dp, double Cd, double rho, double dp_lam);
+/* dQ/d(dp) of fl_valve_flow (m^3/(s Pa)), opening included: the valve's small-signal conductance. */
+double fl_valve_conductance(const ih_valve_def *v, double dp, double Cd, double rho, double dp_lam);
 /* Pressure difference (Pa) that drives flow q (m^3/s) through the valve (inverse, by bisection). */
 double fl_valve_dp(const ih_valve_def *v, double q, double Cd, double rho, double dp_lam);
 

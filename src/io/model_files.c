@@ -345,6 +345,8 @@ static void *bind_bump(ini_ctx *ctx, void *def, const char *name) {
 
 static const char *const model_kinds[] = { "ride", "handling", NULL };
 static const char *const interp_kinds[] = { "auto", "linear", "spline", NULL };
+static const char *const jacobian_kinds[] = { "analytic", "difference", NULL };
+static const char *const linsol_kinds[] = { "sparse", "dense", NULL };
 static const char *const iso8608_classes[] = { "none", "A", "B", "C", "D", "E", "F", "G", "H", NULL };
 static const char *const track_modes[] = { "independent", "same", NULL };
 static const char *const bump_shapes[] = { "half_sine", "haversine", "ramp_step", "trapezoid", NULL };
@@ -426,6 +428,12 @@ static const ini_key solver_keys[] = {
     NUM(ih_solver_def, atol_q_m3ps, 0, 1, POS, "m^3/s", "absolute tolerance of pipe flows (default 1e-8)"),
     NUM(ih_solver_def, max_step_s, 0, 10, POS, "s", "largest step CVODE may take (default 0.05)"),
     { "max_steps", INI_LONG, offsetof(ih_solver_def, max_steps), 1, 1e12, 0, "-", "limit on the number of steps (default 1e7)", NULL, 0 },
+    { "jacobian", INI_ENUM, offsetof(ih_solver_def, jacobian), 0, 0, 0, "-",
+      "Newton matrix: analytic (default; ride models, handling runs use difference quotients) or difference "
+      "(CVODE's difference quotients)", jacobian_kinds, 0 },
+    { "linear_solver", INI_ENUM, offsetof(ih_solver_def, linear_solver), 0, 0, 0, "-",
+      "Newton systems: sparse (default; sparse LU with a fill-reducing order, dense LU where a pivot fails its "
+      "threshold test) or dense (LU with partial pivoting)", linsol_kinds, 0 },
     END };
 static const ini_key output_keys[] = {
     NUMK("step_s", scen_stage, def.output_step_s, 0, 10, POS, "s", "trace output interval (default 0.001)"),

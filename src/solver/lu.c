@@ -1,15 +1,21 @@
-/* Dense LU linear solver for CVODE, with the kinematic rows eliminated.
- * A mechanical model has x' = v for its positions, so the Newton matrix I - gamma J has rows
- * e_x - gamma e_v: each gives x = b_x + gamma v, and substituting it leaves a system without the
- * positions (26 -> 19 unknowns for the ride model, 43 -> 35 for handling), about 2.5x cheaper to
- * factor. Invariants: the reduction is used only when every declared row is exactly of that form
- * in the matrix CVODE built (checked at each setup), otherwise the full matrix is factored, so the
- * solution is that of the full system either way; setup factors in place (CVODE rebuilds I - gamma J
- * before every setup), keeping the row permutation; a zero pivot is a recoverable failure (CVODE
- * retries with a smaller step). Column-major storage as SUNDIALS' dense matrix has it, inner loops
- * contiguous so the compiler vectorises them. */
+/* Direct linear solver for CVODE's Newton systems (I - gamma J) x = b.
+ * First choice, the sparse LU of splu.c on the full matrix: the Jacobians of ihsim's models are
+ * 20-30 % nonzero, and its fill-reducing order eliminates the kinematic rows x' = v where that
+ * pays. If it declines (a pivot fails its threshold test, or n > SPLU_MAX), dense LU with partial
+ * pivoting, with the kinematic rows eliminated first: a mechanical model has x' = v for its
+ * positions, so I - gamma J has rows e_x - gamma e_v: each gives x = b_x + gamma v, and
+ * substituting it leaves a system without the positions (26 -> 19 unknowns for the ride model,
+ * 43 -> 35 for handling), about 2.5x cheaper to factor.
+ * Invariants: the reduction is used only when every declared row is exactly of that form in the
+ * matrix CVODE built (checked at each setup), otherwise the full matrix is factored, so the
+ * solution is that of the full system on every path; the dense setup factors in place (CVODE
+ * rebuilds I - gamma J before every setup), keeping the row permutation; a zero pivot is a
+ * recoverable failure (CVODE retries with a smaller step). Column-major storage as SUNDIALS'
+ * dense matrix has it, inner loops contiguous so the compiler vectorises them. */
 #pragma GCC optimize("O3") /* vectorise the inner loops of the factorisation and the solves */
 #include "solver/lu.h"
+
+#include "solver/splu.h"
 
 #include <math.h>
 #include <nvector/nvector_serial.h>
@@ -26,6 +32,8 @@ typedef struct lu_content {
     double *ar, *bx, *w;  /* reduced matrix (m x m), A[keep, x_k] (m x npair), work (m) */
     sunindextype *piv;
     int condensed;        /* the last setup factored the reduced system */
+    ih_splu *sp;          /* sparse factoriser of the full system (NULL above SPLU_MAX unknowns) */
+    int sparse;           /* the last setup's factors are the sparse ones */
     int last;
 } lu_content;
 
@@ -111,9 +119,17 @@ static void reduce(lu_content *c, const double *a) {
     }
 }
 
+/* Sparse LU of the full matrix first (solver/splu.c); if it declines, partial pivoting on the
+ * condensed or the full matrix. */
 static int lu_setup(SUNLinearSolver S, SUNMatrix A) {
     lu_content *c = S->content;
     double *a = SM_DATA_D(A); /* a[i + j n] */
+    c->sparse = c->sp && splu_factor(c->sp, a) == 0;
+    if (c->sparse) { /* its ordering eliminates the kinematic rows as reduce() would, where that pays */
+        c->last = 0;
+        return SUNLS_SUCCESS;
+    }
+    /* a pivot failed the sparse factoriser's test, or n is above SPLU_MAX */
     c->condensed = c->npair > 0 && rows_are_kinematic(c, a);
     if (c->condensed) reduce(c, a);
     c->last = c->condensed ? factor(c->ar, c->m, c->piv) : factor(a, c->n, c->piv);
@@ -127,10 +143,11 @@ static int lu_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, doub
     double *xv = N_VGetArrayPointer(x);
     const double *bv = N_VGetArrayPointer(b);
     c->last = 0;
-    if (!c->condensed) {
+    if (c->sparse || !c->condensed) {
         if (xv != bv)
             for (sunindextype i = 0; i < n; i++) xv[i] = bv[i];
-        backsolve(SM_DATA_D(A), n, c->piv, xv);
+        if (c->sparse) splu_solve(c->sp, xv);
+        else backsolve(SM_DATA_D(A), n, c->piv, xv);
         return SUNLS_SUCCESS;
     }
     for (sunindextype i = 0; i < m; i++) c->w[i] = bv[c->keep[i]];
@@ -149,6 +166,7 @@ static int lu_free(SUNLinearSolver S) {
     if (!S) return SUNLS_SUCCESS;
     lu_content *c = S->content;
     if (c) {
+        splu_free(c->sp);
         free(c->piv);
         free(c->px);
         free(c->ar);
@@ -192,7 +210,7 @@ static int alloc_pairs(lu_content *c, int npair, const int *px, const int *pv) {
     return 0;
 }
 
-SUNLinearSolver ih_lu_solver(sunindextype n, int npair, const int *px, const int *pv, SUNContext ctx) {
+SUNLinearSolver ih_lu_solver(sunindextype n, int npair, const int *px, const int *pv, int sparse, SUNContext ctx) {
     SUNLinearSolver S = SUNLinSolNewEmpty(ctx);
     lu_content *c = calloc(1, sizeof *c);
     if (!S || !c) { free(c); SUNLinSolFreeEmpty(S); return NULL; }
@@ -206,6 +224,7 @@ SUNLinearSolver ih_lu_solver(sunindextype n, int npair, const int *px, const int
         SUNLinSolFreeEmpty(S);
         return NULL;
     }
+    c->sp = sparse ? splu_new((int)n) : NULL; /* NULL above SPLU_MAX unknowns: dense LU only */
     S->content = c;
     S->ops->gettype = lu_type;
     S->ops->getid = lu_id;

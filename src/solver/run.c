@@ -72,6 +72,13 @@ static int rhs_fn(sunrealtype t, N_Vector y, N_Vector ydot, void *user) {
     return sim_eval(S, t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot), NULL);
 }
 
+/* The ride model's analytic Jacobian (sim_jacobian) in CVODE's dense matrix. */
+static int jac_fn(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *user, N_Vector t1, N_Vector t2,
+                  N_Vector t3) {
+    (void)fy, (void)t1, (void)t2, (void)t3;
+    return sim_jacobian(user, t, N_VGetArrayPointer(y), SM_DATA_D(J)) == 0 ? 0 : 1;
+}
+
 static int root_fn(sunrealtype t, N_Vector y, sunrealtype *g, void *user) {
     sim_roots(user, t, N_VGetArrayPointer(y), g);
     return 0;
@@ -144,10 +151,13 @@ static int setup_cvode(run_ctx *R) {
     int px[VH_NPOS_HANDLING], pv[VH_NPOS_HANDLING], npair = 0;
     for (int i = 0; i < S->L.npos; i++)
         if (i != VH_X && i != VH_Y) { px[npair] = S->L.pos + i; pv[npair++] = S->L.vel + i; }
-    R->LS = ih_lu_solver(n, npair, px, pv, R->sun);
+    R->LS = ih_lu_solver(n, npair, px, pv, S->scn.solver.linear_solver == IH_LINSOL_SPARSE, R->sun);
     if (!R->A || !R->LS) { ih_set_error("out of memory"); return -1; }
     ih_dense_fast(R->A);
     if (check_flag(CVodeSetLinearSolver(R->cv, R->LS, R->A), "CVodeSetLinearSolver")) return -1;
+    if (S->scn.solver.jacobian == IH_JAC_ANALYTIC && !S->handling &&
+        check_flag(CVodeSetJacFn(R->cv, jac_fn), "CVodeSetJacFn"))
+        return -1;
     if (check_flag(CVodeSetMaxStep(R->cv, S->scn.solver.max_step_s), "CVodeSetMaxStep")) return -1;
     if (check_flag(CVodeSetMaxNumSteps(R->cv, S->scn.solver.max_steps), "CVodeSetMaxNumSteps")) return -1;
     if (check_flag(CVodeRootInit(R->cv, S->nroot, root_fn), "CVodeRootInit")) return -1;

@@ -96,6 +96,11 @@ static double road_at(const sim *S, int c, double x, double dx, double *rate) {
     return z;
 }
 
+double sim_road_under(const sim *S, double t, const double *y, int c, double *rate) {
+    double dx, x = travel(S, t, y, &dx);
+    return road_at(S, c, x, dx, rate);
+}
+
 /* Drive torque per driven wheel (N m) from the PI speed control, and the integral's rate. */
 static double drive_torque(const sim *S, double t, const double *y, double *dI) {
     const ih_speed_def *sp = &S->scn.speed;

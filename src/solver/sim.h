@@ -61,6 +61,12 @@ int sim_init(sim *S, const ih_vehicle_def *v, const ih_suspension_def *s, const 
 void sim_free(sim *S);
 /* Evaluate the model at (t, y): ydot (may be NULL), sample (may be NULL). 0 ok, 1 recoverable. */
 int sim_eval(sim *S, double t, const double *y, double *ydot, sim_sample *sample);
+/* Road height (m) under wheel c at (t, y) and its time rate (m/s). */
+double sim_road_under(const sim *S, double t, const double *y, int c, double *rate);
+/* Analytic Jacobian d ydot / d y of the ride model at (t, y) into the dense column-major J
+ * (n x n, J[row + col n]). 0; 1 recoverable (a non-physical gas pressure); -1 for handling
+ * models, which have none (CVODE then uses difference quotients). */
+int sim_jacobian(sim *S, double t, const double *y, double *J);
 /* Root functions for events (SIM_NROOT values). */
 void sim_roots(sim *S, double t, const double *y, double *g);
 /* Name of state i for messages ("z_m", "p_fl_1_Pa"). */

@@ -48,10 +48,27 @@ double vh_stop_force(const vh_model *vm, int c, double defl) {
     return k * engage(defl - vm->bump[c], w) - k * engage(-defl - vm->rebound[c], w);
 }
 
+/* d engage / d e: 0 before contact, e / w on the ramp, 1 beyond. */
+static double engage_slope(double e, double w) {
+    if (e <= 0.0) return 0.0;
+    return e < w ? e / w : 1.0;
+}
+
+double vh_stop_stiffness(const vh_model *vm, int c, double defl) {
+    double k = vm->stop_k[c], w = vm->stop_w[c];
+    return k * engage_slope(defl - vm->bump[c], w) + k * engage_slope(-defl - vm->rebound[c], w);
+}
+
 double vh_tyre_force(const vh_model *vm, int c, double delta, double ddelta) {
     if (delta <= 0.0) return 0.0;
     double f = vm->kt[c] * delta + vm->ct[c] * ddelta;
     return f > 0.0 ? f : 0.0;
+}
+
+void vh_tyre_force_slope(const vh_model *vm, int c, double delta, double ddelta, double *k, double *d) {
+    int on = delta > 0.0 && vm->kt[c] * delta + vm->ct[c] * ddelta > 0.0; /* the branch vh_tyre_force takes */
+    *k = on ? vm->kt[c] : 0.0;
+    *d = on ? vm->ct[c] : 0.0;
 }
 
 /* The bar resists the axle's relative roll angle (defl_l - defl_r) / (2 ts) with rate k_bar:
@@ -63,6 +80,17 @@ void vh_bar_forces(const vh_model *vm, const double defl[IH_NCORNER], double fba
         double f = vm->bar[a] * (defl[l] - defl[r]) / (4.0 * ts * ts);
         fbar[l] = f;
         fbar[r] = -f;
+    }
+}
+
+void vh_bar_gain(const vh_model *vm, double K[IH_NCORNER][IH_NCORNER]) {
+    for (int i = 0; i < IH_NCORNER; i++)
+        for (int j = 0; j < IH_NCORNER; j++) K[i][j] = 0.0;
+    for (int a = 0; a < 2; a++) { /* the same law as vh_bar_forces */
+        int l = 2 * a, r = 2 * a + 1;
+        double g = vm->bar[a] / (4.0 * vm->ts[a] * vm->ts[a]);
+        K[l][l] = K[r][r] = g;
+        K[l][r] = K[r][l] = -g;
     }
 }
 
@@ -87,4 +115,24 @@ void vh_ride_accel(const vh_model *vm, const double fs[IH_NCORNER], const double
     acc[VH_Z] = F / vm->m - IH_G_MPS2;
     acc[VH_PHI] = Mx / vm->Ixx;
     acc[VH_THETA] = My / vm->Iyy;
+}
+
+void vh_ride_accel_gain(const vh_model *vm, double dfs[VH_NPOS][IH_NCORNER], double dfz[VH_NPOS][IH_NCORNER]) {
+    for (int i = 0; i < VH_NPOS; i++)
+        for (int c = 0; c < IH_NCORNER; c++) dfs[i][c] = dfz[i][c] = 0.0;
+    for (int c = 0; c < IH_NCORNER; c++) { /* term by term as in vh_ride_accel */
+        dfs[VH_Z][c] = 1.0 / vm->m;
+        dfs[VH_PHI][c] = vm->y[c] / vm->Ixx;
+        dfs[VH_THETA][c] = -vm->x[c] / vm->Iyy;
+        dfs[VH_ZU + c][c] = -1.0 / vm->mu[c];
+        dfz[VH_ZU + c][c] = 1.0 / vm->mu[c];
+    }
+    for (int a = 0; a < 2; a++) { /* the rigid axle's lever correction d = (fs_r - fs_l) (1 - 2 ts / track) / 2 */
+        int l = 2 * a, r = 2 * a + 1;
+        double h = 0.5 * (1.0 - 2.0 * vm->ts[a] / vm->track[a]);
+        dfs[VH_ZU + r][r] += h / vm->mu[r];
+        dfs[VH_ZU + r][l] -= h / vm->mu[r];
+        dfs[VH_ZU + l][r] -= h / vm->mu[l];
+        dfs[VH_ZU + l][l] += h / vm->mu[l];
+    }
 }

@@ -39,13 +39,22 @@ void vh_model_init(vh_model *vm, const ih_vehicle_def *v, const ih_suspension_de
 void vh_corner_kinematics(const vh_model *vm, const double *pos, const double *vel, int c, double *defl, double *ddefl);
 /* One-sided smooth stop force (N) at compression defl (m). */
 double vh_stop_force(const vh_model *vm, int c, double defl);
+/* d(vh_stop_force)/d(defl) (N/m): zero while neither stop touches. */
+double vh_stop_stiffness(const vh_model *vm, int c, double defl);
 /* Tyre load (N) at compression delta (m) and rate ddelta (m/s): a spring-damper that cannot pull. */
 double vh_tyre_force(const vh_model *vm, int c, double delta, double ddelta);
+/* Partial derivatives of vh_tyre_force by delta (k, N/m) and by ddelta (d, N s/m); zero when lifted. */
+void vh_tyre_force_slope(const vh_model *vm, int c, double delta, double ddelta, double *k, double *d);
 /* Anti-roll bar forces on the body at the four struts (N). */
 void vh_bar_forces(const vh_model *vm, const double defl[IH_NCORNER], double fbar[IH_NCORNER]);
+/* The bar forces' (linear) gain: K[i][j] = d fbar_i / d defl_j (N/m). */
+void vh_bar_gain(const vh_model *vm, double K[IH_NCORNER][IH_NCORNER]);
 /* Ride equations: accelerations of the 7 position DOF from the strut forces fs (N, up on body,
  * all contributions) and tyre loads fz (N). */
 void vh_ride_accel(const vh_model *vm, const double fs[IH_NCORNER], const double fz[IH_NCORNER], const vh_ext *ext,
                    double acc[VH_NPOS]);
+/* vh_ride_accel is linear in fs and fz (ext fixed): its gains d acc_i / d fs_c and d acc_i / d fz_c
+ * (m/s^2 per N, rad/s^2 per N). */
+void vh_ride_accel_gain(const vh_model *vm, double dfs[VH_NPOS][IH_NCORNER], double dfz[VH_NPOS][IH_NCORNER]);
 
 #endif

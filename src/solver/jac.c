@@ -1,0 +1,90 @@
+/* Analytic Jacobian of the ride model (sim_eval without the handling terms).
+ * Invariants: every entry is the chain rule through the same laws sim_eval evaluates (corner
+ * kinematics, tyre, stops, bars, strut force, the fluid network), each taken from the module that
+ * owns the law, so the two cannot drift apart unnoticed (tests/test_solver.c compares this matrix
+ * with central differences of sim_eval); the kinematic rows x' = v are exact unit entries, as the
+ * condensed LU (lu.c) requires; J is dense column-major, J[row + col n]. */
+#include <string.h>
+
+#include "solver/sim.h"
+
+/* d defl_c / d pos_j (and d ddefl_c / d vel_j): z_b = z + y phi - x theta, defl = z_u - z_b. */
+static void kinematic_gain(const vh_model *vm, double D[IH_NCORNER][VH_NPOS]) {
+    memset(D, 0, sizeof(double) * IH_NCORNER * VH_NPOS);
+    for (int c = 0; c < IH_NCORNER; c++) {
+        D[c][VH_Z] = -1.0;
+        D[c][VH_PHI] = -vm->y[c];
+        D[c][VH_THETA] = vm->x[c];
+        D[c][VH_ZU + c] = 1.0;
+    }
+}
+
+/* Rows of the accelerations: through the strut forces fs (stops, bars, chamber pressures) and the
+ * tyre loads fz (tyre compression and its rate). */
+static void mechanical_rows(const sim *S, const double *dps, const double defl[IH_NCORNER],
+                            const double kt[IH_NCORNER], const double ct[IH_NCORNER],
+                            const double D[IH_NCORNER][VH_NPOS], double *J) {
+    const vh_model *vm = &S->vm;
+    const sim_layout *L = &S->L;
+    int n = L->n;
+    double gs[VH_NPOS][IH_NCORNER], gz[VH_NPOS][IH_NCORNER], K[IH_NCORNER][IH_NCORNER];
+    double dfs[IH_NCORNER][VH_NPOS]; /* d fs_c / d pos_j */
+    vh_ride_accel_gain(vm, gs, gz);
+    vh_bar_gain(vm, K);
+    for (int c = 0; c < IH_NCORNER; c++) {
+        double ks = vh_stop_stiffness(vm, c, defl[c]);
+        for (int j = 0; j < VH_NPOS; j++) {
+            dfs[c][j] = ks * D[c][j];
+            for (int k = 0; k < IH_NCORNER; k++) dfs[c][j] += K[c][k] * D[k][j];
+        }
+    }
+    for (int i = 0; i < VH_NPOS; i++) {
+        int row = L->vel + i;
+        for (int j = 0; j < VH_NPOS; j++) {
+            double s = 0.0;
+            for (int c = 0; c < IH_NCORNER; c++) s += gs[i][c] * dfs[c][j];
+            J[row + (L->pos + j) * n] = s;
+        }
+        for (int c = 0; c < IH_NCORNER; c++) { /* fz_c(zr - zu_c, rate - vzu_c) */
+            J[row + (L->pos + VH_ZU + c) * n] -= gz[i][c] * kt[c];
+            J[row + (L->vel + VH_ZU + c) * n] -= gz[i][c] * ct[c];
+            int n1 = S->net.chamber[c][1], n3 = S->net.chamber[c][3]; /* fs_c = p1 A1 - p3 A3 + ... */
+            J[row + (L->p + n1) * n] += gs[i][c] * S->net.A1[c] * dps[n1];
+            J[row + (L->p + n3) * n] -= gs[i][c] * S->net.A3[c] * dps[n3];
+        }
+    }
+}
+
+int sim_jacobian(sim *S, double t, const double *y, double *J) {
+    if (S->handling) return -1;
+    const sim_layout *L = &S->L;
+    const vh_model *vm = &S->vm;
+    int n = L->n;
+    const double *pos = y + L->pos, *vel = y + L->vel, *ps = y + L->p, *q = y + L->q;
+    double p[FL_MAX_NODES], dps[FL_MAX_NODES], defl[IH_NCORNER], ddefl[IH_NCORNER], kt[IH_NCORNER], ct[IH_NCORNER];
+    double D[IH_NCORNER][VH_NPOS], dp_d[FL_MAX_NODES][IH_NCORNER], dp_dd[FL_MAX_NODES][IH_NCORNER];
+    memset(J, 0, sizeof(double) * (size_t)n * (size_t)n);
+    fl_pressures(&S->net, ps, p);
+    fl_pressures_slope(&S->net, ps, dps);
+    kinematic_gain(vm, D);
+    for (int c = 0; c < IH_NCORNER; c++) { /* ride: the road under the wheels depends on t alone */
+        vh_corner_kinematics(vm, pos, vel, c, &defl[c], &ddefl[c]);
+        double rate, zr = sim_road_under(S, t, y, c, &rate);
+        vh_tyre_force_slope(vm, c, zr - pos[VH_ZU + c], rate - vel[VH_ZU + c], &kt[c], &ct[c]);
+    }
+    for (int i = 0; i < VH_NPOS; i++) J[L->pos + i + (L->vel + i) * n] = 1.0; /* x' = v */
+    mechanical_rows(S, dps, defl, kt, ct, D, J);
+    fl_jac_map m = { n, L->p, L->q };
+    if (fl_network_jacobian(&S->net, ps, p, q, defl, ddefl, &m, J, dp_d, dp_dd) != 0) return 1;
+    for (int i = 0; i < S->net.nnode; i++)
+        for (int j = 0; j < VH_NPOS; j++) {
+            double a = 0.0, b = 0.0;
+            for (int c = 0; c < IH_NCORNER; c++) {
+                a += dp_d[i][c] * D[c][j];
+                b += dp_dd[i][c] * D[c][j];
+            }
+            J[L->p + i + (L->pos + j) * n] += a;
+            J[L->p + i + (L->vel + j) * n] += b;
+        }
+    return 0;
+}

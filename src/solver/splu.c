@@ -1,0 +1,198 @@
+/* Sparse LU with a static, fill-reducing elimination order for the small Newton matrices of
+ * ihsim (m <= 64 unknowns; the ride model's 26 x 26 matrix has 157 nonzeros, 23 %).
+ * Method: the pattern of the matrix (bit masks, one 64-bit word per row) is ordered by minimum
+ * degree on its symmetrised graph and its fill is found by symbolic elimination (George and Liu,
+ * Computer Solution of Large Sparse Positive Definite Systems, ch. 5); the numeric factorisation
+ * then runs only over the filled pattern, without row interchanges, and accepts a pivot only if
+ * it is at least SPLU_TAU times the largest entry below it in its column, all rows scaled to a
+ * largest entry of 1 first (threshold pivoting on the row-equilibrated matrix, Duff, Erisman and
+ * Reid, Direct Methods for Sparse Matrices, 2nd ed., sections 7.8 and 4.15): every multiplier of
+ * the scaled matrix is then at most 1 / SPLU_TAU. The scaling only enters the test: the
+ * factors of the scaled matrix are those of the matrix, rows rescaled.
+ * Invariants: the cached order and fill are those of the union of every pattern factored so far,
+ * so an entry outside it triggers a new analysis, never a wrong factor; a rejected pivot returns
+ * 1 and the caller factors with partial pivoting instead; the input matrix is never modified. */
+#pragma GCC optimize("O3")
+#include "solver/splu.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define SPLU_TAU 0.01
+
+struct ih_splu {
+    int m;
+    uint64_t pat[SPLU_MAX];     /* analysed pattern (original indices), row masks */
+    int order[SPLU_MAX];        /* elimination position k -> original index */
+    int pos[SPLU_MAX];          /* original index -> position */
+    int *lrow, *lptr;           /* per column k: rows i > k of L (positions) */
+    int *ucol, *uptr;           /* per row k: columns j > k of U */
+    int *urow, *uptr_c;         /* per column k: rows i < k of U (for the backward solve) */
+    int *src, *dst, *erow, nnz; /* analysed entries: a[src] goes to w[dst], row position erow */
+    double *w;                  /* the factors, dense m x m in elimination order, column-major */
+    int analysed;
+};
+
+ih_splu *splu_new(int m) {
+    if (m < 1 || m > SPLU_MAX) return NULL;
+    ih_splu *f = calloc(1, sizeof *f);
+    size_t mm = (size_t)m * (size_t)m;
+    if (!f) return NULL;
+    f->m = m;
+    f->w = malloc(mm * sizeof *f->w);
+    f->lrow = malloc((6 * mm + 3 * (size_t)(m + 1)) * sizeof *f->lrow);
+    if (!f->w || !f->lrow) { splu_free(f); return NULL; }
+    f->ucol = f->lrow + mm;
+    f->urow = f->ucol + mm;
+    f->src = f->urow + mm;
+    f->dst = f->src + mm;
+    f->erow = f->dst + mm;
+    f->lptr = f->erow + mm;
+    f->uptr = f->lptr + m + 1;
+    f->uptr_c = f->uptr + m + 1;
+    return f;
+}
+
+void splu_free(ih_splu *f) {
+    if (!f) return;
+    free(f->w);
+    free(f->lrow);
+    free(f);
+}
+
+static int popcount64(uint64_t x) { return __builtin_popcountll(x); }
+
+/* Minimum degree on the graph of pat + pat^T: eliminate the node with the fewest uneliminated
+ * neighbours (lowest index on ties), joining its neighbours into a clique. */
+static void min_degree(ih_splu *f) {
+    int m = f->m;
+    uint64_t g[SPLU_MAX], done = 0;
+    for (int i = 0; i < m; i++) g[i] = f->pat[i];
+    for (int i = 0; i < m; i++)
+        for (int j = 0; j < m; j++)
+            if (f->pat[i] >> j & 1) g[j] |= (uint64_t)1 << i;
+    for (int i = 0; i < m; i++) g[i] &= ~((uint64_t)1 << i);
+    for (int k = 0; k < m; k++) {
+        int best = -1, bd = 1 << 30;
+        for (int i = 0; i < m; i++)
+            if (!(done >> i & 1) && popcount64(g[i] & ~done) < bd) { bd = popcount64(g[i] & ~done); best = i; }
+        f->order[k] = best;
+        f->pos[best] = k;
+        done |= (uint64_t)1 << best;
+        uint64_t nb = g[best] & ~done;
+        for (int j = 0; j < m; j++)
+            if (nb >> j & 1) g[j] |= nb & ~((uint64_t)1 << j);
+    }
+}
+
+/* Symbolic elimination in the chosen order: row i takes row k's columns beyond k wherever
+ * L(i, k) is nonzero; then the index lists of L, U by rows and U by columns, and the scatter map. */
+static void analyse(ih_splu *f) {
+    int m = f->m;
+    uint64_t q[SPLU_MAX]; /* filled pattern, positions */
+    min_degree(f);
+    for (int r = 0; r < m; r++) {
+        uint64_t row = f->pat[f->order[r]], mask = (uint64_t)1 << r;
+        for (int c = 0; c < m; c++)
+            if (row >> f->order[c] & 1) mask |= (uint64_t)1 << c;
+        q[r] = mask;
+    }
+    for (int k = 0; k < m; k++) {
+        uint64_t beyond = k + 1 < 64 ? ~(((uint64_t)2 << k) - 1) : 0;
+        for (int i = k + 1; i < m; i++)
+            if (q[i] >> k & 1) q[i] |= q[k] & beyond;
+    }
+    int nl = 0, nu = 0, nc = 0;
+    for (int k = 0; k < m; k++) {
+        f->lptr[k] = nl;
+        f->uptr[k] = nu;
+        f->uptr_c[k] = nc;
+        for (int i = k + 1; i < m; i++)
+            if (q[i] >> k & 1) f->lrow[nl++] = i;
+        for (int j = k + 1; j < m; j++)
+            if (q[k] >> j & 1) f->ucol[nu++] = j;
+        for (int i = 0; i < k; i++)
+            if (q[i] >> k & 1) f->urow[nc++] = i;
+    }
+    f->lptr[m] = nl;
+    f->uptr[m] = nu;
+    f->uptr_c[m] = nc;
+    f->nnz = 0;
+    for (int j = 0; j < m; j++)
+        for (int i = 0; i < m; i++)
+            if (f->pat[i] >> j & 1) {
+                f->src[f->nnz] = i + j * m;
+                f->erow[f->nnz] = f->pos[i];
+                f->dst[f->nnz++] = f->pos[i] + f->pos[j] * m;
+            }
+    f->analysed = 1;
+}
+
+/* 1 if a has a nonzero outside the analysed pattern (and adds it), else 0. */
+static int pattern_grew(ih_splu *f, const double *a) {
+    int m = f->m, grew = !f->analysed;
+    for (int j = 0; j < m; j++) {
+        const double *col = a + (size_t)j * (size_t)m;
+        uint64_t bit = (uint64_t)1 << j;
+        for (int i = 0; i < m; i++)
+            if (col[i] != 0.0 && !(f->pat[i] & bit)) { f->pat[i] |= bit; grew = 1; }
+    }
+    if (!f->analysed)
+        for (int i = 0; i < m; i++) f->pat[i] |= (uint64_t)1 << i; /* the diagonal is always a pivot */
+    return grew;
+}
+
+int splu_factor(ih_splu *f, const double *a) {
+    int m = f->m;
+    if (pattern_grew(f, a)) analyse(f);
+    double *w = f->w, rs[SPLU_MAX];
+    memset(w, 0, (size_t)m * (size_t)m * sizeof *w);
+    for (int r = 0; r < m; r++) rs[r] = 0.0;
+    for (int e = 0; e < f->nnz; e++) {
+        double v = a[f->src[e]];
+        w[f->dst[e]] = v;
+        rs[f->erow[e]] = fmax(rs[f->erow[e]], fabs(v));
+    }
+    for (int r = 0; r < m; r++) { /* the test runs on the row-equilibrated matrix: units cancel */
+        if (!(rs[r] > 0.0)) return 1; /* a zero row: singular */
+        rs[r] = 1.0 / rs[r];
+    }
+    for (int k = 0; k < m; k++) {
+        double *ck = w + (size_t)k * (size_t)m, piv = ck[k], big = 0.0;
+        const int *lr = f->lrow + f->lptr[k];
+        int nl = f->lptr[k + 1] - f->lptr[k];
+        for (int t = 0; t < nl; t++) big = fmax(big, fabs(ck[lr[t]]) * rs[lr[t]]);
+        double apiv = fabs(piv) * rs[k];
+        if (!(apiv > 0.0) || apiv < SPLU_TAU * big) return 1;
+        double inv = 1.0 / piv;
+        for (int t = 0; t < nl; t++) ck[lr[t]] *= inv;
+        const int *uc = f->ucol + f->uptr[k];
+        int nu = f->uptr[k + 1] - f->uptr[k];
+        for (int s = 0; s < nu; s++) {
+            double *cj = w + (size_t)uc[s] * (size_t)m, g = cj[k];
+            if (g == 0.0) continue;
+            for (int t = 0; t < nl; t++) cj[lr[t]] -= ck[lr[t]] * g;
+        }
+    }
+    return 0;
+}
+
+void splu_solve(const ih_splu *f, double *x) {
+    int m = f->m;
+    const double *w = f->w;
+    double z[SPLU_MAX];
+    for (int k = 0; k < m; k++) z[k] = x[f->order[k]];
+    for (int k = 0; k < m; k++) { /* L z = P b, unit diagonal */
+        const double *ck = w + (size_t)k * (size_t)m, zk = z[k];
+        if (zk == 0.0) continue;
+        for (int t = f->lptr[k]; t < f->lptr[k + 1]; t++) z[f->lrow[t]] -= ck[f->lrow[t]] * zk;
+    }
+    for (int k = m - 1; k >= 0; k--) { /* U x = z, by columns */
+        const double *ck = w + (size_t)k * (size_t)m;
+        double zk = z[k] /= ck[k];
+        for (int t = f->uptr_c[k]; t < f->uptr_c[k + 1]; t++) z[f->urow[t]] -= ck[f->urow[t]] * zk;
+    }
+    for (int k = 0; k < m; k++) x[f->order[k]] = z[k];
+}

@@ -1,0 +1,184 @@
+/* The ride model's analytic Jacobian (solver/jac.c) against central differences of sim_eval, the
+ * function CVODE integrates: every shipped suspension, plus one with an inertance pipe (flow
+ * states), at states away from trim where the bump stops, the valves' opening ramps, the tyre
+ * damping and the cavitation floor all act. On the same matrices, the Newton systems solved by
+ * the sparse LU against SUNDIALS' dense LU. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <nvector/nvector_serial.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include "harness.h"
+#include "solver/lu.h"
+#include "ihsim/ihsim.h"
+#include "solver/sim.h"
+
+static unsigned long long rng = 0x9E3779B97F4A7C15ULL;
+static double urand(void) { /* xorshift64, uniform in [-1, 1) */
+    rng ^= rng << 13;
+    rng ^= rng >> 7;
+    rng ^= rng << 17;
+    return (double)(rng >> 11) / 4503599627370496.0 - 1.0;
+}
+
+/* Typical change of state i in a run: scales the error test, so a row's entries compare at the
+ * size of the rate changes they cause. */
+static double state_scale(const sim *S, int i) {
+    const sim_layout *L = &S->L;
+    if (i < L->vel) return 0.01; /* m or rad */
+    if (i < L->p) return 0.1;
+    if (i < L->q) return 1e5;
+    return 1e-4;
+}
+
+/* A state away from trim: velocities, pressures and positions perturbed; variant 1 pushes the
+ * front-left strut onto its bump stop and the rear-right oil bore near the cavitation pressure. */
+static void perturb(const sim *S, double *y, int variant) {
+    const sim_layout *L = &S->L;
+    for (int i = 0; i < VH_NPOS; i++) {
+        y[L->pos + i] += (i == VH_PHI || i == VH_THETA ? 0.01 : 0.02) * urand();
+        y[L->vel + i] = 0.6 * urand();
+    }
+    for (int i = 0; i < S->net.nnode; i++) y[L->p + i] += 4e5 * urand();
+    for (int k = 0; k < S->net.nq; k++) y[L->q + k] = 2e-4 * urand();
+    if (variant == 1) {
+        y[L->pos + VH_ZU + 0] = y[L->pos + VH_Z] + S->vm.y[0] * y[L->pos + VH_PHI] - S->vm.x[0] * y[L->pos + VH_THETA] +
+                                S->vm.bump[0] + 0.3 * S->vm.stop_w[0];
+        y[L->p + S->net.chamber[3][1]] = S->net.fluid.p_cav_Pa + 3e3;
+    }
+}
+
+/* The Newton matrix I - gamma J of this Jacobian, solved by ihsim's sparse LU and by SUNDIALS'
+ * dense LU: largest difference relative to the largest solution entry. */
+static double newton_solve_diff(const double *J, int n, double gamma) {
+    SUNContext ctx;
+    if (SUNContext_Create(NULL, &ctx) != 0) return 1.0;
+    SUNMatrix A = SUNDenseMatrix(n, n, ctx), B = SUNDenseMatrix(n, n, ctx);
+    for (int k = 0; k < n * n; k++) SM_DATA_D(A)[k] = -gamma * J[k];
+    for (int i = 0; i < n; i++) SM_DATA_D(A)[i + i * n] += 1.0;
+    SUNMatCopy(A, B);
+    N_Vector b = N_VNew_Serial(n, ctx), x = N_VClone(b), xr = N_VClone(b);
+    for (int i = 0; i < n; i++) NV_Ith_S(b, i) = urand();
+    SUNLinearSolver ours = ih_lu_solver(n, 0, NULL, NULL, 1, ctx), ref = SUNLinSol_Dense(b, B, ctx);
+    double d = 1.0;
+    if (SUNLinSolSetup(ours, A) == 0 && SUNLinSolSetup(ref, B) == 0 && SUNLinSolSolve(ours, A, x, b, 0.0) == 0 &&
+        SUNLinSolSolve(ref, B, xr, b, 0.0) == 0) {
+        double m = 0.0, e = 0.0;
+        for (int i = 0; i < n; i++) {
+            m = fmax(m, fabs(NV_Ith_S(xr, i)));
+            e = fmax(e, fabs(NV_Ith_S(x, i) - NV_Ith_S(xr, i)));
+        }
+        d = e / m;
+    }
+    SUNLinSolFree(ours);
+    SUNLinSolFree(ref);
+    N_VDestroy(b);
+    N_VDestroy(x);
+    N_VDestroy(xr);
+    SUNMatDestroy(A);
+    SUNMatDestroy(B);
+    SUNContext_Free(&ctx);
+    return d;
+}
+
+/* max over entries of the scaled error |Ja - Jd| s_j / (row scale), row scale = max_j |Jd| s_j. */
+static double jac_error(sim *S, double t, const double *y0, const double *Ja, int *worst_i, int *worst_j) {
+    int n = S->L.n;
+    double *y = malloc(sizeof(double) * (size_t)n * 4), *fp = y + n, *fm = fp + n, *Jd = malloc(sizeof(double) * (size_t)(n * n));
+    for (int j = 0; j < n; j++) {
+        double h = 1e-6 * state_scale(S, j);
+        memcpy(y, y0, sizeof(double) * (size_t)n);
+        y[j] = y0[j] + h;
+        sim_eval(S, t, y, fp, NULL);
+        y[j] = y0[j] - h;
+        sim_eval(S, t, y, fm, NULL);
+        for (int i = 0; i < n; i++) Jd[i + j * n] = (fp[i] - fm[i]) / (2.0 * h);
+    }
+    double worst = 0.0;
+    for (int i = 0; i < n; i++) {
+        double rs = 0.0;
+        for (int j = 0; j < n; j++) rs = fmax(rs, fabs(Jd[i + j * n]) * state_scale(S, j));
+        if (rs == 0.0) rs = 1.0;
+        for (int j = 0; j < n; j++) {
+            double e = fabs(Ja[i + j * n] - Jd[i + j * n]) * state_scale(S, j) / rs;
+            if (e > worst) { worst = e; *worst_i = i; *worst_j = j; }
+        }
+    }
+    free(y);
+    free(Jd);
+    return worst;
+}
+
+static void check_suspension(const char *path, const char *label) {
+    ih_scenario_def scn;
+    ih_vehicle_def v;
+    ih_suspension_def s;
+    const char *sets[1] = { "scenario.suspension=../models/suspensions/C1.ini" };
+    if (ih_scenario_load("scenarios/bump.ini", sets, 1, &scn) != IH_OK || ih_vehicle_load(scn.vehicle_path, NULL, 0, &v) != IH_OK ||
+        ih_suspension_load(path, NULL, 0, &s) != IH_OK) {
+        CHECK_MSG(0, "%s: %s", label, ih_last_error());
+        return;
+    }
+    sim *S = calloc(1, sizeof *S);
+    CHECK(sim_init(S, &v, &s, &scn) == 0);
+    int n = S->L.n;
+    double *y0 = calloc((size_t)n, sizeof(double)), *y = calloc((size_t)n, sizeof(double));
+    double *J = calloc((size_t)(n * n), sizeof(double));
+    CHECK_MSG(sim_trim(S, y0) == 0, "%s: %s", label, ih_last_error());
+    for (int variant = 0; variant < 2; variant++) {
+        memcpy(y, y0, sizeof(double) * (size_t)n);
+        perturb(S, y, variant);
+        double t = 0.95; /* the front wheels on the bump: the tyre damping sees the road's rate */
+        CHECK(sim_jacobian(S, t, y, J) == 0);
+        for (int k = 0; k < VH_NPOS; k++) /* the kinematic rows exactly e_v, as the condensed LU requires */
+            for (int j = 0; j < n; j++) CHECK(J[S->L.pos + k + j * n] == (j == S->L.vel + k ? 1.0 : 0.0));
+        int wi = -1, wj = -1;
+        double e = jac_error(S, t, y, J, &wi, &wj);
+        char ni[96] = "", nj[96] = "";
+        if (wi >= 0) { sim_state_name(S, wi, ni, sizeof ni); sim_state_name(S, wj, nj, sizeof nj); }
+        CHECK_MSG(e < 1e-6, "%s variant %d: scaled error %.3g at d(%s)/d(%s)", label, variant, e, ni, nj);
+        for (double g = 1e-5; g < 0.2; g *= 30.0) { /* CVODE's gamma = h l0: steps of 10 us to 0.1 s */
+            double d = newton_solve_diff(J, n, g);
+            CHECK_MSG(d < 1e-9, "%s variant %d gamma %g: sparse vs dense LU %.3g", label, variant, g, d);
+        }
+    }
+    free(y0);
+    free(y);
+    free(J);
+    sim_free(S);
+    free(S);
+}
+
+void test_analytic_jacobian(void) {
+    static const char *const names[] = { "U1", "U1bar", "U2", "U2bar", "U3", "U3bar", "U4", "U4bar", "C1", "C2",
+                                         "C3", "C4", "C5", "C6", "C7", "C8", "C9", "C10", "C11", "C12", "C13",
+                                         "C14", "C15", "C16", "C17", "C18" };
+    char path[128];
+    for (size_t k = 0; k < sizeof names / sizeof *names; k++) {
+        snprintf(path, sizeof path, "models/suspensions/%s.ini", names[k]);
+        check_suspension(path, names[k]);
+    }
+    /* the pipe's fluid inertance makes its flow a state: C1 with one inertance pipe */
+    const char *tmp = th_tmp("C1_inertance.ini");
+    CHECK(th_copy_edit("models/suspensions/C1.ini", tmp, "[pipe.fl_1-rr_3]\n", "[pipe.fl_1-rr_3]\ninertance = true\n") == 0);
+    check_suspension(tmp, "C1 with an inertance pipe");
+    /* a handling model has no analytic Jacobian: CVODE's difference quotients are used instead */
+    ih_scenario_def scn;
+    ih_vehicle_def v;
+    ih_suspension_def s;
+    if (ih_scenario_load("scenarios/fishhook.ini", NULL, 0, &scn) == IH_OK && ih_vehicle_load(scn.vehicle_path, NULL, 0, &v) == IH_OK &&
+        ih_suspension_load(scn.suspension_path, NULL, 0, &s) == IH_OK) {
+        sim *S = calloc(1, sizeof *S);
+        CHECK(sim_init(S, &v, &s, &scn) == 0);
+        double *y = calloc((size_t)S->L.n, sizeof(double)), *J = calloc((size_t)(S->L.n * S->L.n), sizeof(double));
+        CHECK(sim_jacobian(S, 0.0, y, J) == -1);
+        free(y);
+        free(J);
+        sim_free(S);
+        free(S);
+    } else CHECK_MSG(0, "fishhook: %s", ih_last_error());
+}
