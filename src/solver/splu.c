@@ -32,6 +32,7 @@ struct ih_splu {
     int *urow, *uptr_c;         /* per column k: rows i < k of U (for the backward solve) */
     int *src, *dst, *erow, nnz; /* analysed entries: a[src] goes to w[dst], row position erow */
     double *w;                  /* the factors, dense m x m in elimination order, column-major */
+    double dinv[SPLU_MAX];      /* 1 / U(k, k): the backward solve multiplies */
     int analysed;
 };
 
@@ -151,9 +152,9 @@ int splu_factor(ih_splu *f, const double *a) {
     memset(w, 0, (size_t)m * (size_t)m * sizeof *w);
     for (int r = 0; r < m; r++) rs[r] = 0.0;
     for (int e = 0; e < f->nnz; e++) {
-        double v = a[f->src[e]];
+        double v = a[f->src[e]], av = fabs(v);
         w[f->dst[e]] = v;
-        rs[f->erow[e]] = fmax(rs[f->erow[e]], fabs(v));
+        if (av > rs[f->erow[e]]) rs[f->erow[e]] = av;
     }
     for (int r = 0; r < m; r++) { /* the test runs on the row-equilibrated matrix: units cancel */
         if (!(rs[r] > 0.0)) return 1; /* a zero row: singular */
@@ -163,16 +164,18 @@ int splu_factor(ih_splu *f, const double *a) {
         double *ck = w + (size_t)k * (size_t)m, piv = ck[k], big = 0.0;
         const int *lr = f->lrow + f->lptr[k];
         int nl = f->lptr[k + 1] - f->lptr[k];
-        for (int t = 0; t < nl; t++) big = fmax(big, fabs(ck[lr[t]]) * rs[lr[t]]);
+        for (int t = 0; t < nl; t++) {
+            double v = fabs(ck[lr[t]]) * rs[lr[t]];
+            if (v > big) big = v;
+        }
         double apiv = fabs(piv) * rs[k];
         if (!(apiv > 0.0) || apiv < SPLU_TAU * big) return 1;
-        double inv = 1.0 / piv;
+        double inv = f->dinv[k] = 1.0 / piv;
         for (int t = 0; t < nl; t++) ck[lr[t]] *= inv;
         const int *uc = f->ucol + f->uptr[k];
         int nu = f->uptr[k + 1] - f->uptr[k];
         for (int s = 0; s < nu; s++) {
             double *cj = w + (size_t)uc[s] * (size_t)m, g = cj[k];
-            if (g == 0.0) continue;
             for (int t = 0; t < nl; t++) cj[lr[t]] -= ck[lr[t]] * g;
         }
     }
@@ -186,12 +189,11 @@ void splu_solve(const ih_splu *f, double *x) {
     for (int k = 0; k < m; k++) z[k] = x[f->order[k]];
     for (int k = 0; k < m; k++) { /* L z = P b, unit diagonal */
         const double *ck = w + (size_t)k * (size_t)m, zk = z[k];
-        if (zk == 0.0) continue;
         for (int t = f->lptr[k]; t < f->lptr[k + 1]; t++) z[f->lrow[t]] -= ck[f->lrow[t]] * zk;
     }
     for (int k = m - 1; k >= 0; k--) { /* U x = z, by columns */
         const double *ck = w + (size_t)k * (size_t)m;
-        double zk = z[k] /= ck[k];
+        double zk = z[k] *= f->dinv[k];
         for (int t = f->uptr_c[k]; t < f->uptr_c[k + 1]; t++) z[f->urow[t]] -= ck[f->urow[t]] * zk;
     }
     for (int k = 0; k < m; k++) x[f->order[k]] = z[k];
