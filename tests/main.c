@@ -52,6 +52,7 @@ int th_failures;
     X(test_fast_dense_ops)                    \
     X(test_condensed_lu)                      \
     X(test_sparse_lu)                         \
+    X(test_counters_span_restarts)            \
     X(test_analytic_jacobian)
 
 #define DECLARE(name) void name(void);

@@ -349,3 +349,37 @@ void test_sis_fishhook_sweep(void) {
     CHECK(any && none);
     th_csv_free(&c);
 }
+
+/* The fishhook restarts CVODE at its countersteer, which zeroes CVODE's counters: the summary's
+ * step count must still be the whole run's. A run cut 0.2 s after the countersteer has taken at
+ * least the steps of the run cut just before it (one that counted only the last segment has not). */
+void test_counters_span_restarts(void) {
+    const char *base = "run scenarios/fishhook.ini --set scenario.speed_kmh=40 --set steer.amplitude_deg=343";
+    char cmd[512], err[2048], path[600];
+    snprintf(cmd, sizeof cmd, "%s -o %s", base, th_tmp("restart_full"));
+    CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+    snprintf(path, sizeof path, "%s/trace.csv", th_tmp("restart_full"));
+    th_csv c;
+    if (th_csv_read(path, &c) != 0) { CHECK(!"trace readable"); return; }
+    int col = th_csv_col(&c, "delta_sw_deg"), ct = th_csv_col(&c, "t_s");
+    double peak = 0.0, t_sw = -1.0;
+    for (long r = 0; r < c.nrow && col >= 0 && ct >= 0; r++) {
+        double d = th_csv_at(&c, r, col);
+        if (d > peak) peak = d;
+        else if (peak > 300.0 && d < peak - 1e-6) { t_sw = th_csv_at(&c, r - 1, ct); break; } /* the hold ends */
+    }
+    th_csv_free(&c);
+    CHECK_MSG(t_sw > 1.0, "countersteer time %g", t_sw);
+    if (t_sw <= 1.0) return;
+    double steps[2];
+    const double dt[2] = { -0.02, 0.2 };
+    for (int k = 0; k < 2; k++) {
+        char dir[32];
+        snprintf(dir, sizeof dir, "restart_cut%d", k);
+        snprintf(cmd, sizeof cmd, "%s --set scenario.duration_s=%.4f -o %s", base, t_sw + dt[k], th_tmp(dir));
+        CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+        snprintf(path, sizeof path, "%s/summary.json", th_tmp(dir));
+        steps[k] = th_json_number(path, "steps");
+    }
+    CHECK_MSG(steps[1] > steps[0], "steps %g before the countersteer, %g 0.2 s after it", steps[0], steps[1]);
+}

@@ -50,6 +50,10 @@ typedef struct run_ctx {
     double output_s;            /* wall time spent interpolating and writing trace rows */
     wk_filter wk;               /* ISO 2631-1 Wk weighting of az on the output grid */
     double wk2_sum;
+    /* CVODE's counters of the integrator segments before the last CVodeReInit (which zeroes them):
+     * steps, RHS calls, Jacobians, RHS calls for Jacobians, error-test and Newton failures */
+    long banked[6];
+    int restarts;
 } run_ctx;
 
 static const char *const phase_name[4] = { "load", "trim", "integrate", "write" };
@@ -369,6 +373,26 @@ static void emit_outputs(run_ctx *R, double tn, double dt, long *k, long kmax) {
     if (t0 >= 0) R->output_s += now_s() - t0; /* the trace's share of the integrate phase */
 }
 
+/* CVODE's counters of the current segment (zeroed by CVodeReInit), in the order of banked[]. */
+static void segment_counters(const run_ctx *R, long c[6]) {
+    for (int i = 0; i < 6; i++) c[i] = 0;
+    CVodeGetNumSteps(R->cv, &c[0]);
+    CVodeGetNumRhsEvals(R->cv, &c[1]);
+    CVodeGetNumJacEvals(R->cv, &c[2]);
+    CVodeGetNumLinRhsEvals(R->cv, &c[3]);
+    CVodeGetNumErrTestFails(R->cv, &c[4]);
+    CVodeGetNumNonlinSolvConvFails(R->cv, &c[5]);
+}
+
+/* Restart the integrator at (t, y) keeping the run's totals. */
+static int restart(run_ctx *R, double t) {
+    long c[6];
+    segment_counters(R, c);
+    for (int i = 0; i < 6; i++) R->banked[i] += c[i];
+    R->restarts++;
+    return check_flag(CVodeReInit(R->cv, t, R->y), "CVodeReInit");
+}
+
 static int integrate(run_ctx *R) {
     double T = R->S.scn.duration_s, dt = R->S.scn.output_step_s;
     long kmax = (long)floor(T / dt + 1e-9), k = 1;
@@ -381,7 +405,8 @@ static int integrate(run_ctx *R) {
         int flag = CVode(R->cv, T, R->y, &t, CV_ONE_STEP);
         long nst = 0;
         CVodeGetNumSteps(R->cv, &nst);
-        int limit = flag >= 0 && nst > R->S.scn.solver.max_steps; /* the limit is per run, not per call */
+        nst += R->banked[0];
+        int limit = flag >= 0 && nst > R->S.scn.solver.max_steps; /* the limit is per run, not per call or segment */
         if (limit) flag = CV_TOO_MUCH_WORK;
         if (flag < 0) {
             diagnose(R, t, flag);
@@ -397,7 +422,7 @@ static int integrate(run_ctx *R) {
         if (flag == CV_ROOT_RETURN && record_roots(R, t)) {
             /* the countersteer starts now: outputs up to t, then restart the integrator here */
             emit_outputs(R, t, dt, &k, kmax);
-            if (check_flag(CVodeReInit(R->cv, t, R->y), "CVodeReInit")) return -1;
+            if (restart(R, t)) return -1;
             find_breaks(R);
             ib = 0;
             while (ib < R->nbreak && R->breaks[ib] <= t + 1e-12) ib++;
@@ -419,14 +444,15 @@ static int integrate(run_ctx *R) {
 /* ---------------------------------------------------------------- summary */
 
 static void collect_stats(run_ctx *R) {
-    long v = 0;
+    long c[6];
     ih_summary *m = &R->sum;
-    if (CVodeGetNumSteps(R->cv, &v) >= 0) m->steps = v;
-    if (CVodeGetNumRhsEvals(R->cv, &v) >= 0) m->rhs_evals = v;
-    if (CVodeGetNumJacEvals(R->cv, &v) >= 0) m->jac_evals = v;
-    if (CVodeGetNumLinRhsEvals(R->cv, &v) >= 0) m->rhs_evals_jac = v;
-    if (CVodeGetNumErrTestFails(R->cv, &v) >= 0) m->err_test_fails = v;
-    if (CVodeGetNumNonlinSolvConvFails(R->cv, &v) >= 0) m->nonlin_fails = v;
+    segment_counters(R, c);
+    m->steps = R->banked[0] + c[0];
+    m->rhs_evals = R->banked[1] + c[1];
+    m->jac_evals = R->banked[2] + c[2];
+    m->rhs_evals_jac = R->banked[3] + c[3];
+    m->err_test_fails = R->banked[4] + c[4];
+    m->nonlin_fails = R->banked[5] + c[5];
     m->az_rms_mps2 = R->nrows ? sqrt(R->az2_sum / (double)R->nrows) : 0.0;
     /* the weighting needs at least 200 samples per second to reach 80 Hz */
     m->az_wk_rms_mps2 = R->nrows && R->S.scn.output_step_s <= 0.005 ? sqrt(R->wk2_sum / (double)R->nrows) : NAN;
@@ -600,6 +626,9 @@ static ih_status finish_run(run_ctx *R, const char *outdir, int integ, double t_
     if (verbose) {
         fprintf(stderr, "phases: load %.3f s, trim %.3f s, integrate %.3f s, write %.3f s (total %.3f s)\n",
                 R->phase_s[0], R->phase_s[1], R->phase_s[2], R->phase_s[3], now_s() - t_start);
+        if (R->restarts)
+            fprintf(stderr, "CVODE's statistics below are of the last of %d integrator segments (restarted at the "
+                            "countersteer); the run's totals are in summary.json\n", R->restarts + 1);
         CVodePrintAllStats(R->cv, stderr, SUN_OUTPUTFORMAT_TABLE);
     }
     if (st == IH_OK && integ != 0) {
