@@ -1,8 +1,10 @@
 /* make bench: speed and memory of ihsim on the shipped models (never part of make test).
- * Per case: median real-time factor over repetitions (each run in its own process, so its peak
- * memory is its own), steps, RHS and Jacobian evaluations, microseconds per RHS evaluation and the
- * RHS's share of the run; then the wall time of a batch of every shipped suspension over every
- * shipped scenario with -j 2. Writes the same to build/bench.json. */
+ * Per case: median real-time factor over REPS repetitions (each run in its own process, so its
+ * peak memory is its own; the repetitions go round the cases in turn, so a slow spell of the
+ * shared machine falls on every case), steps, RHS and Jacobian evaluations, microseconds per RHS
+ * evaluation and the RHS's share of the run; then the median wall time of BATCH_REPS batches of
+ * every shipped suspension over every shipped scenario with -j 2. Writes the same to
+ * build/bench.json. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -14,11 +16,13 @@
 #include "ihsim/ihsim.h"
 #include "solver/sim.h"
 
-#define REPS 5
+#define REPS 9          /* per case, interleaved across the cases so a slow spell of the machine hits all */
+#define BATCH_REPS 3
+#define NCASE 4
 
 typedef struct bcase { const char *name, *scenario, *sets[4]; int nset; } bcase;
 
-static const bcase cases[] = {
+static const bcase cases[NCASE] = {
     { "bump C1", "scenarios/bump.ini", { "scenario.suspension=../models/suspensions/C1.ini" }, 1 },
     { "bump U1", "scenarios/bump.ini", { "scenario.suspension=../models/suspensions/U1.ini" }, 1 },
     { "fishhook C1", "scenarios/fishhook.ini",
@@ -91,51 +95,60 @@ int main(void) {
     fprintf(js, "[\n");
     printf("%-13s %9s %11s %9s %7s %8s %8s %6s %8s %6s %8s\n", "case", "RTF", "(min-max)", "RTF+out", "steps", "RHS",
            "RHS(J)", "Jacs", "us/RHS", "RHS%", "peak MB");
-    double rtf_of[4] = { 0 };
-    long rss_max = 0;
-    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
-        const bcase *c = &cases[i];
-        double rtf[REPS], rtft[REPS];
-        ih_summary m;
-        long rss = 0;
-        for (int r = 0; r < REPS; r++) {
+    double rtf_of[NCASE] = { 0 }, rtf[NCASE][REPS], rtft[NCASE][REPS];
+    ih_summary sum[NCASE];
+    long rss_max = 0, rss[NCASE] = { 0 };
+    for (int r = 0; r < REPS; r++)
+        for (int i = 0; i < NCASE; i++) {
             long kb;
-            if (run_child(c, &m, &kb) != 0) { fprintf(stderr, "bench: %s failed\n", c->name); return 1; }
-            rtf[r] = m.realtime_factor;
-            rtft[r] = m.realtime_factor_total;
-            if (kb > rss) rss = kb;
+            if (run_child(&cases[i], &sum[i], &kb) != 0) { fprintf(stderr, "bench: %s failed\n", cases[i].name); return 1; }
+            rtf[i][r] = sum[i].realtime_factor;
+            rtft[i][r] = sum[i].realtime_factor_total;
+            if (kb > rss[i]) rss[i] = kb;
         }
-        qsort(rtf, REPS, sizeof rtf[0], cmp);
-        qsort(rtft, REPS, sizeof rtft[0], cmp);
-        double us = us_per_rhs(c), nrhs = (double)(m.rhs_evals + m.rhs_evals_jac);
-        double share = us * 1e-6 * nrhs / (m.sim_s / rtf[REPS / 2]);
-        rtf_of[i] = rtf[REPS / 2];
-        if (rss > rss_max) rss_max = rss;
+    for (int i = 0; i < NCASE; i++) {
+        const bcase *c = &cases[i];
+        const ih_summary *m = &sum[i];
+        qsort(rtf[i], REPS, sizeof rtf[i][0], cmp);
+        qsort(rtft[i], REPS, sizeof rtft[i][0], cmp);
+        double us = us_per_rhs(c), nrhs = (double)(m->rhs_evals + m->rhs_evals_jac);
+        double share = us * 1e-6 * nrhs / (m->sim_s / rtf[i][REPS / 2]);
+        rtf_of[i] = rtf[i][REPS / 2];
+        if (rss[i] > rss_max) rss_max = rss[i];
         char range[32];
-        snprintf(range, sizeof range, "(%.0f-%.0f)", rtf[0], rtf[REPS - 1]);
-        printf("%-13s %9.0f %11s %9.0f %7ld %8ld %8ld %6ld %8.2f %5.0f%% %8.1f\n", c->name, rtf[REPS / 2], range,
-               rtft[REPS / 2], m.steps, m.rhs_evals, m.rhs_evals_jac, m.jac_evals, us, 100 * share, rss / 1024.0);
+        snprintf(range, sizeof range, "(%.0f-%.0f)", rtf[i][0], rtf[i][REPS - 1]);
+        printf("%-13s %9.0f %11s %9.0f %7ld %8ld %8ld %6ld %8.2f %5.0f%% %8.1f\n", c->name, rtf[i][REPS / 2], range,
+               rtft[i][REPS / 2], m->steps, m->rhs_evals, m->rhs_evals_jac, m->jac_evals, us, 100 * share,
+               rss[i] / 1024.0);
         fprintf(js, "  {\"case\": \"%s\", \"realtime_factor\": %.6g, \"realtime_factor_min\": %.6g, "
                     "\"realtime_factor_max\": %.6g, \"realtime_factor_total\": %.6g, \"sim_s\": %g, "
                     "\"steps\": %ld, \"rhs_evals\": %ld, \"rhs_evals_jac\": %ld, \"jac_evals\": %ld, \"us_per_rhs\": %.4g, "
                     "\"rhs_share\": %.4g, \"peak_rss_MB\": %.2f, \"repetitions\": %d},\n",
-                c->name, rtf[REPS / 2], rtf[0], rtf[REPS - 1], rtft[REPS / 2], m.sim_s, m.steps, m.rhs_evals,
-                m.rhs_evals_jac, m.jac_evals, us, share,
-                rss / 1024.0, REPS);
+                c->name, rtf[i][REPS / 2], rtf[i][0], rtf[i][REPS - 1], rtft[i][REPS / 2], m->sim_s, m->steps,
+                m->rhs_evals, m->rhs_evals_jac, m->jac_evals, us, share, rss[i] / 1024.0, REPS);
     }
     const char *cmd = "build/ihsim batch --scenarios 'scenarios/*.ini' --suspensions 'models/suspensions/*.ini' -j 2 "
                       "-o build/bench_batch > build/bench_batch.log 2>&1";
-    double t0 = now_s();
-    int rc = system(cmd);
-    double batch_s = now_s() - t0;
+    double bt[BATCH_REPS];
+    int rc = 0;
+    for (int r = 0; r < BATCH_REPS; r++) {
+        double t0 = now_s();
+        rc |= system(cmd);
+        bt[r] = now_s() - t0;
+    }
+    qsort(bt, BATCH_REPS, sizeof bt[0], cmp);
+    double batch_s = bt[BATCH_REPS / 2];
     int runs = 0;
     FILE *f = fopen("build/bench_batch/summary.csv", "r");
     char line[65536];
     while (f && fgets(line, sizeof line, f)) runs++;
     if (f) fclose(f);
     runs = runs > 0 ? runs - 1 : 0;
-    printf("batch of %d runs (all shipped suspensions x scenarios, -j 2): %.2f s wall (exit %d)\n", runs, batch_s, rc >> 8);
-    fprintf(js, "  {\"case\": \"batch all suspensions x scenarios -j 2\", \"runs\": %d, \"wall_s\": %.4g}\n]\n", runs, batch_s);
+    printf("batch of %d runs (all shipped suspensions x scenarios, -j 2), median of %d: %.2f s wall (%.2f-%.2f, exit %d)\n",
+           runs, BATCH_REPS, batch_s, bt[0], bt[BATCH_REPS - 1], rc >> 8);
+    fprintf(js, "  {\"case\": \"batch all suspensions x scenarios -j 2\", \"runs\": %d, \"wall_s\": %.4g, "
+                "\"wall_s_min\": %.4g, \"wall_s_max\": %.4g, \"repetitions\": %d}\n]\n",
+            runs, batch_s, bt[0], bt[BATCH_REPS - 1], BATCH_REPS);
     fclose(js);
     printf("\ntargets: fishhook C1 RTF >= 1000: %s (%.0f); bump RTF >= 2000: %s (C1 %.0f, U1 %.0f);\n",
            rtf_of[2] >= 1000 ? "met" : "NOT met", rtf_of[2], rtf_of[0] >= 2000 && rtf_of[1] >= 2000 ? "met" : "NOT met",
