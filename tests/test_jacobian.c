@@ -45,16 +45,20 @@ static void perturb(const sim *S, double *y, int variant) {
     }
     for (int i = 0; i < S->net.nnode; i++) y[L->p + i] += 4e5 * urand();
     for (int k = 0; k < S->net.nq; k++) y[L->q + k] = 2e-4 * urand();
-    if (variant == 1) {
-        y[L->pos + VH_ZU + 0] = y[L->pos + VH_Z] + S->vm.y[0] * y[L->pos + VH_PHI] - S->vm.x[0] * y[L->pos + VH_THETA] +
-                                S->vm.bump[0] + 0.3 * S->vm.stop_w[0];
-        y[L->p + S->net.chamber[3][1]] = S->net.fluid.p_cav_Pa + 3e3;
+    if (variant == 1) { /* defl = z_u - z_b: fl on its bump stop, fr on its rebound stop */
+        for (int c = 0; c < 2; c++) {
+            double zb = y[L->pos + VH_Z] + S->vm.y[c] * y[L->pos + VH_PHI] - S->vm.x[c] * y[L->pos + VH_THETA];
+            double d = c == 0 ? S->vm.bump[c] + 0.3 * S->vm.stop_w[c] : -S->vm.rebound[c] - 1.7 * S->vm.stop_w[c];
+            y[L->pos + VH_ZU + c] = zb + d;
+        }
+        y[L->p + S->net.chamber[3][1]] = S->net.fluid.p_cav_Pa + 3e3; /* oil bores near the vapour pressure */
+        y[L->p + S->net.chamber[0][1]] = S->net.fluid.p_cav_Pa - 2e3;
     }
 }
 
 /* The Newton matrix I - gamma J of this Jacobian, solved by ihsim's sparse LU and by SUNDIALS'
  * dense LU: largest difference relative to the largest solution entry. */
-static double newton_solve_diff(const double *J, int n, double gamma) {
+static double newton_solve_diff(const double *J, int n, double gamma, int *sparse) {
     SUNContext ctx;
     if (SUNContext_Create(NULL, &ctx) != 0) return 1.0;
     SUNMatrix A = SUNDenseMatrix(n, n, ctx), B = SUNDenseMatrix(n, n, ctx);
@@ -73,6 +77,7 @@ static double newton_solve_diff(const double *J, int n, double gamma) {
             e = fmax(e, fabs(NV_Ith_S(x, i) - NV_Ith_S(xr, i)));
         }
         d = e / m;
+        *sparse = ih_lu_last_sparse(ours);
     }
     SUNLinSolFree(ours);
     SUNLinSolFree(ref);
@@ -134,6 +139,13 @@ static void check_suspension(const char *path, const char *label) {
         perturb(S, y, variant);
         double t = 0.95; /* the front wheels on the bump: the tyre damping sees the road's rate */
         CHECK(sim_jacobian(S, t, y, J) == 0);
+        if (variant == 1) { /* the stops are engaged where the test means them to be */
+            double d0, d1, v0, v1;
+            vh_corner_kinematics(&S->vm, y + S->L.pos, y + S->L.vel, 0, &d0, &v0);
+            vh_corner_kinematics(&S->vm, y + S->L.pos, y + S->L.vel, 1, &d1, &v1);
+            CHECK(vh_stop_stiffness(&S->vm, 0, d0) > 0 && vh_stop_stiffness(&S->vm, 1, d1) > 0 &&
+                  vh_stop_stiffness(&S->vm, 0, d0) < S->vm.stop_k[0] && vh_stop_stiffness(&S->vm, 1, d1) == S->vm.stop_k[1]);
+        }
         for (int k = 0; k < VH_NPOS; k++) /* the kinematic rows exactly e_v, as the condensed LU requires */
             for (int j = 0; j < n; j++) CHECK(J[S->L.pos + k + j * n] == (j == S->L.vel + k ? 1.0 : 0.0));
         int wi = -1, wj = -1;
@@ -142,8 +154,10 @@ static void check_suspension(const char *path, const char *label) {
         if (wi >= 0) { sim_state_name(S, wi, ni, sizeof ni); sim_state_name(S, wj, nj, sizeof nj); }
         CHECK_MSG(e < 1e-6, "%s variant %d: scaled error %.3g at d(%s)/d(%s)", label, variant, e, ni, nj);
         for (double g = 1e-5; g < 0.2; g *= 30.0) { /* CVODE's gamma = h l0: steps of 10 us to 0.1 s */
-            double d = newton_solve_diff(J, n, g);
-            CHECK_MSG(d < 1e-9, "%s variant %d gamma %g: sparse vs dense LU %.3g", label, variant, g, d);
+            int sparse = -1;
+            double d = newton_solve_diff(J, n, g, &sparse);
+            CHECK_MSG(d < 1e-9 && sparse == 1, "%s variant %d gamma %g: sparse vs dense LU %.3g (sparse used %d)", label,
+                      variant, g, d, sparse);
         }
     }
     free(y0);

@@ -159,8 +159,9 @@ void test_fast_dense_ops(void) {
     SUNContext_Free(&ctx);
 }
 
-/* Solve A x = b with ih_lu_solver (sparse first) and with SUNLinSol_Dense; max relative difference. */
-static double solve_both(SUNContext ctx, const double *a, sunindextype n, double *err_sparse_used) {
+/* Solve A x = b with ih_lu_solver (sparse first) and with SUNLinSol_Dense: the max relative
+ * difference; *used_sparse says which factors ih_lu_solver used. */
+static double solve_both(SUNContext ctx, const double *a, sunindextype n, int *used_sparse) {
     SUNMatrix A = SUNDenseMatrix(n, n, ctx), B = SUNDenseMatrix(n, n, ctx);
     memcpy(SM_DATA_D(A), a, sizeof(double) * (size_t)(n * n));
     SUNMatCopy(A, B);
@@ -168,10 +169,12 @@ static double solve_both(SUNContext ctx, const double *a, sunindextype n, double
     fill(b);
     SUNLinearSolver ours = ih_lu_solver(n, 0, NULL, NULL, 1, ctx), ref = SUNLinSol_Dense(b, B, ctx);
     double d = 1.0;
+    *used_sparse = -1;
     if (ours && ref && SUNLinSolSetup(ours, A) == 0 && SUNLinSolSetup(ref, B) == 0 &&
-        SUNLinSolSolve(ours, A, x, b, 0.0) == 0 && SUNLinSolSolve(ref, B, xr, b, 0.0) == 0)
+        SUNLinSolSolve(ours, A, x, b, 0.0) == 0 && SUNLinSolSolve(ref, B, xr, b, 0.0) == 0) {
         d = vdiff(x, xr);
-    *err_sparse_used = d;
+        *used_sparse = ih_lu_last_sparse(ours);
+    }
     SUNLinSolFree(ours);
     SUNLinSolFree(ref);
     N_VDestroy(b);
@@ -182,45 +185,89 @@ static double solve_both(SUNContext ctx, const double *a, sunindextype n, double
     return d;
 }
 
-/* The sparse LU against SUNDIALS' dense LU on sparse matrices of ihsim's shape (an arrow of
- * kinematic rows, mass rows and a banded pressure block, scaled over 12 decades as the Newton
- * matrices are), through a pattern that grows between factorisations, and a matrix whose zero
- * diagonal it must decline (the solver then uses the dense LU and still solves it). */
+/* A sparse matrix of ihsim's shape: kinematic rows x - gamma v, mass rows and a banded pressure
+ * block, its entries spread over 13 decades as the Newton matrices' are. */
+static void arrow_matrix(double *a, int n) {
+    memset(a, 0, sizeof(double) * (size_t)(n * n));
+    for (int i = 0; i < n; i++) a[i + i * n] = 1.0 + fabs(urand());
+    for (int k = 0; k < 7; k++) a[k + (7 + k) * n] = -1e-3;
+    for (int i = 14; i < n; i++) {
+        int k = (i - 14) % 7;
+        a[i + i * n] = 1e4 * (1.0 + fabs(urand()));
+        a[i + (7 + k) * n] = 1e7 * urand();  /* volume rate */
+        a[(7 + k) + i * n] = 1e-6 * urand(); /* strut force */
+        if (i + 1 < n) a[i + (i + 1) * n] = a[(i + 1) + i * n] = -3e3 * fabs(urand());
+    }
+}
+
+/* x := A^-1 b by the sparse factors f; max relative difference from SUNLinSol_Dense's solution. */
+static double splu_vs_dense(SUNContext ctx, ih_splu *f, const double *a, int n) {
+    double x[64], b[64], xr[64];
+    for (int i = 0; i < n; i++) x[i] = b[i] = urand();
+    splu_solve(f, x);
+    SUNMatrix B = SUNDenseMatrix(n, n, ctx);
+    memcpy(SM_DATA_D(B), a, sizeof(double) * (size_t)(n * n));
+    N_Vector vb = N_VNew_Serial(n, ctx), vx = N_VClone(vb);
+    memcpy(N_VGetArrayPointer(vb), b, sizeof(double) * (size_t)n);
+    SUNLinearSolver ref = SUNLinSol_Dense(vb, B, ctx);
+    SUNLinSolSetup(ref, B);
+    SUNLinSolSolve(ref, B, vx, vb, 0.0);
+    memcpy(xr, N_VGetArrayPointer(vx), sizeof(double) * (size_t)n);
+    double m = 0, e = 0;
+    for (int i = 0; i < n; i++) {
+        m = fmax(m, fabs(xr[i]));
+        e = fmax(e, fabs(x[i] - xr[i]));
+    }
+    SUNLinSolFree(ref);
+    N_VDestroy(vb);
+    N_VDestroy(vx);
+    SUNMatDestroy(B);
+    return e / m;
+}
+
+/* The sparse LU against SUNDIALS' dense LU: on ihsim-shaped matrices, on one factoriser through
+ * a pattern that grows between factorisations (new entries and fill), and on matrices it must
+ * decline: no diagonal pivot at all, a pivot below the threshold, and Wilkinson's growth matrix
+ * (its multipliers pass the threshold, its U grows as 100^k). ih_lu_solver then solves them with
+ * the dense LU, and it does use the sparse factors when they are accepted. */
 void test_sparse_lu(void) {
     SUNContext ctx;
     CHECK(SUNContext_Create(NULL, &ctx) == 0);
     enum { N = 26 };
     double a[N * N];
-    for (int variant = 0; variant < 3; variant++) {
-        memset(a, 0, sizeof a);
-        for (int i = 0; i < N; i++) a[i + i * N] = 1.0 + fabs(urand());
-        for (int k = 0; k < 7; k++) a[k + (7 + k) * N] = -1e-3;                     /* x - gamma v */
-        for (int i = 14; i < N; i++) {                                              /* pressures */
-            int k = (i - 14) % 7;
-            a[i + i * N] = 1e4 * (1.0 + fabs(urand()));
-            a[i + (7 + k) * N] = 1e7 * urand();                                     /* volume rate */
-            a[(7 + k) + i * N] = 1e-6 * urand();                                    /* strut force */
-            if (i + 1 < N) a[i + (i + 1) * N] = a[(i + 1) + i * N] = -3e3 * fabs(urand());
-        }
-        if (variant >= 1) a[3 + 20 * N] = 0.5;  /* a new entry: the pattern grows */
-        if (variant == 2) a[9 + 9 * N] = 0.0, a[9 + 10 * N] = 1.0, a[10 + 9 * N] = 1.0; /* zero pivot in order */
-        ih_splu *f = splu_new(N);
-        CHECK(f != NULL);
-        int rc = f ? splu_factor(f, a) : -1;
-        CHECK_MSG(variant == 2 ? rc == 1 || rc == 0 : rc == 0, "variant %d: splu_factor %d", variant, rc);
-        splu_free(f);
-        double e;
-        solve_both(ctx, a, N, &e);
-        CHECK_MSG(e < 1e-12, "variant %d: %g", variant, e);
-    }
+    int sp = -1;
+    arrow_matrix(a, N);
+    CHECK_MSG(solve_both(ctx, a, N, &sp) < 1e-12 && sp == 1, "arrow: sparse used %d", sp);
+    ih_splu *f = splu_new(N);
+    CHECK(f && splu_factor(f, a) == 0);
+    CHECK(f && splu_vs_dense(ctx, f, a, N) < 1e-12);
+    for (int j = 15; j < N; j += 3) a[3 + j * N] = 0.5 * urand(), a[j + 4 * N] = 2e6 * urand(); /* new entries */
+    CHECK(f && splu_factor(f, a) == 0); /* the same factoriser: it must see the new pattern */
+    double e = f ? splu_vs_dense(ctx, f, a, N) : 1.0;
+    CHECK_MSG(e < 1e-12, "grown pattern: %g", e);
+    splu_free(f);
     memset(a, 0, sizeof a); /* a permutation matrix: no diagonal pivot at all */
     for (int i = 0; i < N; i++) a[i + ((i + 1) % N) * N] = 1.0 + fabs(urand());
-    ih_splu *f = splu_new(N);
+    f = splu_new(N);
     CHECK(f && splu_factor(f, a) == 1);
     splu_free(f);
-    double e;
-    solve_both(ctx, a, N, &e);
-    CHECK_MSG(e < 1e-14, "permutation: %g", e);
+    CHECK_MSG(solve_both(ctx, a, N, &sp) < 1e-14 && sp == 0, "permutation: sparse used %d", sp);
+    memset(a, 0, sizeof a); /* a pivot 200x smaller than the entry below it: only the threshold declines */
+    for (int i = 0; i < N; i++) a[i + i * N] = 1.0;
+    a[0] = 5e-3, a[1] = 1.0, a[N] = 1.0;
+    f = splu_new(N);
+    CHECK(f && splu_factor(f, a) == 1);
+    splu_free(f);
+    CHECK_MSG(solve_both(ctx, a, N, &sp) < 1e-14 && sp == 0, "small pivot: sparse used %d", sp);
+    enum { W = 16 }; /* Wilkinson: diagonal 0.0101, ones below it and in the last column */
+    double w[W * W];
+    memset(w, 0, sizeof w);
+    for (int j = 0; j < W; j++)
+        for (int i = 0; i < W; i++) w[i + j * W] = i == j ? (j == W - 1 ? 1.0 : 0.0101) : (i > j || j == W - 1 ? 1.0 : 0.0);
+    f = splu_new(W);
+    CHECK(f && splu_factor(f, w) == 1);
+    splu_free(f);
+    CHECK_MSG(solve_both(ctx, w, W, &sp) < 1e-12 && sp == 0, "Wilkinson: sparse used %d", sp);
     CHECK(splu_new(SPLU_MAX + 1) == NULL);
     SUNContext_Free(&ctx);
 }

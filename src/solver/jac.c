@@ -1,7 +1,7 @@
 /* Analytic Jacobian of the ride model (sim_eval without the handling terms).
  * Invariants: every entry is the chain rule through the same laws sim_eval evaluates (corner
  * kinematics, tyre, stops, bars, strut force, the fluid network), each taken from the module that
- * owns the law, so the two cannot drift apart unnoticed (tests/test_solver.c compares this matrix
+ * owns the law, so the two cannot drift apart unnoticed (tests/test_jacobian.c compares this matrix
  * with central differences of sim_eval); the kinematic rows x' = v are exact unit entries, as the
  * condensed LU (lu.c) requires; J is dense column-major, J[row + col n]. */
 #include <string.h>

@@ -1,7 +1,8 @@
 /* Direct linear solver for CVODE's Newton systems (I - gamma J) x = b.
  * First choice, the sparse LU of splu.c on the full matrix: the Jacobians of ihsim's models are
  * 20-30 % nonzero, and its fill-reducing order eliminates the kinematic rows x' = v where that
- * pays. If it declines (a pivot fails its threshold test, or n > SPLU_MAX), dense LU with partial
+ * pays. If it declines (a pivot fails its threshold test, a row of U grows past its bound, or
+ * n > SPLU_MAX), dense LU with partial
  * pivoting, with the kinematic rows eliminated first: a mechanical model has x' = v for its
  * positions, so I - gamma J has rows e_x - gamma e_v: each gives x = b_x + gamma v, and
  * substituting it leaves a system without the positions (26 -> 19 unknowns for the ride model,
@@ -161,6 +162,8 @@ static int lu_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, doub
     for (int k = 0; k < c->npair; k++) xv[c->px[k]] = bv[c->px[k]] + c->g[k] * xv[c->pv[k]];
     return SUNLS_SUCCESS;
 }
+
+int ih_lu_last_sparse(SUNLinearSolver S) { return ((const lu_content *)S->content)->sparse; }
 
 static int lu_free(SUNLinearSolver S) {
     if (!S) return SUNLS_SUCCESS;

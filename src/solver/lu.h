@@ -13,4 +13,7 @@
  * inconsistent. Free with SUNLinSolFree. */
 SUNLinearSolver ih_lu_solver(sunindextype n, int npair, const int *px, const int *pv, int sparse, SUNContext ctx);
 
+/* 1 if the last setup's factors are the sparse LU's, 0 if the dense LU's. */
+int ih_lu_last_sparse(SUNLinearSolver S);
+
 #endif

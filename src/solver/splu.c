@@ -7,11 +7,16 @@
  * it is at least SPLU_TAU times the largest entry below it in its column, all rows scaled to a
  * largest entry of 1 first (threshold pivoting on the row-equilibrated matrix, Duff, Erisman and
  * Reid, Direct Methods for Sparse Matrices, 2nd ed., sections 7.8 and 4.15): every multiplier of
- * the scaled matrix is then at most 1 / SPLU_TAU. The scaling only enters the test: the
- * factors of the scaled matrix are those of the matrix, rows rescaled.
+ * the scaled matrix is then at most 1 / SPLU_TAU. Bounded multipliers still let entries grow
+ * (Wilkinson's example), so each row of U is also checked against its row of the matrix and the
+ * factorisation declines above a growth of SPLU_GROWTH (the backward error of LU is about the
+ * growth times n times the rounding unit, Higham, Accuracy and Stability of Numerical
+ * Algorithms, 2nd ed., section 9.3; ihsim's Newton matrices show growths of 8-11). The scaling
+ * only enters the tests: the factors of the scaled matrix are those of the matrix, rows rescaled.
  * Invariants: the cached order and fill are those of the union of every pattern factored so far,
- * so an entry outside it triggers a new analysis, never a wrong factor; a rejected pivot returns
- * 1 and the caller factors with partial pivoting instead; the input matrix is never modified. */
+ * so an entry outside it triggers a new analysis, never a wrong factor; a rejected pivot or row
+ * returns 1 and the caller factors with partial pivoting instead; the input matrix is never
+ * modified. */
 #pragma GCC optimize("O3")
 #include "solver/splu.h"
 
@@ -21,6 +26,7 @@
 #include <string.h>
 
 #define SPLU_TAU 0.01
+#define SPLU_GROWTH 1.0e3
 
 struct ih_splu {
     int m;
@@ -33,6 +39,7 @@ struct ih_splu {
     int *src, *dst, *erow, nnz; /* analysed entries: a[src] goes to w[dst], row position erow */
     double *w;                  /* the factors, dense m x m in elimination order, column-major */
     double dinv[SPLU_MAX];      /* 1 / U(k, k): the backward solve multiplies */
+    double growth;              /* largest row growth max|U(k,:)| / max|A(k,:)| seen (diagnostics) */
     int analysed;
 };
 
@@ -55,6 +62,8 @@ ih_splu *splu_new(int m) {
     f->uptr_c = f->uptr + m + 1;
     return f;
 }
+
+double splu_growth(const ih_splu *f) { return f->growth; }
 
 void splu_free(ih_splu *f) {
     if (!f) return;
@@ -174,10 +183,14 @@ int splu_factor(ih_splu *f, const double *a) {
         for (int t = 0; t < nl; t++) ck[lr[t]] *= inv;
         const int *uc = f->ucol + f->uptr[k];
         int nu = f->uptr[k + 1] - f->uptr[k];
+        double ubig = fabs(piv);
         for (int s = 0; s < nu; s++) {
             double *cj = w + (size_t)uc[s] * (size_t)m, g = cj[k];
+            if (fabs(g) > ubig) ubig = fabs(g);
             for (int t = 0; t < nl; t++) cj[lr[t]] -= ck[lr[t]] * g;
         }
+        if (ubig * rs[k] > f->growth) f->growth = ubig * rs[k];
+        if (!(ubig * rs[k] <= SPLU_GROWTH)) return 1; /* row k of U grew past SPLU_GROWTH times its row of A */
     }
     return 0;
 }
