@@ -150,9 +150,11 @@ int main(void) {
                 "\"wall_s_min\": %.4g, \"wall_s_max\": %.4g, \"repetitions\": %d}\n]\n",
             runs, batch_s, bt[0], bt[BATCH_REPS - 1], BATCH_REPS);
     fclose(js);
-    printf("\ntargets: fishhook C1 RTF >= 1000: %s (%.0f); bump RTF >= 2000: %s (C1 %.0f, U1 %.0f);\n",
-           rtf_of[2] >= 1000 ? "met" : "NOT met", rtf_of[2], rtf_of[0] >= 2000 && rtf_of[1] >= 2000 ? "met" : "NOT met",
-           rtf_of[0], rtf_of[1]);
+    /* the issue's targets: the 10 s fishhook with C1, and the bump scenario as shipped (C1); U1's
+     * figures are printed beside them, without a target of their own */
+    printf("\ntargets: fishhook C1 RTF >= 1000: %s (%.0f); bump (shipped, C1) RTF >= 2000: %s (%.0f; U1 %.0f);\n",
+           rtf_of[2] >= 1000 ? "met" : "NOT met", rtf_of[2], rtf_of[0] >= 2000 ? "met" : "NOT met", rtf_of[0],
+           rtf_of[1]);
     printf("         batch < 2 s: %s (%.2f s); memory < 20 MB per run: %s (%.1f MB)\n", batch_s < 2 ? "met" : "NOT met",
            batch_s, rss_max < 20 * 1024 ? "met" : "NOT met", rss_max / 1024.0);
     printf("written: build/bench.json\n");
