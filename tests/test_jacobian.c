@@ -8,12 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <nvector/nvector_serial.h>
-#include <sunlinsol/sunlinsol_dense.h>
-#include <sunmatrix/sunmatrix_dense.h>
-
 #include "harness.h"
-#include "solver/lu.h"
 #include "ihsim/ihsim.h"
 #include "solver/sim.h"
 
@@ -59,34 +54,14 @@ static void perturb(const sim *S, double *y, int variant) {
 /* The Newton matrix I - gamma J of this Jacobian, solved by ihsim's sparse LU and by SUNDIALS'
  * dense LU: largest difference relative to the largest solution entry. */
 static double newton_solve_diff(const double *J, int n, double gamma, int *sparse) {
-    SUNContext ctx;
-    if (SUNContext_Create(NULL, &ctx) != 0) return 1.0;
-    SUNMatrix A = SUNDenseMatrix(n, n, ctx), B = SUNDenseMatrix(n, n, ctx);
-    for (int k = 0; k < n * n; k++) SM_DATA_D(A)[k] = -gamma * J[k];
-    for (int i = 0; i < n; i++) SM_DATA_D(A)[i + i * n] += 1.0;
-    SUNMatCopy(A, B);
-    N_Vector b = N_VNew_Serial(n, ctx), x = N_VClone(b), xr = N_VClone(b);
-    for (int i = 0; i < n; i++) NV_Ith_S(b, i) = urand();
-    SUNLinearSolver ours = ih_lu_solver(n, 0, NULL, NULL, 1, ctx), ref = SUNLinSol_Dense(b, B, ctx);
-    double d = 1.0;
-    if (SUNLinSolSetup(ours, A) == 0 && SUNLinSolSetup(ref, B) == 0 && SUNLinSolSolve(ours, A, x, b, 0.0) == 0 &&
-        SUNLinSolSolve(ref, B, xr, b, 0.0) == 0) {
-        double m = 0.0, e = 0.0;
-        for (int i = 0; i < n; i++) {
-            m = fmax(m, fabs(NV_Ith_S(xr, i)));
-            e = fmax(e, fabs(NV_Ith_S(x, i) - NV_Ith_S(xr, i)));
-        }
-        d = e / m;
-        *sparse = ih_lu_last_sparse(ours);
+    double *A = malloc(sizeof(double) * (size_t)(n * n)), b[64];
+    for (int k = 0; k < n * n; k++) A[k] = -gamma * J[k];
+    for (int i = 0; i < n; i++) {
+        A[i + i * n] += 1.0;
+        b[i] = urand();
     }
-    SUNLinSolFree(ours);
-    SUNLinSolFree(ref);
-    N_VDestroy(b);
-    N_VDestroy(x);
-    N_VDestroy(xr);
-    SUNMatDestroy(A);
-    SUNMatDestroy(B);
-    SUNContext_Free(&ctx);
+    double d = th_lu_vs_dense(A, n, b, sparse);
+    free(A);
     return d;
 }
 

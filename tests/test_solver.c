@@ -159,30 +159,11 @@ void test_fast_dense_ops(void) {
     SUNContext_Free(&ctx);
 }
 
-/* Solve A x = b with ih_lu_solver (sparse first) and with SUNLinSol_Dense: the max relative
- * difference; *used_sparse says which factors ih_lu_solver used. */
-static double solve_both(SUNContext ctx, const double *a, sunindextype n, int *used_sparse) {
-    SUNMatrix A = SUNDenseMatrix(n, n, ctx), B = SUNDenseMatrix(n, n, ctx);
-    memcpy(SM_DATA_D(A), a, sizeof(double) * (size_t)(n * n));
-    SUNMatCopy(A, B);
-    N_Vector b = N_VNew_Serial(n, ctx), x = N_VClone(b), xr = N_VClone(b);
-    fill(b);
-    SUNLinearSolver ours = ih_lu_solver(n, 0, NULL, NULL, 1, ctx), ref = SUNLinSol_Dense(b, B, ctx);
-    double d = 1.0;
-    *used_sparse = -1;
-    if (ours && ref && SUNLinSolSetup(ours, A) == 0 && SUNLinSolSetup(ref, B) == 0 &&
-        SUNLinSolSolve(ours, A, x, b, 0.0) == 0 && SUNLinSolSolve(ref, B, xr, b, 0.0) == 0) {
-        d = vdiff(x, xr);
-        *used_sparse = ih_lu_last_sparse(ours);
-    }
-    SUNLinSolFree(ours);
-    SUNLinSolFree(ref);
-    N_VDestroy(b);
-    N_VDestroy(x);
-    N_VDestroy(xr);
-    SUNMatDestroy(A);
-    SUNMatDestroy(B);
-    return d;
+/* ih_lu_solver (sparse first) against SUNLinSol_Dense on a with a random right-hand side. */
+static double solve_both(const double *a, int n, int *used_sparse) {
+    double b[64];
+    for (int i = 0; i < n; i++) b[i] = urand() + 0.5;
+    return th_lu_vs_dense(a, n, b, used_sparse);
 }
 
 /* A sparse matrix of ihsim's shape: kinematic rows x - gamma v, mass rows and a banded pressure
@@ -237,7 +218,7 @@ void test_sparse_lu(void) {
     double a[N * N];
     int sp = -1;
     arrow_matrix(a, N);
-    CHECK_MSG(solve_both(ctx, a, N, &sp) < 1e-12 && sp == 1, "arrow: sparse used %d", sp);
+    CHECK_MSG(solve_both(a, N, &sp) < 1e-12 && sp == 1, "arrow: sparse used %d", sp);
     ih_splu *f = splu_new(N);
     CHECK(f && splu_factor(f, a) == 0);
     CHECK(f && splu_vs_dense(ctx, f, a, N) < 1e-12);
@@ -251,14 +232,14 @@ void test_sparse_lu(void) {
     f = splu_new(N);
     CHECK(f && splu_factor(f, a) == 1);
     splu_free(f);
-    CHECK_MSG(solve_both(ctx, a, N, &sp) < 1e-14 && sp == 0, "permutation: sparse used %d", sp);
+    CHECK_MSG(solve_both(a, N, &sp) < 1e-14 && sp == 0, "permutation: sparse used %d", sp);
     memset(a, 0, sizeof a); /* a pivot 200x smaller than the entry below it: only the threshold declines */
     for (int i = 0; i < N; i++) a[i + i * N] = 1.0;
     a[0] = 5e-3, a[1] = 1.0, a[N] = 1.0;
     f = splu_new(N);
     CHECK(f && splu_factor(f, a) == 1);
     splu_free(f);
-    CHECK_MSG(solve_both(ctx, a, N, &sp) < 1e-14 && sp == 0, "small pivot: sparse used %d", sp);
+    CHECK_MSG(solve_both(a, N, &sp) < 1e-14 && sp == 0, "small pivot: sparse used %d", sp);
     enum { W = 16 }; /* Wilkinson: diagonal 0.0101, ones below it and in the last column */
     double w[W * W];
     memset(w, 0, sizeof w);
@@ -267,7 +248,7 @@ void test_sparse_lu(void) {
     f = splu_new(W);
     CHECK(f && splu_factor(f, w) == 1);
     splu_free(f);
-    CHECK_MSG(solve_both(ctx, w, W, &sp) < 1e-12 && sp == 0, "Wilkinson: sparse used %d", sp);
+    CHECK_MSG(solve_both(w, W, &sp) < 1e-12 && sp == 0, "Wilkinson: sparse used %d", sp);
     CHECK(splu_new(SPLU_MAX + 1) == NULL);
     SUNContext_Free(&ctx);
 }

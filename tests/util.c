@@ -1,10 +1,17 @@
-/* Test utilities: run the CLI, read traces and summaries, make edited copies of model files. */
+/* Test utilities: run the CLI, read traces and summaries, make edited copies of model files,
+ * compare ihsim's linear solver with SUNDIALS' dense one. */
+#include <math.h>
+#include <nvector/nvector_serial.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
 #include "harness.h"
+#include "solver/lu.h"
 
 static const char *bin(void) {
     const char *b = getenv("IHSIM_BIN");
@@ -134,4 +141,36 @@ unsigned long long th_file_hash(const char *path) {
     while ((c = fgetc(f)) != EOF) { h ^= (unsigned char)c; h *= 1099511628211ULL; }
     fclose(f);
     return h;
+}
+
+double th_lu_vs_dense(const double *a, int n, const double *b, int *used_sparse) {
+    SUNContext ctx;
+    *used_sparse = -1;
+    if (SUNContext_Create(NULL, &ctx) != 0) return 1.0;
+    SUNMatrix A = SUNDenseMatrix(n, n, ctx), B = SUNDenseMatrix(n, n, ctx);
+    memcpy(SM_DATA_D(A), a, sizeof(double) * (size_t)n * (size_t)n);
+    SUNMatCopy(A, B);
+    N_Vector vb = N_VNew_Serial(n, ctx), x = N_VClone(vb), xr = N_VClone(vb);
+    memcpy(N_VGetArrayPointer(vb), b, sizeof(double) * (size_t)n);
+    SUNLinearSolver ours = ih_lu_solver(n, 0, NULL, NULL, 1, ctx), ref = SUNLinSol_Dense(vb, B, ctx);
+    double d = 1.0;
+    if (ours && ref && SUNLinSolSetup(ours, A) == 0 && SUNLinSolSetup(ref, B) == 0 &&
+        SUNLinSolSolve(ours, A, x, vb, 0.0) == 0 && SUNLinSolSolve(ref, B, xr, vb, 0.0) == 0) {
+        double m = 0.0, e = 0.0;
+        for (int i = 0; i < n; i++) {
+            m = fmax(m, fabs(NV_Ith_S(xr, i)));
+            e = fmax(e, fabs(NV_Ith_S(x, i) - NV_Ith_S(xr, i)));
+        }
+        d = m > 0.0 ? e / m : e;
+        *used_sparse = ih_lu_last_sparse(ours);
+    }
+    SUNLinSolFree(ours);
+    SUNLinSolFree(ref);
+    N_VDestroy(vb);
+    N_VDestroy(x);
+    N_VDestroy(xr);
+    SUNMatDestroy(A);
+    SUNMatDestroy(B);
+    SUNContext_Free(&ctx);
+    return d;
 }
