@@ -38,6 +38,9 @@ struct ih_splu {
     int *urow, *uptr_c;         /* per column k: rows i < k of U (for the backward solve) */
     int *src, *dst, *erow, nnz; /* analysed entries: a[src] goes to w[dst], row position erow */
     double *w;                  /* the factors, dense m x m in elimination order, column-major */
+    double *lval, *uval;        /* the same factors packed along lrow and urow, for the solves */
+    int *fpos, nfill;           /* every position of the filled pattern in w (zeroed per factor) */
+    uint64_t *omask;            /* per entry of a (column-major): ~sign bit outside pat, 0 inside */
     double dinv[SPLU_MAX];      /* 1 / U(k, k): the backward solve multiplies */
     double growth;              /* largest row growth max|U(k,:)| / max|A(k,:)| seen (diagnostics) */
     int analysed;
@@ -49,9 +52,14 @@ ih_splu *splu_new(int m) {
     size_t mm = (size_t)m * (size_t)m;
     if (!f) return NULL;
     f->m = m;
-    f->w = malloc(mm * sizeof *f->w);
-    f->lrow = malloc((6 * mm + 3 * (size_t)(m + 1)) * sizeof *f->lrow);
-    if (!f->w || !f->lrow) { splu_free(f); return NULL; }
+    f->w = malloc(3 * mm * sizeof *f->w);
+    f->omask = malloc(mm * sizeof *f->omask);
+    f->lrow = malloc((7 * mm + 3 * (size_t)(m + 1)) * sizeof *f->lrow);
+    if (!f->w || !f->lrow || !f->omask) { splu_free(f); return NULL; }
+    memset(f->w, 0, mm * sizeof *f->w); /* positions outside the filled pattern stay zero */
+    f->lval = f->w + mm;
+    f->uval = f->lval + mm;
+    f->fpos = f->lrow + 6 * mm + 3 * (size_t)(m + 1);
     f->ucol = f->lrow + mm;
     f->urow = f->ucol + mm;
     f->src = f->urow + mm;
@@ -69,6 +77,7 @@ void splu_free(ih_splu *f) {
     if (!f) return;
     free(f->w);
     free(f->lrow);
+    free(f->omask);
     free(f);
 }
 
@@ -129,7 +138,15 @@ static void analyse(ih_splu *f) {
     f->lptr[m] = nl;
     f->uptr[m] = nu;
     f->uptr_c[m] = nc;
+    f->nfill = 0;
+    for (int j = 0; j < m; j++)
+        for (int i = 0; i < m; i++)
+            if (q[i] >> j & 1) f->fpos[f->nfill++] = i + j * m;
+    memset(f->w, 0, (size_t)m * (size_t)m * sizeof *f->w); /* the new pattern's complement is zero */
     f->nnz = 0;
+    for (int j = 0; j < m; j++)
+        for (int i = 0; i < m; i++)
+            f->omask[i + j * m] = f->pat[i] >> j & 1 ? 0 : ~((uint64_t)1 << 63);
     for (int j = 0; j < m; j++)
         for (int i = 0; i < m; i++)
             if (f->pat[i] >> j & 1) {
@@ -141,8 +158,23 @@ static void analyse(ih_splu *f) {
 }
 
 /* 1 if a has a nonzero outside the analysed pattern (and adds it), else 0. */
+/* Any nonzero of a outside the analysed pattern? Branch-free over the bit patterns: omask keeps
+ * all but the sign bit outside the pattern, so -0.0 counts as zero (as 0.0 != 0.0 is false). */
+static int outside_pattern(const ih_splu *f, const double *a) {
+    size_t mm = (size_t)f->m * (size_t)f->m;
+    uint64_t any = 0;
+    for (size_t k = 0; k < mm; k++) {
+        uint64_t b;
+        memcpy(&b, &a[k], sizeof b);
+        any |= b & f->omask[k];
+    }
+    return any != 0;
+}
+
+/* 1 if a has a nonzero outside the analysed pattern (and adds it), else 0. */
 static int pattern_grew(ih_splu *f, const double *a) {
     int m = f->m, grew = !f->analysed;
+    if (f->analysed && !outside_pattern(f, a)) return 0;
     for (int j = 0; j < m; j++) {
         const double *col = a + (size_t)j * (size_t)m;
         uint64_t bit = (uint64_t)1 << j;
@@ -158,7 +190,7 @@ int splu_factor(ih_splu *f, const double *a) {
     int m = f->m;
     if (pattern_grew(f, a)) analyse(f);
     double *w = f->w, rs[SPLU_MAX];
-    memset(w, 0, (size_t)m * (size_t)m * sizeof *w);
+    for (int e = 0; e < f->nfill; e++) w[f->fpos[e]] = 0.0;
     for (int r = 0; r < m; r++) rs[r] = 0.0;
     for (int e = 0; e < f->nnz; e++) {
         double v = a[f->src[e]], av = fabs(v);
@@ -192,22 +224,27 @@ int splu_factor(ih_splu *f, const double *a) {
         if (ubig * rs[k] > f->growth) f->growth = ubig * rs[k];
         if (!(ubig * rs[k] <= SPLU_GROWTH)) return 1; /* row k of U grew past SPLU_GROWTH times its row of A */
     }
+    for (int k = 0; k < m; k++) { /* pack L by columns and U by columns for the solves */
+        const double *ck = w + (size_t)k * (size_t)m;
+        for (int t = f->lptr[k]; t < f->lptr[k + 1]; t++) f->lval[t] = ck[f->lrow[t]];
+        for (int t = f->uptr_c[k]; t < f->uptr_c[k + 1]; t++) f->uval[t] = ck[f->urow[t]];
+    }
     return 0;
 }
 
 void splu_solve(const ih_splu *f, double *x) {
     int m = f->m;
-    const double *w = f->w;
     double z[SPLU_MAX];
     for (int k = 0; k < m; k++) z[k] = x[f->order[k]];
+    const double *lv = f->lval, *uv = f->uval;
+    const int *lr = f->lrow, *ur = f->urow;
     for (int k = 0; k < m; k++) { /* L z = P b, unit diagonal */
-        const double *ck = w + (size_t)k * (size_t)m, zk = z[k];
-        for (int t = f->lptr[k]; t < f->lptr[k + 1]; t++) z[f->lrow[t]] -= ck[f->lrow[t]] * zk;
+        double zk = z[k];
+        for (int t = f->lptr[k], e = f->lptr[k + 1]; t < e; t++) z[lr[t]] -= lv[t] * zk;
     }
     for (int k = m - 1; k >= 0; k--) { /* U x = z, by columns */
-        const double *ck = w + (size_t)k * (size_t)m;
         double zk = z[k] *= f->dinv[k];
-        for (int t = f->uptr_c[k]; t < f->uptr_c[k + 1]; t++) z[f->urow[t]] -= ck[f->urow[t]] * zk;
+        for (int t = f->uptr_c[k], e = f->uptr_c[k + 1]; t < e; t++) z[ur[t]] -= uv[t] * zk;
     }
     for (int k = 0; k < m; k++) x[f->order[k]] = z[k];
 }
