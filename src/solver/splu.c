@@ -106,12 +106,10 @@ static void min_degree(ih_splu *f) {
     }
 }
 
-/* Symbolic elimination in the chosen order: row i takes row k's columns beyond k wherever
- * L(i, k) is nonzero; then the index lists of L, U by rows and U by columns, and the scatter map. */
-static void analyse(ih_splu *f) {
+/* The pattern in elimination positions, filled by symbolic elimination: row i takes row k's
+ * columns beyond k wherever L(i, k) is nonzero (k ascending, so row k is final when used). */
+static void symbolic_fill(const ih_splu *f, uint64_t *q) {
     int m = f->m;
-    uint64_t q[SPLU_MAX]; /* filled pattern, positions */
-    min_degree(f);
     for (int r = 0; r < m; r++) {
         uint64_t row = f->pat[f->order[r]], mask = (uint64_t)1 << r;
         for (int c = 0; c < m; c++)
@@ -123,7 +121,11 @@ static void analyse(ih_splu *f) {
         for (int i = k + 1; i < m; i++)
             if (q[i] >> k & 1) q[i] |= q[k] & beyond;
     }
-    int nl = 0, nu = 0, nc = 0;
+}
+
+/* Index lists of the filled pattern q: L by columns, U by rows and by columns, every position. */
+static void fill_lists(ih_splu *f, const uint64_t *q) {
+    int m = f->m, nl = 0, nu = 0, nc = 0;
     for (int k = 0; k < m; k++) {
         f->lptr[k] = nl;
         f->uptr[k] = nu;
@@ -142,22 +144,30 @@ static void analyse(ih_splu *f) {
     for (int j = 0; j < m; j++)
         for (int i = 0; i < m; i++)
             if (q[i] >> j & 1) f->fpos[f->nfill++] = i + j * m;
+}
+
+/* Order, fill and lists for the current pattern, the scatter map from the matrix and the mask of
+ * positions outside the pattern. */
+static void analyse(ih_splu *f) {
+    int m = f->m;
+    uint64_t q[SPLU_MAX];
+    min_degree(f);
+    symbolic_fill(f, q);
+    fill_lists(f, q);
     memset(f->w, 0, (size_t)m * (size_t)m * sizeof *f->w); /* the new pattern's complement is zero */
     f->nnz = 0;
     for (int j = 0; j < m; j++)
-        for (int i = 0; i < m; i++)
-            f->omask[i + j * m] = f->pat[i] >> j & 1 ? 0 : ~((uint64_t)1 << 63);
-    for (int j = 0; j < m; j++)
-        for (int i = 0; i < m; i++)
-            if (f->pat[i] >> j & 1) {
-                f->src[f->nnz] = i + j * m;
-                f->erow[f->nnz] = f->pos[i];
-                f->dst[f->nnz++] = f->pos[i] + f->pos[j] * m;
-            }
+        for (int i = 0; i < m; i++) {
+            int in = f->pat[i] >> j & 1;
+            f->omask[i + j * m] = in ? 0 : ~((uint64_t)1 << 63);
+            if (!in) continue;
+            f->src[f->nnz] = i + j * m;
+            f->erow[f->nnz] = f->pos[i];
+            f->dst[f->nnz++] = f->pos[i] + f->pos[j] * m;
+        }
     f->analysed = 1;
 }
 
-/* 1 if a has a nonzero outside the analysed pattern (and adds it), else 0. */
 /* Any nonzero of a outside the analysed pattern? Branch-free over the bit patterns: omask keeps
  * all but the sign bit outside the pattern, so -0.0 counts as zero (as 0.0 != 0.0 is false). */
 static int outside_pattern(const ih_splu *f, const double *a) {
@@ -186,46 +196,57 @@ static int pattern_grew(ih_splu *f, const double *a) {
     return grew;
 }
 
-int splu_factor(ih_splu *f, const double *a) {
-    int m = f->m;
-    if (pattern_grew(f, a)) analyse(f);
-    double *w = f->w, rs[SPLU_MAX];
+/* Copy a into the filled pattern of w (zeros elsewhere in it) and the reciprocal of each row's
+ * largest magnitude into rs; 1 for a zero row. */
+static int load(ih_splu *f, const double *a, double *rs) {
+    double *w = f->w;
     for (int e = 0; e < f->nfill; e++) w[f->fpos[e]] = 0.0;
-    for (int r = 0; r < m; r++) rs[r] = 0.0;
+    for (int r = 0; r < f->m; r++) rs[r] = 0.0;
     for (int e = 0; e < f->nnz; e++) {
         double v = a[f->src[e]], av = fabs(v);
         w[f->dst[e]] = v;
         if (av > rs[f->erow[e]]) rs[f->erow[e]] = av;
     }
-    for (int r = 0; r < m; r++) { /* the test runs on the row-equilibrated matrix: units cancel */
+    for (int r = 0; r < f->m; r++) { /* the tests run on the row-equilibrated matrix: units cancel */
         if (!(rs[r] > 0.0)) return 1; /* a zero row: singular */
         rs[r] = 1.0 / rs[r];
     }
-    for (int k = 0; k < m; k++) {
-        double *ck = w + (size_t)k * (size_t)m, piv = ck[k], big = 0.0;
-        const int *lr = f->lrow + f->lptr[k];
-        int nl = f->lptr[k + 1] - f->lptr[k];
-        for (int t = 0; t < nl; t++) {
-            double v = fabs(ck[lr[t]]) * rs[lr[t]];
-            if (v > big) big = v;
-        }
-        double apiv = fabs(piv) * rs[k];
-        if (!(apiv > 0.0) || apiv < SPLU_TAU * big) return 1;
-        double inv = f->dinv[k] = 1.0 / piv;
-        for (int t = 0; t < nl; t++) ck[lr[t]] *= inv;
-        const int *uc = f->ucol + f->uptr[k];
-        int nu = f->uptr[k + 1] - f->uptr[k];
-        double ubig = fabs(piv);
-        for (int s = 0; s < nu; s++) {
-            double *cj = w + (size_t)uc[s] * (size_t)m, g = cj[k];
-            if (fabs(g) > ubig) ubig = fabs(g);
-            for (int t = 0; t < nl; t++) cj[lr[t]] -= ck[lr[t]] * g;
-        }
-        if (ubig * rs[k] > f->growth) f->growth = ubig * rs[k];
-        if (!(ubig * rs[k] <= SPLU_GROWTH)) return 1; /* row k of U grew past SPLU_GROWTH times its row of A */
+    return 0;
+}
+
+/* Elimination step k over the filled pattern: the threshold test of the pivot, the multipliers,
+ * the update of the trailing columns and the growth test of row k of U; 1 to decline. */
+static int eliminate(ih_splu *f, int k, const double *rs) {
+    size_t m = (size_t)f->m;
+    double *ck = f->w + (size_t)k * m, piv = ck[k], big = 0.0, ubig = fabs(piv);
+    const int *lr = f->lrow + f->lptr[k], *uc = f->ucol + f->uptr[k];
+    int nl = f->lptr[k + 1] - f->lptr[k], nu = f->uptr[k + 1] - f->uptr[k];
+    for (int t = 0; t < nl; t++) {
+        double v = fabs(ck[lr[t]]) * rs[lr[t]];
+        if (v > big) big = v;
     }
+    double apiv = fabs(piv) * rs[k];
+    if (!(apiv > 0.0) || apiv < SPLU_TAU * big) return 1;
+    double inv = f->dinv[k] = 1.0 / piv;
+    for (int t = 0; t < nl; t++) ck[lr[t]] *= inv;
+    for (int s = 0; s < nu; s++) {
+        double *cj = f->w + (size_t)uc[s] * m, g = cj[k];
+        if (fabs(g) > ubig) ubig = fabs(g);
+        for (int t = 0; t < nl; t++) cj[lr[t]] -= ck[lr[t]] * g;
+    }
+    if (ubig * rs[k] > f->growth) f->growth = ubig * rs[k];
+    return !(ubig * rs[k] <= SPLU_GROWTH); /* row k of U grew past SPLU_GROWTH times its row of A */
+}
+
+int splu_factor(ih_splu *f, const double *a) {
+    int m = f->m;
+    double rs[SPLU_MAX];
+    if (pattern_grew(f, a)) analyse(f);
+    if (load(f, a, rs) != 0) return 1;
+    for (int k = 0; k < m; k++)
+        if (eliminate(f, k, rs) != 0) return 1;
     for (int k = 0; k < m; k++) { /* pack L by columns and U by columns for the solves */
-        const double *ck = w + (size_t)k * (size_t)m;
+        const double *ck = f->w + (size_t)k * (size_t)m;
         for (int t = f->lptr[k]; t < f->lptr[k + 1]; t++) f->lval[t] = ck[f->lrow[t]];
         for (int t = f->uptr_c[k]; t < f->uptr_c[k + 1]; t++) f->uval[t] = ck[f->urow[t]];
     }
