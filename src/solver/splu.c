@@ -42,7 +42,6 @@ struct ih_splu {
     int *fpos, nfill;           /* every position of the filled pattern in w (zeroed per factor) */
     uint64_t *omask;            /* per entry of a (column-major): ~sign bit outside pat, 0 inside */
     double dinv[SPLU_MAX];      /* 1 / U(k, k): the backward solve multiplies */
-    double growth;              /* largest row growth max|U(k,:)| / max|A(k,:)| seen (diagnostics) */
     int analysed;
 };
 
@@ -70,8 +69,6 @@ ih_splu *splu_new(int m) {
     f->uptr_c = f->uptr + m + 1;
     return f;
 }
-
-double splu_growth(const ih_splu *f) { return f->growth; }
 
 void splu_free(ih_splu *f) {
     if (!f) return;
@@ -234,7 +231,6 @@ static int eliminate(ih_splu *f, int k, const double *rs) {
         if (fabs(g) > ubig) ubig = fabs(g);
         for (int t = 0; t < nl; t++) cj[lr[t]] -= ck[lr[t]] * g;
     }
-    if (ubig * rs[k] > f->growth) f->growth = ubig * rs[k];
     return !(ubig * rs[k] <= SPLU_GROWTH); /* row k of U grew past SPLU_GROWTH times its row of A */
 }
 

@@ -13,8 +13,6 @@ void splu_free(ih_splu *f);
 /* Factor the column-major m x m matrix a (not modified): 0, or 1 if a pivot fails the threshold
  * test (or is zero) or a row of U grows too much, and then the factors are unusable. */
 int splu_factor(ih_splu *f, const double *a);
-/* Largest row growth max|U(k,:)| / max|A(k,:)| of the factorisations so far (accepted or not). */
-double splu_growth(const ih_splu *f);
 /* x := A^-1 x with the factors of the last successful splu_factor. */
 void splu_solve(const ih_splu *f, double *x);
 
