@@ -106,14 +106,15 @@ static void check_suspension(const char *path, const char *label) {
     sim *S = calloc(1, sizeof *S);
     CHECK(sim_init(S, &v, &s, &scn) == 0);
     int n = S->L.n;
-    double *y0 = calloc((size_t)n, sizeof(double)), *y = calloc((size_t)n, sizeof(double));
+    double *y0 = calloc((size_t)n, sizeof(double)), *y = calloc((size_t)n, sizeof(double)), *yd = calloc((size_t)n, sizeof(double));
     double *J = calloc((size_t)(n * n), sizeof(double));
     CHECK_MSG(sim_trim(S, y0) == 0, "%s: %s", label, ih_last_error());
     for (int variant = 0; variant < 2; variant++) {
         memcpy(y, y0, sizeof(double) * (size_t)n);
         perturb(S, y, variant);
         double t = 0.95; /* the front wheels on the bump: the tyre damping sees the road's rate */
-        CHECK(sim_jacobian(S, t, y, J) == 0);
+        CHECK(sim_eval(S, t, y, yd, NULL) == 0);
+        CHECK(sim_jacobian(S, t, y, yd, J) == 0);
         if (variant == 1) { /* the stops are engaged where the test means them to be */
             double d0, d1, v0, v1;
             vh_corner_kinematics(&S->vm, y + S->L.pos, y + S->L.vel, 0, &d0, &v0);
@@ -137,6 +138,7 @@ static void check_suspension(const char *path, const char *label) {
     }
     free(y0);
     free(y);
+    free(yd);
     free(J);
     sim_free(S);
     free(S);
@@ -164,7 +166,7 @@ void test_analytic_jacobian(void) {
         sim *S = calloc(1, sizeof *S);
         CHECK(sim_init(S, &v, &s, &scn) == 0);
         double *y = calloc((size_t)S->L.n, sizeof(double)), *J = calloc((size_t)(S->L.n * S->L.n), sizeof(double));
-        CHECK(sim_jacobian(S, 0.0, y, J) == -1);
+        CHECK(sim_jacobian(S, 0.0, y, y, J) == -1);
         free(y);
         free(J);
         sim_free(S);

@@ -305,27 +305,26 @@ static double edge_conductance(const fl_network *net, const fl_edge *e, const do
  * cavitation floor p(p_s)): flows through the edges' conductances, the volume rate through the
  * deflection rates, the capacitance through p (gas: Vg/(n P) ~ P^(-1/n-1)) and the container
  * volume (oil: C/beta). */
-/* Node i's own terms: its pressure rate through the volume rate (deflection rates), the oil
- * capacitance C/beta (deflections) and the gas capacitance (its pressure). cap and rate out. */
-static int node_terms(const fl_network *net, int i, const double *p, const double *Qin, const double defl[IH_NCORNER],
-                      const double ddefl[IH_NCORNER], const fl_jac_map *m, double *J, double *cap, double *rate,
-                      double dp_ddefl[IH_NCORNER], double dp_dddefl[IH_NCORNER]) {
+/* Node i's own terms, at its pressure rate dp_i (from fl_network_rates): through the volume
+ * rate (deflection rates), the oil capacitance C/beta (deflections) and the gas capacitance (its
+ * pressure). Its capacitance out. */
+static int node_terms(const fl_network *net, int i, const double *p, double rate, const double defl[IH_NCORNER],
+                      const fl_jac_map *m, double *J, double *cap, double dp_ddefl[IH_NCORNER],
+                      double dp_dddefl[IH_NCORNER]) {
     const ih_fluid_def *f = &net->fluid;
     const fl_node *n = &net->node[i];
-    double dC = 0.0, Vg = 0.0;
-    for (int k = 0; k < n->nterm; k++) dC += n->term[k].a_m2 * ddefl[n->term[k].corner];
+    double Vg = 0.0;
     if (n->Vg0_m3 > 0.0 && (Vg = fl_gas_volume(net, n, p[i])) < 0.0) return 1;
     *cap = node_capacitance(net, n, p[i], fl_node_volume(n, defl), Vg, NULL);
-    *rate = (Qin[i] - dC) / *cap;
     for (int c = 0; c < IH_NCORNER; c++) dp_ddefl[c] = dp_dddefl[c] = 0.0;
     for (int k = 0; k < n->nterm; k++) {
         int c = n->term[k].corner;
         dp_dddefl[c] -= n->term[k].a_m2 / *cap;
-        if (n->Vg0_m3 <= 0.0) dp_ddefl[c] -= *rate * (n->term[k].a_m2 / f->beta_Pa) / *cap;
+        if (n->Vg0_m3 <= 0.0) dp_ddefl[c] -= rate * (n->term[k].a_m2 / f->beta_Pa) / *cap;
     }
     if (n->Vg0_m3 > 0.0) { /* d cap / d p = -(1/n + 1) Vg / (n P^2) */
         double P = p[i] + IH_PATM_PA, dcap = -(1.0 / f->gas_n + 1.0) * Vg / (f->gas_n * P * P);
-        J[m->rp + i + (m->rp + i) * m->ld] -= *rate * dcap / *cap;
+        J[m->rp + i + (m->rp + i) * m->ld] -= rate * dcap / *cap;
     }
     return 0;
 }
@@ -352,19 +351,13 @@ static void edge_terms(const fl_network *net, int k, const double *p, const doub
     J[cb + cb * m->ld] -= G * dps[e->b] / cap[e->b];
 }
 
-int fl_network_jacobian(const fl_network *net, const double *ps, const double *p, const double *q,
-                        const double defl[IH_NCORNER], const double ddefl[IH_NCORNER], const fl_jac_map *m,
-                        double *J, double dp_ddefl[][IH_NCORNER], double dp_dddefl[][IH_NCORNER]) {
-    double Qin[FL_MAX_NODES] = { 0 }, dps[FL_MAX_NODES], cap[FL_MAX_NODES], rate[FL_MAX_NODES];
+int fl_network_jacobian(const fl_network *net, const double *ps, const double *p, const double *dp,
+                        const double defl[IH_NCORNER], const fl_jac_map *m, double *J, double dp_ddefl[][IH_NCORNER],
+                        double dp_dddefl[][IH_NCORNER]) {
+    double dps[FL_MAX_NODES], cap[FL_MAX_NODES];
     fl_pressures_slope(net, ps, dps);
-    for (int k = 0; k < net->nedge; k++) {
-        const fl_edge *e = &net->edge[k];
-        double Q = edge_flow(net, e, p, q, NULL);
-        Qin[e->a] -= Q;
-        Qin[e->b] += Q;
-    }
     for (int i = 0; i < net->nnode; i++)
-        if (node_terms(net, i, p, Qin, defl, ddefl, m, J, &cap[i], &rate[i], dp_ddefl[i], dp_dddefl[i]) != 0) return 1;
+        if (node_terms(net, i, p, dp[i], defl, m, J, &cap[i], dp_ddefl[i], dp_dddefl[i]) != 0) return 1;
     for (int k = 0; k < net->nedge; k++) edge_terms(net, k, p, dps, cap, m, J);
     return 0;
 }

@@ -79,13 +79,13 @@ void fl_pressures_slope(const fl_network *net, const double *ps, double *dp);
 /* Where the network's rows and columns sit in a dense column-major Jacobian J[row + col ld]:
  * pressure states from rp, flow states from rq. */
 typedef struct fl_jac_map { int ld, rp, rq; } fl_jac_map;
-/* Partial derivatives of fl_network_rates at (ps, p = fl_pressures(ps), q, defl, ddefl): adds
- * d(rate)/d(pressure and flow states) into J (which the caller zeroed) and gives, per node, the
- * derivatives of its pressure rate by each corner's deflection (Pa/(s m)) and deflection rate
- * (Pa/m). 0, or 1 where fl_network_rates would return 1. */
-int fl_network_jacobian(const fl_network *net, const double *ps, const double *p, const double *q,
-                        const double defl[IH_NCORNER], const double ddefl[IH_NCORNER], const fl_jac_map *m,
-                        double *J, double dp_ddefl[][IH_NCORNER], double dp_dddefl[][IH_NCORNER]);
+/* Partial derivatives of fl_network_rates at (ps, p = fl_pressures(ps), defl), whose pressure
+ * rates there are dp: adds d(rate)/d(pressure and flow states) into J (which the caller zeroed)
+ * and gives, per node, the derivatives of its pressure rate by each corner's deflection
+ * (Pa/(s m)) and deflection rate (Pa/m). 0, or 1 where fl_network_rates would return 1. */
+int fl_network_jacobian(const fl_network *net, const double *ps, const double *p, const double *dp,
+                        const double defl[IH_NCORNER], const fl_jac_map *m, double *J, double dp_ddefl[][IH_NCORNER],
+                        double dp_dddefl[][IH_NCORNER]);
 /* Fluid inventory of node n at (p, defl), in m^3 of oil at design density (gas nodes: oil volume). */
 double fl_node_inventory(const fl_network *net, const fl_node *n, double p, const double defl[IH_NCORNER]);
 

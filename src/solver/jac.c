@@ -55,12 +55,12 @@ static void mechanical_rows(const sim *S, const double *dps, const double defl[I
     }
 }
 
-int sim_jacobian(sim *S, double t, const double *y, double *J) {
+int sim_jacobian(sim *S, double t, const double *y, const double *ydot, double *J) {
     if (S->handling) return -1;
     const sim_layout *L = &S->L;
     const vh_model *vm = &S->vm;
     int n = L->n;
-    const double *pos = y + L->pos, *vel = y + L->vel, *ps = y + L->p, *q = y + L->q;
+    const double *pos = y + L->pos, *vel = y + L->vel, *ps = y + L->p;
     double p[FL_MAX_NODES], dps[FL_MAX_NODES], defl[IH_NCORNER], ddefl[IH_NCORNER], kt[IH_NCORNER], ct[IH_NCORNER];
     double D[IH_NCORNER][VH_NPOS], dp_d[FL_MAX_NODES][IH_NCORNER], dp_dd[FL_MAX_NODES][IH_NCORNER];
     memset(J, 0, sizeof(double) * (size_t)n * (size_t)n);
@@ -75,7 +75,7 @@ int sim_jacobian(sim *S, double t, const double *y, double *J) {
     for (int i = 0; i < VH_NPOS; i++) J[L->pos + i + (L->vel + i) * n] = 1.0; /* x' = v */
     mechanical_rows(S, dps, defl, kt, ct, D, J);
     fl_jac_map m = { n, L->p, L->q };
-    if (fl_network_jacobian(&S->net, ps, p, q, defl, ddefl, &m, J, dp_d, dp_dd) != 0) return 1;
+    if (fl_network_jacobian(&S->net, ps, p, ydot + L->p, defl, &m, J, dp_d, dp_dd) != 0) return 1;
     for (int i = 0; i < S->net.nnode; i++)
         for (int j = 0; j < VH_NPOS; j++) {
             double a = 0.0, b = 0.0;

@@ -76,11 +76,11 @@ static int rhs_fn(sunrealtype t, N_Vector y, N_Vector ydot, void *user) {
     return sim_eval(S, t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot), NULL);
 }
 
-/* The ride model's analytic Jacobian (sim_jacobian) in CVODE's dense matrix. */
+/* The ride model's analytic Jacobian (sim_jacobian) in CVODE's dense matrix; fy is f(t, y). */
 static int jac_fn(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *user, N_Vector t1, N_Vector t2,
                   N_Vector t3) {
-    (void)fy, (void)t1, (void)t2, (void)t3;
-    return sim_jacobian(user, t, N_VGetArrayPointer(y), SM_DATA_D(J)) == 0 ? 0 : 1;
+    (void)t1, (void)t2, (void)t3;
+    return sim_jacobian(user, t, N_VGetArrayPointer(y), N_VGetArrayPointer(fy), SM_DATA_D(J)) == 0 ? 0 : 1;
 }
 
 static int root_fn(sunrealtype t, N_Vector y, sunrealtype *g, void *user) {

@@ -63,10 +63,10 @@ void sim_free(sim *S);
 int sim_eval(sim *S, double t, const double *y, double *ydot, sim_sample *sample);
 /* Road height (m) under wheel c at (t, y) and its time rate (m/s). */
 double sim_road_under(const sim *S, double t, const double *y, int c, double *rate);
-/* Analytic Jacobian d ydot / d y of the ride model at (t, y) into the dense column-major J
- * (n x n, J[row + col n]). 0; 1 recoverable (a non-physical gas pressure); -1 for handling
+/* Analytic Jacobian d ydot / d y of the ride model at (t, y), where sim_eval gave ydot, into the
+ * dense column-major J (n x n, J[row + col n]). 0; 1 recoverable (a non-physical gas pressure); -1 for handling
  * models, which have none (CVODE then uses difference quotients). */
-int sim_jacobian(sim *S, double t, const double *y, double *J);
+int sim_jacobian(sim *S, double t, const double *y, const double *ydot, double *J);
 /* Root functions for events (SIM_NROOT values). */
 void sim_roots(sim *S, double t, const double *y, double *g);
 /* Name of state i for messages ("z_m", "p_fl_1_Pa"). */
