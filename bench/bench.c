@@ -31,6 +31,9 @@
 
 #include "analysis/linear.h"
 #include "ihsim/ihsim.h"
+#include "io/model_files.h"
+#include "core/defs.h"
+#include "run/run_internal.h"
 #include "solver/sim.h"
 
 #define REPS 9       /* per case and configuration, interleaved */
@@ -236,11 +239,11 @@ static double bench_synth(const bcfg *g, long *n, long *nf) {
 
 /* Microseconds per RHS evaluation at the trim state of the case (the current build, in process). */
 static double us_per_rhs(const bcase *c) {
-    ih_scenario_def s;
-    ih_vehicle_def v;
-    ih_suspension_def p;
-    if (ih_scenario_load(c->scenario, c->sets, c->nset, &s) != IH_OK || ih_vehicle_load(s.vehicle_path, c->sets, c->nset, &v) != IH_OK ||
-        ih_suspension_load(s.suspension_path, c->sets, c->nset, &p) != IH_OK)
+    def_scenario s;
+    def_vehicle v;
+    def_suspension p;
+    if (ih_scenario_load_src(c->scenario, NULL, 0, c->sets, c->nset, &s) != IH_OK || ih_vehicle_load_src(s.vehicle_path, NULL, c->sets, c->nset, &v) != IH_OK ||
+        ih_suspension_load_src(s.suspension_path, NULL, c->sets, c->nset, &p) != IH_OK)
         return -1;
     sim *S = calloc(1, sizeof *S);
     if (!S || sim_init(S, &v, &p, &s) != 0) { free(S); return -1; }
@@ -277,7 +280,7 @@ static double bench_frequency_domain(int *count) {
             if (ih_model_load("scenarios/random_road.ini", sets, 1, &m) != IH_OK) continue;
             sim *S = calloc(1, sizeof *S);
             double *y0 = NULL;
-            if (S && sim_init(S, ih_model_vehicle(m), ih_model_suspension(m), ih_model_scenario(m)) == 0 &&
+            if (S && sim_init(S, run_model_veh(m), run_model_susp(m), run_model_scn(m)) == 0 &&
                 (y0 = calloc((size_t)S->L.n, sizeof *y0)) && sim_trim(S, y0) == 0) {
                 ln_model M;
                 if (ln_linearize(S, y0, &M) == 0) {

@@ -15,6 +15,7 @@
 #include <string.h>
 
 #include "ihsim/ihsim.h"
+#include "core/defs.h"
 
 static char *vehicle_ini, *suspension_ini, root[4096];
 
@@ -41,22 +42,53 @@ int LLVMFuzzerInitialize(int *argc, char ***argv) {
     return 0;
 }
 
-/* flat.ini's definitions with data[3..] written at offset data[1..2] of the one data[0] picks
- * (never over its size field), then ih_model_create. */
+/* The pointers and counts of the definitions put back after bytes were written over them: what
+ * they point at is the caller's promise (the library cannot check a pointer), their contents and
+ * every scalar are what the library must check. */
+static void keep_parts(char *const tyre_file[2], ih_scenario_def *sc, const ih_scenario_def *o, ih_vehicle_def *v, const ih_vehicle_def *ov,
+                       ih_suspension_def *s, const ih_suspension_def *os) {
+    sc->size = o->size, sc->alloc = o->alloc;
+    sc->name = o->name, sc->path = o->path, sc->vehicle_path = o->vehicle_path, sc->suspension_path = o->suspension_path;
+    sc->road.nbump = o->road.nbump, sc->road.bump = o->road.bump, sc->road.csv_path = o->road.csv_path;
+    sc->steer.ntable = o->steer.ntable, sc->steer.table_t = o->steer.table_t, sc->steer.table_deg = o->steer.table_deg;
+    sc->steer.csv_path = o->steer.csv_path;
+    v->size = ov->size, v->alloc = ov->alloc, v->name = ov->name, v->path = ov->path, v->naxle = ov->naxle, v->axle = ov->axle;
+    for (int a = 0; a < v->naxle; a++) v->axle[a].tyre_file = tyre_file[a];
+    s->size = os->size, s->alloc = os->alloc, s->name = os->name, s->path = os->path;
+    s->design.naxle = os->design.naxle, s->design.m_corner_kg = os->design.m_corner_kg, s->design.ts_m = os->design.ts_m;
+    s->design.bar_match = os->design.bar_match, s->design.note = os->design.note;
+    s->nstrut = os->nstrut, s->strut = os->strut, s->npipe = os->npipe, s->pipe = os->pipe;
+    s->naxle = os->naxle, s->bar_Nm_per_rad = os->bar_Nm_per_rad;
+}
+
+/* flat.ini's definitions (deep copies) with data[3..] written at offset data[1..2] of the part
+ * data[0] picks (a top-level struct, the axles, the struts or the pipes), then ih_model_create. */
 static ih_model *model_of_defs(const uint8_t *data, size_t size, const char *flat) {
     ih_model *base = NULL, *m = NULL;
     if (size < 3 || ih_model_load(flat, NULL, 0, &base) != IH_OK) return NULL;
-    ih_scenario_def sc = *ih_model_scenario(base);
-    ih_vehicle_def v = *ih_model_vehicle(base);
-    ih_suspension_def s = *ih_model_suspension(base);
+    ih_scenario_def sc, sc0;
+    ih_vehicle_def v, v0;
+    ih_suspension_def s, s0;
+    if (ih_scenario_def_copy(ih_model_scenario(base), &sc) != IH_OK || ih_vehicle_def_copy(ih_model_vehicle(base), &v) != IH_OK ||
+        ih_suspension_def_copy(ih_model_suspension(base), &s) != IH_OK)
+        abort();
     ih_model_free(base);
-    void *obj[3] = { &sc, &v, &s };
-    size_t len[3] = { sizeof sc, sizeof v, sizeof s };
-    int k = data[0] % 3;
-    size_t off = sizeof(size_t) + ((size_t)data[1] << 8 | data[2]) % (len[k] - sizeof(size_t));
-    size_t n = size - 3 < len[k] - off ? size - 3 : len[k] - off;
-    memcpy((char *)obj[k] + off, data + 3, n);
+    sc0 = sc, v0 = v, s0 = s;
+    char *tyre_file[2] = { v.axle[0].tyre_file, v.axle[1].tyre_file };
+    void *obj[6] = { &sc, &v, &s, v.axle, s.strut, s.pipe };
+    size_t len[6] = { sizeof sc, sizeof v, sizeof s, sizeof *v.axle * (size_t)v.naxle, sizeof *s.strut * (size_t)s.nstrut,
+                      sizeof *s.pipe * (size_t)s.npipe };
+    int k = data[0] % 6;
+    if (len[k] > 0) {
+        size_t off = ((size_t)data[1] << 8 | data[2]) % len[k];
+        size_t n = size - 3 < len[k] - off ? size - 3 : len[k] - off;
+        memcpy((char *)obj[k] + off, data + 3, n);
+    }
+    keep_parts(tyre_file, &sc, &sc0, &v, &v0, &s, &s0);
     if (ih_model_create(&sc, &v, &s, &m) != IH_OK && !ih_last_error()[0]) abort(); /* an error without a message */
+    ih_scenario_def_release(&sc);
+    ih_vehicle_def_release(&v);
+    ih_suspension_def_release(&s);
     return m;
 }
 

@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "ihsim/ihsim.h"
+#include "core/defs.h"
 #include "io/model_files.h"
 
 static char *text_of(const uint8_t *data, size_t size) {
@@ -23,9 +24,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     int kind = data[0] % 5;
     char *t = text_of(data + 1, size - 1);
     /* an embedded NUL ends the text here; the loaders' own NUL check is the file reader's */
-    ih_vehicle_def v;
-    ih_suspension_def s;
-    ih_scenario_def c;
+    def_vehicle v;
+    def_suspension s;
+    def_scenario c;
     ih_status st = IH_OK;
     switch (kind) {
     case 0: st = ih_vehicle_load_src("fuzz_vehicle.ini", t, NULL, 0, &v); break;

@@ -7,12 +7,14 @@
 #include "analysis/props.h"
 #include "harness.h"
 #include "ihsim/ihsim.h"
+#include "io/model_files.h"
+#include "core/defs.h"
 
 static int load_model(const char *name, pm_model *m, const char *vary) {
     char path[256];
     snprintf(path, sizeof path, "models/suspensions/%s.ini", name);
-    ih_suspension_def s;
-    if (ih_suspension_load(path, NULL, 0, &s) != IH_OK) { printf("  cannot load %s: %s\n", path, ih_last_error()); return -1; }
+    def_suspension s;
+    if (ih_suspension_load_src(path, NULL, NULL, 0, &s) != IH_OK) { printf("  cannot load %s: %s\n", path, ih_last_error()); return -1; }
     if (vary && pm_apply_vary(&s, vary) != 0) return -1;
     return pm_model_init(m, &s, NULL);
 }
@@ -62,8 +64,8 @@ void test_vpi_table1(void) {
     for (size_t i = 0; i < sizeof t / sizeof t[0]; i++) {
         char path[256];
         snprintf(path, sizeof path, "models/suspensions/%s.ini", t[i].name);
-        ih_suspension_def s;
-        CHECK(ih_suspension_load(path, NULL, 0, &s) == IH_OK);
+        def_suspension s;
+        CHECK(ih_suspension_load_src(path, NULL, NULL, 0, &s) == IH_OK);
         CHECK(s.vpi.present);
         CHECK_NEAR(pm_vpi(s.vpi.bounce, s.vpi.roll, s.vpi.pitch, s.vpi.warp), t[i].vpi, 1e-9);
     }
@@ -83,7 +85,7 @@ static double u1_k(const ih_strut_def *t, double n, double defl) {
 
 /* C1 (Eq. 2): the bore of i shares its gas with the annulus of the diagonal strut j, so gas i is
  * compressed by A1_i d_i - A3_j d_j. dF_i/dx along the mode shape s: A1_i dp_i/dx - A3_i dp_j/dx. */
-static double c1_dF(const ih_suspension_def *s, int i, const double sh[4], double x) {
+static double c1_dF(const def_suspension *s, int i, const double sh[4], double x) {
     static const int diag[4] = { IH_RR, IH_RL, IH_FR, IH_FL };
     int j = diag[i];
     const ih_strut_def *a = &s->strut[i], *b = &s->strut[j];
@@ -97,7 +99,7 @@ static double c1_dF(const ih_suspension_def *s, int i, const double sh[4], doubl
 /* C1's strut stiffness matrix from Eq. 2 at deflections d: gas i (bore i, annulus of diagonal j)
  * is compressed by A1_i d_i - A3_j d_j, so dp_i/dd_k = rate_i (A1_i [k = i] - A3_j [k = j]) and
  * K_ik = A1_i dp_i/dd_k - A3_i dp_j/dd_k. */
-static void c1_K(const ih_suspension_def *s, const double d[4], double K[4][4]) {
+static void c1_K(const def_suspension *s, const double d[4], double K[4][4]) {
     static const int diag[4] = { IH_RR, IH_RL, IH_FR, IH_FL };
     double n = s->fluid.gas_n, dp[4][4];
     for (int i = 0; i < 4; i++) {
@@ -124,7 +126,7 @@ static double warp_schur(const double K[4][4], double tf, double tr) {
 void test_c1_u1_closed_forms(void) {
     static pm_model u1, c1;
     CHECK(load_model("U1", &u1, NULL) == 0 && load_model("C1", &c1, NULL) == 0);
-    const ih_suspension_def *su = &u1.susp, *sc = &c1.susp;
+    const def_suspension *su = &u1.susp, *sc = &c1.susp;
     double n = su->fluid.gas_n, tf2 = 0.81, tr2 = 0.81, lf = 3.265, lr = 1.735;
     static const double shape[4][4] = { { 1, 1, 1, 1 }, { 1, -1, 1, -1 }, { 1, 1, -1, -1 }, { 1, -1, -1, 1 } };
     for (double x = -0.06; x <= 0.0601; x += 0.02) {

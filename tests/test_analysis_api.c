@@ -16,6 +16,8 @@
 
 #include "harness.h"
 #include "ihsim/ihsim.h"
+#include "io/model_files.h"
+#include "core/defs.h"
 #include "ihsim/ihsim_analysis.h"
 
 void dgeev_(const char *jobvl, const char *jobvr, const int *n, double *a, const int *lda, double *wr, double *wi,
@@ -276,8 +278,9 @@ void test_analysis_api_matches_cli(void) {
 void test_analysis_api_size(void) {
     static const char *const designs[2] = { "models/designs/C1.ini", "models/designs/U1.ini" };
     for (int i = 0; i < 2; i++) {
-        static ih_suspension_def d, s;
+        ih_suspension_def d, s;
         char report[512];
+        memset(&s, 0, sizeof s);
         CHECK_MSG(ih_suspension_load_design(designs[i], &d) == IH_OK, "%s", ih_last_error());
         CHECK_MSG(ih_size(&d, &s, report, sizeof report) == IH_OK, "%s: %s", designs[i], ih_last_error());
         ih_props p;
@@ -285,6 +288,9 @@ void test_analysis_api_size(void) {
         CHECK_REL(p.f_bounce_front_Hz, d.design.f_bounce_Hz, 1e-3);
         CHECK_REL(p.f_bounce_rear_Hz, d.design.f_bounce_Hz, 1e-3);
         CHECK(p.feasible == 1);
+        CHECK(s.alloc && s.nstrut == 4 && s.design.naxle == 2 && s.design.m_corner_kg[1] > 0); /* sized: its own block */
+        ih_suspension_def_release(&d);
+        ih_suspension_def_release(&s);
     }
 }
 
@@ -331,7 +337,7 @@ void test_analysis_api_errors(void) {
         ih_linear_free(L);
         ih_model_free(m);
     }
-    static ih_suspension_def d, s;
+    ih_suspension_def d, s;
     char report[64];
     memset(&d, 0, sizeof d);
     CHECK(ih_size(&d, &s, report, sizeof report) == IH_ERR_INPUT && strstr(ih_last_error(), "bytes"));

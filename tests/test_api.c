@@ -9,6 +9,8 @@
 
 #include "harness.h"
 #include "ihsim/ihsim.h"
+#include "io/model_files.h"
+#include "core/defs.h"
 
 typedef struct rows {
     int ncol;
@@ -67,12 +69,12 @@ static void *run_job(void *arg) {
     char set[200];
     snprintf(set, sizeof set, "scenario.suspension=%s", j->susp);
     const char *sets[] = { set, "road.random_class=C", "road.random_length_m=60", "scenario.duration_s=3" };
-    ih_scenario_def scn;
-    ih_suspension_def susp;
-    ih_vehicle_def veh;
-    j->errors_ok = ih_scenario_load("scenarios/random_road.ini", sets, 4, &scn) == IH_OK && scn.size == sizeof scn &&
-                   ih_suspension_load(scn.suspension_path, NULL, 0, &susp) == IH_OK && susp.size == sizeof susp &&
-                   ih_vehicle_load(scn.vehicle_path, NULL, 0, &veh) == IH_OK && strstr(susp.path, j->susp + 3) != NULL;
+    def_scenario scn;
+    def_suspension susp;
+    def_vehicle veh;
+    j->errors_ok = ih_scenario_load_src("scenarios/random_road.ini", NULL, 0, sets, 4, &scn) == IH_OK &&
+                   ih_suspension_load_src(scn.suspension_path, NULL, NULL, 0, &susp) == IH_OK &&
+                   ih_vehicle_load_src(scn.vehicle_path, NULL, NULL, 0, &veh) == IH_OK && strstr(susp.path, j->susp + 3) != NULL;
     ih_model *m = NULL;
     j->st = ih_model_load("scenarios/random_road.ini", sets, 4, &m);
     if (j->st != IH_OK) return NULL;
@@ -229,10 +231,17 @@ void test_api_bad_arguments(void) {
     CHECK(ih_model_load("scenarios/bump.ini", nul_list, 1, &m) == IH_ERR_INPUT && m == NULL);
     CHECK(ih_model_load_strings("", "", "", ".", NULL) == IH_ERR_INPUT);
     CHECK(ih_suspension_load(NULL, NULL, 0, &s) == IH_ERR_INPUT);
-    CHECK(ih_suspension_load("models/suspensions/C1.ini", NULL, 0, NULL) == IH_ERR_INPUT);
+    CHECK(ih_suspension_load_sized("models/suspensions/C1.ini", NULL, 0, NULL, sizeof s) == IH_ERR_INPUT);
     CHECK(ih_vehicle_load("models/vehicles/truck_2axle.ini", nul_list, 1, &v) == IH_ERR_INPUT);
     CHECK(ih_scenario_load("scenarios/bump.ini", NULL, -1, &c) == IH_ERR_INPUT);
     CHECK(ih_suspension_load_design(NULL, &s) == IH_ERR_INPUT);
+    /* definitions handed in with NULL parts or NULL pointers: refused by name, never read */
+    CHECK(ih_suspension_def_copy(NULL, &s) == IH_ERR_INPUT && ih_vehicle_def_copy(&v, NULL) == IH_ERR_INPUT);
+    ih_suspension_def_release(NULL);
+    ih_vehicle_def_release(NULL);
+    ih_scenario_def_release(NULL);
+    CHECK(ih_station_name(2, 4) == NULL && ih_station_name(3, 0) == NULL && ih_station_name(2, -1) == NULL &&
+          !strcmp(ih_station_name(2, 3), "rr"));
     CHECK(ih_model_set(NULL, "body.mass_kg=1") == IH_ERR_INPUT);
     CHECK(ih_model_run(NULL, NULL, NULL) == IH_ERR_INPUT);
     CHECK(ih_run(NULL, NULL) == IH_ERR_INPUT);
@@ -327,6 +336,7 @@ void test_api_struct_sizes(void) {
     CHECK_MSG(strstr(ih_last_error(), "out_size") != NULL, "%s", ih_last_error());
     CHECK(((unsigned char *)&v)[0] == 0x5a && ((unsigned char *)&v)[sizeof v - 1] == 0x5a);
     CHECK(ih_vehicle_load("models/vehicles/truck_2axle.ini", NULL, 0, &v) == IH_OK && v.size == sizeof v);
+    ih_vehicle_def_release(&v);
 }
 
 /* The rows of a short run of m (0.4 s; every value kept) into r; IH_OK or the run's status. */
@@ -372,36 +382,58 @@ void test_model_create(void) {
     static const char *const susp[] = { "models/suspensions/U1bar.ini", "models/suspensions/U4.ini", "models/suspensions/C9.ini",
                                         "models/suspensions/C17.ini", "models/suspensions/realistic/C1.ini" };
     for (size_t i = 0; i < sizeof susp / sizeof *susp; i++) create_equals_load("scenarios/bump.ini", susp[i]);
-    /* from the defaults: the same checks as a file, naming section and key */
+    /* from the defaults (two default axles, four default struts): the same checks as a file */
     ih_scenario_def sc = ih_scenario_default_def();
     ih_vehicle_def v = ih_vehicle_default_def();
     ih_suspension_def s = ih_suspension_default_def();
+    ih_axle_def ax[2] = { ih_axle_default_def(), ih_axle_default_def() };
+    ih_strut_def st[4] = { ih_strut_default_def(), ih_strut_default_def(), ih_strut_default_def(), ih_strut_default_def() };
+    v.naxle = 2, v.axle = ax;
+    s.nstrut = 4, s.strut = st;
     ih_model *m = NULL;
     CHECK(ih_model_create(&sc, &v, &s, &m) == IH_ERR_INPUT && m == NULL);
     CHECK_MSG(strstr(ih_last_error(), "[body] mass_kg = 0") && strstr(ih_last_error(), "valid"), "%s", ih_last_error()); /* a required key */
+    v.naxle = 0; /* counts the engine does not model are refused by name */
+    CHECK(ih_model_create(&sc, &v, &s, &m) == IH_ERR_INPUT);
+    CHECK_MSG(strstr(ih_last_error(), "vehicle.naxle is 0 (valid: 2"), "%s", ih_last_error());
+    s.nstrut = 3;
+    v.naxle = 2;
+    CHECK(ih_model_create(&sc, &v, &s, &m) == IH_ERR_INPUT);
+    CHECK_MSG(strstr(ih_last_error(), "suspension.nstrut is 3 (valid: 4"), "%s", ih_last_error());
+    s.nstrut = 4, s.npipe = 2, s.pipe = NULL; /* a count without its array */
+    CHECK(ih_model_create(&sc, &v, &s, &m) == IH_ERR_INPUT);
+    CHECK_MSG(strstr(ih_last_error(), "suspension.npipe is 2 but its array is NULL"), "%s", ih_last_error());
     ih_model *a = NULL;
     CHECK(ih_model_load("scenarios/bump.ini", NULL, 0, &a) == IH_OK);
     if (!a) return;
-    sc = *ih_model_scenario(a), v = *ih_model_vehicle(a), s = *ih_model_suspension(a);
+    /* the model's definitions are its own: deep copies to change */
+    CHECK(ih_scenario_def_copy(ih_model_scenario(a), &sc) == IH_OK && ih_vehicle_def_copy(ih_model_vehicle(a), &v) == IH_OK &&
+          ih_suspension_def_copy(ih_model_suspension(a), &s) == IH_OK);
+    double a3 = s.strut[IH_RL].A3_m2;
     s.strut[IH_RL].A3_m2 = s.strut[IH_RL].A1_m2;
+    CHECK(ih_model_suspension(a)->strut[IH_RL].A3_m2 == a3); /* the copy's arrays are not the model's */
     CHECK(ih_model_create(&sc, &v, &s, &m) == IH_ERR_INPUT);
     CHECK_MSG(strstr(ih_last_error(), "[strut.rl] A3_m2") && strstr(ih_last_error(), "(suspension text)"), "%s", ih_last_error());
-    s = *ih_model_suspension(a);
+    s.strut[IH_RL].A3_m2 = a3;
     v.mass_kg = -1.0;
     CHECK(ih_model_create(&sc, &v, &s, &m) == IH_ERR_INPUT);
     CHECK_MSG(strstr(ih_last_error(), "[body] mass_kg") && strstr(ih_last_error(), "valid"), "%s", ih_last_error());
-    v = *ih_model_vehicle(a);
-    snprintf(sc.name, sizeof sc.name, "two\nlines");
+    v.mass_kg = ih_model_vehicle(a)->mass_kg;
+    char *name = sc.name; /* strings are the caller's pointers: the copy's block keeps the original */
+    sc.name = "two\nlines";
     CHECK(ih_model_create(&sc, &v, &s, &m) == IH_ERR_INPUT);
     CHECK_MSG(strstr(ih_last_error(), "[scenario] name"), "%s", ih_last_error());
-    memset(sc.name, 'x', sizeof sc.name); /* no terminating NUL: refused, never read past */
+    char longname[100];
+    memset(longname, 'x', sizeof longname - 1);
+    longname[sizeof longname - 1] = 0;
+    sc.name = longname; /* longer than the engine keeps: refused with the limit, never cut */
     CHECK(ih_model_create(&sc, &v, &s, &m) == IH_ERR_INPUT);
-    CHECK_MSG(strstr(ih_last_error(), "[scenario] name is not terminated"), "%s", ih_last_error());
-    sc = *ih_model_scenario(a);
-    snprintf(sc.name, sizeof sc.name, "sc ;comment"); /* INI would end the value at " ;" */
+    CHECK_MSG(strstr(ih_last_error(), "scenario.name is 99 bytes long (valid: at most 63)"), "%s", ih_last_error());
+    sc.name = "sc ;comment"; /* INI would end the value at " ;" */
     CHECK(ih_model_create(&sc, &v, &s, &m) == IH_ERR_INPUT);
     CHECK_MSG(strstr(ih_last_error(), "[scenario] name"), "%s", ih_last_error());
-    sc = *ih_model_scenario(a);
+    sc.name = name;
+    double sis = sc.steer.sis_speed_mps;
     sc.steer.sis_speed_mps = 0.0; /* refused by the key's range, not replaced by the default */
     CHECK(ih_model_create(&sc, &v, &s, &m) == IH_ERR_INPUT);
     CHECK_MSG(strstr(ih_last_error(), "[steer] sis_speed_mps = 0 is out of range"), "%s", ih_last_error());
@@ -409,23 +441,26 @@ void test_model_create(void) {
     CHECK(ih_model_create(&sc, &v, &s, &m) == IH_OK && m && ih_model_scenario(m)->steer.sis_speed_mps == sc.steer.sis_speed_mps);
     ih_model_free(m);
     m = NULL;
-    sc = *ih_model_scenario(a);
+    sc.steer.sis_speed_mps = sis;
     s.bar_Nm_per_rad[1] = -1.0; /* a negative bar is refused, not taken for none */
     CHECK(ih_model_create(&sc, &v, &s, &m) == IH_ERR_INPUT);
     CHECK_MSG(strstr(ih_last_error(), "[bar.rear] k_Nm_per_rad"), "%s", ih_last_error());
-    s = *ih_model_suspension(a);
-    memset(v.axle[1].tyre_file, 'y', sizeof v.axle[1].tyre_file);
+    s.bar_Nm_per_rad[1] = ih_model_suspension(a)->bar_Nm_per_rad[1];
+    char *tyre = v.axle[1].tyre_file, longpath[2000];
+    memset(longpath, 'y', sizeof longpath - 1);
+    longpath[sizeof longpath - 1] = 0;
+    v.axle[1].tyre_file = longpath;
     CHECK(ih_model_create(&sc, &v, &s, &m) == IH_ERR_INPUT);
-    CHECK_MSG(strstr(ih_last_error(), "[axle.rear] tyre_file is not terminated"), "%s", ih_last_error());
-    v = *ih_model_vehicle(a);
+    CHECK_MSG(strstr(ih_last_error(), "vehicle.axle[1].tyre_file is 1999 bytes long (valid: at most 1023)"), "%s", ih_last_error());
+    v.axle[1].tyre_file = tyre;
     s.pipe[0].corner_a = 9; /* no such corner: the loader names the pipe's port */
     CHECK(ih_model_create(&sc, &v, &s, &m) == IH_ERR_INPUT);
     CHECK_MSG(strstr(ih_last_error(), "[pipe.1]"), "%s", ih_last_error());
-    s = *ih_model_suspension(a);
+    s.pipe[0].corner_a = ih_model_suspension(a)->pipe[0].corner_a;
     sc.size = 8;
     CHECK(ih_model_create(&sc, &v, &s, &m) == IH_ERR_INPUT && strstr(ih_last_error(), "size"));
     CHECK(ih_model_create(NULL, &v, &s, &m) == IH_ERR_INPUT && ih_model_create(&sc, &v, &s, NULL) == IH_ERR_INPUT);
-    sc = *ih_model_scenario(a);
+    sc.size = sizeof sc;
     /* changed in memory, then created: the change counts, and ih_model_set works on the result */
     v.mass_kg = 7000.0;
     CHECK(ih_model_create(&sc, &v, &s, &m) == IH_OK && m);
@@ -439,6 +474,15 @@ void test_model_create(void) {
     v.mass_kg = 0.1 + 0.2; /* 0.30000000000000004: survives only with 17 digits */
     CHECK(ih_vehicle_to_ini(&v, &text) == IH_OK && text && strstr(text, "mass_kg = 0.30000000000000004\n"));
     ih_free(text);
+    /* release frees the library's block only: a field pointed at the caller's array stays */
+    ih_axle_def mine[2] = { v.axle[0], v.axle[1] };
+    v.axle = mine;
+    ih_vehicle_def_release(&v);
+    CHECK(v.alloc == NULL && v.name == NULL && v.axle == mine && v.naxle == 2 && mine[1].tyre_file == NULL);
+    ih_scenario_def_release(&sc);
+    ih_suspension_def_release(&s);
+    CHECK(s.strut == NULL && s.nstrut == 0 && s.pipe == NULL && s.npipe == 0 && sc.road.bump == NULL);
+    ih_suspension_def_release(&s); /* twice: nothing left to free */
     CHECK(ih_suspension_to_ini(NULL, &text) == IH_ERR_INPUT);
     ih_model_free(a);
 }

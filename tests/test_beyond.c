@@ -16,6 +16,8 @@
 #include "fluid/seal.h"
 #include "harness.h"
 #include "ihsim/ihsim.h"
+#include "io/model_files.h"
+#include "core/defs.h"
 #include "solver/sim.h"
 
 /* A strut with seal friction only (no Stribeck peak, no viscous part, no pressure term). */
@@ -160,8 +162,8 @@ void test_bump_settles_with_friction(void) {
 
 /* A U1 network with gas 4 of every strut thermal (time constant tau); node n is fl's gas node. */
 static int thermal_net(fl_network *net, double tau, int *n) {
-    ih_suspension_def d;
-    if (ih_suspension_load("models/suspensions/U1.ini", NULL, 0, &d) != IH_OK) return -1;
+    def_suspension d;
+    if (ih_suspension_load_src("models/suspensions/U1.ini", NULL, NULL, 0, &d) != IH_OK) return -1;
     for (int c = 0; c < IH_NCORNER; c++) {
         d.strut[c].gas4_model = IH_GAS_THERMAL;
         d.strut[c].gas4_tau_s = tau;
@@ -290,8 +292,8 @@ void test_thermal_mass_conserved(void) {
     CHECK(th_json_number(path, "oil_mass_error_rel_max") < 1e-9);
     /* U1's fl strut: the bore-annulus oil space (fl_1_fl_3, V = V10 - A1 d + V30 + A3 d, linear oil)
      * and chamber 2 over the gas (container V20 + V40) share the strut's oil */
-    ih_suspension_def s;
-    CHECK(ih_suspension_load("models/suspensions/U1.ini", NULL, 0, &s) == IH_OK);
+    def_suspension s;
+    CHECK(ih_suspension_load_src("models/suspensions/U1.ini", NULL, NULL, 0, &s) == IH_OK);
     const ih_strut_def *t = &s.strut[IH_FL];
     double beta = s.fluid.beta_Pa, p0 = t->p0_Pa, Pd = p0 + IH_PATM_PA;
     double oil = t->V10_m3 + t->V30_m3 + t->V20_m3; /* at design, the oil's reference density */
@@ -358,29 +360,29 @@ void test_beyond_inputs(void) {
     char err[1024];
     const char *tmp = th_tmp("beyond_bad.ini");
     CHECK(th_copy_edit("models/suspensions/U1.ini", tmp, "stop_ramp_m = 0.01\n", "stop_ramp_m = 0.01\nfriction_coulomb_N = -5\n") == 0);
-    ih_suspension_def s;
-    CHECK(ih_suspension_load(tmp, NULL, 0, &s) == IH_ERR_INPUT);
+    def_suspension s;
+    CHECK(ih_suspension_load_src(tmp, NULL, NULL, 0, &s) == IH_ERR_INPUT);
     snprintf(err, sizeof err, "%s", ih_last_error());
     CHECK_MSG(strstr(err, "friction_coulomb_N") && strstr(err, ":62:") && strstr(err, "<= 100000 N"), "%s", err);
     CHECK(th_copy_edit("models/suspensions/U1.ini", tmp, "stop_ramp_m = 0.01\n", "stop_ramp_m = 0.01\nfriction_smoothing_mps = 0.005\n") == 0);
-    CHECK(ih_suspension_load(tmp, NULL, 0, &s) == IH_ERR_INPUT);
+    CHECK(ih_suspension_load_src(tmp, NULL, NULL, 0, &s) == IH_ERR_INPUT);
     snprintf(err, sizeof err, "%s", ih_last_error());
     CHECK_MSG(strstr(err, "friction_smoothing_mps") && strstr(err, ":62:") && strstr(err, "friction_stribeck_mps"), "%s", err);
     CHECK(th_copy_edit("models/suspensions/U1.ini", tmp, "stop_ramp_m = 0.01\n", "stop_ramp_m = 0.01\ngas3_model = thermal\n") == 0);
-    CHECK(ih_suspension_load(tmp, NULL, 0, &s) == IH_ERR_INPUT);
+    CHECK(ih_suspension_load_src(tmp, NULL, NULL, 0, &s) == IH_ERR_INPUT);
     snprintf(err, sizeof err, "%s", ih_last_error());
     CHECK_MSG(strstr(err, "gas3_model") && strstr(err, ":62:"), "%s", err);
     CHECK(th_copy_edit("models/suspensions/U1.ini", tmp, "stop_ramp_m = 0.01\n", "stop_ramp_m = 0.01\ngas4_model = warm\n") == 0);
-    CHECK(ih_suspension_load(tmp, NULL, 0, &s) == IH_ERR_INPUT);
+    CHECK(ih_suspension_load_src(tmp, NULL, NULL, 0, &s) == IH_ERR_INPUT);
     snprintf(err, sizeof err, "%s", ih_last_error());
     CHECK_MSG(strstr(err, "gas4_model") && strstr(err, "thermal"), "%s", err);
     /* gas spaces joined by an ideal link need one model: C2's fl.4-rr.3 with only fl thermal, refused
      * by the loader (the pipe named with its line; test_thermal_pipe_line has the key's line) */
-    CHECK(ih_suspension_load("models/suspensions/C2.ini", (const char *[]){ "strut.fl.gas4_model=thermal" }, 1, &s) == IH_ERR_INPUT);
+    CHECK(ih_suspension_load_src("models/suspensions/C2.ini", NULL, (const char *[]){ "strut.fl.gas4_model=thermal" }, 1, &s) == IH_ERR_INPUT);
     snprintf(err, sizeof err, "%s", ih_last_error());
     CHECK_MSG(strstr(err, "gas4_model") && strstr(err, "[pipe.fl_4-rr_3] (line 130)"), "%s", err);
     /* and the network, built from a definition the loader did not check, still refuses it */
-    CHECK(ih_suspension_load("models/suspensions/C2.ini", NULL, 0, &s) == IH_OK);
+    CHECK(ih_suspension_load_src("models/suspensions/C2.ini", NULL, NULL, 0, &s) == IH_OK);
     s.strut[IH_FL].gas4_model = IH_GAS_THERMAL;
     fl_network net;
     int line;
@@ -412,12 +414,12 @@ void test_beyond_linear(void) {
 /* Gas spaces merged by an ideal pneumatic link (C2: fl.4-rr.3) add their heat capacities and wall
  * conductances: tau = (V_a + V_b) / (V_a / tau_a + V_b / tau_b); one temperature state per merged space. */
 void test_thermal_merged_tau(void) {
-    ih_suspension_def s;
+    def_suspension s;
     const char *sets[] = { "strut.fl.gas4_model=thermal", "strut.fr.gas4_model=thermal", "strut.rl.gas4_model=thermal",
                            "strut.rr.gas4_model=thermal", "strut.fl.gas3_model=thermal", "strut.fr.gas3_model=thermal",
                            "strut.rl.gas3_model=thermal", "strut.rr.gas3_model=thermal", "strut.fl.gas4_tau_s=2",
                            "strut.rr.gas3_tau_s=5" };
-    if (ih_suspension_load("models/suspensions/C2.ini", sets, 10, &s) != IH_OK) { CHECK_MSG(0, "%s", ih_last_error()); return; }
+    if (ih_suspension_load_src("models/suspensions/C2.ini", NULL, sets, 10, &s) != IH_OK) { CHECK_MSG(0, "%s", ih_last_error()); return; }
     fl_network net;
     char err[256];
     int line;
@@ -477,12 +479,12 @@ void test_walther_viscosity(void) {
     }
     CHECK_REL(fl_walther_nu_cSt(32, 5.4, 313.15), 32, 1e-12);
     CHECK(fl_walther_nu_cSt(32, 5.4, 273.15) > 5 * 32); /* a cold morning: several-fold (issue 23) */
-    ih_scenario_def scn;
-    ih_vehicle_def v;
-    ih_suspension_def s;
+    def_scenario scn;
+    def_vehicle v;
+    def_suspension s;
     const char *sets[] = { "scenario.oil_temperature_C=-10", "fluid.oil_nu40_cSt=32", "fluid.oil_nu100_cSt=5.4" };
-    if (ih_scenario_load("scenarios/bump.ini", sets, 3, &scn) != IH_OK || ih_vehicle_load(scn.vehicle_path, NULL, 0, &v) != IH_OK ||
-        ih_suspension_load(scn.suspension_path, sets, 3, &s) != IH_OK) { CHECK_MSG(0, "%s", ih_last_error()); return; }
+    if (ih_scenario_load_src("scenarios/bump.ini", NULL, 0, sets, 3, &scn) != IH_OK || ih_vehicle_load_src(scn.vehicle_path, NULL, NULL, 0, &v) != IH_OK ||
+        ih_suspension_load_src(scn.suspension_path, NULL, sets, 3, &s) != IH_OK) { CHECK_MSG(0, "%s", ih_last_error()); return; }
     sim *S = calloc(1, sizeof *S);
     CHECK(sim_init(S, &v, &s, &scn) == 0);
     CHECK_REL(S->net.fluid.mu_Pa_s, s.fluid.rho_kg_per_m3 * 1e-6 * fl_walther_nu_cSt(32, 5.4, 263.15), 1e-12);

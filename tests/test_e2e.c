@@ -7,6 +7,8 @@
 
 #include "harness.h"
 #include "ihsim/ihsim.h"
+#include "io/model_files.h"
+#include "core/defs.h"
 
 static double col_absmax(const th_csv *c, const char *name, long from) {
     int k = th_csv_col(c, name);
@@ -56,10 +58,10 @@ static double crossing_period(const th_csv *c, int tcol, int xcol, long from) {
  * nearly rigid tyres, a 2 mm step and bleeds opened 10x, so that the valves' turbulent force at the
  * struts' speeds is about 1 % of the springs' and only the gas springs set the period. */
 void test_u1_bounce_frequency(void) {
-    ih_suspension_def s;
-    ih_vehicle_def v;
-    CHECK(ih_suspension_load("models/suspensions/U1.ini", NULL, 0, &s) == IH_OK);
-    CHECK(ih_vehicle_load("models/vehicles/truck_2axle.ini", NULL, 0, &v) == IH_OK);
+    def_suspension s;
+    def_vehicle v;
+    CHECK(ih_suspension_load_src("models/suspensions/U1.ini", NULL, NULL, 0, &s) == IH_OK);
+    CHECK(ih_vehicle_load_src("models/vehicles/truck_2axle.ini", NULL, NULL, 0, &v) == IH_OK);
     double k = 0.0;
     for (int c = 0; c < IH_NCORNER; c++) {
         const ih_strut_def *t = &s.strut[c];

@@ -7,6 +7,8 @@
 #include "analysis/props.h"
 #include "harness.h"
 #include "ihsim/ihsim.h"
+#include "io/model_files.h"
+#include "core/defs.h"
 #include "tyre/mf.h"
 
 #define TIR "tests/fixtures/335_65R22_5_G275MSA_95psi.tir"
@@ -288,11 +290,11 @@ static void body_solve(body_eq *b) {
 
 static int body_init(body_eq *b, const char *susp) {
     memset(b, 0, sizeof *b);
-    ih_suspension_def s;
-    ih_vehicle_def v;
+    def_suspension s;
+    def_vehicle v;
     char path[256];
     snprintf(path, sizeof path, "models/suspensions/%s.ini", susp);
-    if (ih_suspension_load(path, NULL, 0, &s) != IH_OK || ih_vehicle_load("models/vehicles/truck_2axle.ini", NULL, 0, &v) != IH_OK)
+    if (ih_suspension_load_src(path, NULL, NULL, 0, &s) != IH_OK || ih_vehicle_load_src("models/vehicles/truck_2axle.ini", NULL, NULL, 0, &v) != IH_OK)
         return -1;
     b->ms[0] = v.mass_kg * v.lr_m / 5.0;
     b->ms[1] = v.mass_kg * v.lf_m / 5.0;

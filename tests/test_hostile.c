@@ -17,6 +17,7 @@
 
 #include "harness.h"
 #include "ihsim/ihsim.h"
+#include "core/defs.h"
 #include "io/model_files.h"
 
 typedef enum { K_VEHICLE, K_SUSPENSION, K_SCENARIO, K_DESIGN } file_kind;
@@ -34,9 +35,9 @@ static char *slurp(const char *path) {
 }
 
 static ih_status load_kind(file_kind k, const char *name, const char *text) {
-    ih_vehicle_def v;
-    ih_suspension_def s;
-    ih_scenario_def c;
+    def_vehicle v;
+    def_suspension s;
+    def_scenario c;
     switch (k) {
     case K_VEHICLE: return ih_vehicle_load_src(name, text, NULL, 0, &v);
     case K_SUSPENSION: return ih_suspension_load_src(name, text, NULL, 0, &s);
@@ -438,7 +439,7 @@ void test_hostile_options(void) {
         size_t pre = (size_t)(hit - veh) + 7;
         memcpy(m, veh, pre);
         snprintf(m + pre, strlen(veh) + 8 - pre, "\0010%s", hit + 7 + strcspn(hit + 7, "\n"));
-        ih_vehicle_def v;
+        def_vehicle v;
         CHECK_MSG(ih_vehicle_load_src("veh.ini", m, NULL, 0, &v) == IH_ERR_INPUT && strstr(ih_last_error(), "veh.ini:") &&
                   strstr(ih_last_error(), "0x01"), "%s", ih_last_error());
         free(m);

@@ -11,6 +11,8 @@
 
 #include "harness.h"
 #include "ihsim/ihsim.h"
+#include "io/model_files.h"
+#include "core/defs.h"
 #include "solver/sim.h"
 
 #define RNG_SEED 0x9E3779B97F4A7C15ULL
@@ -126,12 +128,12 @@ static double jac_error(sim *S, double t, const double *y0, const double *Ja, in
 
 /* reverse: the restriction edges named *_a12 swap their ends a and b (test_analytic_jacobian) */
 static void check_suspension_rev(const char *path, const char *label, int reverse) {
-    ih_scenario_def scn;
-    ih_vehicle_def v;
-    ih_suspension_def s;
+    def_scenario scn;
+    def_vehicle v;
+    def_suspension s;
     const char *sets[1] = { "scenario.suspension=../models/suspensions/C1.ini" };
-    if (ih_scenario_load("scenarios/bump.ini", sets, 1, &scn) != IH_OK || ih_vehicle_load(scn.vehicle_path, NULL, 0, &v) != IH_OK ||
-        ih_suspension_load(path, NULL, 0, &s) != IH_OK) {
+    if (ih_scenario_load_src("scenarios/bump.ini", NULL, 0, sets, 1, &scn) != IH_OK || ih_vehicle_load_src(scn.vehicle_path, NULL, NULL, 0, &v) != IH_OK ||
+        ih_suspension_load_src(path, NULL, NULL, 0, &s) != IH_OK) {
         CHECK_MSG(0, "%s: %s", label, ih_last_error());
         return;
     }
@@ -334,11 +336,11 @@ static double handling_error(sim *S, double t, const double *y, const char *labe
  * its trim (side slip, yaw and roll rates, wheel slips, brake torques, a drive force, relaxed
  * slips), at a time the handwheel (or the brakes) are acting. */
 static void check_handling(const char *scenario, const char *const *sets, int nsets, int mutate, const char *label) {
-    ih_scenario_def scn;
-    ih_vehicle_def v;
-    ih_suspension_def s;
-    if (ih_scenario_load(scenario, NULL, 0, &scn) != IH_OK || ih_vehicle_load(scn.vehicle_path, sets, nsets, &v) != IH_OK ||
-        ih_suspension_load(scn.suspension_path, NULL, 0, &s) != IH_OK) {
+    def_scenario scn;
+    def_vehicle v;
+    def_suspension s;
+    if (ih_scenario_load_src(scenario, NULL, 0, NULL, 0, &scn) != IH_OK || ih_vehicle_load_src(scn.vehicle_path, NULL, sets, nsets, &v) != IH_OK ||
+        ih_suspension_load_src(scn.suspension_path, NULL, NULL, 0, &s) != IH_OK) {
         CHECK_MSG(0, "%s: %s", label, ih_last_error());
         return;
     }

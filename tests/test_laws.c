@@ -17,6 +17,8 @@
 #include "fluid/valve.h"
 #include "harness.h"
 #include "ihsim/ihsim.h"
+#include "io/model_files.h"
+#include "core/defs.h"
 #include "run/run_internal.h"
 #include "solver/sim.h"
 #include "tyre/mf.h"
@@ -26,11 +28,11 @@
 void dgesv_(const int *n, const int *nrhs, double *a, const int *lda, int *ipiv, double *b, const int *ldb, int *info);
 
 static sim *load(const char *scenario, const char *const *sets, int nset) {
-    ih_scenario_def scn;
-    ih_vehicle_def v;
-    ih_suspension_def s;
-    if (ih_scenario_load(scenario, sets, nset, &scn) != IH_OK || ih_vehicle_load(scn.vehicle_path, sets, nset, &v) != IH_OK ||
-        ih_suspension_load(scn.suspension_path, sets, nset, &s) != IH_OK) {
+    def_scenario scn;
+    def_vehicle v;
+    def_suspension s;
+    if (ih_scenario_load_src(scenario, NULL, 0, sets, nset, &scn) != IH_OK || ih_vehicle_load_src(scn.vehicle_path, NULL, sets, nset, &v) != IH_OK ||
+        ih_suspension_load_src(scn.suspension_path, NULL, sets, nset, &s) != IH_OK) {
         CHECK_MSG(0, "%s", ih_last_error());
         return NULL;
     }
@@ -76,7 +78,7 @@ void test_floor_law(void) {
  * blend Q = Q_turb(dp) (1 + (dp_t/dp)^2)^(-1/4) meets each at 2^(-1/4) of it at dp_t, where the
  * two asymptotes cross. */
 void test_orifice_asymptotes(void) {
-    ih_fluid_def f = ih_suspension_default_def().fluid;
+    ih_fluid_def f = def_suspension_default().fluid;
     double a = 3e-6, Dh = sqrt(4 * a / M_PI), d = f.laminar_delta;
     double Glam = 2 * d * d * a * Dh / f.mu_Pa_s;
     double dpt = pow(f.Cd * a * sqrt(2 / f.rho_kg_per_m3) / Glam, 2.0); /* Glam dp = Cd a sqrt(2 dp / rho) */
@@ -99,7 +101,7 @@ void test_tyre_damping_at_trim(void) {
     sim_sample smp;
     CHECK(sim_eval(S, 0.0, y, yd, &smp) == 0);
     for (int c = 0; c < IH_NCORNER; c++) {
-        const ih_axle_def *ax = &S->veh.axle[c / 2];
+        const def_axle *ax = &S->veh.axle[c / 2];
         double ds = smp.corner[c].tyre_defl, v = 0.1;
         CHECK_REL(ds * ax->tyre_k_N_per_m, smp.corner[c].fz, 1e-9);
         CHECK_REL(vh_tyre_force(&S->vm, c, ds, v) - vh_tyre_force(&S->vm, c, ds, 0.0), ax->tyre_c_Ns_per_m * v, 1e-9);
@@ -195,8 +197,8 @@ void test_vpi_reference(void) {
     CHECK_NEAR(pm_vpi_scale(2.0, 1.0), 3.0 + 2.0 * tanh(1.0), 1e-12);
     CHECK_NEAR(pm_vpi_scale(0.5, 1.0), 3.0 - 2.0 * tanh(1.0), 1e-12);
     CHECK_NEAR(pm_vpi_scale(4.0, 1.0), 3.0 + 2.0 * tanh(2.0), 1e-12);
-    ih_suspension_def s;
-    CHECK(ih_suspension_load("models/suspensions/U1.ini", NULL, 0, &s) == IH_OK);
+    def_suspension s;
+    CHECK(ih_suspension_load_src("models/suspensions/U1.ini", NULL, NULL, 0, &s) == IH_OK);
     pm_model pm;
     pm_stiffness k[4];
     CHECK(pm_model_init(&pm, &s, NULL) == 0);
@@ -211,8 +213,8 @@ void test_vpi_reference(void) {
 void test_dof_three(void) {
     const char *p = th_tmp("U1_dof3.ini");
     CHECK(th_copy_edit("models/suspensions/U1.ini", p, "[strut.fl]", "[pipe.fl_4-fr_4]\nfrom = fl.4\nto = fr.4\ndiameter_m = 0.02\nlength_m = 2\n\n[strut.fl]") == 0);
-    ih_suspension_def s;
-    CHECK_MSG(ih_suspension_load(p, NULL, 0, &s) == IH_OK, "%s", ih_last_error());
+    def_suspension s;
+    CHECK_MSG(ih_suspension_load_src(p, NULL, NULL, 0, &s) == IH_OK, "%s", ih_last_error());
     pm_model pm;
     pm_stiffness k[4];
     CHECK(pm_model_init(&pm, &s, NULL) == 0);
@@ -372,8 +374,8 @@ void test_out_of_range_time(void) {
 
 /* The network's container volumes: every chamber once and every pipe's bore, half to each end. */
 void test_network_volumes(void) {
-    ih_suspension_def s;
-    CHECK(ih_suspension_load("models/suspensions/C1.ini", NULL, 0, &s) == IH_OK);
+    def_suspension s;
+    CHECK(ih_suspension_load_src("models/suspensions/C1.ini", NULL, NULL, 0, &s) == IH_OK);
     fl_network net;
     char err[256];
     int line = 0;
@@ -537,7 +539,7 @@ static double darcy_dp(double mu, double rho, double L, double D, double q) {
 }
 
 void test_pipe_flow_inverse(void) {
-    ih_fluid_def fl = ih_suspension_default_def().fluid;
+    ih_fluid_def fl = def_suspension_default().fluid;
     double mu = fl.mu_Pa_s, rho = fl.rho_kg_per_m3, L = 3.5, D = 0.012;
     double qre = M_PI * D * mu / (4 * rho); /* the flow per unit Reynolds number */
     double worst = 0, worst_g = 0;

@@ -15,13 +15,15 @@
 #include "analysis/modes.h"
 #include "harness.h"
 #include "ihsim/ihsim.h"
+#include "core/defs.h"
 #include "io/model_files.h"
+#include "run/run_internal.h"
 
 static sim *load_scn(const char *scenario, const char *const *sets, int nset, double **y0) {
     ih_model *m = NULL;
     if (ih_model_load(scenario, sets, nset, &m) != IH_OK) { CHECK_MSG(0, "%s", ih_last_error()); return NULL; }
     sim *S = calloc(1, sizeof *S);
-    int ok = sim_init(S, ih_model_vehicle(m), ih_model_suspension(m), ih_model_scenario(m)) == 0;
+    int ok = sim_init(S, run_model_veh(m), run_model_susp(m), run_model_scn(m)) == 0;
     ih_model_free(m);
     *y0 = ok ? calloc((size_t)S->L.n, sizeof **y0) : NULL;
     if (!ok || sim_trim(S, *y0) != 0) { CHECK_MSG(0, "%s", ih_last_error()); free(S); free(*y0); return NULL; }
@@ -49,8 +51,8 @@ void test_quarter_car_closed_form(void) {
     char cmd[1300];
     snprintf(cmd, sizeof cmd, "mkdir -p %s", vdir);
     CHECK(system(cmd) == 0);
-    ih_suspension_def s;
-    CHECK(ih_suspension_load("models/suspensions/U1.ini", NULL, 0, &s) == IH_OK);
+    def_suspension s;
+    CHECK(ih_suspension_load_src("models/suspensions/U1.ini", NULL, NULL, 0, &s) == IH_OK);
     double mc = s.design.m_corner_kg[0];
     for (int c = 1; c < IH_NCORNER; c++) s.strut[c] = s.strut[0];
     s.design.m_corner_kg[1] = mc;

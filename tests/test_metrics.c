@@ -12,6 +12,7 @@
 #include "cli/table.h"
 #include "harness.h"
 #include "ihsim/ihsim.h"
+#include "core/defs.h"
 #include "run/metrics.h"
 
 typedef struct trace {

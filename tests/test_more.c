@@ -6,13 +6,14 @@
 
 #include "harness.h"
 #include "ihsim/ihsim.h"
+#include "core/defs.h"
 #include "analysis/iso2631.h"
 #include "road/road.h"
 
 /* Bump shapes: closed-form heights at their key points; continuity at the edges; the CSV profile
  * interpolates linearly and holds its end heights. */
 void test_road_shapes(void) {
-    ih_road_def d;
+    def_road d;
     memset(&d, 0, sizeof d);
     d.csv_scale = 1;
     ih_bump_def b[4] = { { IH_BUMP_HALF_SINE, IH_TRACK_LEFT, 10, 2, 0.1, 0 }, { IH_BUMP_HAVERSINE, IH_TRACK_RIGHT, 10, 2, 0.1, 0 },
@@ -189,7 +190,7 @@ void test_iso2631_wk(void) {
  * Gd(n0) (n/n0)^-2 over 0.011..2.83 cycles/m, Gd(n0) = 256e-6 m^3 for class C (ISO 8608 Table 1);
  * one class up is 4x the variance; the same seed gives the same road. */
 void test_iso8608_random_road(void) {
-    ih_road_def d;
+    def_road d;
     memset(&d, 0, sizeof d);
     d.csv_scale = 1.0;
     d.random_length_m = 5000;
@@ -228,7 +229,7 @@ void test_iso8608_random_road(void) {
  * with the loader's default fades of 10 m, above 1 um from within 0.5 m of 0 to within 0.5 m of L,
  * flat outside, and full amplitude (no fade) from T to L - T. */
 void test_random_road_length(void) {
-    ih_road_def d;
+    def_road d;
     memset(&d, 0, sizeof d);
     d.csv_scale = 1.0;
     d.random_class = 3;
@@ -269,7 +270,7 @@ void test_road_spline(void) {
     fprintf(f, "distance_m,left_m,right_m\n");
     for (int i = 0; i <= 400; i++) fprintf(f, "%.17g,%.17g,%.17g\n", i * h, A * sin(k * i * h), 0.0);
     fclose(f);
-    ih_road_def d;
+    def_road d;
     memset(&d, 0, sizeof d);
     d.csv_scale = 1.0;
     snprintf(d.csv_path, sizeof d.csv_path, "%s", csv);

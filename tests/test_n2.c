@@ -12,6 +12,8 @@
 #include "fluid/statics.h"
 #include "harness.h"
 #include "ihsim/ihsim.h"
+#include "io/model_files.h"
+#include "core/defs.h"
 #include "n2_span.h"
 
 /* The reference implementation against published table values: Jacobsen, Stewart and Jahangiri,
@@ -87,8 +89,8 @@ void test_n2_fit_error(void) {
 
 /* The U1 network with every gas 4 on real nitrogen (and the laws in `sets`); n: fl's gas node. */
 static int n2_net(fl_network *net, const char *const *sets, int nset, int *n) {
-    ih_suspension_def d;
-    if (ih_suspension_load("models/suspensions/U1.ini", sets, nset, &d) != IH_OK) return -1;
+    def_suspension d;
+    if (ih_suspension_load_src("models/suspensions/U1.ini", NULL, sets, nset, &d) != IH_OK) return -1;
     for (int c = 0; c < IH_NCORNER; c++) d.strut[c].gas4_eos = IH_EOS_NITROGEN;
     char err[256];
     int line;
@@ -200,8 +202,8 @@ void test_n2_gas_law(void) {
      * with the annulus on nitrogen and gas 4 ideal, then the reverse,
      * each chamber's gas at 0.8 Vg0 against the reference (nitrogen) or P_d (Vg0 / Vg)^n (ideal) */
     for (int rev = 0; rev < 2; rev++) {
-        ih_suspension_def d;
-        if (ih_suspension_load("models/suspensions/U2.ini", NULL, 0, &d) != IH_OK) { CHECK(0); return; }
+        def_suspension d;
+        if (ih_suspension_load_src("models/suspensions/U2.ini", NULL, NULL, 0, &d) != IH_OK) { CHECK(0); return; }
         CHECK(d.strut[IH_FL].type == IH_STRUT_A);
         if (rev) d.strut[IH_FL].gas4_eos = IH_EOS_NITROGEN;
         else d.strut[IH_FL].gas3_eos = IH_EOS_NITROGEN;
@@ -229,8 +231,8 @@ void test_n2_gas_law(void) {
         }
     }
     /* spaces joined by a gas pipe need one equation of state */
-    ih_suspension_def d;
-    if (ih_suspension_load("models/suspensions/C2.ini", NULL, 0, &d) != IH_OK) { CHECK(0); return; }
+    def_suspension d;
+    if (ih_suspension_load_src("models/suspensions/C2.ini", NULL, NULL, 0, &d) != IH_OK) { CHECK(0); return; }
     d.strut[IH_FL].gas4_eos = IH_EOS_NITROGEN;
     fl_network net;
     char err[256];
@@ -246,8 +248,8 @@ void test_n2_gas_law(void) {
  * deflections by that over A1 - A3 (the oil, at the same pressure in both, cancels). Z from the
  * reference at T_w. */
 void test_n2_static_height(void) {
-    ih_suspension_def d;
-    if (ih_suspension_load("models/suspensions/U1.ini", NULL, 0, &d) != IH_OK) { CHECK(0); return; }
+    def_suspension d;
+    if (ih_suspension_load_src("models/suspensions/U1.ini", NULL, NULL, 0, &d) != IH_OK) { CHECK(0); return; }
     char sets[2048] = "--set fluid.gas_n=1 --set scenario.duration_s=0.02";
     for (int c = 0; c < IH_NCORNER; c++) {
         const ih_strut_def *t = &d.strut[c];
@@ -302,8 +304,8 @@ void test_n2_size(void) {
     CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
     snprintf(cmd, sizeof cmd, "size %s -o %s", d4, re);
     CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
-    ih_suspension_def a, b;
-    if (ih_suspension_load(id, NULL, 0, &a) != IH_OK || ih_suspension_load(re, NULL, 0, &b) != IH_OK) {
+    def_suspension a, b;
+    if (ih_suspension_load_src(id, NULL, NULL, 0, &a) != IH_OK || ih_suspension_load_src(re, NULL, NULL, 0, &b) != IH_OK) {
         CHECK_MSG(0, "%s", ih_last_error());
         return;
     }
@@ -331,8 +333,8 @@ void test_n2_write_gas3(void) {
     char cmd[2048], err[512];
     snprintf(cmd, sizeof cmd, "size %s -o %s", d1, out);
     CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
-    ih_suspension_def b;
-    if (ih_suspension_load(out, NULL, 0, &b) != IH_OK) { CHECK_MSG(0, "%s", ih_last_error()); return; }
+    def_suspension b;
+    if (ih_suspension_load_src(out, NULL, NULL, 0, &b) != IH_OK) { CHECK_MSG(0, "%s", ih_last_error()); return; }
     for (int c = 0; c < IH_NCORNER; c++) {
         CHECK(b.strut[c].type == IH_STRUT_A && b.strut[c].gas4_eos == IH_EOS_IDEAL);
         CHECK(b.strut[c].gas3_eos == (c == IH_FL ? IH_EOS_NITROGEN : IH_EOS_IDEAL));
@@ -342,21 +344,21 @@ void test_n2_write_gas3(void) {
 /* Bad gas*_eos values and places: the error names the file, line, key and the valid values. */
 void test_n2_inputs(void) {
     const char *tmp = th_tmp("n2_bad.ini");
-    ih_suspension_def s;
+    def_suspension s;
     char err[1024];
     CHECK(th_copy_edit("models/suspensions/U1.ini", tmp, "stop_ramp_m = 0.01\n", "stop_ramp_m = 0.01\ngas4_eos = argon\n") == 0);
-    CHECK(ih_suspension_load(tmp, NULL, 0, &s) == IH_ERR_INPUT);
+    CHECK(ih_suspension_load_src(tmp, NULL, NULL, 0, &s) == IH_ERR_INPUT);
     snprintf(err, sizeof err, "%s", ih_last_error());
     CHECK_MSG(strstr(err, "n2_bad.ini") && strstr(err, ":62:") && strstr(err, "gas4_eos") && strstr(err, "ideal") &&
               strstr(err, "nitrogen"), "%s", err);
     CHECK(th_copy_edit("models/suspensions/U1.ini", tmp, "stop_ramp_m = 0.01\n", "stop_ramp_m = 0.01\ngas3_eos = nitrogen\n") == 0);
-    CHECK(ih_suspension_load(tmp, NULL, 0, &s) == IH_ERR_INPUT);
+    CHECK(ih_suspension_load_src(tmp, NULL, NULL, 0, &s) == IH_ERR_INPUT);
     snprintf(err, sizeof err, "%s", ih_last_error());
     CHECK_MSG(strstr(err, "gas3_eos") && strstr(err, ":62:") && strstr(err, "type B"), "%s", err);
     /* a type A annulus may take it; a run's --set too */
-    CHECK(ih_suspension_load("models/suspensions/C2.ini", (const char *[]){ "strut.fl.gas3_eos=nitrogen" }, 1, &s) == IH_OK);
+    CHECK(ih_suspension_load_src("models/suspensions/C2.ini", NULL, (const char *[]){ "strut.fl.gas3_eos=nitrogen" }, 1, &s) == IH_OK);
     CHECK(s.strut[IH_FL].gas3_eos == IH_EOS_NITROGEN && s.strut[IH_FR].gas3_eos == IH_EOS_IDEAL);
-    CHECK(ih_suspension_load("models/suspensions/C1.ini", (const char *[]){ "strut.rr.gas4_eos=nitrogen" }, 1, &s) == IH_OK);
+    CHECK(ih_suspension_load_src("models/suspensions/C1.ini", NULL, (const char *[]){ "strut.rr.gas4_eos=nitrogen" }, 1, &s) == IH_OK);
     CHECK(s.strut[IH_RR].gas4_eos == IH_EOS_NITROGEN && s.strut[IH_FL].gas4_eos == IH_EOS_IDEAL);
 }
 
@@ -387,8 +389,8 @@ void test_n2_range(void) {
         double pmax = 0;
         for (long r = 0; r < c.nrow; r++) pmax = fmax(pmax, th_csv_at(&c, r, cp) + IH_PATM_PA);
         th_csv_free(&c);
-        ih_suspension_def d;
-        if (ih_suspension_load("models/suspensions/C1.ini", NULL, 0, &d) != IH_OK) { CHECK(0); return; }
+        def_suspension d;
+        if (ih_suspension_load_src("models/suspensions/C1.ini", NULL, NULL, 0, &d) != IH_OK) { CHECK(0); return; }
         double T0 = d.fluid.gas_T_K, n = d.fluid.gas_n, rd = span_rho(d.strut[IH_FR].p0_Pa + IH_PATM_PA, T0), P = pw * 1e6;
         double lo = T0, hi = 700; /* rho_ref(P, T) falls with T, the path's rho(T) rises: one crossing */
         for (int i = 0; i < 60; i++) {
@@ -402,14 +404,14 @@ void test_n2_range(void) {
         CHECK_REL(P, pmax, 1e-3);
         CHECK_REL(Tw_, 0.5 * (lo + hi), 5e-3);
     }
-    ih_suspension_def s;
+    def_suspension s;
     const char *bad[] = { "strut.fl.gas4_eos=nitrogen", "strut.fl.p0_Pa=5e7" }, *ideal[] = { "strut.fl.p0_Pa=5e7" };
     const char *inside[] = { "strut.fl.gas4_eos=nitrogen", "strut.fl.p0_Pa=29.8e6" };
     const char *bad3[] = { "strut.fl.gas3_eos=nitrogen", "strut.fl.p3_Pa=30e6" };
-    CHECK(ih_suspension_load("models/suspensions/C1.ini", bad, 2, &s) == IH_ERR_INPUT);
+    CHECK(ih_suspension_load_src("models/suspensions/C1.ini", NULL, bad, 2, &s) == IH_ERR_INPUT);
     CHECK_MSG(strstr(ih_last_error(), "p0_Pa") && strstr(ih_last_error(), "0-30 MPa"), "%s", ih_last_error());
-    CHECK(ih_suspension_load("models/suspensions/C1.ini", ideal, 1, &s) == IH_OK); /* the ideal gas: any charge */
-    CHECK(ih_suspension_load("models/suspensions/C1.ini", inside, 2, &s) == IH_OK);
-    CHECK(ih_suspension_load("models/suspensions/C2.ini", bad3, 2, &s) == IH_ERR_INPUT);
+    CHECK(ih_suspension_load_src("models/suspensions/C1.ini", NULL, ideal, 1, &s) == IH_OK); /* the ideal gas: any charge */
+    CHECK(ih_suspension_load_src("models/suspensions/C1.ini", NULL, inside, 2, &s) == IH_OK);
+    CHECK(ih_suspension_load_src("models/suspensions/C2.ini", NULL, bad3, 2, &s) == IH_ERR_INPUT);
     CHECK_MSG(strstr(ih_last_error(), "p3_Pa"), "%s", ih_last_error());
 }

@@ -20,6 +20,8 @@
 #include "fluid/valve.h"
 #include "harness.h"
 #include "ihsim/ihsim.h"
+#include "io/model_files.h"
+#include "core/defs.h"
 #include "solver/sim.h"
 #include "tyre/mf.h"
 #include "vehicle/vehicle.h"
@@ -80,11 +82,11 @@ void test_oil_conservation(void) {
 /* ------------------------------------------------------------------ reciprocity */
 
 static int load_sim(sim *S, const char *scenario, const char *susp_path) {
-    ih_scenario_def scn;
-    ih_vehicle_def v;
-    ih_suspension_def s;
-    if (ih_scenario_load(scenario, NULL, 0, &scn) != IH_OK || ih_vehicle_load(scn.vehicle_path, NULL, 0, &v) != IH_OK ||
-        ih_suspension_load(susp_path ? susp_path : scn.suspension_path, NULL, 0, &s) != IH_OK)
+    def_scenario scn;
+    def_vehicle v;
+    def_suspension s;
+    if (ih_scenario_load_src(scenario, NULL, 0, NULL, 0, &scn) != IH_OK || ih_vehicle_load_src(scn.vehicle_path, NULL, NULL, 0, &v) != IH_OK ||
+        ih_suspension_load_src(susp_path ? susp_path : scn.suspension_path, NULL, NULL, 0, &s) != IH_OK)
         return -1;
     return sim_init(S, &v, &s, &scn);
 }
@@ -125,7 +127,7 @@ void test_compliance_symmetry(void) {
  * body by phi - psi_a with the moment M_a(phi - psi_a) of the suspension's own quasi-static forces:
  *   M_f(phi - psi_f) + M_r(phi - psi_r) = sum_a m_a (h - h_a) ay + m g (h - h_ra) phi
  *   psi_a kt_a T_a^2 / 2 = M_a(phi - psi_a) + m_a ay h_a + 2 m_u ay R0. */
-typedef struct { pm_model m; ih_vehicle_def v; double ay, R0; int tyres; } roll_eq;
+typedef struct { pm_model m; def_vehicle v; double ay, R0; int tyres; } roll_eq;
 
 /* Axle a's struts with the body rolled by th against the axle and raised by -b (deflections
  * b -+ th ts): the roll moment (F_r - F_l) ts and the vertical force F_l + F_r. */
@@ -141,7 +143,7 @@ static void axle_forces(const roll_eq *e, int a, double th, double b, double *M,
 /* Unknowns x = (phi, psi_f, psi_r, b_f, b_r): the body's roll, the axles' rolls on their tyres and
  * the struts' mean compression (the gas springs are not symmetric: a roll jacks the body). */
 static void roll_res(const roll_eq *e, const double x[5], double r[5]) {
-    const ih_vehicle_def *v = &e->v;
+    const def_vehicle *v = &e->v;
     double L = v->lf_m + v->lr_m, ma[2] = { v->mass_kg * v->lr_m / L, v->mass_kg * v->lf_m / L }, h = v->cg_height_m;
     double hr[2] = { v->axle[0].roll_centre_m, v->axle[1].roll_centre_m }, hra = (hr[0] * ma[0] + hr[1] * ma[1]) / v->mass_kg;
     double W = v->mass_kg * IH_G_MPS2, M[2], Fv[2], M0, F0[2];
@@ -204,9 +206,9 @@ void test_roll_gradient_compliant_tyres(void) {
     double roll = mean_after(&c, "roll_deg", 12.0) * M_PI / 180.0;
     th_csv_free(&c);
     CHECK(e.ay > 0.1 * IH_G_MPS2 && e.ay < 0.3 * IH_G_MPS2);
-    ih_suspension_def s;
-    CHECK(ih_suspension_load("models/suspensions/U1.ini", NULL, 0, &s) == IH_OK);
-    CHECK(ih_vehicle_load("models/vehicles/truck_2axle.ini", NULL, 0, &e.v) == IH_OK);
+    def_suspension s;
+    CHECK(ih_suspension_load_src("models/suspensions/U1.ini", NULL, NULL, 0, &s) == IH_OK);
+    CHECK(ih_vehicle_load_src("models/vehicles/truck_2axle.ini", NULL, NULL, 0, &e.v) == IH_OK);
     CHECK(pm_model_init(&e.m, &s, &e.v) == 0);
     e.R0 = 0.538;
     e.tyres = 1;
@@ -227,12 +229,12 @@ void test_damping_from_physics(void) {
         double zeta[2];
         for (int k = 0; k < 2; k++) {
             static sim S;
-            ih_scenario_def scn;
-            ih_vehicle_def v;
-            ih_suspension_def s;
-            CHECK(ih_scenario_load("scenarios/bump.ini", NULL, 0, &scn) == IH_OK);
-            CHECK(ih_vehicle_load(scn.vehicle_path, NULL, 0, &v) == IH_OK);
-            CHECK(ih_suspension_load(susp[i], NULL, 0, &s) == IH_OK);
+            def_scenario scn;
+            def_vehicle v;
+            def_suspension s;
+            CHECK(ih_scenario_load_src("scenarios/bump.ini", NULL, 0, NULL, 0, &scn) == IH_OK);
+            CHECK(ih_vehicle_load_src(scn.vehicle_path, NULL, NULL, 0, &v) == IH_OK);
+            CHECK(ih_suspension_load_src(susp[i], NULL, NULL, 0, &s) == IH_OK);
             s.fluid.mu_Pa_s *= k ? 2.0 : 1.0;
             v.axle[0].tyre_c_Ns_per_m = v.axle[1].tyre_c_Ns_per_m = 0.0; /* the valves alone */
             CHECK(sim_init(&S, &v, &s, &scn) == 0);
@@ -255,8 +257,8 @@ void test_damping_from_physics(void) {
 
 /* Bump and rebound stop: quadratic engagement k e^2 / (2 w) over the ramp w, then k (e - w/2). */
 void test_stop_force_closed_form(void) {
-    ih_vehicle_def v = ih_vehicle_default_def();
-    ih_suspension_def s = ih_suspension_default_def();
+    def_vehicle v = def_vehicle_default();
+    def_suspension s = def_suspension_default();
     v.mass_kg = 10000;
     v.lf_m = v.lr_m = 2;
     for (int a = 0; a < 2; a++) {
@@ -285,7 +287,7 @@ void test_stop_force_closed_form(void) {
  * Eq. 3 written out here, both ways; its flow well above the laminar range is Eq. 3's orifice. */
 void test_asymmetric_valve(void) {
     ih_valve_def v = { 1e-5, 1e-4, 3e-4, 2e5, 1.5e6, 4e5, 3e6 };
-    ih_fluid_def f = ih_suspension_default_def().fluid;
+    ih_fluid_def f = def_suspension_default().fluid;
     for (double dp = -4e6; dp <= 4e6; dp += 1e4) {
         double pl = dp >= 0 ? 2e5 : 4e5, ph = dp >= 0 ? 1.5e6 : 3e6, av = dp >= 0 ? 1e-4 : 3e-4, x = fabs(dp), a;
         if (x <= pl) a = 1e-5;
@@ -305,8 +307,8 @@ void test_asymmetric_valve(void) {
 /* A twin-strut test network: fl and fr type B struts whose bores are joined by an oil pipe (with
  * fluid inertance when asked), wide a12 bleeds (their laminar conductance joins bore and gas at
  * low frequency), rl and rr plain. */
-static ih_suspension_def pipe_def(int inertance, double L, double D) {
-    ih_suspension_def d = ih_suspension_default_def();
+static def_suspension pipe_def(int inertance, double L, double D) {
+    def_suspension d = def_suspension_default();
     snprintf(d.name, sizeof d.name, "pipe test");
     for (int c = 0; c < IH_NCORNER; c++) {
         ih_strut_def *s = &d.strut[c];
@@ -330,7 +332,7 @@ static ih_suspension_def pipe_def(int inertance, double L, double D) {
  * oil's V / beta), from the eigenvalues of the network's Jacobian with the struts held. */
 void test_pipe_inertance_frequency(void) {
     const double L = 8.0, D = 0.01;
-    ih_suspension_def d = pipe_def(1, L, D);
+    def_suspension d = pipe_def(1, L, D);
     fl_network net;
     char err[256];
     int line;
@@ -365,7 +367,7 @@ void test_pipe_inertance_frequency(void) {
  * with Q the flow the kinematics demand (fixed-body steady flow, KINSOL). */
 void test_laminar_pipe_loss(void) {
     const double L = 6.0, D = 0.012;
-    ih_suspension_def d = pipe_def(0, L, D);
+    def_suspension d = pipe_def(0, L, D);
     d.strut[IH_FR].a12.bleed_m2 = 2e-5; /* fr's valve restricts: the pipe must carry a share */
     fl_network net;
     char err[256];
@@ -386,12 +388,12 @@ void test_laminar_pipe_loss(void) {
  * constant sigma / u (Pacejka sec. 7.2), at 80 km/h within the low-speed term's 0.1 %. */
 void test_relaxation_time_constant(void) {
     static sim S;
-    ih_scenario_def scn;
-    ih_vehicle_def v;
-    ih_suspension_def s;
-    CHECK(ih_scenario_load("scenarios/step_steer.ini", NULL, 0, &scn) == IH_OK);
-    CHECK(ih_vehicle_load(scn.vehicle_path, NULL, 0, &v) == IH_OK);
-    CHECK(ih_suspension_load(scn.suspension_path, NULL, 0, &s) == IH_OK);
+    def_scenario scn;
+    def_vehicle v;
+    def_suspension s;
+    CHECK(ih_scenario_load_src("scenarios/step_steer.ini", NULL, 0, NULL, 0, &scn) == IH_OK);
+    CHECK(ih_vehicle_load_src(scn.vehicle_path, NULL, NULL, 0, &v) == IH_OK);
+    CHECK(ih_suspension_load_src(scn.suspension_path, NULL, NULL, 0, &s) == IH_OK);
     v.axle[0].relax_lat_m = 0.8;
     v.axle[1].relax_lat_m = 1.2;
     CHECK(sim_init(&S, &v, &s, &scn) == 0);
@@ -489,8 +491,8 @@ void test_vpi_scale_and_feasibility(void) {
     for (size_t i = 0; i < sizeof names / sizeof *names; i++) {
         char path[128], why[256];
         snprintf(path, sizeof path, "models/suspensions/%s.ini", names[i]);
-        ih_suspension_def s;
-        CHECK(ih_suspension_load(path, NULL, 0, &s) == IH_OK);
+        def_suspension s;
+        CHECK(ih_suspension_load_src(path, NULL, NULL, 0, &s) == IH_OK);
         CHECK(pm_model_init(&m, &s, NULL) == 0);
         pm_stiffness k[4];
         for (int mode = 0; mode < 4; mode++) CHECK(pm_stiffness_at(&m, (pm_mode)mode, 0.0, &k[mode]) == 0);
@@ -601,7 +603,7 @@ static double law_mf(void *c, double x) {
 }
 
 void test_laws_continuous(void) {
-    ih_fluid_def f = ih_suspension_default_def().fluid;
+    ih_fluid_def f = def_suspension_default().fluid;
     ih_valve_def v = { 1e-5, 1e-4, 3e-4, 2e5, 1.5e6, 4e5, 3e6 };
     valve_ctx vc = { &v, &f, 1e-5 };
     double K = fl_orifice_K(&f);
@@ -618,8 +620,8 @@ void test_laws_continuous(void) {
     pc.what = 2;
     CHECK(jump_free("pipe conductance", law_pipe, &pc, -dp8, dp8, 40000, 0));
     /* stops and the vertical tyre (every touch-down speed) */
-    ih_vehicle_def vd = ih_vehicle_default_def();
-    ih_suspension_def sd = ih_suspension_default_def();
+    def_vehicle vd = def_vehicle_default();
+    def_suspension sd = def_suspension_default();
     vd.mass_kg = 10000;
     vd.lf_m = vd.lr_m = 2;
     for (int a = 0; a < 2; a++) {
@@ -638,7 +640,7 @@ void test_laws_continuous(void) {
         CHECK(jump_free("vertical tyre", law_tyre, &mc, -0.05, 0.1, 30000, 1e-9));
     }
     /* gas and oil nodes: pressure against inventory, across the cavitation floor */
-    ih_suspension_def pd = pipe_def(0, 5, 0.02);
+    def_suspension pd = pipe_def(0, 5, 0.02);
     fl_network net;
     char err[256];
     int line;
@@ -665,7 +667,7 @@ void test_laws_continuous(void) {
     seal_ctx sp = { &st, 0, 2 };
     CHECK(jump_free("seal friction by pressure", law_seal, &sp, 0.0, 3e7, 20000, 0));
     /* a thermal gas node: pressure by inventory and by temperature, the temperature's rate */
-    ih_suspension_def td = pipe_def(0, 5, 0.02);
+    def_suspension td = pipe_def(0, 5, 0.02);
     for (int c = 0; c < IH_NCORNER; c++) td.strut[c].gas4_model = IH_GAS_THERMAL;
     fl_network tnet;
     CHECK(fl_network_build(&td, &tnet, err, sizeof err, &line) == 0 && tnet.nth == 4);
@@ -678,7 +680,7 @@ void test_laws_continuous(void) {
     }
     /* real nitrogen (gas4_eos): a polytropic and a thermal gas node by inventory (to 10x compression,
      * past the fit's range: the series stays smooth) and by T* */
-    ih_suspension_def nd = pipe_def(0, 5, 0.02);
+    def_suspension nd = pipe_def(0, 5, 0.02);
     for (int c = 0; c < IH_NCORNER; c++) nd.strut[c].gas4_eos = IH_EOS_NITROGEN;
     fl_network nnet;
     CHECK(fl_network_build(&nd, &nnet, err, sizeof err, &line) == 0);

@@ -15,6 +15,7 @@
 #include "fluid/seal.h"
 #include "harness.h"
 #include "ihsim/ihsim.h"
+#include "core/defs.h"
 #include "io/model_files.h"
 #include "run/run_internal.h"
 #include "solver/sim.h"
@@ -108,8 +109,8 @@ void test_seal_pressure_alone(void) {
 void test_seal_static_ratio_alone_refused(void) {
     const char *tmp = th_tmp("review23_ratio.ini");
     CHECK(th_copy_edit("models/suspensions/U1.ini", tmp, "stop_ramp_m = 0.01\n", "stop_ramp_m = 0.01\nfriction_static_ratio = 3\n") == 0);
-    ih_suspension_def s;
-    CHECK(ih_suspension_load(tmp, NULL, 0, &s) == IH_ERR_INPUT);
+    def_suspension s;
+    CHECK(ih_suspension_load_src(tmp, NULL, NULL, 0, &s) == IH_ERR_INPUT);
     const char *e = ih_last_error();
     CHECK_MSG(strstr(e, tmp) && strstr(e, ":62:") && strstr(e, "friction_static_ratio") && strstr(e, "friction_coulomb_N") &&
               strstr(e, "friction_pressure_m2"), "%s", e);
@@ -132,8 +133,8 @@ void test_walther_points_by_hand(void) {
     CHECK_REL(fl_walther_nu_cSt(32, 5.4, 273.15), 336.00, 2e-5);
     CHECK_REL(fl_walther_nu_cSt(32, 5.4, 353.15), 8.5332, 2e-5);
     /* the realistic files' oil: named, with its data-sheet points */
-    ih_suspension_def s;
-    if (ih_suspension_load("models/suspensions/realistic/C1.ini", NULL, 0, &s) != IH_OK) { CHECK_MSG(0, "%s", ih_last_error()); return; }
+    def_suspension s;
+    if (ih_suspension_load_src("models/suspensions/realistic/C1.ini", NULL, NULL, 0, &s) != IH_OK) { CHECK_MSG(0, "%s", ih_last_error()); return; }
     CHECK(strstr(s.fluid.oil_name, "VG 32") != NULL && s.fluid.oil_nu40_cSt == 32 && s.fluid.oil_nu100_cSt == 5.4);
 }
 
@@ -186,8 +187,8 @@ void test_write_roundtrip_beyond(void) {
                           "strut.fl.gas4_model=thermal", "strut.fl.gas4_tau_s=1.5" };
     const char *files[2] = { "models/suspensions/U1.ini", "models/suspensions/C10.ini" };
     for (int k = 0; k < 2; k++) {
-        ih_suspension_def a, b;
-        if (ih_suspension_load(files[k], k == 0 ? u1 : c10, k == 0 ? 14 : 5, &a) != IH_OK) { CHECK_MSG(0, "%s", ih_last_error()); continue; }
+        def_suspension a, b;
+        if (ih_suspension_load_src(files[k], NULL, k == 0 ? u1 : c10, k == 0 ? 14 : 5, &a) != IH_OK) { CHECK_MSG(0, "%s", ih_last_error()); continue; }
         char *text = NULL;
         size_t len = 0;
         FILE *m = open_memstream(&text, &len);
@@ -226,8 +227,8 @@ void test_write_roundtrip_beyond(void) {
 void test_thermal_pipe_line(void) {
     const char *tmp = th_tmp("review23_c2.ini");
     CHECK(th_copy_edit("models/suspensions/C2.ini", tmp, "[strut.fl]\n", "[strut.fl]\ngas4_model = thermal\n") == 0);
-    ih_suspension_def s;
-    CHECK(ih_suspension_load(tmp, NULL, 0, &s) == IH_ERR_INPUT);
+    def_suspension s;
+    CHECK(ih_suspension_load_src(tmp, NULL, NULL, 0, &s) == IH_ERR_INPUT);
     char want[1200];
     snprintf(want, sizeof want, "%s:43:", tmp);
     const char *e = ih_last_error();

@@ -13,6 +13,8 @@
 #include "core/sun_compat.h"
 #include "harness.h"
 #include "ihsim/ihsim.h"
+#include "io/model_files.h"
+#include "core/defs.h"
 #include "solver/linsol.h"
 #include "solver/nls_broyden.h"
 #include "solver/sim.h"
@@ -35,12 +37,12 @@ static double scaled_error(const sim *S, SUNMatrix A, const double *Jc, const do
 }
 
 void test_quotient_jacobian(void) {
-    ih_scenario_def scn;
-    ih_vehicle_def v;
-    ih_suspension_def s;
+    def_scenario scn;
+    def_vehicle v;
+    def_suspension s;
     const char *sets[] = { "scenario.suspension=../models/suspensions/C1.ini" };
-    if (ih_scenario_load("scenarios/step_steer.ini", sets, 1, &scn) != IH_OK || ih_vehicle_load(scn.vehicle_path, NULL, 0, &v) != IH_OK ||
-        ih_suspension_load(scn.suspension_path, NULL, 0, &s) != IH_OK) {
+    if (ih_scenario_load_src("scenarios/step_steer.ini", NULL, 0, sets, 1, &scn) != IH_OK || ih_vehicle_load_src(scn.vehicle_path, NULL, NULL, 0, &v) != IH_OK ||
+        ih_suspension_load_src(scn.suspension_path, NULL, NULL, 0, &s) != IH_OK) {
         CHECK_MSG(0, "%s", ih_last_error());
         return;
     }

@@ -20,6 +20,8 @@
 #include "analysis/props.h"
 #include "harness.h"
 #include "ihsim/ihsim.h"
+#include "io/model_files.h"
+#include "core/defs.h"
 #include "synth/evaluate.h"
 #include "synth/wiring.h"
 
@@ -170,10 +172,10 @@ void test_synth_paper_configurations(void) {
     for (int i = 0; i < NP; i++) {
         char path[256];
         snprintf(path, sizeof path, "models/designs/%s.ini", paper[i].name);
-        ih_suspension_def d;
+        def_suspension d;
         sy_wiring w, m;
         want[i][0] = 0;
-        CHECK_MSG(ih_suspension_load_design(path, &d) == IH_OK, "%s: %s", path, ih_last_error());
+        CHECK_MSG(ih_suspension_load_design_src(path, NULL, &d) == IH_OK, "%s: %s", path, ih_last_error());
         CHECK_MSG(sy_from_suspension(&d, &w) == 0, "%s", paper[i].name);
         int g[8];
         CHECK_MSG(sy_groups(&w, g) == paper[i].dof, "%s: DOF %d, the paper's %d", paper[i].name, sy_groups(&w, g), paper[i].dof);
@@ -184,10 +186,10 @@ void test_synth_paper_configurations(void) {
         sy_string(sy_is_canonical(&w) ? &w : &m, want[i], sizeof want[i]);
         /* the sized suspension file has the same wiring as its design input */
         snprintf(path, sizeof path, "models/suspensions/%s.ini", paper[i].name);
-        ih_suspension_def s;
+        def_suspension s;
         sy_wiring ws;
         char a[160], b[160];
-        CHECK(ih_suspension_load(path, NULL, 0, &s) == IH_OK && sy_from_suspension(&s, &ws) == 0);
+        CHECK(ih_suspension_load_src(path, NULL, NULL, 0, &s) == IH_OK && sy_from_suspension(&s, &ws) == 0);
         sy_string(&w, a, sizeof a), sy_string(&ws, b, sizeof b);
         CHECK_MSG(!strcmp(a, b), "%s: design %s, suspension %s", paper[i].name, a, b);
     }
@@ -214,14 +216,14 @@ void test_synth_paper_configurations(void) {
 /* Fig. 2 of the paper: eight pipes (roll and pitch planes, struts B), two independent pressures,
  * infeasible; the eight pipes form two lines of four ports (six pipes suffice). */
 void test_synth_fig2_infeasible(void) {
-    ih_suspension_def s;
+    def_suspension s;
     sy_wiring w;
-    CHECK_MSG(ih_suspension_load("tests/fixtures/fig2_eight_pipes.ini", NULL, 0, &s) == IH_OK, "%s", ih_last_error());
+    CHECK_MSG(ih_suspension_load_src("tests/fixtures/fig2_eight_pipes.ini", NULL, NULL, 0, &s) == IH_OK, "%s", ih_last_error());
     CHECK(s.npipe == 8);
     CHECK(sy_from_suspension(&s, &w) == 0);
     sy_row r;
-    ih_suspension_def d;
-    CHECK(ih_suspension_load_design("models/designs/C1.ini", &d) == IH_OK);
+    def_suspension d;
+    CHECK(ih_suspension_load_design_src("models/designs/C1.ini", NULL, &d) == IH_OK);
     sy_classify(&w, &d, &r);
     printf("  %s: DOF %d, %s\n", r.wiring, r.dof, r.reason);
     CHECK(r.dof == 2 && r.lesis_order == 6 && !r.feasible);
@@ -233,8 +235,8 @@ void test_synth_fig2_infeasible(void) {
 static void default_ctx(sy_ctx *ctx, int load_cases) {
     memset(ctx, 0, sizeof *ctx);
     ctx->load_cases = load_cases;
-    CHECK(ih_suspension_load_design("models/designs/C1.ini", &ctx->design) == IH_OK);
-    CHECK(ih_vehicle_load("models/vehicles/truck_2axle.ini", NULL, 0, &ctx->vehicle) == IH_OK);
+    CHECK(ih_suspension_load_design_src("models/designs/C1.ini", NULL, &ctx->design) == IH_OK);
+    CHECK(ih_vehicle_load_src("models/vehicles/truck_2axle.ini", NULL, NULL, 0, &ctx->vehicle) == IH_OK);
 }
 
 /* ---------------------------------------------------------------- strings, mirror */
@@ -294,7 +296,7 @@ void test_synth_canonical_by_strings(void) {
 static void mirror4(const double *a, double *b) { b[0] = a[1], b[1] = a[0], b[2] = a[3], b[3] = a[2]; }
 
 /* A deterministic sample of the feasible classes (every 23rd representative classified feasible). */
-static int sample(sy_space *sp, const ih_suspension_def *d, sy_wiring *out, int max) {
+static int sample(sy_space *sp, const def_suspension *d, sy_wiring *out, int max) {
     int n = 0;
     for (long k = 0, seen = 0; k < sy_space_size(sp) && n < max; k++) {
         sy_wiring w;
@@ -321,7 +323,7 @@ void test_synth_mirror(void) {
     for (int i = 0; i < n; i++) {
         sy_wiring m;
         sy_row r, rm;
-        ih_suspension_def s, sm;
+        def_suspension s, sm;
         sy_mirror(&ws[i], &m);
         if (sy_evaluate(&ctx, &ws[i], &r, &s) != 0 || sy_evaluate(&ctx, &m, &rm, &sm) != 0) { CHECK(0); continue; }
         if (!(r.k_roll[0] > 0)) continue; /* not sized */
@@ -466,7 +468,7 @@ void test_synth_command(void) {
     sy_row tr;
     sy_ctx ctx;
     memset(&ctx, 0, sizeof ctx);
-    CHECK(ih_suspension_load_design("models/designs/C1.ini", &ctx.design) == IH_OK);
+    CHECK(ih_suspension_load_design_src("models/designs/C1.ini", NULL, &ctx.design) == IH_OK);
     CHECK(sy_parse(wiring, &tw) == 0 && sy_evaluate(&ctx, &tw, &tr, NULL) == 0);
     printf("  top01 %s: analyze warp %.6g, vpi %.6g; synth %.6g, %.6g N m/rad\n", wiring, th_json_number(a, "k_warp_Nm_per_rad"),
            th_json_number(a, "vpi_quantitative"), tr.k_warp[0], tr.vpi);
@@ -539,8 +541,8 @@ void test_synth_show_and_errors(void) {
     snprintf(o, sizeof o, "%s", out);
     snprintf(cmd, sizeof cmd, "synth --show 'BBBB:fr3-rl1,fl1-rr3,fl3-rr1,fr1-rl3' -o '%s' > '%s.csv'", o, o);
     CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
-    ih_suspension_def s, c1;
-    CHECK(ih_suspension_load(o, NULL, 0, &s) == IH_OK && ih_suspension_load("models/suspensions/C1.ini", NULL, 0, &c1) == IH_OK);
+    def_suspension s, c1;
+    CHECK(ih_suspension_load_src(o, NULL, NULL, 0, &s) == IH_OK && ih_suspension_load_src("models/suspensions/C1.ini", NULL, NULL, 0, &c1) == IH_OK);
     /* sized by the same rules as ihsim size: the shipped C1 */
     for (int c = 0; c < 4; c++) {
         CHECK_REL(s.strut[c].A1_m2, c1.strut[c].A1_m2, 1e-6);
@@ -587,7 +589,7 @@ void test_synth_interrupt(void) {
 void test_synth_load_cases_closed_form(void) {
     sy_ctx ctx;
     default_ctx(&ctx, 1);
-    const ih_design_def *d = &ctx.design.design;
+    const def_design *d = &ctx.design.design;
     sy_wiring w;
     sy_row r;
     CHECK(sy_parse("BBBB:", &w) == 0 && sy_evaluate(&ctx, &w, &r, NULL) == 0);
@@ -633,9 +635,9 @@ void test_synth_pipe_layout(void) {
     for (size_t i = 0; i < sizeof names / sizeof *names; i++) {
         char path[128];
         snprintf(path, sizeof path, "models/designs/%s.ini", names[i]);
-        ih_suspension_def d, out;
+        def_suspension d, out;
         sy_wiring w;
-        CHECK(ih_suspension_load_design(path, &d) == IH_OK && sy_from_suspension(&d, &w) == 0 && sy_design(&w, &d, &out) == 0);
+        CHECK(ih_suspension_load_design_src(path, NULL, &d) == IH_OK && sy_from_suspension(&d, &w) == 0 && sy_design(&w, &d, &out) == 0);
         double len_d = 0, len_s = 0;
         for (int k = 0; k < d.npipe; k++) len_d += d.pipe[k].length_m;
         for (int k = 0; k < out.npipe; k++) len_s += out.pipe[k].length_m;
@@ -644,8 +646,8 @@ void test_synth_pipe_layout(void) {
     }
     /* a four-port line is laid on the shortest tree (three sides of the rectangle: 2.5 + 5.5 + 2.5 m) */
     sy_wiring w;
-    ih_suspension_def d, out;
-    CHECK(ih_suspension_load_design("models/designs/C1.ini", &d) == IH_OK);
+    def_suspension d, out;
+    CHECK(ih_suspension_load_design_src("models/designs/C1.ini", NULL, &d) == IH_OK);
     CHECK(sy_parse("BBBB:fl1-fr3-rl3-rr3", &w) == 0 && sy_design(&w, &d, &out) == 0);
     double len = 0;
     for (int k = 0; k < out.npipe; k++) len += out.pipe[k].length_m;
@@ -709,8 +711,8 @@ void test_synth_front_and_score(void) {
         n++;
     }
     fclose(f);
-    ih_suspension_def des;
-    CHECK(ih_suspension_load_design("models/designs/C1.ini", &des) == IH_OK);
+    def_suspension des;
+    CHECK(ih_suspension_load_design_src("models/designs/C1.ini", NULL, &des) == IH_OK);
     double w = 2 * M_PI * des.design.f_bounce_Hz, kt[2] = { 2 * des.design.m_corner_kg[0] * w * w, 2 * des.design.m_corner_kg[1] * w * w };
     static const double wt[4] = { 0.2, 0.4, 0.3, 0.1 }, target[4] = { 3, 5, 5, 1 };
     int bad_front = 0, bad_score = 0, bad_lesis = 0, bad_order = 0, nfront = 0;
@@ -745,7 +747,7 @@ void test_synth_front_and_score(void) {
     CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
     sy_ctx ctx;
     memset(&ctx, 0, sizeof ctx);
-    CHECK(ih_suspension_load_design("models/designs/C1.ini", &ctx.design) == IH_OK);
+    CHECK(ih_suspension_load_design_src("models/designs/C1.ini", NULL, &ctx.design) == IH_OK);
     sy_wiring wc;
     sy_row rt;
     CHECK(sy_parse(wt_s, &wc) == 0 && sy_evaluate(&ctx, &wc, &rt, NULL) == 0);
@@ -776,8 +778,8 @@ void test_synth_plans(void) {
     snprintf(cmd, sizeof cmd, "synth --types BBBB --max-pipes 1 -o '%s'", d);
     CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
     sy_space *sp = sy_space_new();
-    ih_suspension_def des;
-    CHECK(ih_suspension_load_design("models/designs/C1.ini", &des) == IH_OK);
+    def_suspension des;
+    CHECK(ih_suspension_load_design_src("models/designs/C1.ini", NULL, &des) == IH_OK);
     long nplan = 0, nfeas_static = 0;
     for (long k = 0; sp && k < sy_space_size(sp); k++) {
         sy_wiring w;

@@ -6,6 +6,8 @@
 #include "core/xxh64.h"
 #include "harness.h"
 #include "ihsim/ihsim.h"
+#include "io/model_files.h"
+#include "core/defs.h"
 
 static ih_valve_def test_valve(void) {
     ih_valve_def v = { 1e-5, 1e-4, 1e-4, 3e5, 2e6, 3e5, 2e6 };
@@ -39,7 +41,7 @@ void test_valve_area_continuity_symmetry(void) {
  * hole of diameter d), the turbulent branch is Eq. 3, they cross at Re = (Cd/delta)^2, and the law
  * is odd and strictly increasing. Nothing in it is a numerical parameter. */
 void test_orifice_regularisation(void) {
-    ih_fluid_def f = ih_suspension_default_def().fluid;
+    ih_fluid_def f = def_suspension_default().fluid;
     const double d = 4e-3, a = M_PI * d * d / 4, mu = f.mu_Pa_s, rho = f.rho_kg_per_m3, Cd = f.Cd;
     double dpt = fl_orifice_K(&f) / a; /* transition pressure */
     for (double dp = 1e-3 * dpt; dp < 1e8; dp *= 1.7)
@@ -76,8 +78,8 @@ void test_orifice_regularisation(void) {
     CHECK_REL(fl_valve_dp(&vv, &f, q), 1.2e6, 1e-6);
 }
 
-static ih_suspension_def twin_gas_def(void) {
-    ih_suspension_def d = ih_suspension_default_def();
+static def_suspension twin_gas_def(void) {
+    def_suspension d = def_suspension_default();
     for (int c = 0; c < IH_NCORNER; c++) {
         ih_strut_def *s = &d.strut[c];
         s->type = IH_STRUT_A;
@@ -93,7 +95,7 @@ static ih_suspension_def twin_gas_def(void) {
  * form); and integrating the inventories through a stroke with valve flows keeps every static
  * group's oil to rounding (the network's rates are a conservation law). */
 void test_polytropic_node(void) {
-    ih_suspension_def d = twin_gas_def();
+    def_suspension d = twin_gas_def();
     fl_network net;
     char err[256];
     int line;
@@ -131,11 +133,11 @@ static int same_group(const fl_network *n, int ca, int pa, int cb, int pb) {
 
 /* Network assembly from the shipped U1 and C1 files: counts and which chambers join. */
 void test_network_u1_c1(void) {
-    ih_suspension_def d;
+    def_suspension d;
     fl_network net;
     char err[256];
     int line;
-    CHECK(ih_suspension_load("models/suspensions/U1.ini", NULL, 0, &d) == IH_OK);
+    CHECK(ih_suspension_load_src("models/suspensions/U1.ini", NULL, NULL, 0, &d) == IH_OK);
     CHECK(fl_network_build(&d, &net, err, sizeof err, &line) == 0);
     CHECK(net.nnode == 8); /* the open a13 passage makes bore and annulus one oil space (Eq. 19) */
     CHECK(net.nedge == 4); /* a12 per strut */
@@ -145,7 +147,7 @@ void test_network_u1_c1(void) {
         CHECK(same_group(&net, c, 1, c, 2) && same_group(&net, c, 1, c, 3));
         CHECK(!same_group(&net, c, 1, (c + 1) % 4, 1));
     }
-    CHECK(ih_suspension_load("models/suspensions/C1.ini", NULL, 0, &d) == IH_OK);
+    CHECK(ih_suspension_load_src("models/suspensions/C1.ini", NULL, NULL, 0, &d) == IH_OK);
     CHECK(fl_network_build(&d, &net, err, sizeof err, &line) == 0);
     CHECK(net.nnode == 12);
     CHECK(net.nedge == 8); /* a12 per strut and four oil pipes; a13 closed */

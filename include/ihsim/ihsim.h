@@ -22,19 +22,18 @@
  * content of the files they name (a hit gives the bytes the run would). */
 
 #define IH_VERSION "0.1.0"
-#define IH_SOVERSION 2   /* libihsim.so.2: bumped whenever a public struct or signature changes */
-#define IH_MAX_PIPES 16  /* pipes per suspension file */
-#define IH_MAX_BUMPS 16  /* road bump features per scenario */
-#define IH_PATH_MAX 1024
+#define IH_SOVERSION 3   /* libihsim.so.3: bumped whenever a public struct or signature changes */
 #define IH_PATM_PA 101325.0 /* atmospheric pressure used to turn gauge into absolute, Pa */
 #define IH_G_MPS2 9.80665   /* standard gravity, m/s^2 */
 
 /* Status codes: the CLI exit status is the code itself. */
 typedef enum { IH_OK = 0, IH_ERR_SOLVER = 1, IH_ERR_INPUT = 2, IH_ERR_IO = 3 } ih_status;
 
-/* Corners, in the order used in every array and output column. */
-enum { IH_FL = 0, IH_FR = 1, IH_RL = 2, IH_RR = 3, IH_NCORNER = 4 };
-IH_API extern const char *const ih_corner_name[IH_NCORNER]; /* "fl" "fr" "rl" "rr" */
+/* Wheel stations: two per axle, left then right, axles front to rear (two axles: fl fr rl rr).
+ * Every per-station array and output column is in this order. */
+/* The name of wheel station i of a vehicle with naxle axles ("fl" .. "rr" for two axles); a static
+ * string, NULL when i or naxle is out of range (naxle: 2, the axle counts this library models). */
+IH_API const char *ih_station_name(int naxle, int i);
 
 typedef enum { IH_STRUT_B = 0, IH_STRUT_A = 1 } ih_strut_type; /* B single gas, A twin gas */
 
@@ -112,16 +111,17 @@ typedef struct ih_design_def {
     double p0_Pa;              /* static charge pressure */
     double area_ratio;         /* A3 / A1 */
     double f_bounce_Hz;        /* target bounce frequency, suspension rate alone */
-    double m_corner_kg[2];     /* sprung mass per corner, front and rear */
-    double ts_m[2];            /* strut half spacing, front and rear */
+    int naxle;                 /* entries of the two per-axle arrays (0 without [design]) */
+    double *m_corner_kg;       /* sprung mass per wheel station, per axle, front first */
+    double *ts_m;              /* strut half spacing per axle */
     double lf_m, lr_m;         /* CG to front and rear axle */
     double zeta_crack, zeta_open; /* damping force as a share of critical at v_crack and v_open */
     double v_crack_mps, v_open_mps;
     double dead_length_m;      /* oil column lengths that set V10, V20 and (strut B) V30 */
     double gas3_length_m;      /* strut A: annulus gas column, V30 = A3 * gas3_length_m */
     double oil_pipe_d_m, gas_pipe_d_m;
-    char bar_match[IH_PATH_MAX]; /* sized suspension whose static roll stiffness the bars match */
-    char note[512];            /* reasoning behind the wiring */
+    char *bar_match;           /* sized suspension whose static roll stiffness the bars match (NULL: none) */
+    char *note;                /* reasoning behind the wiring (NULL: none) */
 } ih_design_def;
 
 /* The paper's Table 1 qualitative stiffness scales (1 lowest .. 5 highest). */
@@ -133,18 +133,28 @@ typedef struct ih_vpi_def {
 /* The top-level definitions, the summary and the option structs begin with `size`: the library
  * sets it to sizeof the struct it was built with in every one it fills, and checks it in every one
  * it is handed (a program built against another header gets IH_ERR_INPUT and a message, never a
- * write past its struct). Fill option structs with their ..._default_...() function. */
+ * write past its struct). Fill option structs with their ..._default_...() function.
+ *
+ * Definitions hold their variable parts (names, paths, struts, pipes, axles, bumps, tables) as
+ * pointers with counts. The library only reads the definitions it is handed: point the fields at
+ * your own arrays and strings (NULL with a count of 0: none; a NULL string: ""). A definition the
+ * library fills (a loader, ih_model_*'s copy) keeps all of them in one block of its own, `alloc`:
+ * release it with ih_*_def_release, which frees that block only, so fields you pointed elsewhere
+ * stay yours. Copying such a definition by value shares its block: release one copy only. */
 typedef struct ih_suspension_def {
     size_t size;          /* sizeof(ih_suspension_def), set by the library */
-    char name[64];
-    char path[IH_PATH_MAX];
+    char *name;
+    char *path;
     ih_design_def design;
     ih_vpi_def vpi;
-    ih_strut_def strut[IH_NCORNER];
-    ih_pipe_def pipe[IH_MAX_PIPES];
-    int npipe;
-    double bar_Nm_per_rad[2]; /* anti-roll bar torsional rate, front and rear (0: none) */
+    int nstrut;           /* one strut per wheel station (4: fl fr rl rr) */
+    ih_strut_def *strut;
+    int npipe;            /* pipes between the struts' ports */
+    ih_pipe_def *pipe;
+    int naxle;            /* entries of bar_Nm_per_rad (0: no bars) */
+    double *bar_Nm_per_rad; /* anti-roll bar torsional rate per axle, front first (0: none) */
     ih_fluid_def fluid;
+    void *alloc;          /* the library's block behind a definition it filled; NULL in yours */
 } ih_suspension_def;
 
 /* One axle of the vehicle: the tyre model is a vertical spring-damper that cannot pull. */
@@ -156,7 +166,7 @@ typedef struct ih_axle_def {
     double tyre_k_N_per_m;    /* vertical tyre rate per corner (duals: the pair) */
     double tyre_c_Ns_per_m;   /* vertical tyre damping per corner */
     double tyre_radius_m;     /* unloaded tyre radius */
-    char tyre_file[IH_PATH_MAX]; /* Magic Formula .tir file (handling), resolved against the vehicle file */
+    char *tyre_file;          /* Magic Formula .tir file (handling), resolved against the vehicle file (NULL: none) */
     long tyres_per_wheel;     /* 2: duals as one equivalent tyre carrying twice the forces */
     double wheel_inertia_kg_m2; /* spin inertia of the wheel (of the pair for duals) */
     double relax_long_m, relax_lat_m; /* first-order relaxation lengths (0: none) */
@@ -169,8 +179,8 @@ typedef enum { IH_TYRE_LIMITS_CLAMP = 0, IH_TYRE_LIMITS_EXTRAPOLATE = 1 } ih_tyr
 
 typedef struct ih_vehicle_def {
     size_t size;             /* sizeof(ih_vehicle_def), set by the library */
-    char name[64];
-    char path[IH_PATH_MAX];
+    char *name;
+    char *path;
     double mass_kg;          /* sprung mass */
     double Ixx_kg_m2, Iyy_kg_m2, Izz_kg_m2;
     double cg_height_m;      /* sprung-mass CG above ground */
@@ -179,8 +189,10 @@ typedef struct ih_vehicle_def {
     double pitch_centre_m;   /* pitch-centre height: longitudinal forces reach the body there */
     double steering_ratio;   /* handwheel angle / road-wheel angle */
     double brake_lag_s;      /* first-order lag of the (air) brake torque */
-    int drive_axle;          /* 0 front, 1 rear */
-    ih_axle_def axle[2];     /* 0 front, 1 rear */
+    int drive_axle;          /* index into axle[] of the driven axle */
+    int naxle;               /* axles (2), front to rear */
+    ih_axle_def *axle;
+    void *alloc;             /* the library's block behind a definition it filled; NULL in yours */
 } ih_vehicle_def;
 
 typedef enum { IH_BUMP_HALF_SINE, IH_BUMP_HAVERSINE, IH_BUMP_RAMP_STEP, IH_BUMP_TRAPEZOID } ih_bump_shape;
@@ -196,9 +208,9 @@ typedef struct ih_bump_def {
 } ih_bump_def;
 
 typedef struct ih_road_def {
-    ih_bump_def bump[IH_MAX_BUMPS];
     int nbump;
-    char csv_path[IH_PATH_MAX]; /* "" or a CSV profile: distance_m,left_m,right_m */
+    ih_bump_def *bump;
+    char *csv_path;              /* NULL or a CSV profile: distance_m,left_m,right_m */
     double csv_scale;            /* multiplies the CSV heights */
     int random_class;            /* ISO 8608 class 1..8 (A..H) of a generated random profile, 0: none */
     double random_length_m;      /* length of the generated profile (from road distance -10 m) */
@@ -234,7 +246,6 @@ typedef enum { IH_MODEL_RIDE = 0, IH_MODEL_HANDLING = 1 } ih_model_kind;
 typedef enum { IH_STEER_NONE = 0, IH_STEER_TABLE, IH_STEER_CSV, IH_STEER_SIS, IH_STEER_FISHHOOK, IH_STEER_STEP } ih_steer_kind;
 typedef enum { IH_BRAKE_NONE = 0, IH_BRAKE_DECEL, IH_BRAKE_PRESSURE } ih_brake_kind;
 typedef enum { IH_SPEED_HOLD = 0, IH_SPEED_COAST = 1 } ih_speed_kind;
-#define IH_MAX_TABLE 64
 
 /* Handwheel input: a table, a CSV, or a generated manoeuvre (angles at the handwheel). */
 typedef struct ih_steer_def {
@@ -246,9 +257,9 @@ typedef struct ih_steer_def {
     int dwell_fixed;         /* fishhook: 1 = fixed dwell_s, 0 = until the roll rate falls to roll_rate_dps */
     double dwell_s, roll_rate_dps, hold_s;
     double sis_speed_mps;    /* fishhook auto amplitude: the SIS speed (50 mph) */
-    int ntable;
-    double table_t[IH_MAX_TABLE], table_deg[IH_MAX_TABLE];
-    char csv_path[IH_PATH_MAX];
+    int ntable;              /* rows of the table */
+    double *table_t, *table_deg; /* IH_STEER_TABLE: time (s) and handwheel angle (deg), ntable each */
+    char *csv_path;          /* IH_STEER_CSV: the CSV file (NULL: none) */
 } ih_steer_def;
 
 typedef struct ih_brake_def {
@@ -266,10 +277,10 @@ typedef struct ih_speed_def {
 
 typedef struct ih_scenario_def {
     size_t size;             /* sizeof(ih_scenario_def), set by the library */
-    char name[64];
-    char path[IH_PATH_MAX];
-    char vehicle_path[IH_PATH_MAX];    /* resolved relative to the scenario file */
-    char suspension_path[IH_PATH_MAX];
+    char *name;
+    char *path;
+    char *vehicle_path;      /* resolved relative to the scenario file */
+    char *suspension_path;
     double duration_s;
     double speed_mps;
     double output_step_s;
@@ -290,14 +301,29 @@ typedef struct ih_scenario_def {
     /* oil temperature (deg C; NaN: none): the oil's viscosity from its Walther fit (ih_fluid_def) at
      * this temperature replaces mu_Pa_s */
     double oil_temperature_C;
+    void *alloc;             /* the library's block behind a definition it filled; NULL in yours */
 } ih_scenario_def;
 
-/* Default definitions: every field at a documented default (see docs/FILES.md), size set.
- * Returned by value; no allocation, no error. */
+/* Default definitions: every field at a documented default (see docs/FILES.md), size set, every
+ * pointer NULL and every count 0 (give a vehicle its axles, a suspension its struts: one per wheel
+ * station, e.g. from ih_axle_default_def and ih_strut_default_def). Returned by value; no
+ * allocation, no error. */
 IH_API ih_strut_def ih_strut_default_def(void);
+IH_API ih_axle_def ih_axle_default_def(void);
 IH_API ih_suspension_def ih_suspension_default_def(void);
 IH_API ih_vehicle_def ih_vehicle_default_def(void);
 IH_API ih_scenario_def ih_scenario_default_def(void);
+/* Release the block of a definition the library filled (its alloc; NULL is ignored) and set its
+ * pointers that point into it to NULL with their counts 0; fields you pointed elsewhere are left. */
+IH_API void ih_suspension_def_release(ih_suspension_def *d);
+IH_API void ih_vehicle_def_release(ih_vehicle_def *d);
+IH_API void ih_scenario_def_release(ih_scenario_def *d);
+/* A deep copy of src into *dst (a block of dst's own, to change freely and release): src checked
+ * as the library checks any definition it is handed (size, counts, string lengths). IH_OK,
+ * IH_ERR_INPUT (nothing allocated) or IH_ERR_IO. */
+IH_API ih_status ih_suspension_def_copy(const ih_suspension_def *src, ih_suspension_def *dst);
+IH_API ih_status ih_vehicle_def_copy(const ih_vehicle_def *src, ih_vehicle_def *dst);
+IH_API ih_status ih_scenario_def_copy(const ih_scenario_def *src, ih_scenario_def *dst);
 
 /* Error text of the last failing call on this thread ("FILE:LINE: ..."): thread-local, owned by
  * the library, valid until this thread's next call into it; "" when nothing failed yet. */
@@ -312,7 +338,8 @@ IH_API const char *ih_version(void);
  * macros below pass: another size gives IH_ERR_INPUT and *out is not written). Overrides are
  * "section.key=value" strings applied after the file (to whichever file owns the section),
  * reported as "--set" on error. IH_OK, IH_ERR_INPUT (ih_last_error: "FILE:LINE: ...") or IH_ERR_IO;
- * on an error *out is unspecified. Call them through the macros. */
+ * on IH_OK *out's variable parts are in a block of its own (release with ih_*_def_release); on an
+ * error nothing is allocated and *out is unspecified. Call them through the macros. */
 IH_API ih_status ih_vehicle_load_sized(const char *path, const char *const *overrides, int noverride,
                                        ih_vehicle_def *out, size_t out_size);
 IH_API ih_status ih_suspension_load_sized(const char *path, const char *const *overrides, int noverride,
@@ -429,7 +456,8 @@ IH_API ih_status ih_suspension_to_ini(const ih_suspension_def *def, char **text)
 /* Change one key of any of the three files, as --set does; on an error (IH_ERR_INPUT) the model is
  * unchanged. Not while another thread uses the same model. */
 IH_API ih_status ih_model_set(ih_model *m, const char *assignment);
-/* The model's definitions: owned by the model, valid until its next ih_model_set or ih_model_free. */
+/* The model's definitions: owned by the model (do not release them), valid until its next
+ * ih_model_set or ih_model_free. */
 IH_API const ih_scenario_def *ih_model_scenario(const ih_model *m);
 IH_API const ih_vehicle_def *ih_model_vehicle(const ih_model *m);
 IH_API const ih_suspension_def *ih_model_suspension(const ih_model *m);
@@ -443,7 +471,7 @@ IH_API void ih_model_free(ih_model *m);
  * touch-down. */
 typedef struct ih_event {
     double t_s;
-    int corner;         /* IH_FL .. IH_RR */
+    int corner;         /* the wheel station (ih_station_name) */
     const char *kind;   /* "bump_stop", "rebound_stop", "tyre" */
     const char *what;   /* "contact", "release", "lift_off", "touch_down" */
 } ih_event;

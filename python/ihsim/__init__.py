@@ -47,7 +47,7 @@ class Error(RuntimeError):
         self.status = status
 
 
-_SOVERSION = 2  # IH_SOVERSION of include/ihsim/ihsim.h: the library this mirror of its structs matches
+_SOVERSION = 3  # IH_SOVERSION of include/ihsim/ihsim.h: the library this mirror of its structs matches
 
 
 def _pkgconfig_var(name):
@@ -100,7 +100,10 @@ _libc.fopen.restype, _libc.fopen.argtypes = ctypes.c_void_p, [ctypes.c_char_p, c
 _libc.fclose.argtypes = [ctypes.c_void_p]
 
 # IH_API functions the package binds (every one, in _abi) but does not wrap, and why
-_C_ONLY = {"ih_run_scenario": "the C one-call shortcut of ih_run without options: run_scenario wraps ih_run"}
+_C_ONLY = {"ih_run_scenario": "the C one-call shortcut of ih_run without options: run_scenario wraps ih_run",
+           "ih_suspension_def_copy": "definitions are dicts here, copied with copy.deepcopy",
+           "ih_vehicle_def_copy": "definitions are dicts here, copied with copy.deepcopy",
+           "ih_scenario_def_copy": "definitions are dicts here, copied with copy.deepcopy"}
 
 
 _CriticalRun, _CriticalDef, _CriticalResult = _abi.ih_critical_run, _abi.ih_critical_def, _abi.ih_critical_result
@@ -370,9 +373,15 @@ def _library_names(name):
     return [x.decode() for x in _abi.OBJECTS[name].in_dll(_lib, name)]
 
 
-def corner_names():
-    """The corners in the order of every per-corner array and column (ih_corner_name)."""
-    return _library_names("ih_corner_name")
+def corner_names(naxle=2):
+    """The wheel stations in the order of every per-station array and column (ih_station_name)."""
+    names, i = [], 0
+    while True:
+        n = _lib.ih_station_name(naxle, i)
+        if n is None:
+            return names
+        names.append(n.decode())
+        i += 1
 
 
 def ride_coordinates():
@@ -649,8 +658,27 @@ class Model:
 
 # ---------------------------------------------------------------- definitions (ihsim.h)
 # The definition structs as nested dicts, field by field in the header's order (names and units as
-# in the header); char arrays as str, arrays as lists. A dict given back is laid over the
-# defaults (or over a loaded definition), so a partial dict changes only the fields it names.
+# in the header): strings as str, arrays as lists, the variable parts (struts, pipes, axles, bumps,
+# steering tables, per-axle values) as lists whose length is their count (the count fields, such as
+# nstrut, and the library's alloc are not in the dict). A dict given back is laid over the
+# defaults: a partial dict changes only the fields it names; a list's entries are laid over their
+# own defaults (a strut over ih_strut_default_def, an axle over ih_axle_default_def).
+
+# pointer field -> its count field, per struct (python/tests/test_abi.py checks that every pointer
+# field of a definition is here)
+_COUNTS = {"ih_design_def": {"m_corner_kg": "naxle", "ts_m": "naxle"},
+           "ih_suspension_def": {"strut": "nstrut", "pipe": "npipe", "bar_Nm_per_rad": "naxle"},
+           "ih_vehicle_def": {"axle": "naxle"},
+           "ih_road_def": {"bump": "nbump"},
+           "ih_steer_def": {"table_t": "ntable", "table_deg": "ntable"}}
+_ELEMENT_DEFAULT = {"ih_strut_def": "ih_strut_default_def", "ih_axle_def": "ih_axle_default_def"}
+_HIDDEN = ("size", "alloc")
+
+
+def _hidden(cls):
+    counts = _COUNTS.get(cls.__name__, {})
+    return set(_HIDDEN) | set(counts.values())
+
 
 def _value(v):
     if isinstance(v, ctypes.Structure):
@@ -661,21 +689,60 @@ def _value(v):
         return [_value(x) for x in v]
     if isinstance(v, bytes):
         return v.decode(errors="replace")
+    if v is None:
+        return ""
     return v
 
 
 def _to_dict(s):
-    return {name: _value(getattr(s, name)) for name, _t in s._fields_ if name != "size"}
+    counts = _COUNTS.get(type(s).__name__, {})
+    out = {}
+    for name, _t in s._fields_:
+        if name in _hidden(type(s)):
+            continue
+        if name in counts:
+            n, ptr = getattr(s, counts[name]), getattr(s, name)
+            out[name] = [_value(ptr[i]) for i in range(n)] if n > 0 and ptr else []
+        else:
+            out[name] = _value(getattr(s, name))
+    return out
+
+
+def _element(t, x, where):
+    """One entry of a variable part: a number, or a dict laid over the entry's default."""
+    if issubclass(t, ctypes.Structure):
+        if not isinstance(x, dict):
+            raise TypeError(f"{where}: a dict of its fields, not {type(x).__name__}")
+        fn = _ELEMENT_DEFAULT.get(t.__name__)
+        return _fill(getattr(_lib, fn)() if fn else t(), x, where + ".")
+    return x
+
+
+def _fill_part(s, k, v, where):
+    """Field k of s (a pointer with a count) from list v: a ctypes array that s keeps alive."""
+    if not isinstance(v, (list, tuple)):
+        raise TypeError(f"{where}{k}: a list, not {type(v).__name__}")
+    t = dict(s._fields_)[k]._type_
+    arr = (t * max(len(v), 1))(*[_element(t, x, f"{where}{k}[{i}]") for i, x in enumerate(v)])
+    setattr(s, k, ctypes.cast(arr, ctypes.POINTER(t)) if v else None)
+    if not hasattr(s, "_parts"):
+        s._parts = {}
+    s._parts[k] = arr
+    setattr(s, _COUNTS[type(s).__name__][k], len(v))
 
 
 def _fill(s, d, where):
     """Lay dict d over structure s (in place); unknown keys raise KeyError naming the path."""
     types = dict(s._fields_)
+    counts = _COUNTS.get(type(s).__name__, {})
+    hidden = _hidden(type(s))
     for k, v in d.items():
-        if k not in types or k == "size":
-            raise KeyError(f"{where}{k}: no such field (valid: {', '.join(n for n, _ in s._fields_ if n != 'size')})")
+        if k not in types or k in hidden:
+            raise KeyError(f"{where}{k}: no such field (valid: {', '.join(n for n, _ in s._fields_ if n not in hidden)})")
         cur, t = getattr(s, k), types[k]
-        if isinstance(cur, ctypes.Structure):
+        if k in counts:
+            _fill_part(s, k, v, where)
+        elif isinstance(cur, ctypes.Structure):
             if not isinstance(v, dict):
                 raise TypeError(f"{where}{k}: a dict of its fields, not {type(v).__name__}")
             _fill(cur, v, f"{where}{k}.")
@@ -703,31 +770,52 @@ def _fill(s, d, where):
                 setattr(s, k, v)
             except TypeError as e:
                 raise TypeError(f"{where}{k}: {e}") from None
+    given = {}
+    for k in d:  # arrays that share one count (table_t and table_deg) come together, of one length
+        if k in counts:
+            given.setdefault(counts[k], {})[k] = len(d[k])
+    for c, lens in given.items():
+        both = [f for f, cc in counts.items() if cc == c]
+        if len(both) > 1 and (len(lens) < len(both) or len(set(lens.values())) > 1):
+            raise ValueError(f"{where}{', '.join(both)}: give all of them, of one length (now {lens})")
     return s
 
 
 _DEF_KINDS = {"strut": (_abi.ih_strut_def, "ih_strut_default_def"),
+              "axle": (_abi.ih_axle_def, "ih_axle_default_def"),
               "suspension": (_abi.ih_suspension_def, "ih_suspension_default_def"),
               "vehicle": (_abi.ih_vehicle_def, "ih_vehicle_default_def"),
               "scenario": (_abi.ih_scenario_def, "ih_scenario_default_def")}
+_RELEASE = {"suspension": "ih_suspension_def_release", "vehicle": "ih_vehicle_def_release",
+            "scenario": "ih_scenario_def_release"}
 
 
 def default_def(kind):
-    """The library's defaults of a definition (ih_..._default_def): kind "strut", "suspension",
-    "vehicle" or "scenario"; a dict (docs/FILES.md gives each key's meaning and default)."""
+    """The library's defaults of a definition (ih_..._default_def): kind "strut", "axle",
+    "suspension", "vehicle" or "scenario"; a dict (docs/FILES.md gives each key's meaning and
+    default). Variable parts are empty: give a vehicle its axles (default_def("axle") each) and a
+    suspension one strut per wheel station (default_def("strut"))."""
     if kind not in _DEF_KINDS:
         raise ValueError(f"kind {kind!r} (valid: {', '.join(_DEF_KINDS)})")
     return _to_dict(getattr(_lib, _DEF_KINDS[kind][1])())
 
 
 def _def_struct(kind, value):
-    """A definition struct from a dict (over the defaults), a loaded struct, or a file's path."""
+    """A definition struct from a dict (over the defaults), a struct built here, or a file's path."""
     cls, fn = _DEF_KINDS[kind]
     if isinstance(value, cls):
         return value
-    if isinstance(value, dict):
-        return _fill(getattr(_lib, fn)(), value, kind + ".")
-    return _load_def(kind, value)
+    if not isinstance(value, dict):
+        value = _load_def(kind, value)
+    return _fill(getattr(_lib, fn)(), value, kind + ".")
+
+
+def _owned_dict(kind, out):
+    """The dict of a definition the library filled, its block released."""
+    try:
+        return _to_dict(out)
+    finally:
+        getattr(_lib, _RELEASE[kind])(ctypes.byref(out))
 
 
 def _load_def(kind, path, set=None):
@@ -738,42 +826,39 @@ def _load_def(kind, path, set=None):
     fn = {"vehicle": _lib.ih_vehicle_load_sized, "suspension": _lib.ih_suspension_load_sized,
           "scenario": _lib.ih_scenario_load_sized}[kind]
     _check(fn(_text(path, kind), sets, n, ctypes.byref(out), ctypes.sizeof(out)))
-    return out
+    return _owned_dict(kind, out)
 
 
 def load_vehicle(path, set=None):
     """A vehicle file, validated, as a dict (ih_vehicle_load; set={"section.key": value} as --set)."""
-    return _to_dict(_load_def("vehicle", path, set))
+    return _load_def("vehicle", path, set)
 
 
 def load_suspension(path, set=None):
     """A suspension file, validated, as a dict (ih_suspension_load)."""
-    return _to_dict(_load_def("suspension", path, set))
+    return _load_def("suspension", path, set)
 
 
 def load_scenario(path, set=None):
     """A scenario file, validated, as a dict (ih_scenario_load; the files it names are not read)."""
-    return _to_dict(_load_def("scenario", path, set))
+    return _load_def("scenario", path, set)
 
 
 def load_design(path):
     """A design input of `ihsim size` (strut types, pipes, [design] targets) as a dict."""
     out = _abi.ih_suspension_def()
     _check(_lib.ih_suspension_load_design_sized(_text(path, "design"), ctypes.byref(out), ctypes.sizeof(out)))
-    return _to_dict(out)
+    return _owned_dict("suspension", out)
 
 
 def size(design):
     """Size a design input (a path or load_design's dict) as `ihsim size`: (suspension dict, report)."""
-    d = _abi.ih_suspension_def()
-    if isinstance(design, dict):
-        d = _fill(_lib.ih_suspension_default_def(), design, "design.")
-    else:
-        _check(_lib.ih_suspension_load_design_sized(_text(design, "design"), ctypes.byref(d), ctypes.sizeof(d)))
+    if not isinstance(design, dict):
+        design = load_design(design)
+    d = _fill(_lib.ih_suspension_default_def(), design, "design.")
     out, report = _abi.ih_suspension_def(), ctypes.create_string_buffer(4096)
-    out.size = ctypes.sizeof(out)
     _check(_lib.ih_size(ctypes.byref(d), ctypes.byref(out), report, len(report)))
-    return _to_dict(out), report.value.decode(errors="replace")
+    return _owned_dict("suspension", out), report.value.decode(errors="replace")
 
 
 def _props_dict(p):

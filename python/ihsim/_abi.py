@@ -26,8 +26,6 @@ IH_EOS_NITROGEN = 1
 IH_ERR_INPUT = 2
 IH_ERR_IO = 3
 IH_ERR_SOLVER = 1
-IH_FL = 0
-IH_FR = 1
 IH_GAS_POLYTROPIC = 0
 IH_GAS_THERMAL = 1
 IH_G_MPS2 = 9.80665
@@ -38,21 +36,14 @@ IH_JAC_ANALYTIC = 0
 IH_JAC_DIFFERENCE = 1
 IH_LINSOL_DENSE = 1
 IH_LINSOL_KLU = 0
-IH_MAX_BUMPS = 16
-IH_MAX_PIPES = 16
-IH_MAX_TABLE = 64
 IH_MODEL_HANDLING = 1
 IH_MODEL_RIDE = 0
-IH_NCORNER = 4
 IH_NEWTON_BROYDEN = 0
 IH_NEWTON_CHORD = 1
 IH_NRIDE = 7
 IH_OK = 0
-IH_PATH_MAX = 1024
 IH_PATM_PA = 101325.0
-IH_RL = 2
-IH_RR = 3
-IH_SOVERSION = 2
+IH_SOVERSION = 3
 IH_SPEED_COAST = 1
 IH_SPEED_HOLD = 0
 IH_STEER_CSV = 2
@@ -152,8 +143,9 @@ class ih_design_def(Structure):
         ('p0_Pa', c_double),
         ('area_ratio', c_double),
         ('f_bounce_Hz', c_double),
-        ('m_corner_kg', (c_double) * 2),
-        ('ts_m', (c_double) * 2),
+        ('naxle', c_int),
+        ('m_corner_kg', POINTER(c_double)),
+        ('ts_m', POINTER(c_double)),
         ('lf_m', c_double),
         ('lr_m', c_double),
         ('zeta_crack', c_double),
@@ -164,8 +156,8 @@ class ih_design_def(Structure):
         ('gas3_length_m', c_double),
         ('oil_pipe_d_m', c_double),
         ('gas_pipe_d_m', c_double),
-        ('bar_match', (c_char) * 1024),
-        ('note', (c_char) * 512),
+        ('bar_match', c_char_p),
+        ('note', c_char_p),
     ]
 
 
@@ -182,15 +174,18 @@ class ih_vpi_def(Structure):
 class ih_suspension_def(Structure):
     _fields_ = [
         ('size', c_size_t),
-        ('name', (c_char) * 64),
-        ('path', (c_char) * 1024),
+        ('name', c_char_p),
+        ('path', c_char_p),
         ('design', ih_design_def),
         ('vpi', ih_vpi_def),
-        ('strut', (ih_strut_def) * 4),
-        ('pipe', (ih_pipe_def) * 16),
+        ('nstrut', c_int),
+        ('strut', POINTER(ih_strut_def)),
         ('npipe', c_int),
-        ('bar_Nm_per_rad', (c_double) * 2),
+        ('pipe', POINTER(ih_pipe_def)),
+        ('naxle', c_int),
+        ('bar_Nm_per_rad', POINTER(c_double)),
         ('fluid', ih_fluid_def),
+        ('alloc', c_void_p),
     ]
 
 
@@ -203,7 +198,7 @@ class ih_axle_def(Structure):
         ('tyre_k_N_per_m', c_double),
         ('tyre_c_Ns_per_m', c_double),
         ('tyre_radius_m', c_double),
-        ('tyre_file', (c_char) * 1024),
+        ('tyre_file', c_char_p),
         ('tyres_per_wheel', c_long),
         ('wheel_inertia_kg_m2', c_double),
         ('relax_long_m', c_double),
@@ -216,8 +211,8 @@ class ih_axle_def(Structure):
 class ih_vehicle_def(Structure):
     _fields_ = [
         ('size', c_size_t),
-        ('name', (c_char) * 64),
-        ('path', (c_char) * 1024),
+        ('name', c_char_p),
+        ('path', c_char_p),
         ('mass_kg', c_double),
         ('Ixx_kg_m2', c_double),
         ('Iyy_kg_m2', c_double),
@@ -230,7 +225,9 @@ class ih_vehicle_def(Structure):
         ('steering_ratio', c_double),
         ('brake_lag_s', c_double),
         ('drive_axle', c_int),
-        ('axle', (ih_axle_def) * 2),
+        ('naxle', c_int),
+        ('axle', POINTER(ih_axle_def)),
+        ('alloc', c_void_p),
     ]
 
 
@@ -247,9 +244,9 @@ class ih_bump_def(Structure):
 
 class ih_road_def(Structure):
     _fields_ = [
-        ('bump', (ih_bump_def) * 16),
         ('nbump', c_int),
-        ('csv_path', (c_char) * 1024),
+        ('bump', POINTER(ih_bump_def)),
+        ('csv_path', c_char_p),
         ('csv_scale', c_double),
         ('random_class', c_int),
         ('random_length_m', c_double),
@@ -293,9 +290,9 @@ class ih_steer_def(Structure):
         ('hold_s', c_double),
         ('sis_speed_mps', c_double),
         ('ntable', c_int),
-        ('table_t', (c_double) * 64),
-        ('table_deg', (c_double) * 64),
-        ('csv_path', (c_char) * 1024),
+        ('table_t', POINTER(c_double)),
+        ('table_deg', POINTER(c_double)),
+        ('csv_path', c_char_p),
     ]
 
 
@@ -320,10 +317,10 @@ class ih_speed_def(Structure):
 class ih_scenario_def(Structure):
     _fields_ = [
         ('size', c_size_t),
-        ('name', (c_char) * 64),
-        ('path', (c_char) * 1024),
-        ('vehicle_path', (c_char) * 1024),
-        ('suspension_path', (c_char) * 1024),
+        ('name', c_char_p),
+        ('path', c_char_p),
+        ('vehicle_path', c_char_p),
+        ('suspension_path', c_char_p),
         ('duration_s', c_double),
         ('speed_mps', c_double),
         ('output_step_s', c_double),
@@ -342,6 +339,7 @@ class ih_scenario_def(Structure):
         ('seat_y_m', c_double),
         ('seat_z_m', c_double),
         ('oil_temperature_C', c_double),
+        ('alloc', c_void_p),
     ]
 
 
@@ -613,15 +611,22 @@ class ih_critical_result(Structure):
 
 
 OBJECTS = {
-    'ih_corner_name': (c_char_p) * 4,
     'ih_ride_coord_name': (c_char_p) * 7,
 }
 
 FUNCTIONS = {
+    'ih_station_name': (c_char_p, [c_int, c_int]),
     'ih_strut_default_def': (ih_strut_def, []),
+    'ih_axle_default_def': (ih_axle_def, []),
     'ih_suspension_default_def': (ih_suspension_def, []),
     'ih_vehicle_default_def': (ih_vehicle_def, []),
     'ih_scenario_default_def': (ih_scenario_def, []),
+    'ih_suspension_def_release': (None, [POINTER(ih_suspension_def)]),
+    'ih_vehicle_def_release': (None, [POINTER(ih_vehicle_def)]),
+    'ih_scenario_def_release': (None, [POINTER(ih_scenario_def)]),
+    'ih_suspension_def_copy': (c_int, [POINTER(ih_suspension_def), POINTER(ih_suspension_def)]),
+    'ih_vehicle_def_copy': (c_int, [POINTER(ih_vehicle_def), POINTER(ih_vehicle_def)]),
+    'ih_scenario_def_copy': (c_int, [POINTER(ih_scenario_def), POINTER(ih_scenario_def)]),
     'ih_last_error': (c_char_p, []),
     'ih_free': (None, [c_void_p]),
     'ih_version': (c_char_p, []),

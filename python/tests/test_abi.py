@@ -111,10 +111,48 @@ class DefinitionsTest(unittest.TestCase):
             d = ihsim.default_def(kind)
             a = getattr(ihsim._lib, fn)()
             b = ihsim._fill(getattr(ihsim._lib, fn)(), d, kind + ".")
-            self.assertEqual(ctypes.string_at(ctypes.byref(a), ctypes.sizeof(a)),
-                             ctypes.string_at(ctypes.byref(b), ctypes.sizeof(b)), kind)
+            self.assertEqual(repr(ihsim._to_dict(a)), repr(ihsim._to_dict(b)), kind)  # repr: NaN equals NaN
+            for f in ihsim._hidden(cls) & set(dict(cls._fields_)):  # size, alloc and the counts
+                self.assertEqual(getattr(a, f), getattr(b, f), f"{kind}.{f}")
             if "size" in dict(cls._fields_):
                 self.assertEqual(a.size, ctypes.sizeof(cls))
+            for f, t in cls._fields_:  # defaults hold no parts: every pointer NULL
+                if f in ihsim._COUNTS.get(cls.__name__, {}) or t is ctypes.c_void_p:
+                    self.assertFalse(getattr(a, f), f"{kind}.{f}")
+
+    def test_every_part_has_its_count(self):
+        """Every pointer field of a definition struct is a variable part with a count (_COUNTS),
+        or a string (c_char_p) or the library's block (alloc)."""
+        for name in ("ih_design_def", "ih_suspension_def", "ih_axle_def", "ih_vehicle_def", "ih_road_def",
+                     "ih_steer_def", "ih_scenario_def", "ih_strut_def", "ih_pipe_def", "ih_bump_def"):
+            cls = getattr(ihsim._abi, name)
+            for f, t in cls._fields_:
+                if issubclass(t, ctypes._Pointer):
+                    self.assertIn(f, ihsim._COUNTS.get(name, {}), f"{name}.{f}: a pointer without its count")
+                    self.assertIn(ihsim._COUNTS[name][f], dict(cls._fields_), f"{name}.{f}'s count")
+
+    def test_the_conversion_names_every_engine_field(self):
+        """src/io/defs_public.c turns the public definitions into the engine's (src/core/defs.h) and
+        back: every field of every def_* struct is named there (a field added to the engine and
+        forgotten in the conversion would be lost silently), in both directions."""
+        text = open("src/core/defs.h").read()
+        conv = open("src/io/defs_public.c").read()
+        body = re.sub(r"/\*.*?\*/", "", text, flags=re.S)
+        structs = re.findall(r"typedef struct (def_\w+) \{(.*?)\} def_\w+;", body, re.S)
+        self.assertGreaterEqual(len(structs), 7)
+        for name, fields in structs:
+            for decl in fields.split(";"):
+                for n in re.findall(r"(\w+)\s*(?:\[[^\]]*\])?\s*(?:,|$)", " ".join(decl.split()[1:])):
+                    # read from the public one (p->) in the *_in functions, from the engine's (d->) in *_out
+                    for side in ("p", "d"):
+                        self.assertTrue(re.search(r"\b%s->%s\b" % (side, n), conv),
+                                        f"{name}.{n} is not converted ({side}->) in src/io/defs_public.c")
+
+    def test_parts_that_share_a_count_come_together(self):
+        with self.assertRaises(ValueError):
+            ihsim._fill(ihsim._lib.ih_scenario_default_def(), {"steer": {"table_t": [0.0, 1.0]}}, "scenario.")
+        s = ihsim._fill(ihsim._lib.ih_scenario_default_def(), {"steer": {"table_t": [0.0, 1.0], "table_deg": [0.0, 5.0]}}, "scenario.")
+        self.assertEqual((s.steer.ntable, s.steer.table_deg[1]), (2, 5.0))
 
     def test_suspension_as_the_file_says(self):
         path = "models/suspensions/C1.ini"
@@ -126,7 +164,8 @@ class DefinitionsTest(unittest.TestCase):
                 self.assertEqual(s["strut"][i][key], float(sec[key]), f"{c} {key}")
             self.assertEqual(s["strut"][i]["a12"]["bleed_m2"], float(sec["a12_bleed_m2"]))
         self.assertEqual(s["fluid"]["rho_kg_per_m3"], float(f["fluid"]["rho_kg_per_m3"]))
-        self.assertEqual(s["npipe"], sum(1 for k in f.sections() if k.startswith("pipe.")))
+        self.assertEqual(len(s["pipe"]), sum(1 for k in f.sections() if k.startswith("pipe.")))
+        self.assertNotIn("npipe", s)
 
     def test_vehicle_and_overrides(self):
         path = "models/vehicles/truck_2axle.ini"

@@ -7,13 +7,16 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "analysis/analysis.h"
 #include "analysis/linear.h"
 #include "analysis/modes.h"
 #include "analysis/props.h"
 #include "analysis/size.h"
 #include "core/core.h"
 #include "core/text.h"
+#include "io/defs_public.h"
 #include "io/model_files.h"
+#include "run/run_internal.h"
 #include "ihsim/ihsim_analysis.h"
 #include "solver/sim.h"
 
@@ -33,24 +36,32 @@ static void trimmed_free(trimmed *k) {
     k->y0 = NULL;
 }
 
-/* The three definitions are there and of this library's sizes. */
-static ih_status sizes_ok(const ih_scenario_def *scenario, const ih_vehicle_def *v, const ih_suspension_def *s) {
-    if (!scenario || !v || !s) { ih_set_error("analysis: NULL definition"); return IH_ERR_INPUT; }
-    if (scenario->size != sizeof *scenario || v->size != sizeof *v || s->size != sizeof *s) {
-        ih_set_error("analysis: definitions of %zu, %zu, %zu bytes, this library's %zu, %zu, %zu (built against another header?)",
-                     scenario->size, v->size, s->size, sizeof *scenario, sizeof *v, sizeof *s);
-        return IH_ERR_INPUT;
-    }
+/* Definitions handed in memory, as the engine's (heap: a scenario is kilobytes). */
+typedef struct defs3 { def_scenario scn; def_vehicle v; def_suspension s; } defs3;
+
+/* The public definitions (scenario and vehicle may be NULL where need_* is 0) into a new *out
+ * (release with free), with their sizes and counts checked (defs_*_in) and then their values as a
+ * file's (ih_defs_check; design: as a design input of `ihsim size`). */
+static ih_status defs_in(const char *fn, const ih_scenario_def *c, const ih_vehicle_def *v, const ih_suspension_def *s,
+                         int design, defs3 **out) {
+    *out = NULL;
+    if (!s) { ih_set_error("%s: NULL suspension definition", fn); return IH_ERR_INPUT; }
+    defs3 *d = malloc(sizeof *d);
+    if (!d) { ih_set_error("%s: out of memory", fn); return IH_ERR_IO; }
+    ih_status st = defs_suspension_in(fn, s, &d->s);
+    if (st == IH_OK && v) st = defs_vehicle_in(fn, v, &d->v);
+    if (st == IH_OK && c) st = defs_scenario_in(fn, c, &d->scn);
+    if (st == IH_OK) st = ih_defs_check(c ? &d->scn : NULL, v ? &d->v : NULL, &d->s, design);
+    if (st != IH_OK) { free(d); return st; }
+    *out = d;
     return IH_OK;
 }
 
-static ih_status trimmed_defs(const ih_scenario_def *scenario, const ih_vehicle_def *v, const ih_suspension_def *s, int ride,
+static ih_status trimmed_defs(const def_scenario *scenario, const def_vehicle *v, const def_suspension *s, int ride,
                               trimmed *k) {
     k->S = NULL;
     k->y0 = NULL;
-    ih_status st = sizes_ok(scenario, v, s);
-    if (st != IH_OK) return st;
-    ih_scenario_def scn = *scenario;
+    def_scenario scn = *scenario;
     if (ride) scn.model = IH_MODEL_RIDE;
     if (!(k->S = calloc(1, sizeof *k->S))) { ih_set_error("analysis: out of memory"); return IH_ERR_INPUT; }
     if (sim_init(k->S, v, s, &scn) != 0) { free(k->S); k->S = NULL; return IH_ERR_INPUT; }
@@ -64,7 +75,7 @@ static ih_status trimmed_init(const ih_model *m, int ride, trimmed *k) {
     k->S = NULL;
     k->y0 = NULL;
     if (!m) { ih_set_error("analysis: no model (NULL)"); return IH_ERR_INPUT; }
-    return trimmed_defs(ih_model_scenario(m), ih_model_vehicle(m), ih_model_suspension(m), ride, k);
+    return trimmed_defs(run_model_scn(m), run_model_veh(m), run_model_susp(m), ride, k);
 }
 
 /* n pointers to the rows of names (the rows stay owned by their ln_model or copy). */
@@ -143,11 +154,18 @@ ih_status ih_compliance(const ih_model *m, double *C) {
     return compliance(&k, trimmed_init(m, 1, &k), C);
 }
 
-ih_status ih_compliance_of_defs(const ih_scenario_def *scenario, const ih_vehicle_def *v, const ih_suspension_def *s, double *C) {
-    if (!C) { ih_set_error("ih_compliance: C is NULL"); return IH_ERR_INPUT; }
-    ih_status st = sizes_ok(scenario, v, s);
-    if (st == IH_OK) st = ih_defs_check(scenario, v, s, 0);
+ih_status ih_compliance_of_defs(const ih_scenario_def *scenario, const ih_vehicle_def *v, const ih_suspension_def *s,
+                                double *C) {
+    if (!C || !scenario || !v) { ih_set_error("ih_compliance_of_defs: NULL %s", C ? "definition" : "C"); return IH_ERR_INPUT; }
+    defs3 *d;
+    ih_status st = defs_in("ih_compliance_of_defs", scenario, v, s, 0, &d);
     if (st != IH_OK) return st;
+    st = an_compliance_of_defs(&d->scn, &d->v, &d->s, C);
+    free(d);
+    return st;
+}
+
+ih_status an_compliance_of_defs(const def_scenario *scenario, const def_vehicle *v, const def_suspension *s, double *C) {
     trimmed k;
     return compliance(&k, trimmed_defs(scenario, v, s, 1, &k), C);
 }
@@ -323,14 +341,23 @@ ih_status ih_modes(const ih_model *m, int road_class, double fmax_Hz, ih_mode *o
     return modes(&k, trimmed_init(m, 1, &k), road_class, fmax_Hz, out, max, n);
 }
 
-ih_status ih_modes_of_defs(const ih_scenario_def *scenario, const ih_vehicle_def *v, const ih_suspension_def *s, int road_class,
-                           double fmax_Hz, ih_mode *out, int max, int *n) {
+ih_status ih_modes_of_defs(const ih_scenario_def *scenario, const ih_vehicle_def *v, const ih_suspension_def *s,
+                           int road_class, double fmax_Hz, ih_mode *out, int max, int *n) {
     if (!n || max < 0 || (max > 0 && !out)) { ih_set_error("ih_modes: NULL out or n"); return IH_ERR_INPUT; }
     if (!(fmax_Hz > 0)) { ih_set_error("ih_modes: fmax_Hz %g (valid: above 0)", fmax_Hz); return IH_ERR_INPUT; }
     *n = 0;
-    ih_status st = sizes_ok(scenario, v, s);
-    if (st == IH_OK) st = ih_defs_check(scenario, v, s, 0);
+    if (!scenario || !v) { ih_set_error("ih_modes_of_defs: NULL definition"); return IH_ERR_INPUT; }
+    defs3 *d;
+    ih_status st = defs_in("ih_modes_of_defs", scenario, v, s, 0, &d);
     if (st != IH_OK) return st;
+    st = an_modes_of_defs(&d->scn, &d->v, &d->s, road_class, fmax_Hz, out, max, n);
+    free(d);
+    return st;
+}
+
+ih_status an_modes_of_defs(const def_scenario *scenario, const def_vehicle *v, const def_suspension *s, int road_class,
+                           double fmax_Hz, ih_mode *out, int max, int *n) {
+    *n = 0;
     trimmed k;
     return modes(&k, trimmed_defs(scenario, v, s, 1, &k), road_class, fmax_Hz, out, max, n);
 }
@@ -360,17 +387,6 @@ static ih_status modes(trimmed *kp, ih_status st, int road_class, double fmax_Hz
 
 /* ---------------------------------------------------------------- fixed-body properties */
 
-/* A suspension (and vehicle, may be NULL) handed in memory: of this library's sizes, and passing
- * the checks of a file (ih_defs_check). A model's definitions passed them when it was loaded. */
-static ih_status susp_defs_ok(const char *fn, const ih_suspension_def *s, const ih_vehicle_def *v) {
-    if (s->size != sizeof *s || (v && v->size != sizeof *v)) {
-        ih_set_error("%s: definitions of another size than this library's (built against another header?)", fn);
-        return IH_ERR_INPUT;
-    }
-    return ih_defs_check(NULL, v, s, 0);
-}
-
-static ih_status props_of(const ih_suspension_def *s, const ih_vehicle_def *v, ih_props *out);
 
 ih_status ih_suspension_props_sized(const ih_suspension_def *s, const ih_vehicle_def *v, ih_props *out, size_t out_size) {
     if (!s || !out) { ih_set_error("ih_suspension_props: NULL suspension or out"); return IH_ERR_INPUT; }
@@ -379,12 +395,16 @@ ih_status ih_suspension_props_sized(const ih_suspension_def *s, const ih_vehicle
                      out_size, sizeof *out);
         return IH_ERR_INPUT;
     }
-    ih_status st = susp_defs_ok("ih_suspension_props", s, v);
-    return st != IH_OK ? st : props_of(s, v, out);
+    defs3 *d;
+    ih_status st = defs_in("ih_suspension_props", NULL, v, s, 0, &d);
+    if (st != IH_OK) return st;
+    st = an_props_of(&d->s, v ? &d->v : NULL, out);
+    free(d);
+    return st;
 }
 
 /* The fixed-body properties of checked definitions into *out. */
-static ih_status props_of(const ih_suspension_def *s, const ih_vehicle_def *v, ih_props *out) {
+ih_status an_props_of(const def_suspension *s, const def_vehicle *v, ih_props *out) {
     pm_model *m = calloc(1, sizeof *m);
     if (!m) { ih_set_error("ih_suspension_props: out of memory"); return IH_ERR_INPUT; }
     if (pm_model_init(m, s, v) != 0) { free(m); return IH_ERR_INPUT; }
@@ -407,7 +427,7 @@ static ih_status props_of(const ih_suspension_def *s, const ih_vehicle_def *v, i
     p.k_pitch_Nm_per_rad = k[PM_PITCH].k_total;
     p.k_warp_front_Nm_per_rad = k[PM_WARP].k_front, p.k_warp_rear_Nm_per_rad = k[PM_WARP].k_rear;
     p.k_warp_Nm_per_rad = k[PM_WARP].k_total, p.k_warp_series_Nm_per_rad = k[PM_WARP].k_series;
-    const ih_design_def *d = &m->susp.design;
+    const def_design *d = &m->susp.design;
     double vc = d->present ? d->v_crack_mps : 0.08, vo = d->present ? d->v_open_mps : 1.5;
     if (pm_damping_at(m, PM_BOUNCE, vc, p.damping_bounce_crack_N) != 0 || pm_damping_at(m, PM_BOUNCE, vo, p.damping_bounce_open_N) != 0)
         p.damping_bounce_crack_N[0] = p.damping_bounce_crack_N[1] = p.damping_bounce_open_N[0] = p.damping_bounce_open_N[1] = NAN;
@@ -432,20 +452,23 @@ ih_status ih_props_sized(const ih_model *m, ih_props *out, size_t out_size) {
         ih_set_error("ih_props: out is %zu bytes, this library's ih_props %zu (built against another header?)", out_size, sizeof *out);
         return IH_ERR_INPUT;
     }
-    return props_of(ih_model_suspension(m), ih_model_vehicle(m), out);
+    return an_props_of(run_model_susp(m), run_model_veh(m), out);
 }
 
-ih_status ih_mode_stiffness(const ih_suspension_def *s, const ih_vehicle_def *v, const char *mode, double x_m, double k[3]) {
+ih_status ih_mode_stiffness(const ih_suspension_def *sp, const ih_vehicle_def *vp, const char *mode, double x_m,
+                            double k[3]) {
     int md = -1;
     for (int i = 0; i < 4 && mode; i++)
         if (!strcmp(mode, pm_mode_name[i])) md = i;
-    if (!s || !k || md < 0) { ih_set_error("ih_mode_stiffness: mode '%.20s' (valid: bounce, roll, pitch, warp)", mode ? mode : "(NULL)"); return IH_ERR_INPUT; }
+    if (!sp || !k || md < 0) { ih_set_error("ih_mode_stiffness: mode '%.20s' (valid: bounce, roll, pitch, warp)", mode ? mode : "(NULL)"); return IH_ERR_INPUT; }
     if (!isfinite(x_m) || fabs(x_m) > 10) { ih_set_error("ih_mode_stiffness: amplitude %g m (valid: |x| <= 10)", x_m); return IH_ERR_INPUT; }
-    ih_status chk = susp_defs_ok("ih_mode_stiffness", s, v);
+    defs3 *d;
+    ih_status chk = defs_in("ih_mode_stiffness", NULL, vp, sp, 0, &d);
     if (chk != IH_OK) return chk;
     pm_model *m = calloc(1, sizeof *m);
-    if (!m) { ih_set_error("ih_mode_stiffness: out of memory"); return IH_ERR_INPUT; }
-    if (pm_model_init(m, s, v) != 0) { free(m); return IH_ERR_INPUT; }
+    if (!m) { free(d); ih_set_error("ih_mode_stiffness: out of memory"); return IH_ERR_IO; }
+    if (pm_model_init(m, &d->s, vp ? &d->v : NULL) != 0) { free(m); free(d); return IH_ERR_INPUT; }
+    free(d);
     pm_stiffness st;
     int rc = pm_stiffness_at(m, (pm_mode)md, x_m, &st);
     free(m);
@@ -458,14 +481,17 @@ ih_status ih_mode_stiffness(const ih_suspension_def *s, const ih_vehicle_def *v,
 
 ih_status ih_size(const ih_suspension_def *design, ih_suspension_def *out, char *report, size_t len) {
     if (!design || !out || !report || len == 0) { ih_set_error("ih_size: NULL design, out or report"); return IH_ERR_INPUT; }
-    if (design->size != sizeof *design) {
-        ih_set_error("ih_size: the design is %zu bytes, this library's ih_suspension_def %zu (ih_suspension_load_design fills it)",
-                     design->size, sizeof *design);
-        return IH_ERR_INPUT;
-    }
-    ih_status st = ih_defs_check(NULL, NULL, design, 1);
+    defs3 *d;
+    ih_status st = defs_in("ih_size", NULL, NULL, design, 1, &d);
     if (st != IH_OK) return st;
-    if (sz_size(design, out, report, len) != 0) return IH_ERR_INPUT;
-    out->size = sizeof *out; /* every definition the library fills carries its size */
-    return IH_OK;
+    def_suspension *sized = malloc(sizeof *sized);
+    if (!sized) st = IH_ERR_IO, ih_set_error("ih_size: out of memory");
+    else if ((st = an_size(&d->s, sized, report, len)) == IH_OK) st = defs_suspension_out(sized, out);
+    free(sized);
+    free(d);
+    return st;
+}
+
+ih_status an_size(const def_suspension *design, def_suspension *out, char *report, size_t len) {
+    return sz_size(design, out, report, len) != 0 ? IH_ERR_INPUT : IH_OK;
 }

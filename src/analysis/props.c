@@ -20,7 +20,7 @@ void pm_mode_shape(pm_mode mode, double x, double defl[IH_NCORNER]) {
     for (int c = 0; c < IH_NCORNER; c++) defl[c] = shape[mode][c] * x;
 }
 
-int pm_model_init(pm_model *m, const ih_suspension_def *s, const ih_vehicle_def *veh) {
+int pm_model_init(pm_model *m, const def_suspension *s, const def_vehicle *veh) {
     memset(m, 0, sizeof *m);
     m->susp = *s;
     char err[512];
@@ -216,7 +216,7 @@ double pm_vpi(double kb, double kr, double kp, double kw) {
     return 0.3 * fabs(kb - 3.0) + 0.5 * fabs(kr - 5.0) + 0.1 * fabs(kp - 5.0) + 0.1 * fabs(kw - 1.0);
 }
 
-static int vary_one(ih_suspension_def *s, const char *target, double factor) {
+static int vary_one(def_suspension *s, const char *target, double factor) {
     char cn[8], what[8];
     if (sscanf(target, "%2[a-z].%3s", cn, what) != 2) goto bad;
     int c = -1;
@@ -249,7 +249,7 @@ bad:
     return -1;
 }
 
-int pm_apply_vary(ih_suspension_def *s, const char *spec) {
+int pm_apply_vary(def_suspension *s, const char *spec) {
     const char *eq = strchr(spec, '=');
     char *end;
     double pct = eq ? strtod(eq + 1, &end) : NAN;

@@ -7,13 +7,14 @@
 
 #include "fluid/network.h"
 #include "ihsim/ihsim.h"
+#include "core/defs.h"
 
 typedef enum { PM_BOUNCE = 0, PM_ROLL = 1, PM_PITCH = 2, PM_WARP = 3 } pm_mode;
 extern const char *const pm_mode_name[4];
 
 /* A suspension on its design geometry: the network plus masses and lever arms. */
 typedef struct pm_model {
-    ih_suspension_def susp;
+    def_suspension susp;
     fl_network net;
     double m_corner[2];  /* sprung mass per corner, front and rear (kg) */
     double ts[2];        /* strut half spacing (m) */
@@ -32,7 +33,7 @@ typedef struct pm_stiffness {
 
 /* Build from a suspension; geometry from veh (may be NULL) or else the file's [design].
  * Returns 0 or -1 with ih_last_error set. */
-int pm_model_init(pm_model *m, const ih_suspension_def *s, const ih_vehicle_def *veh);
+int pm_model_init(pm_model *m, const def_suspension *s, const def_vehicle *veh);
 /* Quasi-static strut forces incl. anti-roll bars at deflections defl. 0 or -1 (gas vanished). */
 int pm_forces(const pm_model *m, const double defl[IH_NCORNER], double F[IH_NCORNER]);
 /* Stiffness of a mode at amplitude x (m at the struts, compression positive at fl). 0 or -1. */
@@ -62,6 +63,6 @@ int pm_feasible(const pm_model *m, const pm_stiffness k[4], char *reason, size_t
 /* Apply a sensitivity variation "fl.A3,fr.A3=+20%" keeping load capacity and static pressures:
  * a change dA3 is matched by dA1 = dA3 (p3/p0 for type A) so F0 = p0 A1 - p3 A3 holds.
  * Returns 0 or -1 with ih_last_error. */
-int pm_apply_vary(ih_suspension_def *s, const char *spec);
+int pm_apply_vary(def_suspension *s, const char *spec);
 
 #endif

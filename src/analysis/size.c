@@ -14,6 +14,7 @@
 #include "analysis/props.h"
 #include "fluid/statics.h"
 #include "core/core.h"
+#include "io/model_files.h"
 
 
 /* The sizing's unknowns u are logarithms of scale factors on the design's volumes or areas; their
@@ -60,7 +61,7 @@ static int newton(res_fn f, void *user, int n, double *u) {
 }
 
 typedef struct size_ctx {
-    ih_suspension_def s;
+    def_suspension s;
     double k_target[2], f_target[2][2]; /* bounce rate per axle; damping force per axle at v_crack, v_open */
     double V40_base[IH_NCORNER];
     int stage;  /* 0 crack (bleed only), 1 full open */
@@ -151,7 +152,7 @@ static int valve_dp(size_ctx *z, double v, double dp[IH_NCORNER]) {
 }
 
 static void static_design(size_ctx *z) {
-    const ih_design_def *d = &z->s.design;
+    const def_design *d = &z->s.design;
     double pabs = d->p0_Pa + IH_PATM_PA, w = 2.0 * M_PI * d->f_bounce_Hz;
     for (int c = 0; c < IH_NCORNER; c++) {
         ih_strut_def *t = &z->s.strut[c];
@@ -195,7 +196,7 @@ static int size_valves(size_ctx *z, char *report, size_t len) {
     for (int c = 0; c < IH_NCORNER; c++) ac[c] = z->s.strut[c].a12.bleed_m2;
     z->stage = 1;
     /* start from the area that keeps the orifice law's F ~ (v / a)^2 on target */
-    const ih_design_def *d = &z->s.design;
+    const def_design *d = &z->s.design;
     double grow = d->v_open_mps / d->v_crack_mps * sqrt(d->zeta_crack * d->v_crack_mps / (d->zeta_open * d->v_open_mps));
     for (int i = 0; i < 4; i++) start[i] = u[i < n0 ? i : 0] + log(grow);
     if (solve_grouped(z, damp_res, u, start) != 0) { ih_set_error("size: no valve areas meet the full-open damping"); return -1; }
@@ -225,8 +226,8 @@ static int size_bars(size_ctx *z, const char *design_path) {
     const char *slash = strrchr(design_path, '/');
     if (rel[0] == '/' || !slash) snprintf(path, sizeof path, "%s", rel);
     else snprintf(path, sizeof path, "%.*s/%s", (int)(slash - design_path), design_path, rel);
-    ih_suspension_def ref;
-    if (ih_suspension_load(path, NULL, 0, &ref) != IH_OK) return -1;
+    def_suspension ref;
+    if (ih_suspension_load_src(path, NULL, NULL, 0, &ref) != IH_OK) return -1;
     pm_model mr, ms;
     pm_stiffness kr, ks;
     z->s.bar_Nm_per_rad[0] = z->s.bar_Nm_per_rad[1] = 0.0;
@@ -244,7 +245,7 @@ static int size_bars(size_ctx *z, const char *design_path) {
 }
 
 /* The sizing steps on a context of their own (heap: the definition is large; no static state). */
-static int size_steps(size_ctx *z, const ih_suspension_def *design, char *report, size_t len) {
+static int size_steps(size_ctx *z, const def_suspension *design, char *report, size_t len) {
     static_design(z);
     double u[4], zero[4] = { 0 };
     if (solve_grouped(z, bounce_res, u, zero) != 0) {
@@ -263,7 +264,7 @@ static int size_steps(size_ctx *z, const ih_suspension_def *design, char *report
     return size_bars(z, design->path);
 }
 
-int sz_size(const ih_suspension_def *design, ih_suspension_def *out, char *report, size_t len) {
+int sz_size(const def_suspension *design, def_suspension *out, char *report, size_t len) {
     size_ctx *z = calloc(1, sizeof *z);
     if (!z) { ih_set_error("size: out of memory"); return -1; }
     z->s = *design;

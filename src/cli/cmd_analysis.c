@@ -10,7 +10,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "analysis/analysis.h"
 #include "analysis/props.h"
+#include "run/run_internal.h"
 #include "ihsim/ihsim_analysis.h"
 #include "cli/args.h"
 #include "core/text.h"
@@ -144,9 +146,9 @@ static int file_is_scenario(const char *path) {
 /* What analyze and props work on: the suspension (after --vary), the vehicle if one is known. */
 typedef struct loaded {
     pm_model m;
-    ih_suspension_def s;
-    ih_vehicle_def v;
-    ih_scenario_def scn;
+    def_suspension s;
+    def_vehicle v;
+    def_scenario scn;
     int have_v, is_scn;
 } loaded;
 
@@ -158,17 +160,17 @@ static int load_model(const opts *o, loaded *L) {
     if (L->is_scn) { /* the scenario with its --set changes, as ihsim run loads it */
         ih_model *mdl = NULL;
         if (ih_model_load(o->file, o->set, o->nset, &mdl) != IH_OK) return -1;
-        L->scn = *ih_model_scenario(mdl);
-        L->v = *ih_model_vehicle(mdl);
-        L->s = *ih_model_suspension(mdl);
+        L->scn = *run_model_scn(mdl);
+        L->v = *run_model_veh(mdl);
+        L->s = *run_model_susp(mdl);
         ih_model_free(mdl);
         L->have_v = 1;
     }
     if (o->vehicle) {
-        if (ih_vehicle_load(o->vehicle, NULL, 0, &L->v) != IH_OK) return -1;
+        if (ih_vehicle_load_src(o->vehicle, NULL, NULL, 0, &L->v) != IH_OK) return -1;
         L->have_v = 1;
     }
-    if (!L->is_scn && ih_suspension_load(spath, NULL, 0, &L->s) != IH_OK) return -1;
+    if (!L->is_scn && ih_suspension_load_src(spath, NULL, NULL, 0, &L->s) != IH_OK) return -1;
     for (int i = 0; i < o->nvary; i++)
         if (pm_apply_vary(&L->s, o->vary[i]) != 0) return -1;
     return pm_model_init(&L->m, &L->s, L->have_v ? &L->v : NULL);
@@ -205,14 +207,14 @@ static int key_line(const char *path, const char *key) {
 /* The sized suspension checked by the loader itself (its text read back): a design whose sizing
  * falls below the loader's floors or outside its ranges is refused, naming the design key that sets
  * the value (area_ratio for the annulus areas, p0_Pa the bore areas, f_bounce_Hz the gas). 0 or -1. */
-static int size_check(const char *design, const ih_suspension_def *s) {
+static int size_check(const char *design, const def_suspension *s) {
     char *text = NULL;
     size_t len = 0;
     FILE *m = open_memstream(&text, &len);
     if (!m) { ih_set_error("size: out of memory"); return -1; }
     ih_suspension_write(m, s, "");
     fclose(m);
-    ih_suspension_def chk;
+    def_suspension chk;
     ih_status st = ih_suspension_load_src("sized", text, NULL, 0, &chk);
     free(text);
     if (st == IH_OK) return 0;
@@ -234,9 +236,9 @@ int cmd_size(int argc, char **argv) {
     int rc = parse_opts("size", argc, argv, &o);
     if (rc != 0) return rc > 0 ? 0 : 2;
     if (cli_dry_run) return 0; /* the options fuzzer: parsing and validation only */
-    ih_suspension_def d, s;
+    def_suspension d, s;
     char report[512];
-    if (ih_suspension_load_design(o.file, &d) != IH_OK || ih_size(&d, &s, report, sizeof report) != 0 || size_check(o.file, &s) != 0)
+    if (ih_suspension_load_design_src(o.file, NULL, &d) != IH_OK || an_size(&d, &s, report, sizeof report) != IH_OK || size_check(o.file, &s) != 0)
         return fail();
     char comment[2048];
     snprintf(comment, sizeof comment,
@@ -265,7 +267,7 @@ typedef struct report {
 
 static int build_report(const loaded *L, report *r) {
     memset(r, 0, sizeof *r);
-    return ih_suspension_props_of(&L->s, L->have_v ? &L->v : NULL, &r->p) == IH_OK ? 0 : -1;
+    return an_props_of(&L->s, L->have_v ? &L->v : NULL, &r->p) == IH_OK ? 0 : -1;
 }
 
 /* A number, or null where it is not finite (JSON has no NaN). */
@@ -282,7 +284,7 @@ static json_t *json_groups(const fl_network *net) {
     return a;
 }
 
-static json_t *json_struts(const ih_suspension_def *s) {
+static json_t *json_struts(const def_suspension *s) {
     json_t *o = json_object();
     for (int c = 0; c < IH_NCORNER; c++) {
         const ih_strut_def *t = &s->strut[c];
@@ -298,7 +300,7 @@ static json_t *json_struts(const ih_suspension_def *s) {
     return o;
 }
 
-static json_t *json_ports(const ih_suspension_def *s, const fl_network *net) {
+static json_t *json_ports(const def_suspension *s, const fl_network *net) {
     json_t *o = json_object();
     for (int c = 0; c < IH_NCORNER; c++)
         json_object_set_new(o, ih_corner_name[c], json_pack("{s:s, s:s, s:s, s:b}", "1", "oil", "3",
@@ -340,7 +342,7 @@ static json_t *json_modes(const ih_mode *modes, int nmodes) {
 
 /* The analysis as JSON (jansson: names and reasons escaped). 0, or -1 on a write error. */
 static int write_json(FILE *f, const pm_model *m, const report *r, const ih_mode *modes, int nmodes) {
-    const ih_suspension_def *s = &m->susp;
+    const def_suspension *s = &m->susp;
     const fl_network *net = &m->net;
     int dof = net->ngroup;
     json_t *o = json_object();
@@ -381,7 +383,7 @@ static int write_json(FILE *f, const pm_model *m, const report *r, const ih_mode
 }
 
 static void write_text(FILE *f, const pm_model *m, const report *r, const ih_mode *modes, int nmodes) {
-    const ih_suspension_def *s = &m->susp;
+    const def_suspension *s = &m->susp;
     const fl_network *net = &m->net;
     const ih_props *p = &r->p;
     fprintf(f, "%s: %d nodes, %d edges, DOF %d, LESIS order %d, %s (%s)\n", s->name, net->nnode, net->nedge,
@@ -429,13 +431,13 @@ static void write_text(FILE *f, const pm_model *m, const report *r, const ih_mod
 /* Modes and static compliance of the scenario's vehicle at trim: those of the ride model (7
  * vertical DOF and the fluid), also for a handling scenario, whose planar motion (sideslip, yaw,
  * wheel spin, tyre lags) is not linearised here. The number of modes, or -1. */
-static int scenario_modes(const ih_scenario_def *scn, const ih_vehicle_def *v, const ih_suspension_def *s, int cls,
+static int scenario_modes(const def_scenario *scn, const def_vehicle *v, const def_suspension *s, int cls,
                           report *r) {
     /* with a road class: the valves equivalent-linearised for that road at the scenario speed */
     int n = -1;
-    if (ih_modes_of_defs(scn, v, s, cls, 30.0, r->modes, MAX_MODES, &n) != IH_OK) return -1;
+    if (an_modes_of_defs(scn, v, s, cls, 30.0, r->modes, MAX_MODES, &n) != IH_OK) return -1;
     r->road_class = cls;
-    if (ih_compliance_of_defs(scn, v, s, r->C) != IH_OK) return -1;
+    if (an_compliance_of_defs(scn, v, s, r->C) != IH_OK) return -1;
     r->has_compliance = 1;
     return n;
 }

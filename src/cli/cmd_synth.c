@@ -382,9 +382,9 @@ static void paper_names(const synth *y, catalogue *cat) {
         const char *b = strrchr(g.gl_pathv[i], '/');
         b = b ? b + 1 : g.gl_pathv[i];
         if (strstr(b, "bar")) continue; /* U1bar..U4bar: U1..U4 with bars, the same wiring */
-        ih_suspension_def d;
+        def_suspension d;
         sy_wiring w, m;
-        if (ih_suspension_load_design(g.gl_pathv[i], &d) != IH_OK || sy_from_suspension(&d, &w) != 0) continue;
+        if (ih_suspension_load_design_src(g.gl_pathv[i], NULL, &d) != IH_OK || sy_from_suspension(&d, &w) != 0) continue;
         if (!sy_is_canonical(&w)) { sy_mirror(&w, &m); w = m; }
         char s[160];
         sy_string(&w, s, sizeof s);
@@ -399,7 +399,7 @@ static void paper_names(const synth *y, catalogue *cat) {
 
 /* Bounce rate within 2 % of the target on both axles (the Pareto front's constraint). */
 static int bounce_on_target(const synth *y, const cat_row *r) {
-    const ih_design_def *d = &y->ctx.design.design;
+    const def_design *d = &y->ctx.design.design;
     for (int a = 0; a < 2; a++) {
         double w = 2 * M_PI * d->f_bounce_Hz, k = 2 * d->m_corner_kg[a] * w * w;
         if (!(fabs(r->kb[a] / k - 1) <= 0.02)) return 0;
@@ -490,7 +490,7 @@ static long write_top(synth *y, cat_row **ranked, long n, io_set *set) {
         if (!ranked[i]->feasible || !isfinite(ranked[i]->score)) break; /* ranked: the rest are worse */
         sy_wiring w;
         sy_row r;
-        ih_suspension_def s;
+        def_suspension s;
         if (sy_parse(ranked[i]->wiring, &w) != 0 || sy_evaluate(&y->ctx, &w, &r, &s) != 0 || !r.feasible) {
             ih_set_error("%s: cannot be sized again for top/", ranked[i]->wiring);
             return -1;
@@ -606,7 +606,7 @@ static int show(synth *y, const char *out) {
     sy_wiring w;
     if (sy_parse(y->show, &w) != 0) { fprintf(stderr, "ihsim synth: %s\n", ih_last_error()); return 2; }
     sy_row r;
-    ih_suspension_def s;
+    def_suspension s;
     memset(&s, 0, sizeof s);
     if (sy_evaluate(&y->ctx, &w, &r, &s) != 0) { fprintf(stderr, "ihsim synth: %s\n", ih_last_error()); return 2; }
     r.index = -1;
@@ -1084,13 +1084,13 @@ int cmd_synth(int argc, char **argv, const char *self) {
                   "(valid: --shard K/N alone for each K, then --merge alone)", y.shard_k, y.shard_n);
         return 2;
     }
-    if (ih_suspension_load_design(y.design_path, &y.ctx.design) != IH_OK || ih_vehicle_load(y.vehicle_path, NULL, 0, &y.ctx.vehicle) != IH_OK) {
+    if (ih_suspension_load_design_src(y.design_path, NULL, &y.ctx.design) != IH_OK || ih_vehicle_load_src(y.vehicle_path, NULL, NULL, 0, &y.ctx.vehicle) != IH_OK) {
         fprintf(stderr, "ihsim: %s\n", ih_last_error());
         return 2;
     }
     y.ctx.load_cases = y.load_cases;
     { /* the load cases take masses and geometry from the design; say so when the vehicle differs */
-        const ih_design_def *d = &y.ctx.design.design;
+        const def_design *d = &y.ctx.design.design;
         double m = 2 * (d->m_corner_kg[0] + d->m_corner_kg[1]);
         if (fabs(y.ctx.vehicle.mass_kg - m) > 1e-6 * m || fabs(y.ctx.vehicle.lf_m - d->lf_m) > 1e-9 || fabs(y.ctx.vehicle.lr_m - d->lr_m) > 1e-9)
             fprintf(stderr, "note: %s has %.6g kg, lf %.4g m, lr %.4g m; the load cases use the design's %.6g kg, %.4g m, %.4g m "

@@ -6,6 +6,7 @@
 #include <stddef.h>
 
 #include "ihsim/ihsim.h"
+#include "core/defs.h"
 
 /* Set the thread's error text (ih_last_error). */
 void ih_set_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));

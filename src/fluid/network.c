@@ -140,7 +140,7 @@ static int join(fl_network *net, int *parent, int x, int y, const char *what, in
 
 /* Apply the ideal links (gas pipes, open a13 passages): union the nodes, then compact the node
  * array and remap chambers. */
-static int apply_merges(fl_network *net, const ih_suspension_def *def, char *err, size_t errlen, int *line) {
+static int apply_merges(fl_network *net, const def_suspension *def, char *err, size_t errlen, int *line) {
     int parent[FL_MAX_NODES];
     char what[64];
     for (int i = 0; i < net->nnode; i++) parent[i] = i;
@@ -207,7 +207,7 @@ static void add_oil_pipe(fl_network *net, const ih_pipe_def *p) {
     net->node[e->b].oil0_m3 += half;
 }
 
-static void add_edges(fl_network *net, const ih_suspension_def *def) {
+static void add_edges(fl_network *net, const def_suspension *def) {
     char name[48];
     for (int c = 0; c < IH_NCORNER; c++) {
         const ih_strut_def *s = &def->strut[c];
@@ -250,7 +250,7 @@ static int find_groups(fl_network *net, char *err, size_t errlen, int *line) {
     return 0;
 }
 
-int fl_network_build(const ih_suspension_def *def, fl_network *net, char *err, size_t errlen, int *line) {
+int fl_network_build(const def_suspension *def, fl_network *net, char *err, size_t errlen, int *line) {
     memset(net, 0, sizeof *net);
     net->fluid = def->fluid;
     *line = 0;

@@ -6,6 +6,7 @@
 #include <stddef.h>
 
 #include "ihsim/ihsim.h"
+#include "core/defs.h"
 
 #define FL_MAX_NODES 24
 #define FL_MAX_EDGES 40
@@ -93,7 +94,7 @@ typedef struct fl_slopes { double dv[FL_MAX_NODES], dC[FL_MAX_NODES], dT[FL_MAX_
 #define FL_GAMMA_N2 1.4
 
 /* Build the network. On error returns -1 with a message and the suspension-file line. */
-int fl_network_build(const ih_suspension_def *def, fl_network *net, char *err, size_t errlen, int *line);
+int fl_network_build(const def_suspension *def, fl_network *net, char *err, size_t errlen, int *line);
 /* Container volume of node n (m^3) at strut deflections defl (m). */
 double fl_node_volume(const fl_node *n, const double defl[IH_NCORNER]);
 /* d(container volume of n)/d(defl of corner c) (m^2). */

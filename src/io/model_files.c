@@ -3,6 +3,7 @@
  * downstream may rely on positive masses, areas and volumes, A3 < A1, valid pipe ports and
  * readable referenced files, whose resolved paths fit whole (one that does not is refused, never
  * cut). Every check failure names FILE:LINE, the key and the valid range. */
+#include "io/defs_public.h"
 #include "io/model_files.h"
 #include "tyre/mf.h"
 #include "fluid/n2.h"
@@ -47,10 +48,9 @@ ih_strut_def ih_strut_default_def(void) {
     return s;
 }
 
-ih_suspension_def ih_suspension_default_def(void) {
-    ih_suspension_def d;
+def_suspension def_suspension_default(void) {
+    def_suspension d;
     memset(&d, 0, sizeof d);
-    d.size = sizeof d;
     for (int i = 0; i < IH_NCORNER; i++) d.strut[i] = ih_strut_default_def();
     d.fluid.rho_kg_per_m3 = 870.0;
     d.fluid.mu_Pa_s = 0.03;
@@ -71,10 +71,9 @@ ih_suspension_def ih_suspension_default_def(void) {
     return d;
 }
 
-ih_vehicle_def ih_vehicle_default_def(void) {
-    ih_vehicle_def v;
+def_vehicle def_vehicle_default(void) {
+    def_vehicle v;
     memset(&v, 0, sizeof v);
-    v.size = sizeof v;
     for (int a = 0; a < 2; a++) {
         v.axle[a].tyre_radius_m = 0.53;
         v.axle[a].tyres_per_wheel = 1;
@@ -86,10 +85,9 @@ ih_vehicle_def ih_vehicle_default_def(void) {
     return v;
 }
 
-ih_scenario_def ih_scenario_default_def(void) {
-    ih_scenario_def s;
+def_scenario def_scenario_default(void) {
+    def_scenario s;
     memset(&s, 0, sizeof s);
-    s.size = sizeof s;
     s.duration_s = 5.0;
     s.output_step_s = 1.0e-3;
     s.output_trace = 1;
@@ -137,7 +135,7 @@ ih_scenario_def ih_scenario_default_def(void) {
 
 static void *bind_vehicle(ihini_ctx *ctx, void *def, const char *name) { return def; }
 static void *bind_axle(ihini_ctx *ctx, void *def, const char *name) {
-    ih_vehicle_def *v = def;
+    def_vehicle *v = def;
     if (!strcmp(name, "axle.front")) return &v->axle[0];
     if (!strcmp(name, "axle.rear")) return &v->axle[1];
     ihini_fail(ctx, ctx->line, "unknown section [%s] (valid: [axle.front], [axle.rear])", name);
@@ -147,37 +145,37 @@ static void *bind_axle(ihini_ctx *ctx, void *def, const char *name) {
 static const char *const axle_names[] = { "front", "rear", NULL };
 static const char *const tyre_limit_names[] = { "clamp", "extrapolate", NULL };
 static const ihini_key vehicle_keys[] = {
-    STR("name", ih_vehicle_def, name, "vehicle name shown in outputs"),
-    NUMK("steering_ratio", ih_vehicle_def, steering_ratio, 1, 100, 0, "-", "handwheel angle / road-wheel angle (default 20)"),
-    NUMK("brake_lag_s", ih_vehicle_def, brake_lag_s, 0, 5, POS, "s", "first-order lag of the air brakes (default 0.3)"),
-    { "drive_axle", IHINI_ENUM, offsetof(ih_vehicle_def, drive_axle), 0, 0, 0, "-", "driven axle for speed control (default rear)", axle_names, 0 },
+    STR("name", def_vehicle, name, "vehicle name shown in outputs"),
+    NUMK("steering_ratio", def_vehicle, steering_ratio, 1, 100, 0, "-", "handwheel angle / road-wheel angle (default 20)"),
+    NUMK("brake_lag_s", def_vehicle, brake_lag_s, 0, 5, POS, "s", "first-order lag of the air brakes (default 0.3)"),
+    { "drive_axle", IHINI_ENUM, offsetof(def_vehicle, drive_axle), 0, 0, 0, "-", "driven axle for speed control (default rear)", axle_names, 0 },
     END };
 static const ihini_key body_keys[] = {
-    NUMK("mass_kg", ih_vehicle_def, mass_kg, 0, 1e6, POS | REQ, "kg", "sprung mass"),
-    NUM(ih_vehicle_def, Ixx_kg_m2, 0, 1e8, POS | REQ, "kg m^2", "roll inertia of the sprung mass about its CG"),
-    NUM(ih_vehicle_def, Iyy_kg_m2, 0, 1e8, POS | REQ, "kg m^2", "pitch inertia of the sprung mass about its CG"),
-    NUM(ih_vehicle_def, Izz_kg_m2, 0, 1e8, POS | REQ, "kg m^2", "yaw inertia of the sprung mass about its CG"),
-    NUM(ih_vehicle_def, cg_height_m, 0, 10, POS | REQ, "m", "sprung-mass CG height above ground"),
-    NUM(ih_vehicle_def, cg_lateral_m, -1, 1, 0, "m", "sprung-mass CG left of the centre line: an off-centre payload (default 0)"),
-    NUM(ih_vehicle_def, lf_m, 0, 20, POS | REQ, "m", "CG to front axle, longitudinal"),
-    NUM(ih_vehicle_def, lr_m, 0, 20, POS | REQ, "m", "CG to rear axle, longitudinal"),
-    NUMK("pitch_centre_height_m", ih_vehicle_def, pitch_centre_m, 0, 5, 0, "m", "pitch-centre height: longitudinal tyre forces reach the body there (default 0)"),
+    NUMK("mass_kg", def_vehicle, mass_kg, 0, 1e6, POS | REQ, "kg", "sprung mass"),
+    NUM(def_vehicle, Ixx_kg_m2, 0, 1e8, POS | REQ, "kg m^2", "roll inertia of the sprung mass about its CG"),
+    NUM(def_vehicle, Iyy_kg_m2, 0, 1e8, POS | REQ, "kg m^2", "pitch inertia of the sprung mass about its CG"),
+    NUM(def_vehicle, Izz_kg_m2, 0, 1e8, POS | REQ, "kg m^2", "yaw inertia of the sprung mass about its CG"),
+    NUM(def_vehicle, cg_height_m, 0, 10, POS | REQ, "m", "sprung-mass CG height above ground"),
+    NUM(def_vehicle, cg_lateral_m, -1, 1, 0, "m", "sprung-mass CG left of the centre line: an off-centre payload (default 0)"),
+    NUM(def_vehicle, lf_m, 0, 20, POS | REQ, "m", "CG to front axle, longitudinal"),
+    NUM(def_vehicle, lr_m, 0, 20, POS | REQ, "m", "CG to rear axle, longitudinal"),
+    NUMK("pitch_centre_height_m", def_vehicle, pitch_centre_m, 0, 5, 0, "m", "pitch-centre height: longitudinal tyre forces reach the body there (default 0)"),
     END };
 static const ihini_key axle_keys[] = {
-    NUMK("unsprung_mass_kg", ih_axle_def, unsprung_kg, 0, 1e5, POS | REQ, "kg", "unsprung mass per corner"),
-    NUMK("track_m", ih_axle_def, track_m, 0, 5, POS | REQ, "m", "tyre contact track (centre of duals)"),
-    NUMK("strut_half_spacing_m", ih_axle_def, strut_half_m, 0, 2.5, POS | REQ, "m", "half lateral spacing of the struts (paper l_s)"),
-    NUMK("roll_centre_height_m", ih_axle_def, roll_centre_m, 0, 5, REQ, "m", "roll-centre height above ground"),
-    NUMK("tyre_k_N_per_m", ih_axle_def, tyre_k_N_per_m, 0, 1e9, POS | REQ, "N/m", "vertical tyre rate per corner (duals: the pair)"),
-    NUMK("tyre_c_Ns_per_m", ih_axle_def, tyre_c_Ns_per_m, 0, 1e7, 0, "N s/m", "vertical tyre damping per corner (default 0)"),
-    NUMK("tyre_radius_m", ih_axle_def, tyre_radius_m, 0, 3, POS, "m", "unloaded tyre radius (default 0.53; a tyre_file's UNLOADED_RADIUS wins)"),
-    STR("tyre_file", ih_axle_def, tyre_file, "Magic Formula .tir file for handling runs, relative to this file"),
-    { "tyres_per_wheel", IHINI_LONG, offsetof(ih_axle_def, tyres_per_wheel), 1, 2, 0, "-", "2 for duals: one equivalent tyre with twice the forces (default 1)", NULL, 0 },
-    NUMK("wheel_inertia_kg_m2", ih_axle_def, wheel_inertia_kg_m2, 0, 1e3, POS, "kg m^2", "spin inertia of the wheel or dual pair (default 12)"),
-    NUMK("relax_long_m", ih_axle_def, relax_long_m, 0, 10, 0, "m", "longitudinal relaxation length (0: none, default)"),
-    NUMK("relax_lat_m", ih_axle_def, relax_lat_m, 0, 10, 0, "m", "lateral relaxation length (0: none, default)"),
-    NUMK("brake_gain_Nm_per_Pa", ih_axle_def, brake_gain_Nm_per_Pa, 0, 1, 0, "N m/Pa", "wheel brake torque per unit brake pressure (pressure demand)"),
-    { "tyre_limits", IHINI_ENUM, offsetof(ih_axle_def, tyre_limits), 0, 0, 0, "-", "slips and loads outside the tyre file's KPUMIN/KPUMAX, ALPMIN/ALPMAX, FZMAX: clamp (evaluate at the limit, as MF tools do; default) or extrapolate; either way summary.json reports tyre_out_of_range_s", tyre_limit_names, 0 },
+    NUMK("unsprung_mass_kg", def_axle, unsprung_kg, 0, 1e5, POS | REQ, "kg", "unsprung mass per corner"),
+    NUMK("track_m", def_axle, track_m, 0, 5, POS | REQ, "m", "tyre contact track (centre of duals)"),
+    NUMK("strut_half_spacing_m", def_axle, strut_half_m, 0, 2.5, POS | REQ, "m", "half lateral spacing of the struts (paper l_s)"),
+    NUMK("roll_centre_height_m", def_axle, roll_centre_m, 0, 5, REQ, "m", "roll-centre height above ground"),
+    NUMK("tyre_k_N_per_m", def_axle, tyre_k_N_per_m, 0, 1e9, POS | REQ, "N/m", "vertical tyre rate per corner (duals: the pair)"),
+    NUMK("tyre_c_Ns_per_m", def_axle, tyre_c_Ns_per_m, 0, 1e7, 0, "N s/m", "vertical tyre damping per corner (default 0)"),
+    NUMK("tyre_radius_m", def_axle, tyre_radius_m, 0, 3, POS, "m", "unloaded tyre radius (default 0.53; a tyre_file's UNLOADED_RADIUS wins)"),
+    STR("tyre_file", def_axle, tyre_file, "Magic Formula .tir file for handling runs, relative to this file"),
+    { "tyres_per_wheel", IHINI_LONG, offsetof(def_axle, tyres_per_wheel), 1, 2, 0, "-", "2 for duals: one equivalent tyre with twice the forces (default 1)", NULL, 0 },
+    NUMK("wheel_inertia_kg_m2", def_axle, wheel_inertia_kg_m2, 0, 1e3, POS, "kg m^2", "spin inertia of the wheel or dual pair (default 12)"),
+    NUMK("relax_long_m", def_axle, relax_long_m, 0, 10, 0, "m", "longitudinal relaxation length (0: none, default)"),
+    NUMK("relax_lat_m", def_axle, relax_lat_m, 0, 10, 0, "m", "lateral relaxation length (0: none, default)"),
+    NUMK("brake_gain_Nm_per_Pa", def_axle, brake_gain_Nm_per_Pa, 0, 1, 0, "N m/Pa", "wheel brake torque per unit brake pressure (pressure demand)"),
+    { "tyre_limits", IHINI_ENUM, offsetof(def_axle, tyre_limits), 0, 0, 0, "-", "slips and loads outside the tyre file's KPUMIN/KPUMAX, ALPMIN/ALPMAX, FZMAX: clamp (evaluate at the limit, as MF tools do; default) or extrapolate; either way summary.json reports tyre_out_of_range_s", tyre_limit_names, 0 },
     END };
 static const ihini_section vehicle_sections[] = {
     { "vehicle", vehicle_keys, bind_vehicle, "identification" },
@@ -206,7 +204,7 @@ static void *bind_strut(ihini_ctx *ctx, void *def, const char *name) {
 }
 static void *bind_pipe(ihini_ctx *ctx, void *def, const char *name) {
     susp_stage *st = def;
-    ih_suspension_def *d = &st->def;
+    def_suspension *d = &st->def;
     for (int i = 0; i < d->npipe; i++)
         if (!strcmp(st->pipe_name[i], name)) return &st->pipe[i];
     if (d->npipe == IH_MAX_PIPES) {
@@ -239,25 +237,25 @@ static void *bind_vpi(ihini_ctx *ctx, void *def, const char *name) {
     return &st->def.vpi;
 }
 static const ihini_key design_keys[] = {
-    NUM(ih_design_def, p0_Pa, 0, 1e8, POS | REQ, "Pa", "static charge pressure"),
-    NUM(ih_design_def, area_ratio, 0, 1, POS | IHINI_HI_OPEN | REQ, "-", "annulus to bore area A3/A1"),
-    NUM(ih_design_def, f_bounce_Hz, 0, 10, POS | REQ, "Hz", "target bounce frequency (suspension rate alone)"),
-    NUMK("sprung_mass_front_kg", ih_design_def, m_corner_kg[0], 0, 1e5, POS | REQ, "kg", "sprung mass per front corner"),
-    NUMK("sprung_mass_rear_kg", ih_design_def, m_corner_kg[1], 0, 1e5, POS | REQ, "kg", "sprung mass per rear corner"),
-    NUMK("strut_half_spacing_front_m", ih_design_def, ts_m[0], 0, 2.5, POS | REQ, "m", "front strut half spacing"),
-    NUMK("strut_half_spacing_rear_m", ih_design_def, ts_m[1], 0, 2.5, POS | REQ, "m", "rear strut half spacing"),
-    NUM(ih_design_def, lf_m, 0, 20, POS | REQ, "m", "CG to front axle"),
-    NUM(ih_design_def, lr_m, 0, 20, POS | REQ, "m", "CG to rear axle"),
-    NUM(ih_design_def, zeta_crack, 0, 5, POS, "-", "bounce damping force at v_crack as a share of critical (default 0.5)"),
-    NUM(ih_design_def, zeta_open, 0, 5, POS, "-", "bounce damping force at v_open as a share of critical (default 0.15)"),
-    NUM(ih_design_def, v_crack_mps, 0, 10, POS, "m/s", "strut speed where the valves crack (default 0.08)"),
-    NUM(ih_design_def, v_open_mps, 0, 20, POS, "m/s", "strut speed where the valves are fully open (default 1.5)"),
-    NUM(ih_design_def, dead_length_m, 0, 2, POS, "m", "oil column length giving V10, V20, V30 (default 0.25)"),
-    NUM(ih_design_def, gas3_length_m, 0, 2, POS, "m", "strut A annulus gas column: V30 = A3 x this (default 0.15, longer than the rebound stop's 0.12 m + ramp so the gas never vanishes)"),
-    NUMK("oil_pipe_diameter_m", ih_design_def, oil_pipe_d_m, 0, 0.5, POS, "m", "diameter of oil pipes (default 0.025)"),
-    NUMK("gas_pipe_diameter_m", ih_design_def, gas_pipe_d_m, 0, 0.5, POS, "m", "diameter of gas pipes (default 0.006; their volume adds to the gas)"),
-    STR("bar_match", ih_design_def, bar_match, "sized suspension file whose static roll stiffness the bars match"),
-    STR("note", ih_design_def, note, "the reasoning behind the wiring"),
+    NUM(def_design, p0_Pa, 0, 1e8, POS | REQ, "Pa", "static charge pressure"),
+    NUM(def_design, area_ratio, 0, 1, POS | IHINI_HI_OPEN | REQ, "-", "annulus to bore area A3/A1"),
+    NUM(def_design, f_bounce_Hz, 0, 10, POS | REQ, "Hz", "target bounce frequency (suspension rate alone)"),
+    NUMK("sprung_mass_front_kg", def_design, m_corner_kg[0], 0, 1e5, POS | REQ, "kg", "sprung mass per front corner"),
+    NUMK("sprung_mass_rear_kg", def_design, m_corner_kg[1], 0, 1e5, POS | REQ, "kg", "sprung mass per rear corner"),
+    NUMK("strut_half_spacing_front_m", def_design, ts_m[0], 0, 2.5, POS | REQ, "m", "front strut half spacing"),
+    NUMK("strut_half_spacing_rear_m", def_design, ts_m[1], 0, 2.5, POS | REQ, "m", "rear strut half spacing"),
+    NUM(def_design, lf_m, 0, 20, POS | REQ, "m", "CG to front axle"),
+    NUM(def_design, lr_m, 0, 20, POS | REQ, "m", "CG to rear axle"),
+    NUM(def_design, zeta_crack, 0, 5, POS, "-", "bounce damping force at v_crack as a share of critical (default 0.5)"),
+    NUM(def_design, zeta_open, 0, 5, POS, "-", "bounce damping force at v_open as a share of critical (default 0.15)"),
+    NUM(def_design, v_crack_mps, 0, 10, POS, "m/s", "strut speed where the valves crack (default 0.08)"),
+    NUM(def_design, v_open_mps, 0, 20, POS, "m/s", "strut speed where the valves are fully open (default 1.5)"),
+    NUM(def_design, dead_length_m, 0, 2, POS, "m", "oil column length giving V10, V20, V30 (default 0.25)"),
+    NUM(def_design, gas3_length_m, 0, 2, POS, "m", "strut A annulus gas column: V30 = A3 x this (default 0.15, longer than the rebound stop's 0.12 m + ramp so the gas never vanishes)"),
+    NUMK("oil_pipe_diameter_m", def_design, oil_pipe_d_m, 0, 0.5, POS, "m", "diameter of oil pipes (default 0.025)"),
+    NUMK("gas_pipe_diameter_m", def_design, gas_pipe_d_m, 0, 0.5, POS, "m", "diameter of gas pipes (default 0.006; their volume adds to the gas)"),
+    STR("bar_match", def_design, bar_match, "sized suspension file whose static roll stiffness the bars match"),
+    STR("note", def_design, note, "the reasoning behind the wiring"),
     END };
 static const ihini_key vpi_keys[] = {
     NUM(ih_vpi_def, bounce, 1, 5, REQ, "-", "qualitative bounce stiffness scale (paper Table 1)"),
@@ -355,7 +353,7 @@ static void *bind_road(ihini_ctx *ctx, void *def, const char *name) { return def
 static void *bind_solver(ihini_ctx *ctx, void *def, const char *name) { return &((scen_stage *)def)->def.solver; }
 static void *bind_bump(ihini_ctx *ctx, void *def, const char *name) {
     scen_stage *st = def;
-    ih_road_def *r = &st->def.road;
+    def_road *r = &st->def.road;
     for (int i = 0; i < r->nbump; i++)
         if (!strcmp(st->bump_name[i], name)) return &r->bump[i];
     if (r->nbump == IH_MAX_BUMPS) {
@@ -550,15 +548,21 @@ static int load_src(ihini_ctx *ctx, const ihini_schema *schema, void *def, const
     return text ? ihini_load_text(ctx, schema, def, name, text, strlen(text)) : ihini_load(ctx, schema, def, name);
 }
 
+/* The public loaders: the engine's definition on the heap (kilobytes), then its public copy. */
 ih_status ih_vehicle_load_sized(const char *path, const char *const *ov, int nov, ih_vehicle_def *out, size_t out_size) {
     ih_status st = check_args("ih_vehicle_load", path, ov, nov, out, out_size, sizeof *out);
-    return st != IH_OK ? st : ih_vehicle_load_src(path, NULL, ov, nov, out);
+    def_vehicle *d = st == IH_OK ? malloc(sizeof *d) : NULL;
+    if (st == IH_OK && !d) { ih_set_error("out of memory"); st = IH_ERR_IO; }
+    if (st == IH_OK) st = ih_vehicle_load_src(path, NULL, ov, nov, d);
+    if (st == IH_OK) st = defs_vehicle_out(d, out);
+    free(d);
+    return st;
 }
 
-ih_status ih_vehicle_load_src(const char *path, const char *text, const char *const *ov, int nov, ih_vehicle_def *out) {
+ih_status ih_vehicle_load_src(const char *path, const char *text, const char *const *ov, int nov, def_vehicle *out) {
     if (src_name_bad(path)) return IH_ERR_INPUT;
     ihini_ctx ctx;
-    *out = ih_vehicle_default_def();
+    *out = def_vehicle_default();
     int rc = load_src(&ctx, &ih_vehicle_schema, out, path, text);
     if (rc == 0) rc = apply_overrides(&ctx, ov, nov);
     if (rc == 0) rc = ihini_check_required(&ctx);
@@ -567,7 +571,7 @@ ih_status ih_vehicle_load_src(const char *path, const char *text, const char *co
         if (ihini_line_of(&ctx, need[i], NULL) == 0)
             rc = ihini_fail(&ctx, ctx.line, "missing section [%s]", need[i]);
     for (int a = 0; rc == 0 && a < 2; a++) {
-        const ih_axle_def *ax = &out->axle[a];
+        const def_axle *ax = &out->axle[a];
         const char *sec = a ? "axle.rear" : "axle.front";
         if (ax->strut_half_m > ax->track_m)
             rc = ihini_fail(&ctx, where(&ctx, sec, "strut_half_spacing_m"),
@@ -575,7 +579,7 @@ ih_status ih_vehicle_load_src(const char *path, const char *text, const char *co
                           ax->strut_half_m, ax->track_m);
     }
     for (int a = 0; rc == 0 && a < 2; a++) {
-        ih_axle_def *ax = &out->axle[a];
+        def_axle *ax = &out->axle[a];
         if (!ax->tyre_file[0]) continue;
         char rel[IH_PATH_MAX];
         snprintf(rel, sizeof rel, "%s", ax->tyre_file);
@@ -656,7 +660,7 @@ static int check_valve(ihini_ctx *ctx, const char *sec, const char *pre, const i
     return 0;
 }
 
-static int check_strut(ihini_ctx *ctx, const ih_suspension_def *d, int c, const int port3_piped[]) {
+static int check_strut(ihini_ctx *ctx, const def_suspension *d, int c, const int port3_piped[]) {
     const ih_strut_def *s = &d->strut[c];
     char sec[32];
     snprintf(sec, sizeof sec, "strut.%s", ih_corner_name[c]);
@@ -719,7 +723,7 @@ static int check_strut(ihini_ctx *ctx, const ih_suspension_def *d, int c, const 
 }
 
 static int check_pipes(ihini_ctx *ctx, susp_stage *st, int port3_piped[]) {
-    ih_suspension_def *d = &st->def;
+    def_suspension *d = &st->def;
     for (int i = 0; i < d->npipe; i++) {
         pipe_stage *ps = &st->pipe[i];
         ih_pipe_def *p = &d->pipe[i];
@@ -771,15 +775,20 @@ static int check_pipes(ihini_ctx *ctx, susp_stage *st, int port3_piped[]) {
 
 ih_status ih_suspension_load_design_sized(const char *path, ih_suspension_def *out, size_t out_size) {
     ih_status st = check_args("ih_suspension_load_design", path, NULL, 0, out, out_size, sizeof *out);
-    return st != IH_OK ? st : ih_suspension_load_design_src(path, NULL, out);
+    def_suspension *d = st == IH_OK ? malloc(sizeof *d) : NULL;
+    if (st == IH_OK && !d) { ih_set_error("out of memory"); st = IH_ERR_IO; }
+    if (st == IH_OK) st = ih_suspension_load_design_src(path, NULL, d);
+    if (st == IH_OK) st = defs_suspension_out(d, out);
+    free(d);
+    return st;
 }
 
-ih_status ih_suspension_load_design_src(const char *path, const char *text, ih_suspension_def *out) {
+ih_status ih_suspension_load_design_src(const char *path, const char *text, def_suspension *out) {
     if (src_name_bad(path)) return IH_ERR_INPUT;
     susp_stage *stp = calloc(1, sizeof *stp); /* large: on the heap, one per call (reentrant) */
     if (!stp) { ih_set_error("%s: out of memory", path); return IH_ERR_IO; }
 #define st (*stp)
-    st.def = ih_suspension_default_def();
+    st.def = def_suspension_default();
     ihini_ctx ctx;
     int rc = load_src(&ctx, &ih_suspension_schema, &st, path, text);
     if (rc == 0 && !st.def.design.present) rc = ihini_fail(&ctx, ctx.line, "a design input needs a [design] section");
@@ -805,16 +814,21 @@ ih_status ih_suspension_load_design_src(const char *path, const char *text, ih_s
 ih_status ih_suspension_load_sized(const char *path, const char *const *ov, int nov, ih_suspension_def *out,
                                    size_t out_size) {
     ih_status st = check_args("ih_suspension_load", path, ov, nov, out, out_size, sizeof *out);
-    return st != IH_OK ? st : ih_suspension_load_src(path, NULL, ov, nov, out);
+    def_suspension *d = st == IH_OK ? malloc(sizeof *d) : NULL;
+    if (st == IH_OK && !d) { ih_set_error("out of memory"); st = IH_ERR_IO; }
+    if (st == IH_OK) st = ih_suspension_load_src(path, NULL, ov, nov, d);
+    if (st == IH_OK) st = defs_suspension_out(d, out);
+    free(d);
+    return st;
 }
 
 ih_status ih_suspension_load_src(const char *path, const char *text, const char *const *ov, int nov,
-                                 ih_suspension_def *out) {
+                                 def_suspension *out) {
     if (src_name_bad(path)) return IH_ERR_INPUT;
     susp_stage *stp = calloc(1, sizeof *stp); /* large: on the heap, one per call (reentrant) */
     if (!stp) { ih_set_error("%s: out of memory", path); return IH_ERR_IO; }
 #define st (*stp)
-    st.def = ih_suspension_default_def();
+    st.def = def_suspension_default();
     ihini_ctx ctx;
     int rc = load_src(&ctx, &ih_suspension_schema, &st, path, text);
     if (rc == 0) rc = apply_overrides(&ctx, ov, nov);
@@ -857,7 +871,7 @@ static int check_ref(ihini_ctx *ctx, const char *sec, const char *key, const cha
 #define IH_TABLE_MAX_DEG 3600.0 /* ten turns of the handwheel */
 
 static int parse_table(ihini_ctx *ctx, scen_stage *st) {
-    ih_steer_def *sd = &st->def.steer;
+    def_steer *sd = &st->def.steer;
     char buf[sizeof st->steer_table];
     snprintf(buf, sizeof buf, "%s", st->steer_table);
     char *save = NULL;
@@ -884,7 +898,7 @@ static int parse_table(ihini_ctx *ctx, scen_stage *st) {
 
 /* Defaults that depend on the manoeuvre, the table and the CSV path. */
 static int check_steer(ihini_ctx *ctx, scen_stage *st) {
-    ih_steer_def *sd = &st->def.steer;
+    def_steer *sd = &st->def.steer;
     int lk = ihini_line_of(ctx, "steer", "sis_speed_kmh"), lm = ihini_line_of(ctx, "steer", "sis_speed_mps");
     if (lk && lm && (lk < 0) == (lm < 0)) /* a --set of one unit replaces the file's other one */
         return ihini_fail(ctx, where(ctx, "steer", "sis_speed_mps"), "[steer] give one of sis_speed_kmh and sis_speed_mps");
@@ -903,7 +917,7 @@ static int check_steer(ihini_ctx *ctx, scen_stage *st) {
 }
 
 static int check_scenario(ihini_ctx *ctx, scen_stage *st) {
-    ih_scenario_def *d = &st->def;
+    def_scenario *d = &st->def;
     if (ihini_line_of(ctx, "scenario", NULL) == 0) return ihini_fail(ctx, ctx->line, "missing section [scenario]");
     if (!st->models_given) { /* with the vehicle and suspension given in memory, the scenario need not name them */
         if (check_ref(ctx, "scenario", "vehicle", st->vehicle, d->vehicle_path, sizeof d->vehicle_path)) return -1;
@@ -951,16 +965,21 @@ static int check_scenario(ihini_ctx *ctx, scen_stage *st) {
 
 ih_status ih_scenario_load_sized(const char *path, const char *const *ov, int nov, ih_scenario_def *out, size_t out_size) {
     ih_status st = check_args("ih_scenario_load", path, ov, nov, out, out_size, sizeof *out);
-    return st != IH_OK ? st : ih_scenario_load_src(path, NULL, 0, ov, nov, out);
+    def_scenario *d = st == IH_OK ? malloc(sizeof *d) : NULL;
+    if (st == IH_OK && !d) { ih_set_error("out of memory"); st = IH_ERR_IO; }
+    if (st == IH_OK) st = ih_scenario_load_src(path, NULL, 0, ov, nov, d);
+    if (st == IH_OK) st = defs_scenario_out(d, out);
+    free(d);
+    return st;
 }
 
 ih_status ih_scenario_load_src(const char *path, const char *text, int models_given, const char *const *ov, int nov,
-                               ih_scenario_def *out) {
+                               def_scenario *out) {
     if (src_name_bad(path)) return IH_ERR_INPUT;
     scen_stage *stp = calloc(1, sizeof *stp); /* on the heap, one per call (reentrant) */
     if (!stp) { ih_set_error("%s: out of memory", path); return IH_ERR_IO; }
 #define st (*stp)
-    st.def = ih_scenario_default_def();
+    st.def = def_scenario_default();
     st.models_given = models_given;
     ihini_ctx ctx;
     int rc = load_src(&ctx, &ih_scenario_schema, &st, path, text);

@@ -15,12 +15,12 @@ extern const ihini_schema ih_vehicle_schema, ih_suspension_schema, ih_scenario_s
  * model_text.c fills them from a definition to write it back. */
 typedef struct { char from[16], to[16]; double length_m, diameter_m; int inertance; } pipe_stage;
 typedef struct {
-    ih_suspension_def def;
+    def_suspension def;
     pipe_stage pipe[IH_MAX_PIPES];
     char pipe_name[IH_MAX_PIPES][64];
 } susp_stage;
 typedef struct {
-    ih_scenario_def def;
+    def_scenario def;
     char vehicle[IH_PATH_MAX], suspension[IH_PATH_MAX], csv[IH_PATH_MAX];
     char steer_table[4096], steer_csv[IH_PATH_MAX];
     double sis_speed_kmh, sis_speed_mps;
@@ -32,28 +32,28 @@ typedef struct {
 /* A definition as an INI text the loaders read back to the same definition, every double to 17
  * significant digits (model_text.c): malloc'd into *text; IH_OK, IH_ERR_INPUT (a text field that
  * INI cannot carry: a line break, a ';' comment start) or IH_ERR_IO (memory). */
-ih_status ih_vehicle_text_of(const ih_vehicle_def *v, char **text);
-ih_status ih_suspension_text_of(const ih_suspension_def *s, char **text);
-ih_status ih_scenario_text_of(const ih_scenario_def *c, char **text);
+ih_status ih_vehicle_text_of(const def_vehicle *v, char **text);
+ih_status ih_suspension_text_of(const def_suspension *s, char **text);
+ih_status ih_scenario_text_of(const def_scenario *c, char **text);
 /* The checks a file gets, for definitions handed to the API in memory (the analyses' *_of_defs,
  * props, mode stiffness, size): each non-NULL one written as its text and read by its loader
  * (design: the suspension as a design input of `ihsim size`). IH_OK or the loader's status and
  * message ("(suspension definition):LINE: [strut.rl] A3_m2 ..."). Sizes are the caller's to check. */
-ih_status ih_defs_check(const ih_scenario_def *c, const ih_vehicle_def *v, const ih_suspension_def *s, int design);
+ih_status ih_defs_check(const def_scenario *c, const def_vehicle *v, const def_suspension *s, int design);
 
 /* The loaders of ihsim.h on a file (text NULL) or on a text in memory named `path` in messages
  * (relative paths in it resolve against path's directory). models_given: the scenario's vehicle
  * and suspension keys are optional (the caller gives both definitions). */
-ih_status ih_vehicle_load_src(const char *path, const char *text, const char *const *ov, int nov, ih_vehicle_def *out);
+ih_status ih_vehicle_load_src(const char *path, const char *text, const char *const *ov, int nov, def_vehicle *out);
 ih_status ih_suspension_load_src(const char *path, const char *text, const char *const *ov, int nov,
-                                 ih_suspension_def *out);
-ih_status ih_suspension_load_design_src(const char *path, const char *text, ih_suspension_def *out);
+                                 def_suspension *out);
+ih_status ih_suspension_load_design_src(const char *path, const char *text, def_suspension *out);
 ih_status ih_scenario_load_src(const char *path, const char *text, int models_given, const char *const *ov, int nov,
-                               ih_scenario_def *out);
+                               def_scenario *out);
 
 /* Write the Markdown reference of every section and key of the three file kinds. */
 void ih_write_key_reference(FILE *out);
 /* Write a suspension definition as an INI file, after the comment lines (may be NULL). */
-void ih_suspension_write(FILE *f, const ih_suspension_def *s, const char *comment);
+void ih_suspension_write(FILE *f, const def_suspension *s, const char *comment);
 
 #endif

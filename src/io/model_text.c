@@ -120,12 +120,12 @@ static int open_text(tx *t, const ihini_schema *schema, char **buf, size_t *len,
     return t->f ? 0 : -1;
 }
 
-ih_status ih_vehicle_text_of(const ih_vehicle_def *v, char **text) {
+ih_status ih_vehicle_text_of(const def_vehicle *v, char **text) {
     tx t;
     char *buf;
     size_t len;
     if (open_text(&t, &ih_vehicle_schema, &buf, &len, text) != 0) return IH_ERR_IO;
-    ih_vehicle_def w = *v, d0 = ih_vehicle_default_def();
+    def_vehicle w = *v, d0 = def_vehicle_default();
     static const char *const axle[2] = { "axle.front", "axle.rear" };
     section(&t, "vehicle", &w, &d0);
     section(&t, "body", &w, &d0);
@@ -172,14 +172,14 @@ static void suspension_sections(tx *t, susp_stage *st, const susp_stage *s0) {
     }
 }
 
-static ih_status suspension_text(const ih_suspension_def *s, int design, char **text);
+static ih_status suspension_text(const def_suspension *s, int design, char **text);
 
-ih_status ih_suspension_text_of(const ih_suspension_def *s, char **text) { return suspension_text(s, 0, text); }
+ih_status ih_suspension_text_of(const def_suspension *s, char **text) { return suspension_text(s, 0, text); }
 
 /* A design input (`ihsim size`): the sizes it leaves at 0 are left out, as its file would. */
-static ih_status design_text_of(const ih_suspension_def *s, char **text) { return suspension_text(s, 1, text); }
+static ih_status design_text_of(const def_suspension *s, char **text) { return suspension_text(s, 1, text); }
 
-static ih_status suspension_text(const ih_suspension_def *s, int design, char **text) {
+static ih_status suspension_text(const def_suspension *s, int design, char **text) {
     tx t;
     char *buf;
     size_t len;
@@ -188,7 +188,7 @@ static ih_status suspension_text(const ih_suspension_def *s, int design, char **
     if (!st || open_text(&t, &ih_suspension_schema, &buf, &len, text) != 0) { free(st); ih_set_error("out of memory writing a definition"); return IH_ERR_IO; }
     t.design = design;
     st[0].def = *s;
-    st[1].def = ih_suspension_default_def();
+    st[1].def = def_suspension_default();
     pipes_to_stage(&st[0]);
     suspension_sections(&t, &st[0], &st[1]);
     free(st);
@@ -198,7 +198,7 @@ static ih_status suspension_text(const ih_suspension_def *s, int design, char **
 /* The scenario's fields that the keys hold in another form (table text, paths, units, masks);
  * -1 with the message set. */
 static int scenario_to_stage(tx *t, scen_stage *st, scen_stage *s0) {
-    ih_scenario_def *d = &st->def;
+    def_scenario *d = &st->def;
     st->speed_mps = d->speed_mps;
     s0->speed_mps = NAN;                       /* always written: exactly one speed key is needed */
     if (d->road.random_class > 0) s0->def.road.random_taper_m = NAN; /* else the loader's default taper */
@@ -233,7 +233,7 @@ static void scenario_sections(tx *t, scen_stage *st, const scen_stage *s0) {
     }
 }
 
-ih_status ih_scenario_text_of(const ih_scenario_def *c, char **text) {
+ih_status ih_scenario_text_of(const def_scenario *c, char **text) {
     tx t;
     char *buf;
     size_t len;
@@ -241,7 +241,7 @@ ih_status ih_scenario_text_of(const ih_scenario_def *c, char **text) {
     scen_stage *st = calloc(2, sizeof *st);
     if (!st || open_text(&t, &ih_scenario_schema, &buf, &len, text) != 0) { free(st); ih_set_error("out of memory writing a definition"); return IH_ERR_IO; }
     st[0].def = *c;
-    st[1].def = ih_scenario_default_def();
+    st[1].def = def_scenario_default();
     if (scenario_to_stage(&t, &st[0], &st[1]) == 0) scenario_sections(&t, &st[0], &st[1]);
     free(st);
     return finish(&t, &buf, text);
@@ -257,7 +257,7 @@ static ih_status check_one(int kind, const void *def) {
     ih_status st = kind == 0 ? ih_scenario_text_of(def, &text) : kind == 1 ? ih_vehicle_text_of(def, &text)
                  : kind == 2 ? ih_suspension_text_of(def, &text) : design_text_of(def, &text);
     if (st != IH_OK) return st;
-    void *out = calloc(1, sizeof(ih_scenario_def) > sizeof(ih_suspension_def) ? sizeof(ih_scenario_def) : sizeof(ih_suspension_def));
+    void *out = calloc(1, sizeof(def_scenario) > sizeof(def_suspension) ? sizeof(def_scenario) : sizeof(def_suspension));
     if (!out) { free(text); ih_set_error("out of memory checking a definition"); return IH_ERR_IO; }
     if (kind == 0) st = ih_scenario_load_src(name[0], text, 1, NULL, 0, out);
     else if (kind == 1) st = ih_vehicle_load_src(name[1], text, NULL, 0, out);
@@ -268,7 +268,7 @@ static ih_status check_one(int kind, const void *def) {
     return st;
 }
 
-ih_status ih_defs_check(const ih_scenario_def *c, const ih_vehicle_def *v, const ih_suspension_def *s, int design) {
+ih_status ih_defs_check(const def_scenario *c, const def_vehicle *v, const def_suspension *s, int design) {
     ih_status st = IH_OK;
     if (c) st = check_one(0, c);
     if (st == IH_OK && v) st = check_one(1, v);

@@ -16,7 +16,7 @@ static void valve(FILE *f, const char *pre, const ih_valve_def *v) {
     }
 }
 
-static void design(FILE *f, const ih_design_def *d) {
+static void design(FILE *f, const def_design *d) {
     fprintf(f, "[design]\np0_Pa = %.9g\narea_ratio = %.9g\nf_bounce_Hz = %.9g\n", d->p0_Pa, d->area_ratio, d->f_bounce_Hz);
     fprintf(f, "sprung_mass_front_kg = %.9g\nsprung_mass_rear_kg = %.9g\n", d->m_corner_kg[0], d->m_corner_kg[1]);
     fprintf(f, "strut_half_spacing_front_m = %.9g\nstrut_half_spacing_rear_m = %.9g\n", d->ts_m[0], d->ts_m[1]);
@@ -30,7 +30,7 @@ static void design(FILE *f, const ih_design_def *d) {
     fprintf(f, "\n");
 }
 
-void ih_suspension_write(FILE *f, const ih_suspension_def *s, const char *comment) {
+void ih_suspension_write(FILE *f, const def_suspension *s, const char *comment) {
     if (comment && comment[0]) fprintf(f, "%s", comment);
     fprintf(f, "[suspension]\nname = %s\n\n", s->name);
     const ih_fluid_def *fl = &s->fluid;

@@ -188,7 +188,7 @@ static void taper(rd_road *r, size_t n, double T) {
     }
 }
 
-static int random_profile(rd_road *r, const ih_road_def *def, char *err, size_t errlen) {
+static int random_profile(rd_road *r, const def_road *def, char *err, size_t errlen) {
     enum { NK = 300 };
     const double n_lo = 0.011, n_hi = 2.83, n0 = 0.1, ds = 0.05; /* 7 samples on the shortest wave */
     double nk[NK], ak[NK], ph[2][NK], gd0 = iso8608_gd0(def->random_class);
@@ -249,7 +249,7 @@ static int random_profile(rd_road *r, const ih_road_def *def, char *err, size_t 
     return 0;
 }
 
-int rd_road_init(rd_road *r, const ih_road_def *def, char *err, size_t errlen) {
+int rd_road_init(rd_road *r, const def_road *def, char *err, size_t errlen) {
     memset(r, 0, sizeof *r);
     memcpy(r->bump, def->bump, sizeof r->bump);
     r->nbump = def->nbump;

@@ -6,6 +6,7 @@
 #include <stddef.h>
 
 #include "ihsim/ihsim.h"
+#include "core/defs.h"
 
 typedef struct rd_road {
     ih_bump_def bump[IH_MAX_BUMPS];
@@ -20,7 +21,7 @@ typedef struct rd_road {
 enum { RD_LEFT = 0, RD_RIGHT = 1 };
 
 /* Build from the scenario's road; reads the CSV. Returns 0 or -1 with "FILE:LINE: ..." in err. */
-int rd_road_init(rd_road *r, const ih_road_def *def, char *err, size_t errlen);
+int rd_road_init(rd_road *r, const def_road *def, char *err, size_t errlen);
 void rd_road_free(rd_road *r);
 /* Height (m) of track RD_LEFT/RD_RIGHT at road distance s (m); slope dz/ds into *slope. */
 double rd_height(const rd_road *r, int track, double s, double *slope);

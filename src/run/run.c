@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "core/core.h"
+#include "io/defs_public.h"
 #include "io/model_files.h"
 #include "core/text.h"
 #include "run/run_internal.h"
@@ -22,11 +23,37 @@ struct ih_model {
     char *scn_text, *veh_text, *susp_text; /* NULL: read the files */
     char *sets[MODEL_MAX_SETS];
     int nset;
-    ih_scenario_def scn;
-    ih_vehicle_def veh;
-    ih_suspension_def susp;
+    def_scenario scn;
+    def_vehicle veh;
+    def_suspension susp;
+    /* the same three as public definitions (ih_model_scenario ...), rebuilt from them on every
+     * (re)load: views, never read by the engine */
+    ih_scenario_def pub_scn;
+    ih_vehicle_def pub_veh;
+    ih_suspension_def pub_susp;
     unsigned long long fingerprint;
 };
+
+static void views_release(ih_model *m) {
+    ih_scenario_def_release(&m->pub_scn);
+    ih_vehicle_def_release(&m->pub_veh);
+    ih_suspension_def_release(&m->pub_susp);
+}
+
+/* The public views of the model's definitions, replacing the old ones only when all three are
+ * built (a failed rebuild leaves the model as it was). */
+static ih_status views_build(ih_model *m) {
+    ih_scenario_def c;
+    ih_vehicle_def v;
+    ih_suspension_def s;
+    ih_status st = defs_scenario_out(&m->scn, &c);
+    if (st != IH_OK) return st;
+    if ((st = defs_vehicle_out(&m->veh, &v)) != IH_OK) { ih_scenario_def_release(&c); return st; }
+    if ((st = defs_suspension_out(&m->susp, &s)) != IH_OK) { ih_scenario_def_release(&c); ih_vehicle_def_release(&v); return st; }
+    views_release(m);
+    m->pub_scn = c, m->pub_veh = v, m->pub_susp = s;
+    return IH_OK;
+}
 
 /* ---------------------------------------------------------------- fingerprint */
 
@@ -81,6 +108,12 @@ static ih_status reload(ih_model *m) {
     return st;
 }
 
+/* reload, then the views; on an error the definitions may be half-loaded (callers undo). */
+static ih_status reload_all(ih_model *m) {
+    ih_status st = reload(m);
+    return st == IH_OK ? views_build(m) : st;
+}
+
 static char *dup_or_null(const char *s) { return s ? strdup(s) : NULL; }
 
 void ih_model_free(ih_model *m) {
@@ -89,6 +122,7 @@ void ih_model_free(ih_model *m) {
     free(m->veh_text);
     free(m->susp_text);
     for (int i = 0; i < m->nset; i++) free(m->sets[i]);
+    views_release(m);
     free(m);
 }
 
@@ -144,7 +178,7 @@ ih_status ih_model_load(const char *path, const char *const *ov, int nov, ih_mod
     if (!m) { ih_set_error("out of memory"); return IH_ERR_IO; }
     snprintf(m->scn_name, sizeof m->scn_name, "%s", path);
     ih_status st = add_sets(m, ov, nov);
-    if (st == IH_OK) st = reload(m);
+    if (st == IH_OK) st = reload_all(m);
     if (st != IH_OK) { ih_model_free(m); return st; }
     *out = m;
     return IH_OK;
@@ -161,7 +195,7 @@ ih_status ih_model_load_strings(const char *scn, const char *veh, const char *su
     m->scn_text = dup_or_null(scn);
     m->veh_text = dup_or_null(veh);
     m->susp_text = dup_or_null(susp);
-    ih_status st = (!m->scn_text || !m->veh_text || !m->susp_text) ? IH_ERR_IO : reload(m);
+    ih_status st = (!m->scn_text || !m->veh_text || !m->susp_text) ? IH_ERR_IO : reload_all(m);
     if (st != IH_OK) { ih_model_free(m); return st; }
     *out = m;
     return IH_OK;
@@ -169,21 +203,23 @@ ih_status ih_model_load_strings(const char *scn, const char *veh, const char *su
 
 /* The three definitions as INI texts, loaded as texts: the same checks, messages naming the
  * section and key, and ih_model_set working on the result as on any model. */
-ih_status ih_model_create(const ih_scenario_def *scenario, const ih_vehicle_def *vehicle, const ih_suspension_def *suspension,
-                          ih_model **out) {
+ih_status ih_model_create(const ih_scenario_def *scenario, const ih_vehicle_def *vehicle,
+                          const ih_suspension_def *suspension, ih_model **out) {
     if (!out) { ih_set_error("ih_model_create: out is NULL"); return IH_ERR_INPUT; }
     *out = NULL;
     if (!scenario || !vehicle || !suspension) { ih_set_error("ih_model_create: all three definitions are needed"); return IH_ERR_INPUT; }
-    if (ih_check_size("ih_model_create", "scenario->size", scenario->size, sizeof *scenario) != IH_OK ||
-        ih_check_size("ih_model_create", "vehicle->size", vehicle->size, sizeof *vehicle) != IH_OK ||
-        ih_check_size("ih_model_create", "suspension->size", suspension->size, sizeof *suspension) != IH_OK)
-        return IH_ERR_INPUT;
+    struct { def_scenario c; def_vehicle v; def_suspension s; } *d = malloc(sizeof *d);
+    if (!d) { ih_set_error("out of memory"); return IH_ERR_IO; }
     char *t[3] = { NULL, NULL, NULL };
-    ih_status st = ih_scenario_text_of(scenario, &t[0]);
-    if (st == IH_OK) st = ih_vehicle_text_of(vehicle, &t[1]);
-    if (st == IH_OK) st = ih_suspension_text_of(suspension, &t[2]);
+    ih_status st = defs_scenario_in("ih_model_create", scenario, &d->c);
+    if (st == IH_OK) st = defs_vehicle_in("ih_model_create", vehicle, &d->v);
+    if (st == IH_OK) st = defs_suspension_in("ih_model_create", suspension, &d->s);
+    if (st == IH_OK) st = ih_scenario_text_of(&d->c, &t[0]);
+    if (st == IH_OK) st = ih_vehicle_text_of(&d->v, &t[1]);
+    if (st == IH_OK) st = ih_suspension_text_of(&d->s, &t[2]);
     if (st == IH_OK) st = ih_model_load_strings(t[0], t[1], t[2], NULL, out);
     for (int i = 0; i < 3; i++) free(t[i]);
+    free(d);
     return st;
 }
 
@@ -196,22 +232,34 @@ static ih_status named(ih_status st, const char *fn) {
 ih_status ih_scenario_to_ini(const ih_scenario_def *d, char **text) {
     if (!d || !text) { ih_set_error("ih_scenario_to_ini: %s is NULL", d ? "text" : "the definition"); return IH_ERR_INPUT; }
     *text = NULL;
-    if (ih_check_size("ih_scenario_to_ini", "def->size", d->size, sizeof *d) != IH_OK) return IH_ERR_INPUT;
-    return named(ih_scenario_text_of(d, text), "ih_scenario_to_ini");
+    def_scenario *e = malloc(sizeof *e);
+    if (!e) { ih_set_error("out of memory"); return IH_ERR_IO; }
+    ih_status st = defs_scenario_in("ih_scenario_to_ini", d, e);
+    if (st == IH_OK) st = named(ih_scenario_text_of(e, text), "ih_scenario_to_ini");
+    free(e);
+    return st;
 }
 
 ih_status ih_vehicle_to_ini(const ih_vehicle_def *d, char **text) {
     if (!d || !text) { ih_set_error("ih_vehicle_to_ini: %s is NULL", d ? "text" : "the definition"); return IH_ERR_INPUT; }
     *text = NULL;
-    if (ih_check_size("ih_vehicle_to_ini", "def->size", d->size, sizeof *d) != IH_OK) return IH_ERR_INPUT;
-    return named(ih_vehicle_text_of(d, text), "ih_vehicle_to_ini");
+    def_vehicle *e = malloc(sizeof *e);
+    if (!e) { ih_set_error("out of memory"); return IH_ERR_IO; }
+    ih_status st = defs_vehicle_in("ih_vehicle_to_ini", d, e);
+    if (st == IH_OK) st = named(ih_vehicle_text_of(e, text), "ih_vehicle_to_ini");
+    free(e);
+    return st;
 }
 
 ih_status ih_suspension_to_ini(const ih_suspension_def *d, char **text) {
     if (!d || !text) { ih_set_error("ih_suspension_to_ini: %s is NULL", d ? "text" : "the definition"); return IH_ERR_INPUT; }
     *text = NULL;
-    if (ih_check_size("ih_suspension_to_ini", "def->size", d->size, sizeof *d) != IH_OK) return IH_ERR_INPUT;
-    return named(ih_suspension_text_of(d, text), "ih_suspension_to_ini");
+    def_suspension *e = malloc(sizeof *e);
+    if (!e) { ih_set_error("out of memory"); return IH_ERR_IO; }
+    ih_status st = defs_suspension_in("ih_suspension_to_ini", d, e);
+    if (st == IH_OK) st = named(ih_suspension_text_of(e, text), "ih_suspension_to_ini");
+    free(e);
+    return st;
 }
 
 ih_status ih_model_set(ih_model *m, const char *assignment) {
@@ -226,7 +274,7 @@ ih_status ih_model_set(ih_model *m, const char *assignment) {
     for (int i = 0; i < m->nset; i++) /* the list is edited in place: keep a copy to undo */
         if (!(save->sets[i] = strdup(m->sets[i]))) { for (int k = 0; k < i; k++) free(save->sets[k]); free(save); ih_set_error("out of memory"); return IH_ERR_IO; }
     ih_status st = add_set(m, assignment);
-    if (st == IH_OK) st = reload(m);
+    if (st == IH_OK) st = reload_all(m);
     if (st != IH_OK) { /* undone: the model stays valid */
         char msg[1100];
         snprintf(msg, sizeof msg, "%s", ih_last_error());
@@ -239,9 +287,12 @@ ih_status ih_model_set(ih_model *m, const char *assignment) {
     return st;
 }
 
-const ih_scenario_def *ih_model_scenario(const ih_model *m) { return m ? &m->scn : NULL; }
-const ih_vehicle_def *ih_model_vehicle(const ih_model *m) { return m ? &m->veh : NULL; }
-const ih_suspension_def *ih_model_suspension(const ih_model *m) { return m ? &m->susp : NULL; }
+const ih_scenario_def *ih_model_scenario(const ih_model *m) { return m ? &m->pub_scn : NULL; }
+const ih_vehicle_def *ih_model_vehicle(const ih_model *m) { return m ? &m->pub_veh : NULL; }
+const ih_suspension_def *ih_model_suspension(const ih_model *m) { return m ? &m->pub_susp : NULL; }
+const def_scenario *run_model_scn(const ih_model *m) { return &m->scn; }
+const def_vehicle *run_model_veh(const ih_model *m) { return &m->veh; }
+const def_suspension *run_model_susp(const ih_model *m) { return &m->susp; }
 unsigned long long ih_model_fingerprint(const ih_model *m) { return m ? m->fingerprint : 0; }
 
 /* ---------------------------------------------------------------- runs */
@@ -275,7 +326,7 @@ static void collect_warnings(run_ctx *R) {
                  "of the run, %s: results there depend on [axle] tyre_limits (clamp or extrapolate), see docs/HANDLING.md",
                  R->sum.tyre_out_of_range_s, R->tyre_first);
     /* a random road shorter than the run: the profile holds its last height beyond random_length_m */
-    const ih_scenario_def *sc = &R->S.scn;
+    const def_scenario *sc = &R->S.scn;
     double x_end = R->S.handling ? R->prev_X : R->S.speed_mps * R->prev_t; /* the front axle's road distance at the end */
     if (sc->road.random_class > 0 && !sc->road.csv_path[0] && x_end > sc->road.random_length_m && R->nwarn < 4) {
         char last[64] = "";
@@ -342,7 +393,7 @@ static ih_status finish(run_ctx *R, int integ, double t_start) {
 /* 1 (with the message) if the trace file would exceed RUN_TRACE_MAX_BYTES: about 14 bytes a value. */
 static int trace_too_large(run_ctx *R) {
     run_name_columns(R);
-    const ih_scenario_def *s = &R->S.scn;
+    const def_scenario *s = &R->S.scn;
     double rows = floor(s->duration_s / s->output_step_s) + 1.0, bytes = rows * R->ncol * 14.0;
     if (bytes <= RUN_TRACE_MAX_BYTES) return 0;
     ih_set_error("%s: [output] step_s = %g s gives a trace.csv of about %.1f GB (%.0f rows x %d columns; valid: at most "
@@ -518,12 +569,17 @@ ih_status run_model_copy(const ih_model *m, ih_model **out) {
     ih_model *c = malloc(sizeof *c);
     if (!c) { ih_set_error("out of memory"); return IH_ERR_IO; }
     *c = *m;
+    memset(&c->pub_scn, 0, sizeof c->pub_scn); /* its own views, built below */
+    memset(&c->pub_veh, 0, sizeof c->pub_veh);
+    memset(&c->pub_susp, 0, sizeof c->pub_susp);
     c->scn_text = dup_or_null(m->scn_text);
     c->veh_text = dup_or_null(m->veh_text);
     c->susp_text = dup_or_null(m->susp_text);
     int ok = !m->scn_text == !c->scn_text && !m->veh_text == !c->veh_text && !m->susp_text == !c->susp_text;
     for (int i = 0; i < m->nset; i++) ok &= (c->sets[i] = strdup(m->sets[i])) != NULL;
     if (!ok) { c->nset = 0; for (int i = 0; i < m->nset; i++) free(c->sets[i]); ih_model_free(c); ih_set_error("out of memory"); return IH_ERR_IO; }
+    ih_status st = views_build(c);
+    if (st != IH_OK) { ih_model_free(c); return st; }
     *out = c;
     return IH_OK;
 }

@@ -10,6 +10,7 @@
 
 #include "analysis/iso2631.h"
 #include "ihsim/ihsim.h"
+#include "core/defs.h"
 #include "io/output.h"
 #include <sundials/sundials_nonlinearsolver.h>
 
@@ -136,7 +137,7 @@ char *run_summary_text(run_ctx *R, const char *status);
 double run_now_s(void);
 
 /* sis_cache.c: the fishhook's SIS pre-run results by exact inputs (see there). */
-char *run_sis_key(const ih_scenario_def *c, const ih_vehicle_def *v, const ih_suspension_def *s);
+char *run_sis_key(const def_scenario *c, const def_vehicle *v, const def_suspension *s);
 int run_sis_cache_get(const char *key, double *delta_deg);
 void run_sis_cache_put(const char *key, double delta_deg);
 long run_sis_cache_hits(void);
@@ -145,6 +146,10 @@ long run_sis_cache_hits(void);
  * ih_model_free); the model's entrance speed set to speed_kmh (any earlier speed set, in either
  * unit, replaced; on an error the model is to be discarded). IH_OK or IH_ERR_IO / IH_ERR_INPUT. */
 ih_status run_model_copy(const ih_model *m, ih_model **out);
+/* The model's engine definitions (the public ih_model_scenario ... give views of them). */
+const def_scenario *run_model_scn(const ih_model *m);
+const def_vehicle *run_model_veh(const ih_model *m);
+const def_suspension *run_model_susp(const ih_model *m);
 ih_status run_model_set_speed(ih_model *m, double speed_kmh);
 
 #endif

@@ -23,7 +23,7 @@ static pthread_mutex_t sis_lock = PTHREAD_MUTEX_INITIALIZER;
 
 /* "texts + file hashes" of an SIS model, malloc'd, or NULL: not cached (a field no INI text can
  * carry; the run itself then says what is wrong with it). */
-char *run_sis_key(const ih_scenario_def *c, const ih_vehicle_def *v, const ih_suspension_def *s) {
+char *run_sis_key(const def_scenario *c, const def_vehicle *v, const def_suspension *s) {
     char *t[3] = { NULL, NULL, NULL };
     char *key = NULL;
     if (ih_scenario_text_of(c, &t[0]) == IH_OK && ih_vehicle_text_of(v, &t[1]) == IH_OK && ih_suspension_text_of(s, &t[2]) == IH_OK) {

@@ -41,7 +41,7 @@ static int read_csv(dr_driver *d, const char *path) {
     return rc;
 }
 
-int dr_init(dr_driver *d, const ih_scenario_def *s) {
+int dr_init(dr_driver *d, const def_scenario *s) {
     memset(d, 0, sizeof *d);
     d->steer = s->steer;
     d->brake = s->brake;
@@ -96,7 +96,7 @@ static double fishhook(const dr_driver *d, double t) {
 }
 
 double dr_handwheel_deg(const dr_driver *d, double t) {
-    const ih_steer_def *s = &d->steer;
+    const def_steer *s = &d->steer;
     double sign = s->right_first ? -1.0 : 1.0;
     switch (s->kind) {
     case IH_STEER_NONE: return 0.0;
@@ -119,7 +119,7 @@ int dr_waiting_for_roll_rate(const dr_driver *d, double t) {
 int dr_breaks(const dr_driver *d, double T, double *out, int max) {
     double c[DR_MAX_BREAKS];
     int n = 0;
-    const ih_steer_def *s = &d->steer;
+    const def_steer *s = &d->steer;
     if (s->kind == IH_STEER_TABLE)
         for (int i = 0; i < s->ntable && n < DR_MAX_BREAKS - 8; i++) c[n++] = s->table_t[i];
     if (s->kind == IH_STEER_SIS || s->kind == IH_STEER_STEP || s->kind == IH_STEER_FISHHOOK) c[n++] = s->start_s;

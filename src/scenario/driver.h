@@ -5,11 +5,12 @@
 #include <stddef.h>
 
 #include "ihsim/ihsim.h"
+#include "core/defs.h"
 
 #define DR_MAX_BREAKS 32
 
 typedef struct dr_driver {
-    ih_steer_def steer;
+    def_steer steer;
     ih_brake_def brake;
     ih_speed_def speed;
     double amplitude_deg;   /* fishhook amplitude in use */
@@ -19,7 +20,7 @@ typedef struct dr_driver {
 } dr_driver;
 
 /* 0 or -1 with ih_last_error (CSV read errors name FILE:LINE). */
-int dr_init(dr_driver *d, const ih_scenario_def *s);
+int dr_init(dr_driver *d, const def_scenario *s);
 void dr_free(dr_driver *d);
 /* Handwheel angle (deg, positive steers left) at time t. */
 double dr_handwheel_deg(const dr_driver *d, double t);

@@ -73,7 +73,7 @@ static void key_at(const char *path, const char *section, const char *key, char 
     else snprintf(out, outlen, "%s (%s given by --set)", path, key);
 }
 
-int sim_init(sim *S, const ih_vehicle_def *v, const ih_suspension_def *s, const ih_scenario_def *scn) {
+int sim_init(sim *S, const def_vehicle *v, const def_suspension *s, const def_scenario *scn) {
     memset(S, 0, sizeof *S);
     S->veh = *v;
     S->susp = *s;

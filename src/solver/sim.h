@@ -5,6 +5,7 @@
 
 #include "fluid/network.h"
 #include "ihsim/ihsim.h"
+#include "core/defs.h"
 #include "road/road.h"
 #include "scenario/driver.h"
 #include "vehicle/handling.h"
@@ -51,9 +52,9 @@ typedef struct sim_sample {
 } sim_sample;
 
 typedef struct sim {
-    ih_vehicle_def veh;
-    ih_suspension_def susp;
-    ih_scenario_def scn;
+    def_vehicle veh;
+    def_suspension susp;
+    def_scenario scn;
     fl_network net;
     rd_road road;
     vh_model vm;
@@ -83,7 +84,7 @@ typedef struct sim {
 enum { SIM_U_ROAD = 0, SIM_U_ROAD_RATE = 4, SIM_U_FZ = 8, SIM_U_MX = 9, SIM_U_MY = 10, SIM_U_STEER = 11, SIM_NU = 12 };
 
 /* Build the model from loaded definitions. 0 or -1 with ih_last_error set (IH_ERR_INPUT). */
-int sim_init(sim *S, const ih_vehicle_def *v, const ih_suspension_def *s, const ih_scenario_def *scn);
+int sim_init(sim *S, const def_vehicle *v, const def_suspension *s, const def_scenario *scn);
 void sim_free(sim *S);
 /* Evaluate the model at (t, y): ydot (may be NULL), sample (may be NULL). 0 ok, 1 recoverable. */
 int sim_eval(sim *S, double t, const double *y, double *ydot, sim_sample *sample);

@@ -60,7 +60,7 @@ static int trim_residual(N_Vector uv, N_Vector fv, void *user) {
 
 /* Start from the design height with the tyres carrying the static axle loads. */
 static void initial_guess(const sim *S, double *u) {
-    const ih_vehicle_def *v = &S->veh;
+    const def_vehicle *v = &S->veh;
     double L = v->lf_m + v->lr_m, zu[IH_NCORNER];
     for (int c = 0; c < IH_NCORNER; c++) {
         double share = c < 2 ? v->lr_m / L : v->lf_m / L;

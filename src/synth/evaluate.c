@@ -50,7 +50,7 @@ int sy_groups(const sy_wiring *w, int group[8]) {
 
 /* Rank of the 4 x ngroup map from group pressures to corner forces (p1 A1 - p3 A3) at the design's
  * areas (every wiring has the same: F0 = p0 (A1 - A3) from the corner loads). */
-static int force_rank(const ih_suspension_def *d, const int group[8], int ng) {
+static int force_rank(const def_suspension *d, const int group[8], int ng) {
     double M[4 * 8] = { 0 }, sv[4], work[8192], rcond = -1, b[8] = { 0 };
     int m = 4, n = ng, one = 1, rank = 0, info = 0, lwork = 8192, iwork[1024], ldb = ng > 4 ? ng : 4;
     for (int c = 0; c < IH_NCORNER; c++) {
@@ -64,7 +64,7 @@ static int force_rank(const ih_suspension_def *d, const int group[8], int ng) {
     return info == 0 ? r : -1;
 }
 
-void sy_classify(const sy_wiring *w, const ih_suspension_def *design, sy_row *row) {
+void sy_classify(const sy_wiring *w, const def_suspension *design, sy_row *row) {
     memset(row, 0, sizeof *row);
     sy_string(w, row->wiring, sizeof row->wiring);
     row->pipes = sy_pipes(w);
@@ -107,7 +107,7 @@ void sy_classify(const sy_wiring *w, const ih_suspension_def *design, sy_row *ro
 
 /* ---------------------------------------------------------------- properties */
 
-static void properties(const pm_model *pm, const ih_suspension_def *s, sy_row *r) {
+static void properties(const pm_model *pm, const def_suspension *s, sy_row *r) {
     static const double xs[3] = { 0.0, -0.04, 0.04 };
     for (int i = 0; i < 3; i++) {
         pm_stiffness k[4];
@@ -143,7 +143,7 @@ static void properties(const pm_model *pm, const ih_suspension_def *s, sy_row *r
 /* ---------------------------------------------------------------- load cases */
 
 /* The vehicle of a load case: the template with the design's masses and geometry, then the case. */
-static void case_vehicle(const sy_ctx *ctx, const ih_suspension_def *s, int which, ih_vehicle_def *v) {
+static void case_vehicle(const sy_ctx *ctx, const def_suspension *s, int which, def_vehicle *v) {
     *v = ctx->vehicle;
     v->mass_kg = 2 * (s->design.m_corner_kg[0] + s->design.m_corner_kg[1]);
     v->lf_m = s->design.lf_m;
@@ -231,8 +231,8 @@ static int recharge_pressures(const fl_network *net, const double F[IH_NCORNER],
 /* The recharged suspension: each circuit's charge as the file's design-height values. A circuit
  * with oil keeps its gas masses and takes the oil that holds pressure p_g at deflections defl;
  * a circuit of gas only is recharged with gas to p_g at defl. */
-static int recharged_suspension(const fl_network *net, const ih_suspension_def *s, const double defl[IH_NCORNER],
-                                const double *p, ih_suspension_def *out) {
+static int recharged_suspension(const fl_network *net, const def_suspension *s, const double defl[IH_NCORNER],
+                                const double *p, def_suspension *out) {
     *out = *s;
     double n = net->fluid.gas_n, zero[IH_NCORNER] = { 0 };
     for (int g = 0; g < net->ngroup; g++) {
@@ -288,18 +288,18 @@ static int recharged_suspension(const fl_network *net, const ih_suspension_def *
 
 /* One load case: recharge, trim, check against the design attitude att (z, roll, pitch of the
  * design vehicle's trim). 0 carried, 1 not (reason set), -1 internal. */
-static int load_case(const sy_ctx *ctx, const ih_suspension_def *s, int which, const double att[3], sy_row *r) {
+static int load_case(const sy_ctx *ctx, const def_suspension *s, int which, const double att[3], sy_row *r) {
     static const char *const what[SY_NCASE] = { "payload 0.15 m left", "payload 0.15 m right", "payload 0.3 m forward",
                                                 "unladen (sprung mass -40 %)" };
-    ih_vehicle_def v;
+    def_vehicle v;
     case_vehicle(ctx, s, which, &v);
-    ih_scenario_def scn = ih_scenario_default_def();
+    def_scenario scn = def_scenario_default();
     sim *S = calloc(1, sizeof *S);
     if (!S) return -1;
     int rc = 1;
     double F[IH_NCORNER], pos[VH_NPOS] = { 0 }, vel[VH_NPOS] = { 0 }, defl[IH_NCORNER], dd, fbar[IH_NCORNER], ffl[IH_NCORNER];
     double p[FL_MAX_NODES];
-    ih_suspension_def rs;
+    def_suspension rs;
     if (sim_init(S, &v, s, &scn) != 0 || warp_free_loads(&S->vm, F) != 0) { free(S); return -1; }
     pos[VH_Z] = att[0];
     pos[VH_PHI] = att[1];
@@ -349,10 +349,10 @@ static int load_case(const sy_ctx *ctx, const ih_suspension_def *s, int which, c
 }
 
 /* The design vehicle's trim attitude (z, roll, pitch): what the load cases are levelled to. */
-static int design_attitude(const sy_ctx *ctx, const ih_suspension_def *s, double att[3]) {
-    ih_vehicle_def v;
+static int design_attitude(const sy_ctx *ctx, const def_suspension *s, double att[3]) {
+    def_vehicle v;
     case_vehicle(ctx, s, -1, &v);
-    ih_scenario_def scn = ih_scenario_default_def();
+    def_scenario scn = def_scenario_default();
     sim *S = calloc(1, sizeof *S);
     double *y = NULL;
     int rc = S && sim_init(S, &v, s, &scn) == 0 && (y = calloc((size_t)S->L.n, sizeof *y)) && sim_trim(S, y) == 0 ? 0 : -1;
@@ -363,10 +363,10 @@ static int design_attitude(const sy_ctx *ctx, const ih_suspension_def *s, double
     return rc;
 }
 
-int sy_evaluate(const sy_ctx *ctx, const sy_wiring *w, sy_row *row, ih_suspension_def *sized) {
+int sy_evaluate(const sy_ctx *ctx, const sy_wiring *w, sy_row *row, def_suspension *sized) {
     sy_classify(w, &ctx->design, row);
     if (!row->feasible) return 0;
-    ih_suspension_def d, s;
+    def_suspension d, s;
     char report[512];
     if (sy_design(w, &ctx->design, &d) != 0) return -1;
     if (sz_size(&d, &s, report, sizeof report) != 0) {

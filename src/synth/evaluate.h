@@ -7,6 +7,7 @@
 #define IH_SYNTH_EVALUATE_H
 
 #include "ihsim/ihsim.h"
+#include "core/defs.h"
 #include "synth/wiring.h"
 
 #define SY_P_MIN_PA 1e6   /* the working range of a strut's gauge pressure (docs/SYNTHESIS.md) */
@@ -33,8 +34,8 @@ typedef struct sy_row {
 /* What every evaluation shares: the design template (loads, geometry, targets, fluid) and the
  * vehicle template (tyres, unsprung masses) for the load cases. */
 typedef struct sy_ctx {
-    ih_suspension_def design;
-    ih_vehicle_def vehicle;
+    def_suspension design;
+    def_vehicle vehicle;
     int load_cases;           /* 1: run the four load cases */
 } sy_ctx;
 
@@ -45,10 +46,10 @@ int sy_groups(const sy_wiring *w, int group[8]);
 
 /* Classify (no sizing): DOF, LESIS order, ESIS key, pipes, lines, and static feasibility into row
  * (feasible 1 so far, or 0 with the reason). */
-void sy_classify(const sy_wiring *w, const ih_suspension_def *design, sy_row *row);
+void sy_classify(const sy_wiring *w, const def_suspension *design, sy_row *row);
 /* Classify, and for a statically feasible wiring size it and compute its properties and load
  * cases. 0 (row filled; feasible or not), -1 on an internal error. The sized suspension goes to
  * *sized when not NULL. */
-int sy_evaluate(const sy_ctx *ctx, const sy_wiring *w, sy_row *row, ih_suspension_def *sized);
+int sy_evaluate(const sy_ctx *ctx, const sy_wiring *w, sy_row *row, def_suspension *sized);
 
 #endif

@@ -387,7 +387,7 @@ static int line_pipes(const sy_line *l, int pipe[][2]) {
     return k;
 }
 
-int sy_design(const sy_wiring *w, const ih_suspension_def *t, ih_suspension_def *d) {
+int sy_design(const sy_wiring *w, const def_suspension *t, def_suspension *d) {
     *d = *t;
     snprintf(d->name, sizeof d->name, "synth");
     d->npipe = 0;
@@ -412,7 +412,7 @@ int sy_design(const sy_wiring *w, const ih_suspension_def *t, ih_suspension_def 
 
 static int port_index(int corner, int port) { return 3 * corner + (port == 1 ? 0 : port == 3 ? 1 : 2); }
 
-int sy_from_suspension(const ih_suspension_def *s, sy_wiring *w) {
+int sy_from_suspension(const def_suspension *s, sy_wiring *w) {
     memset(w, 0, sizeof *w);
     for (int c = 0; c < IH_NCORNER; c++) w->types[c] = s->strut[c].type == IH_STRUT_A ? 'A' : 'B';
     int parent[SY_NPORT];

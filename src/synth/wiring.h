@@ -9,6 +9,7 @@
 #include <stddef.h>
 
 #include "ihsim/ihsim.h"
+#include "core/defs.h"
 
 #define SY_NPORT 12     /* port p of corner c is index 3 c + k, k = 0, 1, 2 for ports 1, 3, 4 */
 #define SY_MAXLINE 12
@@ -56,9 +57,9 @@ int sy_pipes(const sy_wiring *w);
 /* A design input for ihsim size: the template's [design] (loads, geometry, targets) and fluid with
  * this wiring's strut types and pipes (lengths by layout: 2.5 m across an axle, 5.5 m along a
  * side, 6.0 m diagonally, as the shipped designs; diameters by medium from [design]). */
-int sy_design(const sy_wiring *w, const ih_suspension_def *templ, ih_suspension_def *out);
+int sy_design(const sy_wiring *w, const def_suspension *templ, def_suspension *out);
 /* The wiring of a suspension or design file (for the paper's names). 0, or -1 if a pipe's ports
  * form a line the space does not contain (two ports of one strut). */
-int sy_from_suspension(const ih_suspension_def *s, sy_wiring *w);
+int sy_from_suspension(const def_suspension *s, sy_wiring *w);
 
 #endif

@@ -10,11 +10,11 @@
 
 #include "core/core.h"
 
-int hd_model_init(hd_model *h, const ih_vehicle_def *v) {
+int hd_model_init(hd_model *h, const def_vehicle *v) {
     memset(h, 0, sizeof *h);
     char err[512];
     for (int a = 0; a < 2; a++) {
-        const ih_axle_def *ax = &v->axle[a];
+        const def_axle *ax = &v->axle[a];
         if (!ax->tyre_file[0]) {
             ih_set_error("%s: [axle.%s] tyre_file is needed for a handling run", v->path, a ? "rear" : "front");
             return -1;

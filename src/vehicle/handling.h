@@ -5,6 +5,7 @@
 #define IH_VEHICLE_HANDLING_H
 
 #include "ihsim/ihsim.h"
+#include "core/defs.h"
 #include "tyre/mf.h"
 #include "vehicle/vehicle.h"
 
@@ -37,7 +38,7 @@ typedef struct hd_wheel {
 } hd_wheel;
 
 /* Build from the vehicle; reads the .tir files. 0 or -1 with ih_last_error. */
-int hd_model_init(hd_model *h, const ih_vehicle_def *v);
+int hd_model_init(hd_model *h, const def_vehicle *v);
 /* Effective rolling radius at tyre compression d (m). */
 double hd_rolling_radius(const hd_model *h, int c, double d);
 /* Tyre kinematics and forces of wheel c: planar velocity (u, v, r), wheel spin omega, steer delta,

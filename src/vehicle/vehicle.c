@@ -3,14 +3,14 @@
  * and down on the wheel; gravity acts on every mass; the tyre force is never negative. */
 #include "vehicle/vehicle.h"
 
-void vh_model_init(vh_model *vm, const ih_vehicle_def *v, const ih_suspension_def *s) {
+void vh_model_init(vh_model *vm, const def_vehicle *v, const def_suspension *s) {
     vm->m = v->mass_kg;
     vm->Ixx = v->Ixx_kg_m2;
     vm->Iyy = v->Iyy_kg_m2;
     double L = v->lf_m + v->lr_m;
     for (int c = 0; c < IH_NCORNER; c++) {
         int a = c / 2; /* 0 front, 1 rear */
-        const ih_axle_def *ax = &v->axle[a];
+        const def_axle *ax = &v->axle[a];
         vm->x[c] = a == 0 ? v->lf_m : -v->lr_m;
         vm->y[c] = ((c % 2 == 0) ? ax->strut_half_m : -ax->strut_half_m) - v->cg_lateral_m; /* from the CG */
         vm->mu[c] = ax->unsprung_kg;

@@ -5,6 +5,7 @@
 #define IH_VEHICLE_VEHICLE_H
 
 #include "ihsim/ihsim.h"
+#include "core/defs.h"
 
 /* Position block of the state; the velocity block follows with the same order. The ride core has
  * VH_NPOS positions; handling runs add the planar positions X, Y, psi (velocities u, v, r). */
@@ -36,7 +37,7 @@ typedef struct vh_corner {
     double fbar;            /* anti-roll bar force at the strut (N, up on the body) */
 } vh_corner;
 
-void vh_model_init(vh_model *vm, const ih_vehicle_def *v, const ih_suspension_def *s);
+void vh_model_init(vh_model *vm, const def_vehicle *v, const def_suspension *s);
 /* Strut compression and rate of corner c from the position and velocity blocks. The wheel
  * coordinates zu are the heights of the tyre contact points (at +-track/2) of a rigid axle beam;
  * its strut points (at +-ts) move by lever_self zu_c + lever_other zu_other. */
