@@ -115,6 +115,14 @@ $(BUILD)/obj/%.o: %.c $(FLAGS)
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_CFLAGS) -c $< -o $@
 
+# The CLI is a client of the public API: src/cli/ compiles with -Iinclude only (no -Isrc, no
+# SUNDIALS), so a CLI file that includes a private header of the library does not build; its own
+# headers are included by their plain names (test_cli_public_includes checks both).
+CLI_CFLAGS = -std=c11 -D_DEFAULT_SOURCE -Iinclude -MMD -MP $(IH_WARN) -fPIC -fvisibility=hidden $(CFLAGS) $(SAN)
+$(BUILD)/obj/src/cli/%.o: src/cli/%.c $(FLAGS)
+	@mkdir -p $(dir $@)
+	$(CC) $(CLI_CFLAGS) -c $< -o $@
+
 $(BUILD)/libihsim.a: $(LIB_OBJ)
 	@rm -f $@
 	ar rcs $@ $(LIB_OBJ)

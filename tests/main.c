@@ -195,6 +195,7 @@ int th_failures;
     X(test_api_struct_sizes)                  \
     X(test_exports_match_headers)             \
     X(test_internal_prefixes)                 \
+    X(test_cli_public_includes)               \
     X(test_threads_reentrant)                 \
     X(test_embed_example)                     \
     X(test_python_package)                    \

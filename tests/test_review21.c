@@ -10,7 +10,6 @@
 #include <unistd.h>
 
 #include "cli/table.h"
-#include "core/csv.h"
 #include "analysis/iso2631.h"
 #include "harness.h"
 
@@ -140,14 +139,14 @@ void test_plot_paths_with_equals(void) {
 }
 
 /* 4. plot_compare: names as written (the CSV's leading quote against formula injection dropped, as
- * core_csv_uncell does), so -b +cmd names the run; legends, title and axis with the metric's label
+ * cli_csv_uncell does), so -b +cmd names the run; legends, title and axis with the metric's label
  * and unit from the one metric table (plotstyle.METRICS is table.c's). */
 void test_plot_compare_names_units(void) {
     const char *csvp = th_tmp("cmp_summary.csv");
     FILE *f = fopen(csvp, "w");
     CHECK(f != NULL);
     if (!f) return;
-    /* as core_csv_cell writes them: '+cmd and '=x are the names +cmd and =x */
+    /* as cli_csv_cell writes them: '+cmd and '=x are the names +cmd and =x */
     fprintf(f, "scenario,suspension,run,status,roll_max_deg,ltr_max\n"
                "fishhook,U1,U1,ok,8.0,0.9\nfishhook,'+cmd,'+cmd,ok,4.0,0.6\nfishhook,'=x,'=x,ok,2.0,0.3\n");
     fclose(f);
@@ -375,11 +374,11 @@ void test_report_marks_floor(void) {
  * escaped (the run's cell and the "relative to run" line). */
 void test_md_names_neutralised(void) {
     char buf[64];
-    core_md_escape(buf, sizeof buf, "=1+2|x");
+    cli_md_escape(buf, sizeof buf, "=1+2|x");
     CHECK(!strcmp(buf, "\\=1+2\\|x"));
-    core_md_escape(buf, sizeof buf, "@a\nb");
+    cli_md_escape(buf, sizeof buf, "@a\nb");
     CHECK(!strcmp(buf, "\\@a b"));
-    core_md_escape(buf, sizeof buf, "C1");
+    cli_md_escape(buf, sizeof buf, "C1");
     CHECK(!strcmp(buf, "C1"));
     char cmd[4096], err[4096], p[2048];
     const char *dir = th_tmp("md_names");

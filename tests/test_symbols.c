@@ -144,3 +144,54 @@ void test_internal_prefixes(void) {
     clear(&own);
     clear(&sys);
 }
+
+/* The CLI is a client of the public API (issue 20 item 1): every header a file of src/cli/ includes
+ * is one of include/ihsim/ ("ihsim/NAME.h") or one of the CLI's own, by its plain name beside it
+ * ("args.h"), or a system header that is not a private one of src/ (<io/output.h> would be). The
+ * Makefile compiles src/cli/ with -Iinclude only, so such an include does not build either. */
+static int exists(const char *path) {
+    FILE *f = fopen(path, "r");
+    if (f) fclose(f);
+    return f != NULL;
+}
+
+void test_cli_public_includes(void) {
+    DIR *d = opendir("src/cli");
+    CHECK_MSG(d != NULL, "src/cli: cannot list (run from the repository root)");
+    if (!d) return;
+    int files = 0;
+    for (struct dirent *e; (e = readdir(d));) {
+        size_t n = strlen(e->d_name);
+        if (n < 3 || (strcmp(e->d_name + n - 2, ".c") && strcmp(e->d_name + n - 2, ".h"))) continue;
+        char p[600], line[1024], q[1200];
+        snprintf(p, sizeof p, "src/cli/%s", e->d_name);
+        FILE *f = fopen(p, "r");
+        CHECK_MSG(f != NULL, "%s: cannot read", p);
+        if (!f) continue;
+        files++;
+        for (int ln = 1; fgets(line, sizeof line, f); ln++) {
+            const char *s = line + strspn(line, " \t");
+            if (*s != '#') continue;
+            s += 1 + strspn(s + 1, " \t");
+            if (strncmp(s, "include", 7)) continue;
+            s += 7 + strspn(s + 7, " \t");
+            char open = *s, close = open == '<' ? '>' : '"', name[512];
+            const char *end = strchr(s + 1, close);
+            CHECK_MSG((open == '<' || open == '"') && end && end - s - 1 < (long)sizeof name, "%s:%d: an #include this test does not read", p, ln);
+            if (!((open == '<' || open == '"') && end && end - s - 1 < (long)sizeof name)) continue;
+            snprintf(name, sizeof name, "%.*s", (int)(end - s - 1), s + 1);
+            if (open == '<') {
+                snprintf(q, sizeof q, "src/%s", name);
+                CHECK_MSG(!exists(q), "%s:%d: <%s> is a private header of the library (%s)", p, ln, name, q);
+                continue;
+            }
+            int cli_own = !strchr(name, '/') && (snprintf(q, sizeof q, "src/cli/%s", name), exists(q));
+            int pub = !strncmp(name, "ihsim/", 6) && (snprintf(q, sizeof q, "include/%s", name), exists(q));
+            CHECK_MSG(cli_own || pub, "%s:%d: \"%s\" is neither a public header (include/ihsim/) nor one of the CLI's own "
+                      "(src/cli/, by its plain name)", p, ln, name);
+        }
+        fclose(f);
+    }
+    closedir(d);
+    CHECK_MSG(files >= 10, "src/cli: %d files read (the CLI's sources?)", files);
+}

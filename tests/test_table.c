@@ -6,7 +6,6 @@
 #include <string.h>
 
 #include "cli/table.h"
-#include "core/text.h"
 #include "harness.h"
 
 /* The table written to a string. */
@@ -265,7 +264,7 @@ void test_table_floors(void) {
 }
 
 /* One natural order everywhere (issue 21): the 26 shipped suspensions U1, U1bar, ..., U4bar, C1,
- * ..., C18, written out here; core_natcmp sorts them so from any order, batch plans its runs so
+ * ..., C18, written out here; cli_natcmp sorts them so from any order, batch plans its runs so
  * (the files of a glob), and tools/plotstyle.py's natural_key agrees. */
 void test_natural_order(void) {
     static const char *const want[] = { "U1", "U1bar", "U2", "U2bar", "U3", "U3bar", "U4", "U4bar", "C1", "C2", "C3", "C4", "C5",
@@ -274,11 +273,11 @@ void test_natural_order(void) {
     const char *v[N];
     for (int i = 0; i < N; i++) v[i] = want[(i * 7 + 3) % N]; /* 7 is prime to 26: a permutation */
     qsort(v, N, sizeof v[0], (int (*)(const void *, const void *))strcmp); /* the C-before-U order of strcmp */
-    for (int i = 1; i < N; i++) /* insertion sort by core_natcmp */
-        for (int j = i; j > 0 && core_natcmp(v[j - 1], v[j]) > 0; j--) { const char *t = v[j]; v[j] = v[j - 1]; v[j - 1] = t; }
+    for (int i = 1; i < N; i++) /* insertion sort by cli_natcmp */
+        for (int j = i; j > 0 && cli_natcmp(v[j - 1], v[j]) > 0; j--) { const char *t = v[j]; v[j] = v[j - 1]; v[j - 1] = t; }
     for (int i = 0; i < N; i++) CHECK_MSG(!strcmp(v[i], want[i]), "%d: %s, want %s", i, v[i], want[i]);
-    CHECK(core_natcmp("models/suspensions/U4bar.ini", "models/suspensions/C1.ini") < 0);
-    CHECK(core_natcmp("x/C2.ini", "a/C10.ini") < 0 && core_natcmp("C010", "C9") > 0);
+    CHECK(cli_natcmp("models/suspensions/U4bar.ini", "models/suspensions/C1.ini") < 0);
+    CHECK(cli_natcmp("x/C2.ini", "a/C10.ini") < 0 && cli_natcmp("C010", "C9") > 0);
     /* batch's plan: --list prints the runs in the plan's order */
     char cmd[1024];
     const char *bin = getenv("IHSIM_BIN") ? getenv("IHSIM_BIN") : "build/ihsim";

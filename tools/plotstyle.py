@@ -167,5 +167,5 @@ def metric_label(key):
 
 def csv_uncell(s):
     """A text cell as written: drops the single quote ihsim adds before a leading = + - @, tab,
-    carriage return or quote against CSV formula injection (core_csv_uncell in src/core/csv.c)."""
+    carriage return or quote against CSV formula injection (cli_csv_uncell in src/core/csv.c)."""
     return s[1:] if len(s) > 1 and s[0] == "'" and s[1] in "=+-@\t\r'" else s

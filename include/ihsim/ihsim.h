@@ -302,6 +302,9 @@ IH_API ih_scenario_def ih_scenario_default_def(void);
 /* Error text of the last failing call on this thread ("FILE:LINE: ..."): thread-local, owned by
  * the library, valid until this thread's next call into it; "" when nothing failed yet. */
 IH_API const char *ih_last_error(void);
+/* Set this thread's ih_last_error() text to a copy of text (cut at 8191 bytes, control characters
+ * as '?'): for a client that reports its own failures through the library's channel. */
+IH_API void ih_set_error_text(const char *text);
 /* Release memory the library handed out (ih_run_options.summary_json, ih_*_to_ini); NULL is ignored. */
 IH_API void ih_free(void *p);
 /* The library's version ("0.1.0"), which may differ from the IH_VERSION a program was compiled

@@ -152,6 +152,60 @@ IH_API ih_status ih_props_sized(const ih_model *m, ih_props *out, size_t out_siz
 IH_API ih_status ih_mode_stiffness(const ih_suspension_def *s, const ih_vehicle_def *v, const char *mode, double x_m,
                                    double k[3]);
 
+/* ------------------------------------------------------------------ a suspension on its design geometry */
+
+/* The fixed-body modes of ihsim analyze and ihsim props (docs/ANALYSIS.md): strut amplitudes and
+ * speeds of shape bounce (+x at every strut), roll (+x left, -x right), pitch (+x front, -x rear),
+ * warp (+x fl and rr, -x fr and rl), compression positive at fl. */
+typedef enum { IH_BODY_BOUNCE = 0, IH_BODY_ROLL = 1, IH_BODY_PITCH = 2, IH_BODY_WARP = 3 } ih_body_mode;
+
+/* A suspension's quasi-static fluid network on its design geometry (opaque; read only once made:
+ * many threads may query one). */
+typedef struct ih_fixed_body ih_fixed_body;
+/* Build from s with the geometry (masses, strut spacing, levers) of v, or else s's [design], or
+ * none (NULL v and no [design]: stiffnesses that need it are NAN). The definitions get the checks
+ * of a file (sizes first); *out: release with ih_fixed_body_free. */
+IH_API ih_status ih_fixed_body_create(const ih_suspension_def *s, const ih_vehicle_def *v, ih_fixed_body **out);
+/* Release (NULL is ignored). */
+IH_API void ih_fixed_body_free(ih_fixed_body *b);
+/* 1 when masses and levers are known (from v or the [design]), else 0. */
+IH_API int ih_fixed_body_has_geometry(const ih_fixed_body *b);
+/* The network's static groups (its DOF), nodes and edges (valves, orifices, pipes). */
+IH_API int ih_fixed_body_groups(const ih_fixed_body *b);
+IH_API int ih_fixed_body_nodes(const ih_fixed_body *b);
+IH_API int ih_fixed_body_edges(const ih_fixed_body *b);
+/* Node i's name ("fl.1", "line_front", ...; the body's string) and its static group (0 .. groups - 1,
+ * into *group, may be NULL); NULL for an i out of range. */
+IH_API const char *ih_fixed_body_node(const ih_fixed_body *b, int i, int *group);
+/* 1 if port 3 of the strut at corner (IH_FL .. IH_RR) is piped, 0 if not, -1 out of range. */
+IH_API int ih_fixed_body_port3_piped(const ih_fixed_body *b, int corner);
+
+/* A mode's stiffness at one amplitude (paper Eq. 5-8). */
+typedef struct ih_body_stiffness {
+    size_t size;                 /* sizeof(ih_body_stiffness), set by the library */
+    double k_front, k_rear;      /* per axle: bounce N/m, roll and warp N m/rad (NAN for pitch) */
+    double k_total;              /* bounce, roll: the sum; pitch: Eq. 7 (N m/rad); warp: body free */
+    double k_series;             /* warp: Eq. 8 taken literally, k_front k_rear / (k_front + k_rear) */
+    double rsdr;                 /* roll: (k_front / m_front) / (k_rear / m_rear), NAN without geometry */
+} ih_body_stiffness;
+/* Stiffness of mode at strut amplitude x_m (m, |x_m| <= 10) into *out (the caller's, out_size =
+ * sizeof *out: the macro passes it). IH_ERR_SOLVER where a gas volume vanishes. */
+IH_API ih_status ih_fixed_body_stiffness_sized(const ih_fixed_body *b, ih_body_mode mode, double x_m, ih_body_stiffness *out,
+                                               size_t out_size);
+#define ih_fixed_body_stiffness(b, mode, x_m, out) ih_fixed_body_stiffness_sized((b), (mode), (x_m), (out), sizeof *(out))
+/* Dissipative force or moment of mode at strut speed v_mps (m/s, |v| <= 10): out[0] front (pitch:
+ * the moment, N m), out[1] rear; bounce N per axle, roll and warp N m per axle (the caller's, 2
+ * doubles). IH_ERR_SOLVER where the network has no flow solution. */
+IH_API ih_status ih_fixed_body_damping(const ih_fixed_body *b, ih_body_mode mode, double v_mps, double *out);
+
+/* A sensitivity change of s in place, as `ihsim analyze --vary`: "fl.A3,fr.A3=+20%" (A1, A3 or V40
+ * of the named corners by a percentage above -100), load capacity and static pressures kept (a
+ * change dA3 is matched by dA1 = dA3, times p3/p0 for type A). IH_ERR_INPUT names the valid forms. */
+IH_API ih_status ih_suspension_vary(ih_suspension_def *s, const char *spec);
+/* The vehicle property index of paper Eq. 1 from the four 1..5 scales (bounce, roll, pitch, warp):
+ * 0.3 |b - 3| + 0.5 |r - 5| + 0.1 |p - 5| + 0.1 |w - 1| (lower is better). */
+IH_API double ih_vpi(double bounce, double roll, double pitch, double warp);
+
 /* ------------------------------------------------------------------ sizing */
 
 /* Size a design input (ih_suspension_load_design) into a complete suspension *out (the caller's),

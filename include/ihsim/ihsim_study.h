@@ -1,12 +1,13 @@
 /* ihsim studies over models (ihsim.h): the threshold search behind the critical speed (a scan and
  * bisection of one parameter for the lowest value that meets a yes/no criterion), the critical
- * entrance speed of a handling scenario, and the ranking and Pareto front of a set of candidates.
+ * entrance speed of a handling scenario, the ranking and Pareto front of a set of candidates, and
+ * the synthesis of interconnections (the space of wirings and the evaluation of one).
  * `ihsim sweep`, `ihsim batch --critical-speed` and `ihsim synth` are clients of these functions.
  * SI units (speeds in m/s); the generic search ih_bracket works in the caller's unit.
  *
  * Thread safety: as ihsim.h. Nothing here keeps state between calls: an ih_bracket is the
  * caller's object (one thread at a time), ih_critical_speed only reads its model (it runs a copy),
- * the ranking functions only read their inputs.
+ * the ranking functions only read their inputs, an ih_synth is read only once made.
  * Errors: every function returning ih_status gives IH_OK or IH_ERR_INPUT (a bad argument: the
  * message in ih_last_error() names the function, the field and its valid range) or, from
  * ih_critical_speed, a run's IH_ERR_IO / IH_ERR_INPUT; on an error *out is not written. */
@@ -134,5 +135,85 @@ IH_API ih_status ih_rank_order(const double *keys, int n, int nkey, int *order);
  * than the larger of their noise floors (floor_abs[i] >= 0, the key's unit; NULL: 0) and 1e-9 of
  * the larger magnitude, so keys within a floor tie; a NaN key gets rank 0 and is ahead of none. */
 IH_API ih_status ih_competition_rank(const double *key, const double *floor_abs, int n, int *rank);
+
+/* ------------------------------------------------------------------ synthesis of interconnections */
+
+/* The space of interconnections (docs/SYNTHESIS.md): a strut type per corner (A twin gas, B single
+ * gas) and a partition of the 12 ports (1, 3 and 4 of each strut) into lines of one medium. Every
+ * wiring has an index (type combination, then the oil partition, then the gas partition) and a
+ * string that reads back: "TYPES:" (fl fr rl rr) and the lines, e.g.
+ * "BBBB:fl1-rr3,fr1-rl3,fl3-rr1,fr3-rl1"; the canonical one of a mirror pair (left <-> right) is
+ * the one whose string is not above its mirror's. A synthesis (`ihsim synth`) evaluates the
+ * canonical wirings of a plan against a design template: classification, sizing as ih_size,
+ * fixed-body properties, load cases. Strings are at most IH_WIRING_LEN bytes with the terminator. */
+#define IH_WIRING_LEN 160
+
+/* A synthesis: the space, the plan and the templates (opaque; read only once made, so many
+ * threads may evaluate with one). */
+typedef struct ih_synth ih_synth;
+
+/* Fill with ih_synth_default_def(). */
+typedef struct ih_synth_def {
+    size_t size;                       /* sizeof(ih_synth_def), set by ih_synth_default_def(); checked */
+    const ih_suspension_def *design;   /* the design template (ih_suspension_load_design): copied; required */
+    const ih_vehicle_def *vehicle;     /* the vehicle of the load cases (tyres, unsprung masses): copied;
+                                          required when load_cases is 1 */
+    int load_cases;                    /* 1 (default): each feasible wiring's four load cases; 0: none */
+    const char *const *types;          /* the plan's type strings ("ABBA", four of A or B), ntypes of them;
+                                          NULL / 0 (default): all. A canonical wiring's types are the smaller
+                                          of its string's and its mirror's: give that one */
+    int ntypes;
+    int max_pipes;                     /* the plan's most pipes per wiring; -1 (default): any */
+} ih_synth_def;
+/* The defaults, size set. */
+IH_API ih_synth_def ih_synth_default_def(void);
+/* Make the synthesis of def into *out (release with ih_synth_free). IH_ERR_INPUT for a bad def (the
+ * field named), IH_ERR_IO out of memory. */
+IH_API ih_status ih_synth_create(const ih_synth_def *def, ih_synth **out);
+/* Release (NULL is ignored). */
+IH_API void ih_synth_free(ih_synth *y);
+/* The number of wirings of the whole space (indices 0 .. size - 1). */
+IH_API long ih_synth_space_size(const ih_synth *y);
+/* 1 if wiring index is in the plan (its types, its pipes, canonical), else 0 (also out of range). */
+IH_API int ih_synth_in_plan(const ih_synth *y, long index);
+/* 1 if the indices [lo, hi) may hold a wiring of the plan's types (always with all types), else 0:
+ * a range outside every type's indices has nothing to evaluate. */
+IH_API int ih_synth_range_in_plan(const ih_synth *y, long lo, long hi);
+
+/* One evaluated wiring (docs/SYNTHESIS.md, the columns of synth's catalogue). Properties that were
+ * not reached (an infeasible wiring) are 0. */
+typedef struct ih_synth_row {
+    size_t size;                       /* sizeof(ih_synth_row), set by the library */
+    long index;                        /* in the space, or -1 for a wiring given by its string */
+    char wiring[IH_WIRING_LEN];        /* its string */
+    int pipes, lines, dof, lesis_order;
+    char esis[IH_WIRING_LEN];          /* the static groups with the types: the ESIS class key */
+    int feasible;
+    char reason[200];                  /* why not, or "" */
+    /* at design height and at -0.04 / +0.04 m (index 0, 1, 2) */
+    double k_bounce_front[3], k_bounce_rear[3], k_roll[3], k_pitch[3], k_warp[3], rsdr[3];
+    double f_bounce_front_Hz, f_bounce_rear_Hz;
+    double c_bounce_front, c_bounce_rear, c_roll_front, c_roll_rear; /* damping force (N) / moment (N m) at v_open */
+    double vpi_scale[4], vpi;          /* bounce, roll, pitch, warp on the 1..5 scales; paper Eq. 1 */
+    double p_load_min_Pa, p_load_max_Pa, level_deg_max; /* over the load cases */
+} ih_synth_row;
+
+/* Evaluate wiring index into *row (the caller's, row_size = sizeof *row: the macro passes it):
+ * IH_OK with row filled, feasible or not; IH_ERR_INPUT for an index out of range; IH_ERR_SOLVER
+ * for an internal error (row holds the classification). */
+IH_API ih_status ih_synth_evaluate_sized(const ih_synth *y, long index, ih_synth_row *row, size_t row_size);
+#define ih_synth_evaluate(y, index, row) ih_synth_evaluate_sized((y), (index), (row), sizeof *(row))
+/* The same for a wiring given by its string (any well-formed one, canonical or not; row->index
+ * -1); the sized suspension of a feasible wiring into *sized when not NULL. IH_ERR_INPUT for a
+ * string that does not read (the message says why). */
+IH_API ih_status ih_synth_evaluate_wiring_sized(const ih_synth *y, const char *wiring, ih_synth_row *row, size_t row_size,
+                                                ih_suspension_def *sized);
+#define ih_synth_evaluate_wiring(y, wiring, row, sized) ih_synth_evaluate_wiring_sized((y), (wiring), (row), sizeof *(row), (sized))
+/* The canonical string of wiring's mirror pair into out (len bytes, at least IH_WIRING_LEN); *is_canonical
+ * (may be NULL) 1 if wiring itself is it. IH_ERR_INPUT for a string that does not read. */
+IH_API ih_status ih_wiring_canonical(const char *wiring, char *out, size_t len, int *is_canonical);
+/* The canonical string of the wiring of a suspension or design definition (the paper's names of
+ * the catalogue). IH_ERR_INPUT if a pipe joins what the space does not (two ports of one strut). */
+IH_API ih_status ih_wiring_of_suspension(const ih_suspension_def *s, char *out, size_t len);
 
 #endif

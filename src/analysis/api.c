@@ -454,6 +454,80 @@ ih_status ih_mode_stiffness(const ih_suspension_def *s, const ih_vehicle_def *v,
     return IH_OK;
 }
 
+/* ---------------------------------------------------------------- a suspension on its design geometry */
+
+struct ih_fixed_body { pm_model m; };
+
+ih_status ih_fixed_body_create(const ih_suspension_def *s, const ih_vehicle_def *v, ih_fixed_body **out) {
+    if (!out) { ih_set_error("ih_fixed_body_create: out is NULL"); return IH_ERR_INPUT; }
+    *out = NULL;
+    if (!s) { ih_set_error("ih_fixed_body_create: s is NULL"); return IH_ERR_INPUT; }
+    ih_status st = susp_defs_ok("ih_fixed_body_create", s, v);
+    if (st != IH_OK) return st;
+    ih_fixed_body *b = calloc(1, sizeof *b);
+    if (!b) { ih_set_error("ih_fixed_body_create: out of memory"); return IH_ERR_IO; }
+    if (pm_model_init(&b->m, s, v) != 0) { free(b); return IH_ERR_INPUT; }
+    *out = b;
+    return IH_OK;
+}
+
+void ih_fixed_body_free(ih_fixed_body *b) { free(b); }
+int ih_fixed_body_has_geometry(const ih_fixed_body *b) { return b && b->m.has_geometry; }
+int ih_fixed_body_groups(const ih_fixed_body *b) { return b ? b->m.net.ngroup : 0; }
+int ih_fixed_body_nodes(const ih_fixed_body *b) { return b ? b->m.net.nnode : 0; }
+int ih_fixed_body_edges(const ih_fixed_body *b) { return b ? b->m.net.nedge : 0; }
+
+const char *ih_fixed_body_node(const ih_fixed_body *b, int i, int *group) {
+    if (!b || i < 0 || i >= b->m.net.nnode) return NULL;
+    if (group) *group = b->m.net.node[i].group;
+    return b->m.net.node[i].name;
+}
+
+int ih_fixed_body_port3_piped(const ih_fixed_body *b, int corner) {
+    return b && corner >= 0 && corner < IH_NCORNER ? b->m.net.port3_piped[corner] != 0 : -1;
+}
+
+/* b, a mode and an amplitude or speed (|x| <= 10) the calls take: IH_OK or IH_ERR_INPUT. */
+static ih_status body_args(const char *fn, const ih_fixed_body *b, ih_body_mode mode, double x, const void *out) {
+    if (!b || !out) { ih_set_error("%s: b or out is NULL", fn); return IH_ERR_INPUT; }
+    if ((int)mode < 0 || (int)mode > 3) { ih_set_error("%s: mode %d (valid: IH_BODY_BOUNCE .. IH_BODY_WARP)", fn, (int)mode); return IH_ERR_INPUT; }
+    if (!isfinite(x) || fabs(x) > 10) { ih_set_error("%s: %g (valid: |x| <= 10)", fn, x); return IH_ERR_INPUT; }
+    return IH_OK;
+}
+
+ih_status ih_fixed_body_stiffness_sized(const ih_fixed_body *b, ih_body_mode mode, double x_m, ih_body_stiffness *out,
+                                        size_t out_size) {
+    if (body_args("ih_fixed_body_stiffness", b, mode, x_m, out) != IH_OK ||
+        ih_check_size("ih_fixed_body_stiffness", "out_size", out_size, sizeof *out) != IH_OK)
+        return IH_ERR_INPUT;
+    pm_stiffness k;
+    if (pm_stiffness_at(&b->m, (pm_mode)mode, x_m, &k) != 0) {
+        ih_set_error("ih_fixed_body_stiffness: %s at %g m: a gas volume vanishes there", pm_mode_name[mode], x_m);
+        return IH_ERR_SOLVER;
+    }
+    *out = (ih_body_stiffness){ sizeof *out, k.k_front, k.k_rear, k.k_total, k.k_series, k.rsdr };
+    return IH_OK;
+}
+
+ih_status ih_fixed_body_damping(const ih_fixed_body *b, ih_body_mode mode, double v_mps, double *out) {
+    if (body_args("ih_fixed_body_damping", b, mode, v_mps, out) != IH_OK) return IH_ERR_INPUT;
+    double d[2];
+    if (pm_damping_at(&b->m, (pm_mode)mode, v_mps, d) != 0) {
+        ih_set_error("ih_fixed_body_damping: %s at %g m/s: no flow solution", pm_mode_name[mode], v_mps);
+        return IH_ERR_SOLVER;
+    }
+    out[0] = d[0], out[1] = d[1];
+    return IH_OK;
+}
+
+ih_status ih_suspension_vary(ih_suspension_def *s, const char *spec) {
+    if (!s || !spec) { ih_set_error("ih_suspension_vary: s or spec is NULL"); return IH_ERR_INPUT; }
+    if (ih_check_size("ih_suspension_vary", "s->size", s->size, sizeof *s) != IH_OK) return IH_ERR_INPUT;
+    return pm_apply_vary(s, spec) == 0 ? IH_OK : IH_ERR_INPUT;
+}
+
+double ih_vpi(double bounce, double roll, double pitch, double warp) { return pm_vpi(bounce, roll, pitch, warp); }
+
 /* ---------------------------------------------------------------- sizing */
 
 ih_status ih_size(const ih_suspension_def *design, ih_suspension_def *out, char *report, size_t len) {

@@ -1,15 +1,12 @@
 /* getopt_long for the subcommands (args.h). Invariants: every error message starts with
  * "ihsim CMD:" and ends by naming `ihsim CMD --help`; nothing here exits. */
-#include "core/text.h"
-#include "cli/args.h"
+#include "args.h"
 
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "core/core.h"
-#include "io/output.h"
 
 #include <math.h>
 #include <sys/time.h>
@@ -20,6 +17,15 @@
 #define CLI_OPT_WALL 999
 
 #define CLI_MAX_LONG 48
+
+void cli_set_error(const char *fmt, ...) {
+    char buf[8192]; /* ih_last_error's room */
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(buf, sizeof buf, fmt, ap);
+    va_end(ap);
+    ih_set_error_text(buf);
+}
 
 int cli_error(const char *cmd, const char *fmt, ...) {
     char msg[2048];
@@ -34,20 +40,20 @@ int cli_error(const char *cmd, const char *fmt, ...) {
 }
 
 const char *cli_echo(const char *s) {
-    static char buf[4][CORE_ECHO_LEN];
+    static char buf[4][IH_ECHO_LEN];
     static int k;
     k = (k + 1) % 4;
-    return core_echo(s, buf[k], sizeof buf[k]);
+    return ih_echo(s, buf[k], sizeof buf[k]);
 }
 
 int cli_int(const char *cmd, const char *opt, const char *arg, long lo, long hi, long *out) {
-    if (core_parse_long(arg, lo, hi, out) != 0)
+    if (ih_parse_long(arg, lo, hi, out) != 0)
         return cli_error(cmd, "%s '%.40s' (valid: a whole number from %ld to %ld)", opt, arg, lo, hi);
     return 0;
 }
 
 int cli_double(const char *cmd, const char *opt, const char *arg, double *out) {
-    if (core_parse_double(arg, out) != 0) return cli_error(cmd, "%s '%.40s' (valid: a decimal number)", opt, arg);
+    if (ih_parse_double(arg, out) != 0) return cli_error(cmd, "%s '%.40s' (valid: a decimal number)", opt, arg);
     return 0;
 }
 
@@ -100,7 +106,7 @@ static void wall_start(const cli_parse *p, double s) {
 }
 
 static int wall_option(const cli_parse *p, const char *arg, double *s) {
-    if (core_parse_double(arg, s) != 0 || !(*s >= 1e-3 && *s <= 1e7))
+    if (ih_parse_double(arg, s) != 0 || !(*s >= 1e-3 && *s <= 1e7))
         return cli_error(p->cmd, "--max-wall-s '%.40s' (valid: seconds from 0.001 to 1e7; see ihsim %s --help)", arg, p->cmd);
     return 0;
 }
@@ -121,10 +127,10 @@ int cli_args(const cli_parse *p, int argc, char **argv, cli_option_fn fn, void *
     int c;
     while ((c = getopt_long(argc, argv, so, lo, NULL)) != -1) {
         if (c == 'h') { fputs(p->usage, stdout); return 1; }
-        char eb[CORE_ECHO_LEN];
+        char eb[IH_ECHO_LEN];
         if (c == '?')
             return cli_error(p->cmd, "unknown option '%s' (see ihsim %s --help)", optopt ? (char[3]){ '-', (char)optopt, 0 } :
-                             core_echo(as_written(argv, optind), eb, sizeof eb), p->cmd);
+                             ih_echo(as_written(argv, optind), eb, sizeof eb), p->cmd);
         if (c == ':') return cli_error(p->cmd, "option '%s' needs a value (see ihsim %s --help)", cli_echo(as_written(argv, optind)), p->cmd);
         if (optarg && !optarg[0]) /* an empty value is never meant: -o "" would name the folder itself */
             return cli_error(p->cmd, "option '%s' has an empty value (see ihsim %s --help)",
@@ -168,7 +174,7 @@ int cli_shard(const char *arg, int *k, int *n) {
     char ka[8];
     snprintf(ka, sizeof ka, "%.*s", (int)(slash - arg), arg);
     if (strspn(ka, "0123456789") != strlen(ka) || strspn(slash + 1, "0123456789") != strlen(slash + 1)) return -1;
-    if (core_parse_long(ka, 1, 100000, &a) != 0 || core_parse_long(slash + 1, 1, 100000, &b) != 0 || a > b) return -1;
+    if (ih_parse_long(ka, 1, 100000, &a) != 0 || ih_parse_long(slash + 1, 1, 100000, &b) != 0 || a > b) return -1;
     *k = (int)a, *n = (int)b;
     return 0;
 }

@@ -5,9 +5,11 @@
 #define IH_CLI_ARGS_H
 
 #include <getopt.h>
+#include <limits.h> /* PATH_MAX: the room of the CLI's path buffers, as the library's */
 #include <signal.h>
 
 #include "ihsim/ihsim.h"
+#include "ihsim/ihsim_io.h"
 
 #define CLI_MAX_POS 8
 
@@ -37,7 +39,10 @@ typedef int (*cli_option_fn)(void *user, int code, const char *arg);
 int cli_args(const cli_parse *p, int argc, char **argv, cli_option_fn fn, void *user, char **pos, int *npos);
 /* "ihsim CMD: MESSAGE" on stderr; returns -1. */
 int cli_error(const char *cmd, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-/* A user's value for a message: core_echo into one of 4 rotating buffers (the CLI's messages are
+/* The CLI's own failure as the thread's ih_last_error() (ih_set_error_text of the formatted text),
+ * printed where the library's are. */
+void cli_set_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+/* A user's value for a message: ih_echo into one of 4 rotating buffers (the CLI's messages are
  * written by one thread; up to 4 values per message). */
 const char *cli_echo(const char *s);
 /* Strict integer in lo..hi for option opt; 0, or -1 after a message. */
@@ -64,8 +69,7 @@ int cli_sh_printable(const char *s);
 /* ---- temps.c: the CLI's outputs. cli_io: the hooks every CLI output is opened with (its
  * temporaries registered for removal on SIGINT/SIGTERM; fsync from IHSIM_FSYNC=1, read by
  * cli_io_init at start). cli_run_options/cli_run_def: the library's defaults with those hooks. */
-struct io_hooks; /* io/output.h */
-extern struct io_hooks cli_io;
+extern ih_io_hooks cli_io;
 void cli_io_init(void);
 void cli_temp_hook(void *user, const char *tmp, int open);
 /* Install SIGINT/SIGTERM handlers that remove the registered temporaries, then die of the signal

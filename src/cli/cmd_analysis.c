@@ -10,13 +10,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "analysis/props.h"
 #include "ihsim/ihsim_analysis.h"
-#include "cli/args.h"
-#include "core/text.h"
-#include "cli/commands.h"
-#include "io/model_files.h"
-#include "io/output.h"
+#include "args.h"
+#include "commands.h"
 
 #define MAX_VARY 8
 #define MAX_SET 64
@@ -72,7 +68,7 @@ static int on_opt(void *user, int c, const char *arg) {
     case OPT_DEFL: o->defl = arg; break;
     case OPT_VEL: o->vel = arg; break;
     case OPT_CLASS:
-        if (strlen(arg) != 1 || !strchr("ABCDEFGH", arg[0])) { char eb[CORE_ECHO_LEN]; return cli_error(o->cmd, "--road-class '%s' (valid: A..H, ISO 8608)", core_echo(arg, eb, sizeof eb)); }
+        if (strlen(arg) != 1 || !strchr("ABCDEFGH", arg[0])) { char eb[IH_ECHO_LEN]; return cli_error(o->cmd, "--road-class '%s' (valid: A..H, ISO 8608)", ih_echo(arg, eb, sizeof eb)); }
         o->road_class = arg[0] - 'A' + 1;
         break;
     case OPT_SET:
@@ -112,38 +108,37 @@ static int parse_opts(const char *cmd, int argc, char **argv, opts *o) {
 }
 
 /* Output to -o FILE (atomic) or stdout. */
-typedef struct sink { io_file f; FILE *fp; int file; } sink;
+typedef struct sink { ih_file *f; FILE *fp; int file; } sink;
 static int sink_open(sink *s, const char *path) {
     s->file = path != NULL;
     if (!path) { s->fp = stdout; return 0; }
-    if (io_open_path(&s->f, path, &cli_io) != 0) return -1;
-    s->fp = s->f.f;
+    if (ih_file_open_path(path, &cli_io, &s->f) != IH_OK) return -1;
+    s->fp = ih_file_stream(s->f);
     return 0;
 }
 static int sink_close(sink *s) {
-    if (s->file) return io_commit(&s->f);
-    if (fflush(stdout) != 0 || ferror(stdout)) { ih_set_error("stdout: cannot write: %s", strerror(errno)); return -1; }
+    if (s->file) return ih_file_commit(s->f) == IH_OK ? 0 : -1;
+    if (fflush(stdout) != 0 || ferror(stdout)) { cli_set_error("stdout: cannot write: %s", strerror(errno)); return -1; }
     return 0;
 }
 
 /* A file with a [scenario] section (at the start of a line, blanks before it allowed). An
  * unreadable file is not one: the suspension loader then reports it (FIFOs are refused unopened). */
 static int file_is_scenario(const char *path) {
-    char *text = NULL, err[256];
-    size_t len;
-    if (core_read_text(path, "input", &text, &len, err, sizeof err) != 0) return 0;
+    char *text = NULL;
+    if (ih_read_text(path, "input", &text, NULL) != IH_OK) return 0;
     int yes = 0;
     for (const char *p = text; p && *p && !yes; p = strchr(p, '\n'), p = p ? p + 1 : NULL) {
         p += strspn(p, " \t");
         yes = !strncmp(p, "[scenario]", 10);
     }
-    free(text);
+    ih_free(text);
     return yes;
 }
 
 /* What analyze and props work on: the suspension (after --vary), the vehicle if one is known. */
 typedef struct loaded {
-    pm_model m;
+    ih_fixed_body *m;          /* the suspension (after --vary) on its geometry */
     ih_suspension_def s;
     ih_vehicle_def v;
     ih_scenario_def scn;
@@ -154,7 +149,7 @@ static int load_model(const opts *o, loaded *L) {
     L->have_v = 0;
     L->is_scn = file_is_scenario(o->file);
     const char *spath = o->file;
-    if (!L->is_scn && o->nset > 0) { ih_set_error("%s: --set needs a scenario file (its keys are a scenario's files')", o->file); return -1; }
+    if (!L->is_scn && o->nset > 0) { cli_set_error("%s: --set needs a scenario file (its keys are a scenario's files')", o->file); return -1; }
     if (L->is_scn) { /* the scenario with its --set changes, as ihsim run loads it */
         ih_model *mdl = NULL;
         if (ih_model_load(o->file, o->set, o->nset, &mdl) != IH_OK) return -1;
@@ -170,8 +165,9 @@ static int load_model(const opts *o, loaded *L) {
     }
     if (!L->is_scn && ih_suspension_load(spath, NULL, 0, &L->s) != IH_OK) return -1;
     for (int i = 0; i < o->nvary; i++)
-        if (pm_apply_vary(&L->s, o->vary[i]) != 0) return -1;
-    return pm_model_init(&L->m, &L->s, L->have_v ? &L->v : NULL);
+        if (ih_suspension_vary(&L->s, o->vary[i]) != IH_OK) return -1;
+    ih_fixed_body_free(L->m);
+    return ih_fixed_body_create(&L->s, L->have_v ? &L->v : NULL, &L->m) == IH_OK ? 0 : -1;
 }
 
 static int fail(void) {
@@ -209,11 +205,11 @@ static int size_check(const char *design, const ih_suspension_def *s) {
     char *text = NULL;
     size_t len = 0;
     FILE *m = open_memstream(&text, &len);
-    if (!m) { ih_set_error("size: out of memory"); return -1; }
+    if (!m) { cli_set_error("size: out of memory"); return -1; }
     ih_suspension_write(m, s, "");
     fclose(m);
     ih_suspension_def chk;
-    ih_status st = ih_suspension_load_src("sized", text, NULL, 0, &chk);
+    ih_status st = ih_suspension_load_text("sized", text, &chk);
     free(text);
     if (st == IH_OK) return 0;
     static const char *const map[][2] = { { "A3_m2", "area_ratio" }, { "V30", "area_ratio" }, { "A1_m2", "p0_Pa" }, { "gas", "f_bounce_Hz" } };
@@ -222,9 +218,9 @@ static int size_check(const char *design, const ih_suspension_def *s) {
     const char *key = "f_bounce_Hz";
     for (size_t i = 0; i < sizeof map / sizeof *map; i++)
         if (strstr(err, map[i][0])) { key = map[i][1]; break; }
-    char eb[CORE_ECHO_LEN];
+    char eb[IH_ECHO_LEN];
     const char *why = strstr(err, ": [") ? strstr(err, ": [") + 2 : err;
-    ih_set_error("%s:%d: [design] %s: the suspension it sizes is outside the loader's ranges: %s", core_echo(design, eb, sizeof eb),
+    cli_set_error("%s:%d: [design] %s: the suspension it sizes is outside the loader's ranges: %s", ih_echo(design, eb, sizeof eb),
                  key_line(design, key), key, why);
     return -1;
 }
@@ -271,12 +267,12 @@ static int build_report(const loaded *L, report *r) {
 /* A number, or null where it is not finite (JSON has no NaN). */
 static json_t *jnum(double v) { return isfinite(v) ? json_real(v) : json_null(); }
 
-static json_t *json_groups(const fl_network *net) {
+static json_t *json_groups(const ih_fixed_body *b) {
     json_t *a = json_array();
-    for (int g = 0; g < net->ngroup; g++) {
+    for (int g = 0; g < ih_fixed_body_groups(b); g++) {
         json_t *grp = json_array();
-        for (int i = 0; i < net->nnode; i++)
-            if (net->node[i].group == g) json_array_append_new(grp, json_string(net->node[i].name));
+        for (int i = 0, gi; i < ih_fixed_body_nodes(b); i++)
+            if (ih_fixed_body_node(b, i, &gi) && gi == g) json_array_append_new(grp, json_string(ih_fixed_body_node(b, i, NULL)));
         json_array_append_new(a, grp);
     }
     return a;
@@ -298,12 +294,12 @@ static json_t *json_struts(const ih_suspension_def *s) {
     return o;
 }
 
-static json_t *json_ports(const ih_suspension_def *s, const fl_network *net) {
+static json_t *json_ports(const ih_suspension_def *s, const ih_fixed_body *b) {
     json_t *o = json_object();
     for (int c = 0; c < IH_NCORNER; c++)
         json_object_set_new(o, ih_corner_name[c], json_pack("{s:s, s:s, s:s, s:b}", "1", "oil", "3",
                                                             s->strut[c].type == IH_STRUT_A ? "gas" : "oil", "4", "gas",
-                                                            "port3_piped", net->port3_piped[c]));
+                                                            "port3_piped", ih_fixed_body_port3_piped(b, c) == 1));
     return o;
 }
 
@@ -339,19 +335,17 @@ static json_t *json_modes(const ih_mode *modes, int nmodes) {
 }
 
 /* The analysis as JSON (jansson: names and reasons escaped). 0, or -1 on a write error. */
-static int write_json(FILE *f, const pm_model *m, const report *r, const ih_mode *modes, int nmodes) {
-    const ih_suspension_def *s = &m->susp;
-    const fl_network *net = &m->net;
-    int dof = net->ngroup;
+static int write_json(FILE *f, const ih_suspension_def *s, const ih_fixed_body *b, const report *r, const ih_mode *modes, int nmodes) {
+    int dof = ih_fixed_body_groups(b);
     json_t *o = json_object();
     json_object_set_new(o, "name", json_string(s->name));
-    json_object_set_new(o, "ports", json_ports(s, net));
-    json_object_set_new(o, "static_groups", json_groups(net));
+    json_object_set_new(o, "ports", json_ports(s, b));
+    json_object_set_new(o, "static_groups", json_groups(b));
     json_object_set_new(o, "dof", json_integer(dof));
     json_object_set_new(o, "lesis_order", json_integer(8 - dof));
     json_object_set_new(o, "feasible", json_boolean(r->p.feasible));
     json_object_set_new(o, r->p.feasible ? "feasible_reason" : "infeasible_reason", json_string(r->p.reason));
-    json_object_set_new(o, "vpi_qualitative", jnum(s->vpi.present ? pm_vpi(s->vpi.bounce, s->vpi.roll, s->vpi.pitch, s->vpi.warp) : NAN));
+    json_object_set_new(o, "vpi_qualitative", jnum(s->vpi.present ? ih_vpi(s->vpi.bounce, s->vpi.roll, s->vpi.pitch, s->vpi.warp) : NAN));
     if (s->vpi.present)
         json_object_set_new(o, "vpi_scales", json_pack("{s:f, s:f, s:f, s:f}", "bounce", s->vpi.bounce, "roll", s->vpi.roll, "pitch",
                                                        s->vpi.pitch, "warp", s->vpi.warp));
@@ -380,21 +374,20 @@ static int write_json(FILE *f, const pm_model *m, const report *r, const ih_mode
     return rc;
 }
 
-static void write_text(FILE *f, const pm_model *m, const report *r, const ih_mode *modes, int nmodes) {
-    const ih_suspension_def *s = &m->susp;
-    const fl_network *net = &m->net;
+static void write_text(FILE *f, const ih_suspension_def *s, const ih_fixed_body *b, const report *r, const ih_mode *modes, int nmodes) {
     const ih_props *p = &r->p;
-    fprintf(f, "%s: %d nodes, %d edges, DOF %d, LESIS order %d, %s (%s)\n", s->name, net->nnode, net->nedge,
-            net->ngroup, 8 - net->ngroup, p->feasible ? "feasible" : "INFEASIBLE", p->reason);
-    for (int g = 0; g < net->ngroup; g++) {
+    int ngroup = ih_fixed_body_groups(b);
+    fprintf(f, "%s: %d nodes, %d edges, DOF %d, LESIS order %d, %s (%s)\n", s->name, ih_fixed_body_nodes(b), ih_fixed_body_edges(b),
+            ngroup, 8 - ngroup, p->feasible ? "feasible" : "INFEASIBLE", p->reason);
+    for (int g = 0; g < ngroup; g++) {
         fprintf(f, "  static group %d:", g + 1);
-        for (int i = 0; i < net->nnode; i++)
-            if (net->node[i].group == g) fprintf(f, " %s", net->node[i].name);
+        for (int i = 0, gi; i < ih_fixed_body_nodes(b); i++)
+            if (ih_fixed_body_node(b, i, &gi) && gi == g) fprintf(f, " %s", ih_fixed_body_node(b, i, NULL));
         fprintf(f, "\n");
     }
     if (s->vpi.present)
         fprintf(f, "  VPI (Table 1 scales %g/%g/%g/%g): %.3g\n", s->vpi.bounce, s->vpi.roll, s->vpi.pitch, s->vpi.warp,
-                pm_vpi(s->vpi.bounce, s->vpi.roll, s->vpi.pitch, s->vpi.warp));
+                ih_vpi(s->vpi.bounce, s->vpi.roll, s->vpi.pitch, s->vpi.warp));
     fprintf(f, "  VPI quantitative (scales %.2f/%.2f/%.2f/%.2f): %.3g\n", p->vpi_scale[0], p->vpi_scale[1], p->vpi_scale[2],
             p->vpi_scale[3], p->vpi_quantitative);
     fprintf(f, "  bounce  %.4g / %.4g N/m (front/rear), %.3f / %.3f Hz\n", p->k_bounce_front_N_per_m,
@@ -455,9 +448,9 @@ int cmd_analyze(int argc, char **argv) {
     sink k;
     if (sink_open(&k, o.out) != 0) return fail_io();
     int werr = 0;
-    if (o.json) werr = write_json(k.fp, &L.m, &r, r.modes, nmodes) != 0;
-    else write_text(k.fp, &L.m, &r, r.modes, nmodes);
-    if (werr) ih_set_error("%s: cannot write the JSON", o.out ? o.out : "stdout");
+    if (o.json) werr = write_json(k.fp, &L.s, L.m, &r, r.modes, nmodes) != 0;
+    else write_text(k.fp, &L.s, L.m, &r, r.modes, nmodes);
+    if (werr) cli_set_error("%s: cannot write the JSON", o.out ? o.out : "stdout");
     return sink_close(&k) != 0 || werr ? fail_io() : 0;
 }
 
@@ -470,11 +463,11 @@ static int parse_range(const char *s, double *lo, double *hi, int *n) {
     long nn = 0;
     snprintf(buf, sizeof buf, "%s", s);
     char *a = strtok_r(buf, ":", &save), *b = strtok_r(NULL, ":", &save), *c = strtok_r(NULL, ":", &save);
-    int ok = strlen(s) < sizeof buf && c && !strtok_r(NULL, ":", &save) && core_parse_double(a, lo) == 0 &&
-             core_parse_double(b, hi) == 0 && core_parse_long(c, 2, 100000, &nn) == 0 && *hi > *lo && fabs(*lo) <= 10 &&
+    int ok = strlen(s) < sizeof buf && c && !strtok_r(NULL, ":", &save) && ih_parse_double(a, lo) == 0 &&
+             ih_parse_double(b, hi) == 0 && ih_parse_long(c, 2, 100000, &nn) == 0 && *hi > *lo && fabs(*lo) <= 10 &&
              fabs(*hi) <= 10 && (*lo == 0 || fabs(*lo) >= 1e-9) && (*hi == 0 || fabs(*hi) >= 1e-9) && (*hi - *lo) / (double)(nn - 1) >= 1e-9;
     if (!ok) {
-        ih_set_error("range '%.40s' (valid: MIN:MAX:N, -10 <= MIN < MAX <= 10, nonzero ends and the step at least 1e-9, "
+        cli_set_error("range '%.40s' (valid: MIN:MAX:N, -10 <= MIN < MAX <= 10, nonzero ends and the step at least 1e-9, "
                      "2 <= N <= 100000)", s);
         return -1;
     }
@@ -482,45 +475,47 @@ static int parse_range(const char *s, double *lo, double *hi, int *n) {
     return 0;
 }
 
+/* --mode's names, in the order of ih_body_mode. */
 static int mode_index(const char *name) {
+    static const char *const names[4] = { "bounce", "roll", "pitch", "warp" };
     for (int i = 0; i < 4; i++)
-        if (name && !strcmp(name, pm_mode_name[i])) return i;
+        if (name && !strcmp(name, names[i])) return i;
     return -1;
 }
 
-static void stiffness_header(FILE *f, pm_mode mode) {
+static void stiffness_header(FILE *f, ih_body_mode mode) {
     static const char *const cols[4] = { "k_front_N_per_m,k_rear_N_per_m", "k_front_Nm_per_rad,k_rear_Nm_per_rad,rsdr",
                                          "k_pitch_Nm_per_rad",
                                          "k_warp_front_Nm_per_rad,k_warp_rear_Nm_per_rad,k_warp_Nm_per_rad,k_warp_series_Nm_per_rad" };
     fprintf(f, "defl_m,%s\n", cols[mode]);
 }
 
-static int stiffness_sweep(FILE *f, const pm_model *m, pm_mode mode, double lo, double hi, int n) {
+static int stiffness_sweep(FILE *f, const ih_fixed_body *m, ih_body_mode mode, double lo, double hi, int n) {
     stiffness_header(f, mode);
     int gaps = 0;
     for (int i = 0; i < n; i++) {
         double x = lo + (hi - lo) * i / (n - 1);
-        pm_stiffness k;
-        int ok = pm_stiffness_at(m, mode, x, &k) == 0;
+        ih_body_stiffness k;
+        int ok = ih_fixed_body_stiffness(m, mode, x, &k) == IH_OK;
         gaps += !ok;
         if (!ok) k.k_front = k.k_rear = k.k_total = k.rsdr = k.k_series = NAN; /* a gas volume vanishes here */
         fprintf(f, "%.6g", x);
-        if (mode == PM_BOUNCE) fprintf(f, ",%.9g,%.9g\n", k.k_front, k.k_rear);
-        else if (mode == PM_ROLL) fprintf(f, ",%.9g,%.9g,%.9g\n", k.k_front, k.k_rear, k.rsdr);
-        else if (mode == PM_PITCH) fprintf(f, ",%.9g\n", k.k_total);
+        if (mode == IH_BODY_BOUNCE) fprintf(f, ",%.9g,%.9g\n", k.k_front, k.k_rear);
+        else if (mode == IH_BODY_ROLL) fprintf(f, ",%.9g,%.9g,%.9g\n", k.k_front, k.k_rear, k.rsdr);
+        else if (mode == IH_BODY_PITCH) fprintf(f, ",%.9g\n", k.k_total);
         else fprintf(f, ",%.9g,%.9g,%.9g,%.9g\n", k.k_front, k.k_rear, k.k_total, k.k_series);
     }
     return gaps;
 }
 
-static int damping_sweep(FILE *f, const pm_model *m, pm_mode mode, double lo, double hi, int n) {
+static int damping_sweep(FILE *f, const ih_fixed_body *m, ih_body_mode mode, double lo, double hi, int n) {
     static const char *const cols[4] = { "f_front_N,f_rear_N", "m_front_Nm,m_rear_Nm", "m_pitch_Nm", "m_front_Nm,m_rear_Nm" };
     fprintf(f, "vel_mps,%s\n", cols[mode]);
     int gaps = 0;
     for (int i = 0; i < n; i++) {
         double v = lo + (hi - lo) * i / (n - 1), d[2];
-        if (pm_damping_at(m, mode, v, d) != 0) { d[0] = d[1] = NAN; gaps++; }
-        if (mode == PM_PITCH) fprintf(f, "%.6g,%.9g\n", v, d[0]);
+        if (ih_fixed_body_damping(m, mode, v, d) != IH_OK) { d[0] = d[1] = NAN; gaps++; }
+        if (mode == IH_BODY_PITCH) fprintf(f, "%.6g,%.9g\n", v, d[0]);
         else fprintf(f, "%.6g,%.9g,%.9g\n", v, d[0], d[1]);
     }
     return gaps;
@@ -542,13 +537,13 @@ int cmd_props(int argc, char **argv) {
     if (cli_dry_run) return 0; /* the options fuzzer: parsing and validation only */
     static loaded L;
     if (load_model(&o, &L) != 0) return fail();
-    if (mode == PM_ROLL && !L.m.has_geometry) {
+    if (mode == IH_BODY_ROLL && !ih_fixed_body_has_geometry(L.m)) {
         fprintf(stderr, "ihsim: %s has no [design] geometry: give --vehicle FILE for the roll lever and RSDR\n", o.file);
         return 2;
     }
     sink k;
     if (sink_open(&k, o.out) != 0) return fail_io();
-    int gaps = o.vel ? damping_sweep(k.fp, &L.m, (pm_mode)mode, lo, hi, n) : stiffness_sweep(k.fp, &L.m, (pm_mode)mode, lo, hi, n);
+    int gaps = o.vel ? damping_sweep(k.fp, L.m, (ih_body_mode)mode, lo, hi, n) : stiffness_sweep(k.fp, L.m, (ih_body_mode)mode, lo, hi, n);
     if (sink_close(&k) != 0) return fail_io();
     if (gaps)
         fprintf(stderr, "ihsim: %d of %d points are nan: a gas volume reaches zero there (the struts would be on their "

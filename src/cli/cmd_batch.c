@@ -2,8 +2,8 @@
 /* `ihsim batch`: every scenario x suspension x parameter combination, in worker processes.
  * Invariants: each run has its own folder OUTDIR/SCENARIO/SUSPENSION[__key=value...], unique per
  * input file (colliding stems get a stable suffix) and inside OUTDIR whatever the values say; its
- * files are committed as a pair (io_run_*), so an interrupted batch leaves every finished run
- * intact; one batch at a time writes into an OUTDIR (a lock); a failing run (bad input, solver
+ * files are committed as a pair (the library's run folders), so an interrupted batch leaves every
+ * finished run intact; one batch at a time writes into an OUTDIR (a lock); a failing run (bad input, solver
  * failure, crash) is recorded with its status and message and never stops the others; the tables
  * are rebuilt from the run folders, taking a row only from a run whose inputs fingerprint is the
  * current plan's, so --merge over shards gives the same tables as one batch; the tables hold no
@@ -25,14 +25,11 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "cli/args.h"
-#include "cli/commands.h"
-#include "cli/critical.h"
-#include "cli/table.h"
-#include "core/csv.h"
-#include "core/text.h"
+#include "args.h"
+#include "commands.h"
+#include "critical.h"
+#include "table.h"
 #include "ihsim/ihsim.h"
-#include "io/output.h"
 
 #define MAX_FILES 256
 #define MAX_VARY 8
@@ -87,7 +84,7 @@ static void on_sigint(int sig) {
 
 /* ---------------------------------------------------------------- names */
 
-static unsigned long long fnv(unsigned long long h, const char *s) { return core_fnv(h, s, strlen(s)); }
+static unsigned long long fnv(unsigned long long h, const char *s) { return ih_fnv(h, s, strlen(s)); }
 
 static void stem(const char *path, char *out, size_t len) {
     const char *b = strrchr(path, '/');
@@ -109,7 +106,7 @@ static void safe_component(const char *in, char *out, size_t len) {
     }
     out[k] = '\0';
     if (k > 0 && out[0] == '.') { out[0] = '_'; changed = 1; } /* never "." or ".." or hidden */
-    if (changed) snprintf(out + k, len > k ? len - k : 0, "~%06llx", fnv(CORE_FNV_START, in) & 0xffffff);
+    if (changed) snprintf(out + k, len > k ? len - k : 0, "~%06llx", fnv(IH_FNV_START, in) & 0xffffff);
 }
 
 /* Names for the files' folders: their stems, with a suffix from the full path where two stems
@@ -129,15 +126,15 @@ static void name_files(char **files, int n, char names[][NAME_LEN]) {
         }
         char abs[PATH_MAX];
         if (!realpath(files[i], abs)) snprintf(abs, sizeof abs, "%s", files[i]);
-        if (clash) snprintf(names[i], NAME_LEN, "%s~%06llx", safe, fnv(CORE_FNV_START, abs) & 0xffffff);
+        if (clash) snprintf(names[i], NAME_LEN, "%s~%06llx", safe, fnv(IH_FNV_START, abs) & 0xffffff);
         else snprintf(names[i], NAME_LEN, "%s", safe);
     }
 }
 
-static int natural(const void *a, const void *b) { return core_natcmp(*(char *const *)a, *(char *const *)b); }
+static int natural(const void *a, const void *b) { return cli_natcmp(*(char *const *)a, *(char *const *)b); }
 
 /* Comma-separated paths or globs, each glob in the one natural order (U1..U4, C1, C2, ..., C10, C18:
- * core_natcmp), duplicates dropped. */
+ * cli_natcmp), duplicates dropped. */
 static int expand(const char *opt, const char *arg, char **out, int *n) {
     char buf[8192];
     if (strlen(arg) >= sizeof buf) return cli_error("batch", "%s: a list of %zu characters (valid: at most %zu)", opt, strlen(arg), sizeof buf - 1);
@@ -146,8 +143,8 @@ static int expand(const char *opt, const char *arg, char **out, int *n) {
     for (char *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
         glob_t g;
         int rc = glob(tok, 0, NULL, &g);
-        char eb[CORE_ECHO_LEN];
-        if (rc == GLOB_NOMATCH) return cli_error("batch", "%s: '%s' matches no file", opt, core_echo(tok, eb, sizeof eb));
+        char eb[IH_ECHO_LEN];
+        if (rc == GLOB_NOMATCH) return cli_error("batch", "%s: '%s' matches no file", opt, ih_echo(tok, eb, sizeof eb));
         if (rc != 0) return cli_error("batch", "%s: cannot expand '%s'", opt, cli_echo(tok));
         qsort(g.gl_pathv, g.gl_pathc, sizeof *g.gl_pathv, natural);
         for (size_t i = 0; i < g.gl_pathc; i++) {
@@ -167,7 +164,7 @@ static int parse_vary(batch *b, const char *spec) {
     vary_def *v = &b->vary[b->nvary];
     const char *eq = strchr(spec, '=');
     if (!eq || eq == spec || (size_t)(eq - spec) >= sizeof v->key || !memchr(spec, '.', (size_t)(eq - spec)))
-        { char eb[CORE_ECHO_LEN]; return cli_error("batch", "--vary '%s' is not section.key=v1,v2,...", core_echo(spec, eb, sizeof eb)); }
+        { char eb[IH_ECHO_LEN]; return cli_error("batch", "--vary '%s' is not section.key=v1,v2,...", ih_echo(spec, eb, sizeof eb)); }
     snprintf(v->key, sizeof v->key, "%.*s", (int)(eq - spec), spec);
     char buf[2048];
     if (strlen(eq + 1) >= sizeof buf) return cli_error("batch", "--vary %.*s: values of %zu characters (valid: at most %zu)", (int)(eq - spec), spec, strlen(eq + 1), sizeof buf - 1);
@@ -188,7 +185,7 @@ static int parse_vary(batch *b, const char *spec) {
 
 /* The --set list of one run: the user's, the suspension (absolute: paths in a scenario are
  * relative to it), the varied values. */
-#define SET_LEN (IO_PATH + 32)
+#define SET_LEN (PATH_MAX + 32)
 static int run_sets(const batch *b, const run_item *r, const char **sets, char store[][SET_LEN]) {
     int n = 0;
     for (int i = 0; i < b->nset; i++) sets[n++] = b->sets[i];
@@ -222,10 +219,10 @@ static void expected_fingerprint(const batch *b, run_item *r) {
 /* A value a run's tags carry: ';' separates the tags (run --tag refuses it too), so it is refused
  * here, before any run starts, never cut. 0, or 1 after a message. */
 static int tag_bad(const char *v, const char *opt) {
-    char eb[CORE_ECHO_LEN];
+    char eb[IH_ECHO_LEN];
     if (!strchr(v, ';')) return 0;
     cli_error("batch", "%s '%s': a ';' cannot be recorded in the run's tags (valid: paths and values without ';')", opt,
-              core_echo(v, eb, sizeof eb));
+              ih_echo(v, eb, sizeof eb));
     return 1;
 }
 
@@ -258,9 +255,9 @@ static int make_item(batch *b, run_item *r) {
                          "use fewer or shorter --vary values", n >= NAME_MAX ? r->name : b->scen_name[r->scen],
                          n >= NAME_MAX ? n : strlen(b->scen_name[r->scen]), NAME_MAX - 1);
     if (asprintf(&r->dir, "%s/%s/%s", b->outdir, b->scen_name[r->scen], r->name) < 0) return cli_error("batch", "out of memory");
-    if (strlen(r->dir) + 32 > IO_PATH) /* room for the temporaries' names */
+    if (strlen(r->dir) + 32 > PATH_MAX) /* room for the temporaries' names */
         return cli_error("batch", "-o: run folder %.60s... has %zu characters (valid: at most %d, the system's PATH_MAX "
-                         "less room for temporary names)", r->dir, strlen(r->dir), IO_PATH - 32);
+                         "less room for temporary names)", r->dir, strlen(r->dir), PATH_MAX - 32);
     expected_fingerprint(b, r);
     return 0;
 }
@@ -304,8 +301,8 @@ static int plan(batch *b) {
 
 /* The summary of a run folder whose MANIFEST is complete and lists it, or NULL. */
 static json_t *load_summary(const char *dir) {
-    char path[IO_PATH];
-    if (!io_manifest_ok(dir, "summary.json") || io_path(path, sizeof path, dir, "summary.json") != 0) return NULL;
+    char path[PATH_MAX];
+    if (!ih_manifest_ok(dir, "summary.json") || ih_path_join(path, sizeof path, dir, "summary.json") != 0) return NULL;
     json_error_t e;
     return json_load_file(path, 0, &e);
 }
@@ -321,17 +318,16 @@ static int current(const run_item *r) {
     json_t *s = load_summary(r->dir);
     int ok = s && !strcmp(jstr(s, "inputs_fingerprint"), r->fingerprint);
     json_decref(s);
-    return ok && io_manifest_ok(r->dir, "trace.csv");
+    return ok && ih_manifest_ok(r->dir, "trace.csv");
 }
 
 /* A run that produced no summary (bad input, a failed pre-run, a crash): record why, as JSON. */
 static void write_failure(const run_item *r, const char *status, const char *msg) {
-    int lock = io_dir_lock(r->dir);
+    int lock = ih_dir_lock(r->dir);
     if (lock < 0) return;
-    io_set set;
-    io_set_init(&set, r->dir, &cli_io);
-    FILE *f = io_set_open(&set, "summary.json");
-    if (!f) { io_set_abort(&set); io_dir_unlock(lock); return; }
+    ih_file_set *set = NULL;
+    FILE *f = ih_file_set_new(r->dir, &cli_io, &set) == IH_OK ? ih_file_set_open(set, "summary.json") : NULL;
+    if (!f) { ih_file_set_abort(set); ih_dir_unlock(lock); return; }
     json_t *j = json_object();
     json_object_set_new(j, "status", json_string(status));
     json_object_set_new(j, "end_reason", json_string("not started"));
@@ -339,8 +335,8 @@ static void write_failure(const run_item *r, const char *status, const char *msg
     json_object_set_new(j, "inputs_fingerprint", json_string(r->fingerprint));
     if (json_dumpf(j, f, JSON_INDENT(2) | JSON_PRESERVE_ORDER | JSON_ENSURE_ASCII) == 0) fputc('\n', f);
     json_decref(j);
-    if (io_set_commit(&set, NULL) != 0) fprintf(stderr, "ihsim: %s\n", ih_last_error());
-    io_dir_unlock(lock);
+    if (ih_file_set_commit(set, NULL) != IH_OK) fprintf(stderr, "ihsim: %s\n", ih_last_error());
+    ih_dir_unlock(lock);
 }
 
 static void child(const batch *b, const run_item *r, const sigset_t *old) {
@@ -392,7 +388,7 @@ static void reap(batch *b, pid_t pid, int status, pid_t *pids, int *running) {
             snprintf(msg, sizeof msg, "the run crashed with signal %d", WTERMSIG(status));
             write_failure(&b->runs[i], "crash", msg);
         }
-        io_run_recover(b->runs[i].dir); /* under the folder's lock, when free: a killed run's temporaries (its pid is gone) */
+        ih_dir_recover(b->runs[i].dir); /* under the folder's lock, when free: a killed run's temporaries (its pid is gone) */
         return;
     }
 }
@@ -424,7 +420,7 @@ static int execute(batch *b) {
         while (next < b->nruns && running < b->jobs && !interrupted && !cli_wall_expired) {
             run_item *r = &b->runs[next];
             if (b->resume && current(r)) { next++; done++; b->reused++; cli_progress_step(&prog, done); continue; }
-            if (io_mkdirs(r->dir) != 0) { fprintf(stderr, "ihsim: %s\n", ih_last_error()); r->exit_status = 3; next++; continue; }
+            if (ih_mkdirs(r->dir) != 0) { fprintf(stderr, "ihsim: %s\n", ih_last_error()); r->exit_status = 3; next++; continue; }
             sigprocmask(SIG_BLOCK, &block, &old); /* a signal now waits until the pid is recorded */
             pid_t pid = fork();
             if (pid == 0) child(b, r, &old);
@@ -475,7 +471,7 @@ static void read_summary(table *t, row *w, const run_item *r) {
     if (!s && r->exit_status == 3) {
         snprintf(w->status, sizeof w->status, "io_error");
         snprintf(w->message, sizeof w->message, "the run could not write its folder (the reason was printed when it happened)");
-    } else if (!s && io_manifest_older(r->dir)) {
+    } else if (!s && ih_manifest_older(r->dir)) {
         snprintf(w->status, sizeof w->status, "stale");
         snprintf(w->message, sizeof w->message, "written by an older ihsim (MANIFEST format 1): rerun it (--resume runs it again)");
     }
@@ -510,14 +506,14 @@ static void read_summary(table *t, row *w, const run_item *r) {
     json_decref(s);
 }
 
-/* A text cell: RFC 4180 quotes, formula injection neutralised (core_csv_cell). */
-static void csv_field(FILE *f, const char *s) { core_csv_cell(f, s); }
+/* A text cell: RFC 4180 quotes, formula injection neutralised (cli_csv_cell). */
+static void csv_field(FILE *f, const char *s) { cli_csv_cell(f, s); }
 
 static const char *susp_label(const batch *b, const run_item *it) { return it->susp >= 0 ? b->susp_name[it->susp] : "default"; }
 
-typedef struct { FILE *f; } io_file_view;
-static int write_csv(const batch *b, const table *t, io_set *set) {
-    io_file_view o = { io_set_open(set, "summary.csv") };
+typedef struct { FILE *f; } file_view;
+static int write_csv(const batch *b, const table *t, ih_file_set *set) {
+    file_view o = { ih_file_set_open(set, "summary.csv") };
     if (!o.f) return -1;
     fprintf(o.f, "scenario,suspension,run");
     for (int k = 0; k < b->nvary; k++) { fputc(',', o.f); csv_field(o.f, b->vary[k].key); }
@@ -547,8 +543,8 @@ static int write_csv(const batch *b, const table *t, io_set *set) {
 }
 
 /* Wall-clock figures, which differ from run to run: beside the tables, not in them. */
-static int write_timing(const batch *b, const table *t, io_set *set) {
-    io_file_view o = { io_set_open(set, "timing.csv") };
+static int write_timing(const batch *b, const table *t, ih_file_set *set) {
+    file_view o = { ih_file_set_open(set, "timing.csv") };
     if (!o.f) return -1;
     fprintf(o.f, "scenario,run,wall_s,realtime_factor\n");
     for (int r = 0; r < b->nruns; r++) {
@@ -598,15 +594,15 @@ static void md_scenario(FILE *f, const batch *b, table *t, int sc) {
         n++;
     }
     fprintf(f, "## ");
-    core_md_text(f, b->scen_name[sc]);
+    cli_md_text(f, b->scen_name[sc]);
     fprintf(f, " (");
-    core_md_text(f, b->scen[sc]);
+    cli_md_text(f, b->scen[sc]);
     fprintf(f, ")\n\n");
-    if (base >= 0) { /* the run's name and path as the user wrote them: neutralised (core_md_text) */
+    if (base >= 0) { /* the run's name and path as the user wrote them: neutralised (cli_md_text) */
         fprintf(f, "Percentages relative to run ");
-        core_md_text(f, b->runs[base].name);
+        cli_md_text(f, b->runs[base].name);
         fprintf(f, " (");
-        core_md_text(f, b->runs[base].susp >= 0 ? b->susp[b->runs[base].susp] : "the scenario's own suspension");
+        cli_md_text(f, b->runs[base].susp >= 0 ? b->susp[b->runs[base].susp] : "the scenario's own suspension");
         fprintf(f, "); \"(=)\": within the metric's noise floor of it.");
     }
     fprintf(f, " In **bold**: the best value of a column among the ok runs, where it stands out of the noise floor.\n\n");
@@ -618,8 +614,8 @@ static void md_scenario(FILE *f, const batch *b, table *t, int sc) {
     free(ok);
 }
 
-static int write_md(const batch *b, table *t, io_set *set) {
-    FILE *f = io_set_open(set, "summary.md");
+static int write_md(const batch *b, table *t, ih_file_set *set) {
+    FILE *f = ih_file_set_open(set, "summary.md");
     if (!f) return -1;
     fprintf(f, "# ihsim batch: %d runs\n\n", b->nruns);
     for (int sc = 0; sc < b->nscen; sc++) md_scenario(f, b, t, sc);
@@ -628,10 +624,10 @@ static int write_md(const batch *b, table *t, io_set *set) {
 
 /* The three tables, committed as one set (OUTDIR/MANIFEST written last). 0 or -1. */
 static int write_tables(const batch *b, table *t) {
-    io_set set;
-    io_set_init(&set, b->outdir, &cli_io);
-    if (write_csv(b, t, &set) != 0 || write_md(b, t, &set) != 0 || write_timing(b, t, &set) != 0) { io_set_abort(&set); return -1; }
-    return io_set_commit(&set, NULL);
+    ih_file_set *set = NULL;
+    if (ih_file_set_new(b->outdir, &cli_io, &set) != IH_OK) return -1;
+    if (write_csv(b, t, set) != 0 || write_md(b, t, set) != 0 || write_timing(b, t, set) != 0) { ih_file_set_abort(set); return -1; }
+    return ih_file_set_commit(set, NULL) == IH_OK ? 0 : -1;
 }
 
 /* Rebuild the tables from the run folders (a shard only reads them: the tables are --merge's);
@@ -700,7 +696,7 @@ static int list_commands(const batch *b) {
 static int lock_outdir(const batch *b) {
     char name[64];
     snprintf(name, sizeof name, ".ihsim.shard%d-%d.lock", b->shard_k, b->shard_n);
-    int fd = b->shard_n && !b->merge ? io_dir_lock_named(b->outdir, name) : io_dir_lock(b->outdir);
+    int fd = b->shard_n && !b->merge ? ih_dir_lock_named(b->outdir, name) : ih_dir_lock(b->outdir);
     if (fd < 0) { fprintf(stderr, "ihsim: batch: %s\n", ih_last_error()); return -1; }
     return 0; /* the descriptor stays open until the process ends */
 }
@@ -860,8 +856,8 @@ static int check_baseline(const batch *b) {
     if (!b->baseline) return 0;
     for (int r = 0; r < b->nruns; r++)
         if (!strcmp(susp_label(b, &b->runs[r]), b->baseline)) return 0;
-    char eb[CORE_ECHO_LEN];
-    fprintf(stderr, "ihsim batch: --baseline '%s' names no run; the runs are:", core_echo(b->baseline, eb, sizeof eb));
+    char eb[IH_ECHO_LEN];
+    fprintf(stderr, "ihsim batch: --baseline '%s' names no run; the runs are:", ih_echo(b->baseline, eb, sizeof eb));
     for (int i = 0; i < b->nsusp; i++) fprintf(stderr, " %s", b->susp_name[i]);
     fprintf(stderr, "\n");
     return -1;

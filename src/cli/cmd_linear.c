@@ -9,13 +9,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "core/text.h"
-#include "cli/args.h"
-#include "core/core.h"
-#include "cli/commands.h"
+#include "args.h"
+#include "commands.h"
 #include "ihsim/ihsim.h"
 #include "ihsim/ihsim_analysis.h"
-#include "io/output.h"
 
 #define MAX_SETS 64
 #define MAX_OUT 64
@@ -32,8 +29,8 @@ static int parse_class(const char *cmd, const char *s, int *cls) {
     if (strlen(s) == 1 && s[0] >= 'A' && s[0] <= 'H') { *cls = s[0] - 'A' + 1; return 0; }
     if (strlen(s) == 1 && s[0] >= 'a' && s[0] <= 'h') { *cls = s[0] - 'a' + 1; return 0; }
     if (strlen(s) == 1 && s[0] >= '1' && s[0] <= '8') { *cls = s[0] - '0'; return 0; }
-    char eb[CORE_ECHO_LEN];
-    return cli_error(cmd, "--road-class '%s' (valid: A..H, ISO 8608)", core_echo(s, eb, sizeof eb));
+    char eb[IH_ECHO_LEN];
+    return cli_error(cmd, "--road-class '%s' (valid: A..H, ISO 8608)", ih_echo(s, eb, sizeof eb));
 }
 
 static int on_opt(void *user, int c, const char *arg) {
@@ -86,13 +83,13 @@ static int build_model(lin_case *k, int cls, int tangent) {
     int eq = cls > 0 && !tangent && !handling && scn->speed_mps > 0 ? cls : 0;
     if (ih_linearize(k->m, eq, &k->L) != IH_OK) return -1;
     if (cls > 0 && handling) {
-        ih_set_error("%s: --road-class needs a ride scenario (model = ride): the handling model is linearised at "
+        cli_set_error("%s: --road-class needs a ride scenario (model = ride): the handling model is linearised at "
                      "straight running as the tangent only", scn->path);
         return -1;
     }
-    if (tangent && cls == 0) { ih_set_error("--tangent goes with --road-class X (the tangent is the default without one)"); return -1; }
+    if (tangent && cls == 0) { cli_set_error("--tangent goes with --road-class X (the tangent is the default without one)"); return -1; }
     if (cls > 0 && !(scn->speed_mps > 0)) {
-        ih_set_error("%s: the response to a road needs a speed above 0 (scenario.speed_kmh)", scn->path);
+        cli_set_error("%s: the response to a road needs a speed above 0 (scenario.speed_kmh)", scn->path);
         return -1;
     }
     return 0;
@@ -104,16 +101,17 @@ static int fail(int code) {
 }
 
 /* Output to -o FILE (atomic) or stdout. */
-static int open_out(const char *path, io_file *f, FILE **fp) {
+static int open_out(const char *path, ih_file **f, FILE **fp) {
+    *f = NULL;
     if (!path) { *fp = stdout; return 0; }
-    if (io_open_path(f, path, &cli_io) != 0) return -1;
-    *fp = f->f;
+    if (ih_file_open_path(path, &cli_io, f) != IH_OK) return -1;
+    *fp = ih_file_stream(*f);
     return 0;
 }
 
-static int close_out(const char *path, io_file *f) {
-    if (path) return io_commit(f);
-    if (fflush(stdout) != 0 || ferror(stdout)) { ih_set_error("stdout: cannot write: %s", strerror(errno)); return -1; }
+static int close_out(const char *path, ih_file *f) {
+    if (path) return ih_file_commit(f) == IH_OK ? 0 : -1;
+    if (fflush(stdout) != 0 || ferror(stdout)) { cli_set_error("stdout: cannot write: %s", strerror(errno)); return -1; }
     return 0;
 }
 
@@ -147,11 +145,11 @@ int cmd_linearize(int argc, char **argv) {
     lin_case k;
     if (load_case(pos[0], &a, &k) != 0 || build_model(&k, a.road_class, a.tangent) != 0) { free_case(&k); return fail(2); }
     validity_warnings(&k, NULL, NULL, NULL);
-    io_file f;
+    ih_file *f;
     FILE *fp;
     if (open_out(a.out, &f, &fp) != 0) { free_case(&k); return fail(3); }
     (void)ih_linear_write(k.L, octave ? "octave" : "json", fp); /* a write error shows at the commit */
-    rc = close_out(a.out, &f) != 0 ? fail(3) : 0;
+    rc = close_out(a.out, f) != 0 ? fail(3) : 0;
     if (rc == 0 && a.out)
         fprintf(stderr, "linearize: %d states, %d inputs, %d outputs (%s) -> %s\n", k.L->nx, k.L->nu, k.L->ny,
                 k.L->road_class ? "equivalent linearisation" : "tangent at rest", a.out);
@@ -198,7 +196,7 @@ static int parse_freqs(const char *spec, double *lo, double *hi, long *n) {
     if (spec && strlen(spec) >= sizeof buf) return cli_error("frf", "--f: at most %zu characters", sizeof buf - 1);
     snprintf(buf, sizeof buf, "%s", spec ? spec : "0.1:30:300");
     char *a = strtok(buf, ":"), *b = strtok(NULL, ":"), *c = strtok(NULL, ":");
-    if (!c || strtok(NULL, ":") || core_parse_double(a, lo) || core_parse_double(b, hi) || core_parse_long(c, 1, 100000, n) ||
+    if (!c || strtok(NULL, ":") || ih_parse_double(a, lo) || ih_parse_double(b, hi) || ih_parse_long(c, 1, 100000, n) ||
         !(*lo >= 1e-4) || !(*hi >= *lo) || !(*hi <= 1e4))
         return cli_error("frf", "--f '%.40s' (valid: MIN:MAX:N with 1e-4 <= MIN <= MAX <= 1e4 Hz and N in 1..100000)", spec);
     return 0;
@@ -223,26 +221,26 @@ static int frf_table(const ih_linear *L, const lin_args *a, FILE *f) {
     char buf[2048];
     const char *outs = a->outs ? a->outs : "az_mps2";
     if (strlen(outs) >= sizeof buf) { /* never cut: a cut list would name other outputs */
-        ih_set_error("frf: --out '%s': longer than %zu characters", cli_echo(outs), sizeof buf - 1);
+        cli_set_error("frf: --out '%s': longer than %zu characters", cli_echo(outs), sizeof buf - 1);
         return -1;
     }
     snprintf(buf, sizeof buf, "%s", outs);
     size_t len = strlen(buf);
     if (len == 0 || buf[0] == ',' || buf[len - 1] == ',' || strstr(buf, ",,")) {
-        ih_set_error("frf: --out '%s': a comma-separated list of outputs without empty entries", cli_echo(buf));
+        cli_set_error("frf: --out '%s': a comma-separated list of outputs without empty entries", cli_echo(buf));
         return -1;
     }
     for (char *s = NULL, *t = strtok_r(buf, ",", &s); t; t = strtok_r(NULL, ",", &s)) {
-        if (n == MAX_OUT) { ih_set_error("frf: at most %d outputs", MAX_OUT); return -1; }
+        if (n == MAX_OUT) { cli_set_error("frf: at most %d outputs", MAX_OUT); return -1; }
         names[n] = t;
         if ((idx[n++] = index_of(L->output_names, L->ny, t)) < 0) {
-            ih_set_error("frf: output '%s' is not one of the model's (ihsim linearize SCENARIO lists them)", cli_echo(t));
+            cli_set_error("frf: output '%s' is not one of the model's (ihsim linearize SCENARIO lists them)", cli_echo(t));
             return -1;
         }
     }
     double lo, hi;
     long nf;
-    if (parse_freqs(a->fspec, &lo, &hi, &nf) != 0) { ih_set_error("frf: bad --f"); return -2; }
+    if (parse_freqs(a->fspec, &lo, &hi, &nf) != 0) { cli_set_error("frf: bad --f"); return -2; }
     const char *iu = input_unit(a->in);
     int power = !strcmp(a->in, "road_m") && !L->same_tracks;
     if (power) /* a power sum has a magnitude only: its phase fields are empty, and the file says why */
@@ -253,7 +251,7 @@ static int frf_table(const ih_linear *L, const lin_args *a, FILE *f) {
     double mag[MAX_OUT], ph[MAX_OUT];
     for (long i = 0; i < nf; i++) {
         double fr = nf == 1 ? lo : lo * pow(hi / lo, (double)i / (double)(nf - 1));
-        if (ih_frf(L, a->in, names, n, &fr, 1, mag, ph) != IH_OK) { ih_set_error("frf: singular system at %g Hz", fr); return -1; }
+        if (ih_frf(L, a->in, names, n, &fr, 1, mag, ph) != IH_OK) { cli_set_error("frf: singular system at %g Hz", fr); return -1; }
         fprintf(f, "%.9g", fr);
         for (int o = 0; o < n; o++) {
             if (power) fprintf(f, ",%.9g,", mag[o]);
@@ -310,7 +308,7 @@ static int road_response(const lin_case *k, int cls, FILE *f, FILE *console) {
     for (int c = 0; c < IH_NCORNER; c++) snprintf(names[n++], sizeof names[0], "fz_%s_N", ih_corner_name[c]);
     for (int i = 0; i < n; i++) outs[i] = names[i];
     double rms[3 + 2 * IH_NCORNER], wk;
-    if (ih_road_rms(M, cls, outs, n, 2000, rms, &wk) != IH_OK) { ih_set_error("frf: the road response failed"); return -1; }
+    if (ih_road_rms(M, cls, outs, n, 2000, rms, &wk) != IH_OK) { cli_set_error("frf: the road response failed"); return -1; }
     char cl[2] = { (char)('A' + cls - 1), 0 };
     json_t *o = json_object(), *dt = json_object(), *fz = json_object();
     json_object_set_new(o, "scenario", json_string(M->scenario));
@@ -382,17 +380,17 @@ int cmd_frf(int argc, char **argv) {
         return cli_error("frf", "give --in INPUT (a frequency response) or --road-class X (the response to a road)") ? 2 : 2;
     }
     if (build_model(&k, a.in ? a.road_class : cls, a.tangent) != 0) { free_case(&k); return fail(2); }
-    io_file f;
+    ih_file *f;
     FILE *fp;
     if (open_out(a.out, &f, &fp) != 0) { free_case(&k); return fail(3); }
     if (a.in) validity_warnings(&k, NULL, NULL, NULL);
     rc = a.in ? frf_table(k.L, &a, fp) : road_response(&k, cls, fp, a.out ? stdout : stderr);
     if (rc != 0) {
-        if (a.out) io_abort(&f);
+        if (a.out) ih_file_abort(f);
         free_case(&k);
         return rc == -2 ? 2 : fail(2);
     }
-    rc = close_out(a.out, &f) != 0 ? fail(3) : 0;
+    rc = close_out(a.out, f) != 0 ? fail(3) : 0;
     free_case(&k);
     return rc;
 }

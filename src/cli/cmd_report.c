@@ -19,14 +19,12 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "cli/args.h"
-#include "cli/commands.h"
-#include "cli/report.h"
-#include "cli/critical.h"
-#include "cli/table.h"
-#include "core/csv.h"
+#include "args.h"
+#include "commands.h"
+#include "report.h"
+#include "critical.h"
+#include "table.h"
 #include "ihsim/ihsim.h"
-#include "io/output.h"
 
 #define RP_MAX_COLS 16
 #define RP_MAX_RUNS 512
@@ -116,8 +114,8 @@ static int table_read(const char *path, rp_table *t) {
         if (t->ncol == 0) t->ncol = n;
         for (int c = 0; c < t->ncol; c++) {
             if (cells == capc) t->cell = realloc(t->cell, (capc = capc ? 2 * capc : 1024) * sizeof *t->cell);
-            if (c < n && v[c][0] == '\'') { /* a text cell neutralised against formula injection (core_csv_cell) */
-                char *u = strdup(core_csv_uncell(v[c]));
+            if (c < n && v[c][0] == '\'') { /* a text cell neutralised against formula injection (cli_csv_cell) */
+                char *u = strdup(cli_csv_uncell(v[c]));
                 free(v[c]);
                 v[c] = u;
             }
@@ -230,10 +228,10 @@ static void note_check(const char *path, const char *what) {
  * differs (truncated or changed: flagged, or with must, refused with a message; the caller exits 2). */
 static int check_file(const char *dir, const char *name, int must) {
     char why[200], path[2400];
-    int v = io_manifest_verify(dir, name, why, sizeof why);
+    int v = ih_manifest_verify(dir, name, why, sizeof why);
     snprintf(path, sizeof path, "%.1100s/%.1100s", dir, name);
-    if (v == IO_MF_OK) return 0;
-    if (v == IO_MF_UNLISTED) { note_check(path, "not verified (no complete MANIFEST lists it)"); return 0; }
+    if (v == IH_MANIFEST_OK) return 0;
+    if (v == IH_MANIFEST_UNLISTED) { note_check(path, "not verified (no complete MANIFEST lists it)"); return 0; }
     if (must) {
         fprintf(stderr, "ihsim: report: %s: %s: truncated or changed since it was written (valid: a folder whose files "
                         "match its MANIFEST; rerun the command that wrote it)\n", path, why);
@@ -427,11 +425,11 @@ static int g_nfrf;
 
 /* path as an FRF table (first column f_Hz) into c, its stem (the name without folder and .csv)
  * into stem: 0, or -1 with the reason in err. */
-static int frf_read(const char *path, core_csv *c, char *stem, size_t sl, char *err, size_t el) {
-    if (core_csv_read(path, "frf", 2, CORE_CSV_MAX_COL, CORE_CSV_TEXT_NAN, c, err, el) != 0) return -1;
+static int frf_read(const char *path, ih_csv *c, char *stem, size_t sl, char *err, size_t el) {
+    if (ih_csv_read(path, "frf", 2, IH_CSV_MAX_COL, IH_CSV_TEXT_NAN, c) != IH_OK) { snprintf(err, el, "%s", ih_last_error()); return -1; }
     if (!c->names || strcmp(c->names[0], "f_Hz") != 0) {
         snprintf(err, el, "%s: not an FRF table (valid: a csv of ihsim frf, first column f_Hz)", path);
-        core_csv_free(c);
+        ih_csv_free(c);
         return -1;
     }
     const char *b = strrchr(path, '/') ? strrchr(path, '/') + 1 : path;
@@ -453,7 +451,7 @@ static void frf_sections(FILE *f, const char *dir) {
     }
     closedir(d);
     qsort(names, (size_t)n, sizeof names[0], (int (*)(const void *, const void *))rp_natcmp);
-    core_csv c[RP_MAX_FRF];
+    ih_csv c[RP_MAX_FRF];
     char stem[RP_MAX_FRF][256];
     int nf = 0;
     for (int i = 0; i < n && nf < RP_MAX_FRF; i++) {
@@ -494,7 +492,7 @@ static void frf_sections(FILE *f, const char *dir) {
         int nm = 0, np = 0, ci_m[RP_MAX_FRF], ci_p[RP_MAX_FRF];
         char nophase[1024] = "";
         for (int k = 0; k < nf; k++) {
-            int cm = core_csv_col(&c[k], mname), cp = core_csv_col(&c[k], phname), any = 0;
+            int cm = ih_csv_col(&c[k], mname), cp = ih_csv_col(&c[k], phname), any = 0;
             if (cm < 0) continue;
             ym[nm] = malloc((c[k].nrow ? c[k].nrow : 1) * sizeof(double));
             for (size_t r = 0; r < c[k].nrow; r++) ym[nm][r] = c[k].v[r * c[k].ncol + cm];
@@ -534,7 +532,7 @@ static void frf_sections(FILE *f, const char *dir) {
         for (int k = 0; k < nm; k++) free(ym[k]);
         for (int k = 0; k < np; k++) free(yp[k]);
     }
-    for (int k = 0; k < nf; k++) { free(x[k]); core_csv_free(&c[k]); }
+    for (int k = 0; k < nf; k++) { free(x[k]); ih_csv_free(&c[k]); }
 }
 
 /* DIR/name, checked against DIR's MANIFEST (must match: else exit 2) and read into t (else exit 3,
@@ -1022,10 +1020,10 @@ static int parse_frf(const char *list) {
         if (l == 0 || l >= sizeof g_frf[0]) return cli_error("report", "--frf: an empty or too long path (valid: 1 to %d bytes)", (int)sizeof g_frf[0] - 1);
         if (g_nfrf == RP_MAX_FRF) return cli_error("report", "--frf: at most %d files", RP_MAX_FRF);
         snprintf(g_frf[g_nfrf], sizeof g_frf[0], "%.*s", (int)l, s);
-        core_csv c;
+        ih_csv c;
         char stem[256], err[1200];
         if (frf_read(g_frf[g_nfrf], &c, stem, sizeof stem, err, sizeof err) != 0) return cli_error("report", "--frf: %s", err);
-        core_csv_free(&c);
+        ih_csv_free(&c);
         g_nfrf++;
         s += l + (e ? 1 : 0);
     }
@@ -1070,7 +1068,7 @@ static int shared_lock(const char *dir) {
  * (exit 3 naming the holder); a folder whose lock this reader cannot create or write is locked
  * shared (shared_lock). -2: held by another ihsim, or refused (printed). */
 static int report_lock(const char *dir) {
-    int fd = io_dir_lock(dir);
+    int fd = ih_dir_lock(dir);
     if (fd >= 0) return fd;
     if (errno == EROFS || errno == EACCES) return shared_lock(dir);
     fprintf(stderr, "ihsim: report: %s\n", ih_last_error());
@@ -1084,14 +1082,15 @@ static int report_write(const char *dir, const rp_args *a, colset *cols, int kin
     if (a->out) split_path(a->out, odir, sizeof odir, oname, sizeof oname);
     else { snprintf(odir, sizeof odir, "%s", dir); snprintf(oname, sizeof oname, "report.html"); }
     g_nchecks = 0;
-    io_file o;
-    if (io_open(&o, odir, oname, &cli_io) != 0) { fprintf(stderr, "ihsim: report: %s\n", ih_last_error()); return 3; }
-    int rc = kind == 1 ? report_run(o.f, dir, cols) : kind == 2 ? report_batch(o.f, dir, cols) : kind == 4 ? report_critical(o.f, dir)
-                                                                                     : report_synth(o.f, dir);
-    if (rc != 0) { io_abort(&o); return rc; }
-    checks_section(o.f);
-    fprintf(o.f, "</body>\n</html>\n");
-    if (io_commit(&o) != 0) { fprintf(stderr, "ihsim: report: %s\n", ih_last_error()); return 3; }
+    ih_file *o;
+    if (ih_file_open(odir, oname, &cli_io, &o) != IH_OK) { fprintf(stderr, "ihsim: report: %s\n", ih_last_error()); return 3; }
+    FILE *of = ih_file_stream(o);
+    int rc = kind == 1 ? report_run(of, dir, cols) : kind == 2 ? report_batch(of, dir, cols) : kind == 4 ? report_critical(of, dir)
+                                                                                     : report_synth(of, dir);
+    if (rc != 0) { ih_file_abort(o); return rc; }
+    checks_section(of);
+    fprintf(of, "</body>\n</html>\n");
+    if (ih_file_commit(o) != IH_OK) { fprintf(stderr, "ihsim: report: %s\n", ih_last_error()); return 3; }
     printf("%s/%s\n", odir, oname);
     return 0;
 }
@@ -1123,6 +1122,6 @@ int cmd_report(int argc, char **argv) {
     int lock = report_lock(dir);
     if (lock == -2) return 3;
     rc = report_write(dir, &a, &cols, kind);
-    io_dir_unlock(lock);
+    ih_dir_unlock(lock);
     return rc;
 }

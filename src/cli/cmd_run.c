@@ -6,9 +6,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli/args.h"
-#include "cli/commands.h"
-#include "core/text.h"
+#include "args.h"
+#include "commands.h"
 #include "ihsim/ihsim.h"
 
 #define MAX_SETS 64
@@ -35,10 +34,10 @@ enum { OPT_SET = 1000, OPT_TAG, OPT_KEEP_SIS };
 
 /* --tag K=V appended to the tags: K not empty, no ';' (it separates the tags). 0 or -1. */
 static int add_tag(run_args *a, const char *arg) {
-    char eb[CORE_ECHO_LEN];
+    char eb[IH_ECHO_LEN];
     const char *eq = strchr(arg, '=');
     if (!eq || eq == arg || strchr(arg, ';'))
-        return cli_error("run", "--tag '%s' (valid: KEY=VALUE, KEY not empty, no ';' in either)", core_echo(arg, eb, sizeof eb));
+        return cli_error("run", "--tag '%s' (valid: KEY=VALUE, KEY not empty, no ';' in either)", ih_echo(arg, eb, sizeof eb));
     size_t n = a->tags ? strlen(a->tags) : 0;
     char *t = realloc(a->tags, n + strlen(arg) + 2);
     if (!t) return cli_error("run", "out of memory");

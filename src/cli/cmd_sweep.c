@@ -15,13 +15,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "core/text.h"
-#include "cli/args.h"
-#include "cli/commands.h"
-#include "core/core.h"
+#include "args.h"
+#include "commands.h"
 #include "ihsim/ihsim.h"
 #include "ihsim/ihsim_study.h"
-#include "io/output.h"
 
 #define MAX_SETS 64
 #define SWEEP_MAX_RUNS 10000
@@ -39,10 +36,10 @@ typedef struct sweep {
 
 /* Run at speed v (km/h): 1 if it lifts two wheels, 0 if not, -1 on failure. */
 static int run_at(sweep *w, double v) {
-    char speed[64], dir[IO_PATH], name[32];
+    char speed[64], dir[PATH_MAX], name[32];
     snprintf(speed, sizeof speed, "scenario.speed_kmh=%.17g", v);
     snprintf(name, sizeof name, "v%0*.*f", w->dec + 4, w->dec, v);
-    if (io_path(dir, sizeof dir, w->outdir, name) != 0) { fprintf(stderr, "ihsim: %s\n", ih_last_error()); return -1; }
+    if (ih_path_join(dir, sizeof dir, w->outdir, name) != 0) { fprintf(stderr, "ihsim: %s\n", ih_last_error()); return -1; }
     int n = w->nset;
     w->sets[n++] = speed;
     if (w->amp[0]) w->sets[n++] = w->amp;
@@ -87,14 +84,14 @@ static int on_opt(void *user, int c, const char *arg) {
         char buf[128];
         snprintf(buf, sizeof buf, "%s", arg);
         char *a1 = strtok(buf, ":"), *a2 = strtok(NULL, ":"), *a3 = strtok(NULL, ":");
-        if (strlen(arg) >= sizeof buf || strpbrk(arg, " \t\n\r\v\f") || !a3 || strtok(NULL, ":") || core_parse_double(a1, &w->lo) || core_parse_double(a2, &w->hi) ||
-            core_parse_double(a3, &w->step) || !(w->hi > w->lo) || !(w->step > 0) || w->lo < 0 || w->hi > 360)
+        if (strlen(arg) >= sizeof buf || strpbrk(arg, " \t\n\r\v\f") || !a3 || strtok(NULL, ":") || ih_parse_double(a1, &w->lo) || ih_parse_double(a2, &w->hi) ||
+            ih_parse_double(a3, &w->step) || !(w->hi > w->lo) || !(w->step > 0) || w->lo < 0 || w->hi > 360)
             return cli_error("sweep", "--speed '%.40s': MIN:MAX:STEP in km/h (valid: 0 <= MIN < MAX <= 360, STEP > 0)", arg);
     } else if (c == OPT_RESOLUTION) {
-        if (core_parse_double(arg, &w->tol) || !(w->tol > 0) || !isfinite(w->tol))
+        if (ih_parse_double(arg, &w->tol) || !(w->tol > 0) || !isfinite(w->tol))
             return cli_error("sweep", "--resolution '%.40s': a speed in km/h (valid: a finite number > 0)", arg);
     } else if (c == OPT_CRITERION) {
-        if (strcmp(arg, "load") && strcmp(arg, "height")) { char eb[CORE_ECHO_LEN]; return cli_error("sweep", "--criterion '%s' (valid: load, height)", core_echo(arg, eb, sizeof eb)); }
+        if (strcmp(arg, "load") && strcmp(arg, "height")) { char eb[IH_ECHO_LEN]; return cli_error("sweep", "--criterion '%s' (valid: load, height)", ih_echo(arg, eb, sizeof eb)); }
         w->use_height = !strcmp(arg, "height");
     } else if (c == OPT_SET) {
         if (w->nset == MAX_SETS) return cli_error("sweep", "at most %d --set options", MAX_SETS);
@@ -152,20 +149,19 @@ int cmd_sweep(int argc, char **argv) {
     int rc = parse(&w, argc, argv);
     if (rc != 0) return rc > 0 ? 0 : 2;
     if (cli_dry_run) return 0; /* the options fuzzer: parsing and validation only */
-    io_set set;
-    io_set_init(&set, w.outdir, &cli_io);
-    if (io_dir_lock(w.outdir) < 0 || !(w.csv = io_set_open(&set, "sweep.csv"))) { fprintf(stderr, "ihsim: %s\n", ih_last_error()); return 3; }
+    ih_file_set *set = NULL;
+    if (ih_file_set_new(w.outdir, &cli_io, &set) != IH_OK || ih_dir_lock(w.outdir) < 0 || !(w.csv = ih_file_set_open(set, "sweep.csv"))) { fprintf(stderr, "ihsim: %s\n", ih_last_error()); return 3; }
     fprintf(w.csv, "speed_kmh,two_wheel_lift,two_wheel_lift_height,ltr_max,roll_max_deg,ay_max_mps2,rollover,status\n");
     fprintf(stderr, "sweep %s (%s criterion):\n", w.scenario, w.use_height ? "height" : "load");
     ih_bracket b; /* the scan and bisection (ihsim_study.h); parse checked its bounds */
-    if (ih_bracket_init(&b, w.lo, w.hi, w.step, w.tol) != IH_OK) { fprintf(stderr, "ihsim: %s\n", ih_last_error()); io_set_abort(&set); return 2; }
+    if (ih_bracket_init(&b, w.lo, w.hi, w.step, w.tol) != IH_OK) { fprintf(stderr, "ihsim: %s\n", ih_last_error()); ih_file_set_abort(set); return 2; }
     for (double v; ih_bracket_next(&b, &v);) {
         int r = run_at(&w, v);
-        if (r < 0) { io_set_abort(&set); return 2; }
+        if (r < 0) { ih_file_set_abort(set); return 2; }
         ih_bracket_report(&b, v, r);
     }
     double below = b.below, above = b.above;
-    if (io_set_commit(&set, NULL) != 0) { fprintf(stderr, "ihsim: %s\n", ih_last_error()); return 3; }
+    if (ih_file_set_commit(set, NULL) != IH_OK) { fprintf(stderr, "ihsim: %s\n", ih_last_error()); return 3; }
     if (isnan(above)) printf("%s: no two-wheel lift up to %.*f km/h\n", w.scenario, w.dec, w.hi);
     else if (isnan(below)) printf("%s: two-wheel lift already at %.*f km/h (lower --speed MIN)\n", w.scenario, w.dec, above);
     else printf("%s: critical speed %.*f km/h (no lift at %.*f km/h), runs in %s/\n", w.scenario, w.dec, above, w.dec, below, w.outdir);

@@ -1,6 +1,6 @@
 /* `ihsim synth`: every way to interconnect four struts, classified, sized and ranked.
- * Invariants: the plan is the wirings of the space (wiring.h) that are mirror representatives and
- * pass --types and --max-pipes; it is cut into chunks of fixed index ranges, each evaluated by one
+ * Invariants: the plan is the wirings of the space (ihsim_study.h's ih_synth) that are mirror
+ * representatives and pass --types and --max-pipes; it is cut into chunks of fixed index ranges, each evaluated by one
  * worker into its own file (written atomically), so an interrupted run keeps every finished chunk
  * and a rerun (or another shard) does only what is missing; the outputs are rebuilt from the
  * chunk files in index order, so shards merged give the same bytes as one run. */
@@ -20,18 +20,11 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "cli/args.h"
-#include "cli/commands.h"
-#include "cli/table.h"
-#include "core/core.h"
-#include "core/csv.h"
-#include "core/text.h"
+#include "args.h"
+#include "commands.h"
+#include "table.h"
 #include "ihsim/ihsim.h"
 #include "ihsim/ihsim_study.h"
-#include "io/model_files.h"
-#include "io/output.h"
-#include "synth/evaluate.h"
-#include "synth/wiring.h"
 
 #define CHUNK 512
 #define MAX_TYPES 16
@@ -41,8 +34,9 @@ typedef struct synth {
     char types[MAX_TYPES][5];
     int ntypes, max_pipes, jobs, shard_k, shard_n, merge, top, load_cases;
     double weight[4];
-    sy_ctx ctx;
-    sy_space *space;
+    ih_suspension_def design;  /* the templates (ih_synth_def's) */
+    ih_vehicle_def vehicle;
+    ih_synth *syn;             /* the space, the plan's filters, the evaluation (ihsim_study.h) */
     char plan_id[32];
 } synth;
 
@@ -51,27 +45,9 @@ static void on_signal(int sig) { (void)sig; interrupted = 1; }
 
 /* ---------------------------------------------------------------- plan */
 
-/* The cheap filters first (types, pipes), the mirror test last. */
-static int in_plan(const synth *y, const sy_wiring *w) {
-    int typed = y->ntypes == 0;
-    for (int i = 0; i < y->ntypes && !typed; i++) typed = !strcmp(y->types[i], w->types);
-    if (!typed) return 0;
-    if (y->max_pipes >= 0 && sy_pipes(w) > y->max_pipes) return 0;
-    return sy_is_canonical(w);
-}
-
-/* 1 if chunk k holds a wiring of the plan's types (the space is ordered by type combination, so
- * a chunk outside every chosen type's index range has nothing to evaluate: it is neither forked
- * nor written, nor read back). */
-static int chunk_in_plan(const synth *y, long k) {
-    if (y->ntypes == 0) return 1;
-    long lo = k * CHUNK, hi = lo + CHUNK;
-    for (int i = 0; i < y->ntypes; i++) {
-        long a, b;
-        if (sy_space_types_range(y->space, y->types[i], &a, &b) == 0 && a < hi && lo < b) return 1;
-    }
-    return 0;
-}
+/* 1 if chunk k holds a wiring of the plan's types (ih_synth_range_in_plan: a chunk outside every
+ * chosen type's index range has nothing to evaluate; it is neither forked nor written, nor read back). */
+static int chunk_in_plan(const synth *y, long k) { return ih_synth_range_in_plan(y->syn, k * CHUNK, k * CHUNK + CHUNK); }
 
 /* The plan's id (the chunk files' folder): its filters, ihsim's version and the bytes of the design
  * and vehicle templates, so that changing any of them starts a new plan instead of mixing rows. */
@@ -79,12 +55,12 @@ static void plan_id(synth *y) {
     char buf[512];
     int n = snprintf(buf, sizeof buf, "%s|%d|%d|", IH_VERSION, y->max_pipes, y->load_cases);
     for (int i = 0; i < y->ntypes; i++) n += snprintf(buf + n, sizeof buf - (size_t)n, "%s,", y->types[i]);
-    unsigned long long h = core_fnv(CORE_FNV_START, buf, (size_t)n);
-    h = core_fnv_file(core_fnv_file(h, y->design_path), y->vehicle_path);
+    unsigned long long h = ih_fnv(IH_FNV_START, buf, (size_t)n);
+    h = ih_fnv_file(ih_fnv_file(h, y->design_path), y->vehicle_path);
     snprintf(y->plan_id, sizeof y->plan_id, "%016llx", h);
 }
 
-static long nchunks(const synth *y) { return (sy_space_size(y->space) + CHUNK - 1) / CHUNK; }
+static long nchunks(const synth *y) { return (ih_synth_space_size(y->syn) + CHUNK - 1) / CHUNK; }
 
 static void chunk_path(const synth *y, long k, char *out, size_t len) {
     snprintf(out, len, "%s/parts/%s/chunk_%06ld.csv", y->outdir, y->plan_id, k);
@@ -105,7 +81,7 @@ static void num(FILE *f, double x) {
     else fprintf(f, ",");
 }
 
-static void write_row(FILE *f, const sy_row *r) {
+static void write_row(FILE *f, const ih_synth_row *r) {
     fprintf(f, "%ld,\"%s\",%.4s,%d,%d,%d,%d,%d,\"%s\"", r->index, r->wiring, r->wiring, r->pipes, r->lines, r->dof, r->lesis_order,
             r->feasible, r->reason);
     int ok = r->feasible;
@@ -122,29 +98,26 @@ static void write_row(FILE *f, const sy_row *r) {
 /* ---------------------------------------------------------------- workers */
 
 static int run_chunk(synth *y, long k) {
-    char dir[IO_PATH];
+    char dir[PATH_MAX];
     snprintf(dir, sizeof dir, "%s/parts/%s", y->outdir, y->plan_id);
-    io_file f;
+    ih_file *f;
     char name[64];
     snprintf(name, sizeof name, "chunk_%06ld.csv", k);
-    if (io_open(&f, dir, name, &cli_io) != 0) { fprintf(stderr, "ihsim synth: %s\n", ih_last_error()); return -1; }
-    long lo = k * CHUNK, hi = lo + CHUNK < sy_space_size(y->space) ? lo + CHUNK : sy_space_size(y->space);
+    if (ih_file_open(dir, name, &cli_io, &f) != IH_OK) { fprintf(stderr, "ihsim synth: %s\n", ih_last_error()); return -1; }
+    long size = ih_synth_space_size(y->syn), lo = k * CHUNK, hi = lo + CHUNK < size ? lo + CHUNK : size;
     for (long i = lo; i < hi && !interrupted; i++) {
-        sy_wiring w;
-        sy_space_wiring(y->space, i, &w);
-        if (!in_plan(y, &w)) continue;
-        sy_row r;
-        if (sy_evaluate(&y->ctx, &w, &r, NULL) != 0) { r.feasible = 0; snprintf(r.reason, sizeof r.reason, "internal error"); }
-        r.index = i;
-        write_row(f.f, &r);
+        if (!ih_synth_in_plan(y->syn, i)) continue;
+        ih_synth_row r;
+        if (ih_synth_evaluate(y->syn, i, &r) == IH_ERR_SOLVER) { r.feasible = 0; snprintf(r.reason, sizeof r.reason, "internal error"); }
+        write_row(ih_file_stream(f), &r);
     }
-    if (interrupted) { io_abort(&f); return -1; }
-    if (io_commit(&f) != 0) { fprintf(stderr, "ihsim synth: %s\n", ih_last_error()); return -1; }
+    if (interrupted) { ih_file_abort(f); return -1; }
+    if (ih_file_commit(f) != IH_OK) { fprintf(stderr, "ihsim synth: %s\n", ih_last_error()); return -1; }
     return 0;
 }
 
 static int chunk_done(const synth *y, long k) {
-    char p[IO_PATH];
+    char p[PATH_MAX];
     chunk_path(y, k, p, sizeof p);
     return access(p, R_OK) == 0;
 }
@@ -173,10 +146,10 @@ static int compute(synth *y) {
     sa.sa_handler = on_signal;
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
-    char dir[IO_PATH];
+    char dir[PATH_MAX];
     snprintf(dir, sizeof dir, "%s/parts/%s", y->outdir, y->plan_id);
-    if (io_mkdirs(dir) != 0) { fprintf(stderr, "ihsim synth: %s\n", ih_last_error()); return 3; }
-    io_run_recover(dir); /* chunk temporaries of runs that were killed */
+    if (ih_mkdirs(dir) != 0) { fprintf(stderr, "ihsim synth: %s\n", ih_last_error()); return 3; }
+    ih_dir_recover(dir); /* chunk temporaries of runs that were killed */
     double t0 = now_s();
     cli_progress prog;
     cli_progress_start(&prog, "synth", "chunks", todo);
@@ -264,7 +237,7 @@ static int split_fields(const char *line, const char **f, int max) {
 static double fnum(const char *line, int k) {
     char b[64];
     double v;
-    if (field(line, k, b, sizeof b) != 0 || core_parse_double(b, &v) != 0) return NAN;
+    if (field(line, k, b, sizeof b) != 0 || ih_parse_double(b, &v) != 0) return NAN;
     return v;
 }
 
@@ -275,7 +248,7 @@ enum { C_INDEX = 0, C_WIRING = 1, C_PIPES = 3, C_DOF = 5, C_FEAS = 7, C_KBF = 9,
 static int read_chunks(const synth *y, catalogue *cat) {
     long n = nchunks(y);
     for (long k = 0; k < n; k++) {
-        char p[IO_PATH];
+        char p[PATH_MAX];
         if (!chunk_in_plan(y, k)) continue;
         chunk_path(y, k, p, sizeof p);
         FILE *f = fopen(p, "r");
@@ -360,7 +333,7 @@ static int glob_quote(const char *s, char *out, size_t len) {
 
 /* A folder beside the design template's (its designs/ folder's sibling `sub`, or the folder itself). */
 static void models_dir(const synth *y, const char *sub, char *out, size_t len) {
-    char d[IO_PATH];
+    char d[PATH_MAX];
     const char *slash = strrchr(y->design_path, '/');
     snprintf(d, sizeof d, "%.*s", slash ? (int)(slash - y->design_path) : 1, slash ? y->design_path : ".");
     if (sub) {
@@ -374,7 +347,7 @@ static void models_dir(const synth *y, const char *sub, char *out, size_t len) {
  * (models/designs/: the same names wherever ihsim runs from). */
 static void paper_names(const synth *y, catalogue *cat) {
     glob_t g;
-    char pat[2 * IO_PATH + 32], dir[IO_PATH], q[2 * IO_PATH];
+    char pat[2 * PATH_MAX + 32], dir[PATH_MAX], q[2 * PATH_MAX];
     models_dir(y, NULL, dir, sizeof dir);
     if (glob_quote(dir, q, sizeof q) != 0 || (size_t)snprintf(pat, sizeof pat, "%s/[UC][0-9]*.ini", q) >= sizeof pat) return;
     if (glob(pat, 0, NULL, &g) != 0) return;
@@ -383,11 +356,8 @@ static void paper_names(const synth *y, catalogue *cat) {
         b = b ? b + 1 : g.gl_pathv[i];
         if (strstr(b, "bar")) continue; /* U1bar..U4bar: U1..U4 with bars, the same wiring */
         ih_suspension_def d;
-        sy_wiring w, m;
-        if (ih_suspension_load_design(g.gl_pathv[i], &d) != IH_OK || sy_from_suspension(&d, &w) != 0) continue;
-        if (!sy_is_canonical(&w)) { sy_mirror(&w, &m); w = m; }
-        char s[160];
-        sy_string(&w, s, sizeof s);
+        char s[IH_WIRING_LEN];
+        if (ih_suspension_load_design(g.gl_pathv[i], &d) != IH_OK || ih_wiring_of_suspension(&d, s, sizeof s) != IH_OK) continue;
         for (long k = 0; k < cat->n; k++) /* mirror images are one configuration: C3 and C4 share a row, "C3/C4" */
             if (!strcmp(cat->r[k].wiring, s)) {
                 size_t l = strlen(cat->r[k].paper);
@@ -399,7 +369,7 @@ static void paper_names(const synth *y, catalogue *cat) {
 
 /* Bounce rate within 2 % of the target on both axles (the Pareto front's constraint). */
 static int bounce_on_target(const synth *y, const cat_row *r) {
-    const ih_design_def *d = &y->ctx.design.design;
+    const ih_design_def *d = &y->design.design;
     for (int a = 0; a < 2; a++) {
         double w = 2 * M_PI * d->f_bounce_Hz, k = 2 * d->m_corner_kg[a] * w * w;
         if (!(fabs(r->kb[a] / k - 1) <= 0.02)) return 0;
@@ -423,7 +393,7 @@ static int pareto(const synth *y, catalogue *cat) {
         }
         rc = ih_pareto_front(obj, n, 4, minimise, elig, front) == IH_OK ? 0 : -1;
         for (int i = 0; i < n && rc == 0; i++) cat->r[i].pareto = front[i];
-    } else ih_set_error("out of memory");
+    } else cli_set_error("out of memory");
     free(obj);
     free(elig);
     free(front);
@@ -441,8 +411,8 @@ static void scores(const synth *y, catalogue *cat) {
     }
 }
 
-static int write_catalogue(const catalogue *cat, io_set *set) {
-    struct { FILE *f; } f = { io_set_open(set, "catalogue.csv") };
+static int write_catalogue(const catalogue *cat, ih_file_set *set) {
+    struct { FILE *f; } f = { ih_file_set_open(set, "catalogue.csv") };
     if (!f.f) return -1;
     fprintf(f.f, "%s,esis_class,lesis,pareto,score,paper_name\n", row_cols);
     for (long i = 0; i < cat->n; i++) {
@@ -452,7 +422,7 @@ static int write_catalogue(const catalogue *cat, io_set *set) {
         else fprintf(f.f, ",");
         fprintf(f.f, ",%s\n", r->paper);
     }
-    if (!(f.f = io_set_open(set, "pareto.csv"))) return -1;
+    if (!(f.f = ih_file_set_open(set, "pareto.csv"))) return -1;
     fprintf(f.f, "%s,esis_class,lesis,pareto,score,paper_name\n", row_cols);
     for (long i = 0; i < cat->n; i++) {
         const cat_row *r = &cat->r[i];
@@ -474,7 +444,7 @@ static int rank_by_score(const catalogue *cat, cat_row **ranked) {
         }
         rc = ih_rank_order(keys, n, 3, order) == IH_OK ? 0 : -1;
         for (int i = 0; i < n && rc == 0; i++) ranked[i] = &cat->r[order[i]];
-    } else ih_set_error("out of memory");
+    } else cli_set_error("out of memory");
     free(keys);
     free(order);
     return rc;
@@ -482,17 +452,16 @@ static int rank_by_score(const catalogue *cat, cat_row **ranked) {
 
 /* Sized suspension files of the best N feasible ones as top/topNN.ini of the set (the commit
  * removes an earlier plan's others); how many were written, or -1. */
-static long write_top(synth *y, cat_row **ranked, long n, io_set *set) {
-    char dir[IO_PATH];
-    if (io_path(dir, sizeof dir, y->outdir, "top") != 0 || io_mkdirs(dir) != 0) return -1;
+static long write_top(synth *y, cat_row **ranked, long n, ih_file_set *set) {
+    char dir[PATH_MAX];
+    if (ih_path_join(dir, sizeof dir, y->outdir, "top") != 0 || ih_mkdirs(dir) != 0) return -1;
     long written = 0;
     for (long i = 0; i < n && written < y->top; i++) {
         if (!ranked[i]->feasible || !isfinite(ranked[i]->score)) break; /* ranked: the rest are worse */
-        sy_wiring w;
-        sy_row r;
+        ih_synth_row r;
         ih_suspension_def s;
-        if (sy_parse(ranked[i]->wiring, &w) != 0 || sy_evaluate(&y->ctx, &w, &r, &s) != 0 || !r.feasible) {
-            ih_set_error("%s: cannot be sized again for top/", ranked[i]->wiring);
+        if (ih_synth_evaluate_wiring(y->syn, ranked[i]->wiring, &r, &s) != IH_OK || !r.feasible) {
+            cli_set_error("%s: cannot be sized again for top/", ranked[i]->wiring);
             return -1;
         }
         char name[64], comment[600];
@@ -501,7 +470,7 @@ static long write_top(synth *y, cat_row **ranked, long n, io_set *set) {
         snprintf(comment, sizeof comment, "; %s: rank %ld of ihsim synth (score %.4g, %d pipes, DOF %d%s%s)\n; wiring %s\n",
                  s.name, written + 1, ranked[i]->score, ranked[i]->pipes, ranked[i]->dof, ranked[i]->paper[0] ? ", the paper's " : "",
                  ranked[i]->paper, ranked[i]->wiring);
-        FILE *f = io_set_open(set, name);
+        FILE *f = ih_file_set_open(set, name);
         if (!f) return -1;
         ih_suspension_write(f, &s, comment);
         written++;
@@ -509,8 +478,8 @@ static long write_top(synth *y, cat_row **ranked, long n, io_set *set) {
     return written;
 }
 
-static int write_summary(const synth *y, const catalogue *cat, cat_row **ranked, io_set *set) {
-    FILE *o = io_set_open(set, "summary.md");
+static int write_summary(const synth *y, const catalogue *cat, cat_row **ranked, ih_file_set *set) {
+    FILE *o = ih_file_set_open(set, "summary.md");
     if (!o) return -1;
     long nf = 0, np = 0, ncls = 0;
     for (long i = 0; i < cat->n; i++) { nf += cat->r[i].feasible; np += cat->r[i].pareto; ncls = cat->r[i].esis_id + 1 > ncls ? cat->r[i].esis_id + 1 : ncls; }
@@ -559,14 +528,14 @@ static int write_summary(const synth *y, const catalogue *cat, cat_row **ranked,
 /* catalogue.csv, pareto.csv, summary.md and top/ as one set: all of them, MANIFEST last, or the
  * folder's previous set untouched. How many top files, or -1. */
 static long write_outputs(synth *y, const catalogue *cat, cat_row **ranked) {
-    io_set set;
-    io_set_init(&set, y->outdir, &cli_io);
+    ih_file_set *set = NULL;
     long ntop = -1;
-    if (write_catalogue(cat, &set) != 0 || write_summary(y, cat, ranked, &set) != 0 || (ntop = write_top(y, ranked, cat->n, &set)) < 0) {
-        io_set_abort(&set);
+    if (ih_file_set_new(y->outdir, &cli_io, &set) != IH_OK) return -1;
+    if (write_catalogue(cat, set) != 0 || write_summary(y, cat, ranked, set) != 0 || (ntop = write_top(y, ranked, cat->n, set)) < 0) {
+        ih_file_set_abort(set);
         return -1;
     }
-    return io_set_commit(&set, "top/top[0-9][0-9]*.ini") == 0 ? ntop : -1;
+    return ih_file_set_commit(set, "top/top[0-9][0-9]*.ini") == IH_OK ? ntop : -1;
 }
 
 static int outputs(synth *y) {
@@ -578,7 +547,7 @@ static int outputs(synth *y) {
     scores(y, &cat);
     cat_row **ranked = malloc(sizeof *ranked * (size_t)(cat.n ? cat.n : 1));
     int rc = ranked ? 0 : 3;
-    if (rc == 0 && cat.n > INT_MAX) ih_set_error("synth: %ld configurations (valid: at most %d)", cat.n, INT_MAX);
+    if (rc == 0 && cat.n > INT_MAX) cli_set_error("synth: %ld configurations (valid: at most %d)", cat.n, INT_MAX);
     if (rc == 0 && (cat.n > INT_MAX || pareto(y, &cat) != 0 || rank_by_score(&cat, ranked) != 0)) {
         fprintf(stderr, "ihsim: %s\n", ih_last_error());
         rc = 3;
@@ -603,14 +572,14 @@ static int outputs(synth *y) {
 /* ---------------------------------------------------------------- one wiring, evaluation */
 
 static int show(synth *y, const char *out) {
-    sy_wiring w;
-    if (sy_parse(y->show, &w) != 0) { fprintf(stderr, "ihsim synth: %s\n", ih_last_error()); return 2; }
-    sy_row r;
+    char canon[IH_WIRING_LEN];
+    int is_canonical = 0;
+    if (ih_wiring_canonical(y->show, canon, sizeof canon, &is_canonical) != IH_OK) { fprintf(stderr, "ihsim synth: %s\n", ih_last_error()); return 2; }
+    ih_synth_row r;
     ih_suspension_def s;
     memset(&s, 0, sizeof s);
-    if (sy_evaluate(&y->ctx, &w, &r, &s) != 0) { fprintf(stderr, "ihsim synth: %s\n", ih_last_error()); return 2; }
-    r.index = -1;
-    if (!sy_is_canonical(&w)) fprintf(stderr, "note: the mirror image's string is the canonical one\n");
+    if (ih_synth_evaluate_wiring(y->syn, y->show, &r, &s) != IH_OK) { fprintf(stderr, "ihsim synth: %s\n", ih_last_error()); return 2; }
+    if (!is_canonical) fprintf(stderr, "note: the mirror image's string is the canonical one\n");
     printf("%s\n", row_cols);
     write_row(stdout, &r);
     if (out && !r.feasible) {
@@ -619,12 +588,12 @@ static int show(synth *y, const char *out) {
     }
     if (fflush(stdout) != 0 || ferror(stdout)) { fprintf(stderr, "ihsim synth: stdout: cannot write\n"); return 3; }
     if (out) {
-        io_file f;
+        ih_file *f;
         char comment[400];
         snprintf(comment, sizeof comment, "; sized by ihsim synth --show %s\n", r.wiring);
-        if (io_open_path(&f, out, &cli_io) != 0) { fprintf(stderr, "ihsim: %s\n", ih_last_error()); return 3; }
-        ih_suspension_write(f.f, &s, comment);
-        if (io_commit(&f) != 0) { fprintf(stderr, "ihsim: %s\n", ih_last_error()); return 3; }
+        if (ih_file_open_path(out, &cli_io, &f) != IH_OK) { fprintf(stderr, "ihsim: %s\n", ih_last_error()); return 3; }
+        ih_suspension_write(ih_file_stream(f), &s, comment);
+        if (ih_file_commit(f) != IH_OK) { fprintf(stderr, "ihsim: %s\n", ih_last_error()); return 3; }
     }
     return 0;
 }
@@ -679,7 +648,7 @@ static int name_in(const char *name, const char *list) {
 /* The catalogue's score and rank of each run (by its wiring, for top files, or by the paper
  * name), in one pass over the catalogue. */
 static void static_ranks(const char *outdir, ev_run *ev, int nrun) {
-    char p[IO_PATH];
+    char p[PATH_MAX];
     snprintf(p, sizeof p, "%s/catalogue.csv", outdir);
     for (int r = 0; r < nrun; r++) ev[r].score = NAN, ev[r].static_rank = 0;
     FILE *f = fopen(p, "r");
@@ -696,7 +665,7 @@ static void static_ranks(const char *outdir, ev_run *ev, int nrun) {
         *last = '\0';
         prev = strrchr(line, ',');
         double sc = NAN;
-        if (prev && prev[1]) core_parse_double(prev + 1, &sc);
+        if (prev && prev[1]) ih_parse_double(prev + 1, &sc);
         if (n == cap2) { cap2 = cap2 ? 2 * cap2 : 4096; double *t = realloc(all, sizeof *all * (size_t)cap2); if (!t) break; all = t; }
         all[n++] = isfinite(sc) ? sc : INFINITY;
         field(line, C_WIRING, w, sizeof w);
@@ -717,7 +686,7 @@ static int cmp_mean(const void *a, const void *b) {
     const ev_run *x = a, *y = b;
     if (isnan(x->mean_rank) != isnan(y->mean_rank)) return isnan(x->mean_rank) ? 1 : -1; /* never ranked: last */
     if (x->mean_rank != y->mean_rank) return x->mean_rank < y->mean_rank ? -1 : 1;
-    return core_natcmp(x->name, y->name); /* ties: U1..U4bar, C1..C18 */
+    return cli_natcmp(x->name, y->name); /* ties: U1..U4bar, C1..C18 */
 }
 
 /* The deciding value as ranking.md shows it: the metric's label, the value in the notation of the
@@ -752,7 +721,7 @@ static void competition_ranks(ev_run *ev, int nrun, int s) {
  * mean rank over the scenarios (the order of the table), beside its static score and rank. */
 static int rank_evaluation(const synth *y, char scen[][64], int nscen, char run[][64], int nrun) {
     static ev_run ev[EV_MAX_RUNS];
-    char p[IO_PATH];
+    char p[PATH_MAX];
     for (int r = 0; r < nrun; r++) {
         ev_run *e = &ev[r];
         memset(e, 0, sizeof *e);
@@ -781,11 +750,12 @@ static int rank_evaluation(const synth *y, char scen[][64], int nscen, char run[
         ev[r].mean_rank = nok ? ev[r].mean_rank / nok : NAN;
     }
     qsort(ev, (size_t)nrun, sizeof *ev, cmp_mean);
-    char dir[IO_PATH];
+    char dir[PATH_MAX];
     snprintf(dir, sizeof dir, "%s/evaluate", y->outdir);
-    io_file md, cs;
-    if (io_open(&md, dir, "ranking.md", &cli_io) != 0) return -1;
-    if (io_open(&cs, dir, "ranking.csv", &cli_io) != 0) { io_abort(&md); return -1; }
+    ih_file *mdf, *csf;
+    if (ih_file_open(dir, "ranking.md", &cli_io, &mdf) != IH_OK) return -1;
+    if (ih_file_open(dir, "ranking.csv", &cli_io, &csf) != IH_OK) { ih_file_abort(mdf); return -1; }
+    struct { FILE *f; } md = { ih_file_stream(mdf) }, cs = { ih_file_stream(csf) };
     fprintf(md.f, "# ihsim synth --evaluate: %d configurations on %d scenarios\n\n"
                   "Per scenario the deciding value (ride: Wk-weighted vertical acceleration RMS; braking: stopping distance; "
                   "handling: no rollover, then a later one, then the lowest peak LTR) and the rank in it (a run is ahead only "
@@ -793,14 +763,14 @@ static int rank_evaluation(const synth *y, char scen[][64], int nscen, char run[
                   "of the mean rank. Static: the score and rank in catalogue.csv.\n\n| run | wiring / paper | static score (rank) |",
             nrun, nscen);
     fprintf(cs.f, "run,wiring,static_score,static_rank");
-    for (int s = 0; s < nscen; s++) { /* header cells from the scenarios' names: user text (core_csv_cell) */
+    for (int s = 0; s < nscen; s++) { /* header cells from the scenarios' names: user text (cli_csv_cell) */
         static const char *const part[] = { "metric", "value", "rank" };
         fprintf(md.f, " %s |", scen[s]);
         for (int k = 0; k < 3; k++) {
             char h[96];
             snprintf(h, sizeof h, "%.63s_%s", scen[s], part[k]);
             fputc(',', cs.f);
-            core_csv_cell(cs.f, h);
+            cli_csv_cell(cs.f, h);
         }
     }
     fprintf(md.f, " mean rank |\n|---|---|---|");
@@ -812,8 +782,8 @@ static int rank_evaluation(const synth *y, char scen[][64], int nscen, char run[
         fprintf(md.f, "| %s | %s%s%s | ", e->name, e->wiring[0] ? "`" : "", e->wiring[0] ? e->wiring : "paper", e->wiring[0] ? "`" : "");
         if (isfinite(e->score)) fprintf(md.f, "%.3f (%ld) |", e->score, e->static_rank);
         else fprintf(md.f, "- |");
-        core_csv_cell(cs.f, e->name);
-        fprintf(cs.f, ",\"%s\",", e->wiring); /* a wiring string of sy_format: always quoted (it holds commas) */
+        cli_csv_cell(cs.f, e->name);
+        fprintf(cs.f, ",\"%s\",", e->wiring); /* a wiring string: always quoted (it holds commas) */
         if (isfinite(e->score)) fprintf(cs.f, "%.6g,%ld", e->score, e->static_rank);
         else fprintf(cs.f, ",");
         for (int s = 0; s < nscen; s++) {
@@ -825,8 +795,8 @@ static int rank_evaluation(const synth *y, char scen[][64], int nscen, char run[
         if (isnan(e->mean_rank)) { fprintf(md.f, " - |\n"); fprintf(cs.f, ",\n"); }
         else { fprintf(md.f, " %.2f |\n", e->mean_rank); fprintf(cs.f, ",%.4g\n", e->mean_rank); }
     }
-    if (io_commit(&md) != 0) { io_abort(&cs); return -1; }
-    return io_commit(&cs);
+    if (ih_file_commit(mdf) != IH_OK) { ih_file_abort(csf); return -1; }
+    return ih_file_commit(csf) == IH_OK ? 0 : -1;
 }
 
 /* A path's stem (no folder, no .ini). */
@@ -875,7 +845,7 @@ static int check_scenarios(const char *list) {
 /* What --evaluate needs before any run: --top N, a complete synth output (MANIFEST) with its
  * top01.ini, scenarios that load. 0, or 2 after a message. */
 static int evaluate_ready(const synth *y) {
-    char p[IO_PATH];
+    char p[PATH_MAX];
     if (strchr(y->outdir, ',')) {
         fprintf(stderr, "ihsim synth: -o '%s': --evaluate needs a folder name without a comma (batch takes comma lists)\n", cli_echo(y->outdir));
         return 2;
@@ -886,7 +856,7 @@ static int evaluate_ready(const synth *y) {
         fprintf(stderr, "ihsim synth: %s/top/ has no top01.ini: run ihsim synth -o %s first\n", y->outdir, y->outdir);
         return 2;
     }
-    if (!io_manifest_ok(y->outdir, "top/top01.ini")) {
+    if (!ih_manifest_ok(y->outdir, "top/top01.ini")) {
         fprintf(stderr, "ihsim synth: %s holds no complete synth output (its MANIFEST is missing or does not match the files): "
                 "run ihsim synth -o %s again first\n", y->outdir, y->outdir);
         return 2;
@@ -897,7 +867,7 @@ static int evaluate_ready(const synth *y) {
 /* The --suspensions list (malloc'd; NULL when out of memory): the top N files, then the paper's
  * configurations beside the design template; their run names into run, counts into *nrun, *ntop. */
 static char *suspension_list(const synth *y, char run[][64], int *nrun, int *ntop) {
-    char *sus = NULL, p[IO_PATH], pat[2 * IO_PATH + 32], dir[IO_PATH], q[2 * IO_PATH];
+    char *sus = NULL, p[PATH_MAX], pat[2 * PATH_MAX + 32], dir[PATH_MAX], q[2 * PATH_MAX];
     size_t n = 0, cap = 0;
     *nrun = 0;
     for (int i = 1; i <= y->top && *nrun < EV_MAX_RUNS; i++) {
@@ -921,7 +891,7 @@ static char *suspension_list(const synth *y, char run[][64], int *nrun, int *nto
 
 /* The top N and the paper's configurations through ihsim batch on the scenarios, then ranked. */
 static int evaluate(synth *y, const char *self) {
-    static char run[EV_MAX_RUNS][64], scen[EV_MAX_SCEN][64], outdir[IO_PATH], jobs[16];
+    static char run[EV_MAX_RUNS][64], scen[EV_MAX_SCEN][64], outdir[PATH_MAX], jobs[16];
     int nrun = 0, ntop = 0, nscen = 0, ready = evaluate_ready(y);
     if (ready != 0) return ready;
     char *sus = suspension_list(y, run, &nrun, &ntop), *list = strdup(y->evaluate);
@@ -958,7 +928,7 @@ static int evaluate(synth *y, const char *self) {
 static int lock_outdir(const synth *y) {
     char name[64];
     snprintf(name, sizeof name, ".ihsim.shard%d-%d.lock", y->shard_k, y->shard_n);
-    int fd = y->shard_n && !y->merge && !y->evaluate ? io_dir_lock_named(y->outdir, name) : io_dir_lock(y->outdir);
+    int fd = y->shard_n && !y->merge && !y->evaluate ? ih_dir_lock_named(y->outdir, name) : ih_dir_lock(y->outdir);
     if (fd < 0) { fprintf(stderr, "ihsim: synth: %s\n", ih_last_error()); return -1; }
     return 0; /* held until the process ends (the workers inherit it) */
 }
@@ -1000,7 +970,7 @@ static int parse_weights(const char *arg, double w[4]) {
         char *end = strchr(p, i < 3 ? ',' : '\0');
         if (!end) return -1;
         *end = '\0';
-        if (core_parse_double(p, &w[i]) != 0 || !isfinite(w[i]) || w[i] < 0 || w[i] > 1e6) return -1;
+        if (ih_parse_double(p, &w[i]) != 0 || !isfinite(w[i]) || w[i] < 0 || w[i] > 1e6) return -1;
         sum += w[i];
         p = end + 1;
     }
@@ -1056,6 +1026,9 @@ static int on_opt(void *user, int c, const char *arg) {
     return 0;
 }
 
+static int make_synth(synth *y);
+static int run_plan(synth *y, const char *self);
+
 int cmd_synth(int argc, char **argv, const char *self) {
     static const struct option lo[] = {
         { "out", required_argument, NULL, 'o' }, { "jobs", required_argument, NULL, 'j' }, { "types", required_argument, NULL, OPT_TYPES },
@@ -1084,32 +1057,57 @@ int cmd_synth(int argc, char **argv, const char *self) {
                   "(valid: --shard K/N alone for each K, then --merge alone)", y.shard_k, y.shard_n);
         return 2;
     }
-    if (ih_suspension_load_design(y.design_path, &y.ctx.design) != IH_OK || ih_vehicle_load(y.vehicle_path, NULL, 0, &y.ctx.vehicle) != IH_OK) {
+    if (ih_suspension_load_design(y.design_path, &y.design) != IH_OK || ih_vehicle_load(y.vehicle_path, NULL, 0, &y.vehicle) != IH_OK) {
         fprintf(stderr, "ihsim: %s\n", ih_last_error());
         return 2;
     }
-    y.ctx.load_cases = y.load_cases;
     { /* the load cases take masses and geometry from the design; say so when the vehicle differs */
-        const ih_design_def *d = &y.ctx.design.design;
+        const ih_design_def *d = &y.design.design;
         double m = 2 * (d->m_corner_kg[0] + d->m_corner_kg[1]);
-        if (fabs(y.ctx.vehicle.mass_kg - m) > 1e-6 * m || fabs(y.ctx.vehicle.lf_m - d->lf_m) > 1e-9 || fabs(y.ctx.vehicle.lr_m - d->lr_m) > 1e-9)
+        if (fabs(y.vehicle.mass_kg - m) > 1e-6 * m || fabs(y.vehicle.lf_m - d->lf_m) > 1e-9 || fabs(y.vehicle.lr_m - d->lr_m) > 1e-9)
             fprintf(stderr, "note: %s has %.6g kg, lf %.4g m, lr %.4g m; the load cases use the design's %.6g kg, %.4g m, %.4g m "
-                    "(%s) and the vehicle's tyres and unsprung masses\n", y.vehicle_path, y.ctx.vehicle.mass_kg, y.ctx.vehicle.lf_m,
-                    y.ctx.vehicle.lr_m, m, d->lf_m, d->lr_m, y.design_path);
+                    "(%s) and the vehicle's tyres and unsprung masses\n", y.vehicle_path, y.vehicle.mass_kg, y.vehicle.lf_m,
+                    y.vehicle.lr_m, m, d->lf_m, d->lr_m, y.design_path);
     }
     if (cli_dry_run) return 0; /* the options fuzzer: parsing and validation only */
-    if (y.show) return show(&y, y.outdir);
-    if (!y.outdir) y.outdir = "out/synth";
-    if (strlen(y.outdir) > IO_PATH - 200) /* room for parts/PLAN/chunk_N.csv, evaluate/SCENARIO/RUN/... */
+    rc = make_synth(&y);
+    if (rc != 0) return rc;
+    if (y.show) rc = show(&y, y.outdir);
+    else rc = run_plan(&y, self);
+    ih_synth_free(y.syn);
+    return rc;
+}
+
+/* The library's synthesis of the templates and the plan's filters: 0, or the exit status after a
+ * message. */
+static int make_synth(synth *y) {
+    const char *types[MAX_TYPES];
+    for (int i = 0; i < y->ntypes; i++) types[i] = y->types[i];
+    ih_synth_def def = ih_synth_default_def();
+    def.design = &y->design;
+    def.vehicle = &y->vehicle;
+    def.load_cases = y->load_cases;
+    def.types = types;
+    def.ntypes = y->ntypes;
+    def.max_pipes = y->max_pipes;
+    ih_status st = ih_synth_create(&def, &y->syn);
+    if (st == IH_ERR_IO) { fprintf(stderr, "ihsim synth: out of memory\n"); return 3; }
+    if (st != IH_OK) { fprintf(stderr, "ihsim synth: %s\n", ih_last_error()); return 2; }
+    return 0;
+}
+
+/* The plan's chunks, then the outputs (or --evaluate's runs): the exit status. */
+static int run_plan(synth *y, const char *self) {
+    int rc;
+    if (!y->outdir) y->outdir = "out/synth";
+    if (strlen(y->outdir) > PATH_MAX - 200) /* room for parts/PLAN/chunk_N.csv, evaluate/SCENARIO/RUN/... */
         return cli_error("synth", "-o: %zu characters (valid: at most %d, the system's PATH_MAX less room for synth's own names)",
-                         strlen(y.outdir), IO_PATH - 200) ? 2 : 2;
-    if (lock_outdir(&y) != 0) return 3;
-    if (y.evaluate) return evaluate(&y, self);
-    if (!(y.space = sy_space_new())) { fprintf(stderr, "ihsim synth: out of memory\n"); return 3; }
-    plan_id(&y);
-    rc = y.merge ? 0 : compute(&y);
-    if (rc == 0 && (y.shard_n == 0 || y.merge)) rc = outputs(&y);
-    else if (rc == 0) printf("synth: shard %d/%d done; ihsim synth --merge (same plan, -o %s) builds the outputs\n", y.shard_k, y.shard_n, y.outdir);
-    sy_space_free(y.space);
+                         strlen(y->outdir), PATH_MAX - 200) ? 2 : 2;
+    if (lock_outdir(y) != 0) return 3;
+    if (y->evaluate) return evaluate(y, self);
+    plan_id(y);
+    rc = y->merge ? 0 : compute(y);
+    if (rc == 0 && (y->shard_n == 0 || y->merge)) rc = outputs(y);
+    else if (rc == 0) printf("synth: shard %d/%d done; ihsim synth --merge (same plan, -o %s) builds the outputs\n", y->shard_k, y->shard_n, y->outdir);
     return rc;
 }

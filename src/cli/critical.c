@@ -16,14 +16,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli/args.h"
-#include "cli/critical.h"
-#include "cli/table.h"
-#include "core/core.h"
-#include "core/csv.h"
+#include "args.h"
+#include "critical.h"
+#include "table.h"
 #include "ihsim/ihsim.h"
 #include "ihsim/ihsim_study.h"
-#include "io/output.h"
 
 static const char *const crit_names[] = { "lift", "height", "rollover" };
 static const char *const crit_keys[] = { "two_wheel_lift", "two_wheel_lift_height", "rollover" };
@@ -35,7 +32,7 @@ int crit_parse_range(crit_opts *o, const char *arg) {
     const char *colon = strchr(arg, ':');
     if (strlen(arg) >= sizeof buf || !colon) goto bad;
     snprintf(buf, sizeof buf, "%.*s", (int)(colon - arg), arg);
-    if (core_parse_double(buf, &o->lo_kmh) || core_parse_double(colon + 1, &o->hi_kmh)) goto bad;
+    if (ih_parse_double(buf, &o->lo_kmh) || ih_parse_double(colon + 1, &o->hi_kmh)) goto bad;
     if (!(o->lo_kmh >= 0) || !(o->hi_kmh > o->lo_kmh) || !(o->hi_kmh <= 360)) goto bad;
     o->on = 1;
     return 0;
@@ -51,7 +48,7 @@ int crit_parse_criterion(crit_opts *o, const char *arg) {
 }
 
 int crit_parse_resolution(crit_opts *o, const char *arg) {
-    if (core_parse_double(arg, &o->res_kmh) || !(o->res_kmh >= CRIT_MIN_RES_KMH) || !isfinite(o->res_kmh))
+    if (ih_parse_double(arg, &o->res_kmh) || !(o->res_kmh >= CRIT_MIN_RES_KMH) || !isfinite(o->res_kmh))
         return cli_error("batch", "--resolution '%.40s': a speed in km/h (valid: a finite number >= %g; the runs' speeds "
                          "are named to 4 decimals)", arg, CRIT_MIN_RES_KMH);
     o->res_set = 1;
@@ -113,9 +110,9 @@ static double num(json_t *s, const char *k) {
 static void read_run(const crit_run *r, crit_criterion c, crit_result *out) {
     memset(out, 0, sizeof *out);
     snprintf(out->status, sizeof out->status, "missing");
-    char path[IO_PATH];
+    char path[PATH_MAX];
     json_error_t e;
-    json_t *s = r->dir && io_manifest_ok(r->dir, "summary.json") && io_path(path, sizeof path, r->dir, "summary.json") == 0
+    json_t *s = r->dir && ih_manifest_ok(r->dir, "summary.json") && ih_path_join(path, sizeof path, r->dir, "summary.json") == 0
                     ? json_load_file(path, 0, &e) : NULL;
     if (!s) { if (r->exit_status == 3) snprintf(out->status, sizeof out->status, "io_error"); return; }
     json_t *fp = json_object_get(s, "inputs_fingerprint"), *st = json_object_get(s, "status"), *flag = json_object_get(s, crit_keys[c]);
@@ -225,16 +222,16 @@ const char *crit_note(const char *status) {
 
 static void csv_num(FILE *f, double v) { if (isfinite(v)) fprintf(f, ",%.9g", v); else fputc(',', f); }
 
-static int write_csv(const crit_opts *o, const crit_plan *p, const bisection *s, io_set *set) {
-    FILE *f = io_set_open(set, "critical.csv");
+static int write_csv(const crit_opts *o, const crit_plan *p, const bisection *s, ih_file_set *set) {
+    FILE *f = ih_file_set_open(set, "critical.csv");
     if (!f) return -1;
     fprintf(f, "scenario,run,criterion,status,critical_speed_kmh,below_kmh,above_kmh,resolution_kmh,amplitude_deg,runs,"
                "ltr_below,ltr_above,roll_max_below_deg,roll_max_above_deg,ay_max_below_mps2,ay_max_above_mps2,run_below,run_above\n");
     for (int i = 0; i < p->nitems; i++) {
         const bisection *b = &s[i];
-        core_csv_cell(f, p->item_scenario[i]);
+        cli_csv_cell(f, p->item_scenario[i]);
         fputc(',', f);
-        core_csv_cell(f, p->item_run[i]);
+        cli_csv_cell(f, p->item_run[i]);
         fprintf(f, ",%s,%s", crit_names[o->criterion], b->status);
         csv_num(f, crit_speed(b));
         csv_num(f, b->below.dir ? b->below.v_kmh : NAN);
@@ -249,9 +246,9 @@ static int write_csv(const crit_opts *o, const crit_plan *p, const bisection *s,
         csv_num(f, b->below.dir ? b->below.res.ay_mps2 : NAN);
         csv_num(f, b->above.dir ? b->above.res.ay_mps2 : NAN);
         fputc(',', f);
-        core_csv_cell(f, rel(p, b->below.dir));
+        cli_csv_cell(f, rel(p, b->below.dir));
         fputc(',', f);
-        core_csv_cell(f, rel(p, b->above.dir));
+        cli_csv_cell(f, rel(p, b->above.dir));
         fputc('\n', f);
     }
     return 0;
@@ -307,9 +304,9 @@ static void write_tables_text(FILE *f, const crit_opts *o, const crit_plan *p, c
         for (i1 = i0 + 1; i1 < p->nitems && !strcmp(p->item_scenario[i1], p->item_scenario[i0]); i1++) continue;
         if (md) {
             fprintf(f, "## ");
-            core_md_text(f, p->item_scenario[i0]);
+            cli_md_text(f, p->item_scenario[i0]);
             fprintf(f, " (");
-            core_md_text(f, p->item_scenario_file[i0]);
+            cli_md_text(f, p->item_scenario_file[i0]);
             fprintf(f, ")\n\n");
         }
         if (md && i1 > i0) {
@@ -317,7 +314,7 @@ static void write_tables_text(FILE *f, const crit_opts *o, const crit_plan *p, c
             for (int i = i0; o->baseline && i < i1; i++)
                 if (!strcmp(p->item_run[i], o->baseline)) base = p->item_run[i];
             fprintf(f, "Percentages relative to run ");
-            core_md_text(f, base);
+            cli_md_text(f, base);
             fprintf(f, "; \"(=)\": within the metric's floor of it (the resolution for the speeds).\n\n");
         }
         else fprintf(f, "%s (%s):\n", p->item_scenario[i0], p->item_scenario_file[i0]);
@@ -325,8 +322,8 @@ static void write_tables_text(FILE *f, const crit_opts *o, const crit_plan *p, c
     }
 }
 
-static int write_md(const crit_opts *o, const crit_plan *p, const bisection *s, io_set *set) {
-    FILE *f = io_set_open(set, "critical.md");
+static int write_md(const crit_opts *o, const crit_plan *p, const bisection *s, ih_file_set *set) {
+    FILE *f = ih_file_set_open(set, "critical.md");
     if (!f) return -1;
     fprintf(f, "# ihsim batch --critical-speed %g:%g --criterion %s --resolution %g\n\n", o->lo_kmh, o->hi_kmh,
             crit_names[o->criterion], o->res_kmh);
@@ -341,10 +338,10 @@ static int write_md(const crit_opts *o, const crit_plan *p, const bisection *s, 
 }
 
 static int write_tables(const crit_opts *o, const crit_plan *p, const bisection *s) {
-    io_set set;
-    io_set_init(&set, p->outdir, &cli_io);
-    if (write_csv(o, p, s, &set) != 0 || write_md(o, p, s, &set) != 0) { io_set_abort(&set); return -1; }
-    return io_set_commit(&set, NULL);
+    ih_file_set *set = NULL;
+    if (ih_file_set_new(p->outdir, &cli_io, &set) != IH_OK) return -1;
+    if (write_csv(o, p, s, set) != 0 || write_md(o, p, s, set) != 0) { ih_file_set_abort(set); return -1; }
+    return ih_file_set_commit(set, NULL) == IH_OK ? 0 : -1;
 }
 
 int crit_execute(const crit_opts *o, const crit_plan *p) {

@@ -5,13 +5,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "core/text.h"
-#include "cli/args.h"
-#include "cli/commands.h"
-#include "cli/table.h"
+#include "args.h"
+#include "commands.h"
+#include "table.h"
 #include "ihsim/ihsim.h"
-#include "io/model_files.h"
-#include "io/output.h"
 
 static int usage(FILE *f, int code) {
     fprintf(f,
@@ -80,7 +77,7 @@ int main(int argc, char **argv) {
         return 0;
     }
     if (!strcmp(argv[1], "-h") || !strcmp(argv[1], "--help") || !strcmp(argv[1], "help")) return usage(stdout, 0);
-    char eb[CORE_ECHO_LEN];
-    fprintf(stderr, "ihsim: unknown command '%s' (see ihsim --help)\n", core_echo(argv[1], eb, sizeof eb));
+    char eb[IH_ECHO_LEN];
+    fprintf(stderr, "ihsim: unknown command '%s' (see ihsim --help)\n", ih_echo(argv[1], eb, sizeof eb));
     return 2;
 }

@@ -10,8 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli/table.h"
-#include "core/csv.h"
+#include "table.h"
 #include "ihsim/ihsim.h"
 
 /* The comparison tables' metrics are the library's metric table's rows with a noise floor
@@ -136,7 +135,7 @@ static void header(const tab_spec *t, int c, char *buf, size_t len) {
 static void text(const tab_spec *t, const tab_fmt *fmt, int r, int c, char *buf, size_t len) {
     if (c < t->nlabels) { /* a name: neutralised in Markdown (a leading = + - @, '|') */
         const char *s = t->labels[(size_t)r * (size_t)t->nlabels + (size_t)c];
-        if (t->md) core_md_escape(buf, len, s);
+        if (t->md) cli_md_escape(buf, len, s);
         else snprintf(buf, len, "%s", s);
         return;
     }
@@ -184,7 +183,7 @@ void tab_write(FILE *f, const tab_spec *t) {
 /* One metric's row of the reference: key, unit, meaning, which runs, how the tables compare it. */
 static void reference_row(FILE *f, const ih_metric *m) {
     char desc[512], cmp[96] = "";
-    core_md_escape(desc, sizeof desc, m->description);
+    cli_md_escape(desc, sizeof desc, m->description);
     if (m->floor > 0)
         snprintf(cmp, sizeof cmp, "%s, floor %g", m->better > 0 ? "higher" : m->better < 0 ? "lower" : "neither", m->floor);
     fprintf(f, "| `%s` | %s | %s | %s | %s |\n", m->name, m->unit[0] ? m->unit : "yes/no", desc,
@@ -202,4 +201,82 @@ void tab_write_metric_reference(FILE *f) {
                "null in `summary.json` is NaN.\n\n"
                "| key | unit | meaning | runs | compared |\n|---|---|---|---|---|\n");
     for (int i = 0; i < ih_metric_count(); i++) reference_row(f, ih_metric_info(i));
+}
+
+/* ---------------------------------------------------------------- text cells */
+
+static int csv_is_number(const char *s) {
+    char *e;
+    if (!*s) return 0;
+    double v = strtod(s, &e);
+    (void)v;
+    return *e == '\0' && e != s && strchr("+-.0123456789", s[0]) != NULL;
+}
+
+static int csv_risky(const char *s) { return s[0] && strchr("=+-@\t\r'", s[0]) != NULL && !csv_is_number(s); }
+
+void cli_csv_cell(FILE *f, const char *s) {
+    if (!s) s = "";
+    int risky = csv_risky(s);
+    if (!risky && !strpbrk(s, ",\"\n\r")) { fputs(s, f); return; }
+    fputc('"', f);
+    if (risky) fputc('\'', f);
+    for (; *s; s++) { if (*s == '"') fputc('"', f); fputc(*s, f); }
+    fputc('"', f);
+}
+
+const char *cli_csv_uncell(const char *s) { return s[0] == '\'' && s[1] && strchr("=+-@\t\r'", s[1]) ? s + 1 : s; }
+
+void cli_md_escape(char *out, size_t len, const char *s) {
+    size_t k = 0;
+    if (!len) return;
+    if (!s) s = "";
+    for (const char *c = s; *c && k + 2 < len; c++) {
+        if ((c == s && strchr("=+-@", *c)) || *c == '|') out[k++] = '\\';
+        out[k++] = *c == '\n' || *c == '\r' || *c == '\t' ? ' ' : *c;
+    }
+    out[k] = '\0';
+}
+
+void cli_md_text(FILE *f, const char *s) {
+    if (!s) s = "";
+    for (const char *c = s; *c; c++) {
+        if ((c == s && strchr("=+-@", *c)) || *c == '|') fputc('\\', f);
+        fputc(*c == '\n' || *c == '\r' || *c == '\t' ? ' ' : *c, f);
+    }
+}
+
+/* ---------------------------------------------------------------- natural order */
+
+static int nat_group(const char *s) { return s[0] == 'U' && s[1] >= '0' && s[1] <= '9' ? 0 : 1; }
+static int is_digit(char c) { return c >= '0' && c <= '9'; }
+
+static int nat_names(const char *a, const char *b) {
+    int ga = nat_group(a), gb = nat_group(b);
+    if (ga != gb) return ga - gb;
+    while (*a && *b) {
+        if (is_digit(*a) && is_digit(*b)) { /* numbers as numbers: without leading zeros, the longer is larger */
+            while (*a == '0' && is_digit(a[1])) a++;
+            while (*b == '0' && is_digit(b[1])) b++;
+            size_t na = 0, nb = 0;
+            while (is_digit(a[na])) na++;
+            while (is_digit(b[nb])) nb++;
+            if (na != nb) return na < nb ? -1 : 1;
+            int c = strncmp(a, b, na);
+            if (c) return c;
+            a += na;
+            b += nb;
+            continue;
+        }
+        if (*a != *b) return (unsigned char)*a - (unsigned char)*b;
+        a++;
+        b++;
+    }
+    return (unsigned char)*a - (unsigned char)*b;
+}
+
+int cli_natcmp(const char *a, const char *b) {
+    const char *sa = strrchr(a, '/'), *sb = strrchr(b, '/');
+    int c = nat_names(sa ? sa + 1 : a, sb ? sb + 1 : b);
+    return c ? c : strcmp(a, b);
 }

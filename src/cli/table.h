@@ -63,4 +63,28 @@ void tab_write(FILE *f, const tab_spec *t);
  * so docs/FILES.md): key, unit, meaning, which runs have it, how the comparison tables treat it. */
 void tab_write_metric_reference(FILE *f);
 
+/* ---- text cells and names of the CLI's tables */
+
+/* One text cell of a CSV that ihsim writes (names, tags, messages: user text), into f: quoted per
+ * RFC 4180 when it holds a comma, a quote or a line break, and neutralised against formula
+ * injection (OWASP, CSV Injection): a cell starting with '=', '+', '-', '@', a tab or a carriage
+ * return gets a leading single quote and is quoted, unless the whole cell is a number (-5, +1e3
+ * stay numbers); a cell starting with a single quote gets one more, so cli_csv_uncell reverses
+ * it exactly. */
+void cli_csv_cell(FILE *f, const char *s);
+/* The text cli_csv_cell wrote (after the RFC 4180 unquoting): its leading quote dropped. */
+const char *cli_csv_uncell(const char *s);
+/* A name in Markdown (a table cell or a line of summary.md, critical.md, ranking.md): a leading
+ * '=', '+', '-' or '@' escaped with a backslash (a cell pasted into a spreadsheet stays text, as
+ * cli_csv_cell does), every '|' written "\|" (it would split the table's cell) and line breaks
+ * and tabs as spaces. cli_md_escape writes into out (truncated to len), cli_md_text to f. */
+void cli_md_escape(char *out, size_t len, const char *s);
+void cli_md_text(FILE *f, const char *s);
+
+/* The one natural order of names (batch's files and tables, ihsim report, tools/plotstyle.py's
+ * natural_key): by the name after the last '/', the unconnected U<digit>... first (U1..U4, as the
+ * paper lists them), then the others, runs of digits compared as numbers (C1, C2, ..., C10, C18);
+ * equal names by their full text. */
+int cli_natcmp(const char *a, const char *b);
+
 #endif

@@ -1,5 +1,5 @@
 /* The CLI's temporary-file registry and signal handling (the library keeps neither): every output
- * the CLI writes, directly (io_open, io_set, ...) or through a run (ih_run_options.on_temp), is
+ * the CLI writes, directly (ih_file_open, ih_file_set_open, ...) or through a run (ih_run_options.on_temp), is
  * registered here while its temporary exists, and SIGINT/SIGTERM (and the hard wall-clock limit)
  * remove the ones still open before the process dies of the signal as before. IHSIM_FSYNC=1 asks
  * for every file to be synced before its rename (ih_run_options.fsync). */
@@ -9,12 +9,11 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "cli/args.h"
-#include "io/output.h"
+#include "args.h"
 
 /* Temporary names of the open outputs, for the signal handler (plain arrays: async-signal-safe). */
 #define CLI_MAX_OPEN 64
-static char open_tmp[CLI_MAX_OPEN][IO_PATH];
+static char open_tmp[CLI_MAX_OPEN][PATH_MAX];
 static volatile sig_atomic_t open_used[CLI_MAX_OPEN];
 
 /* A slot is claimed atomically (runs in several threads may register their files at once); the
@@ -36,7 +35,7 @@ void cli_temp_hook(void *user, const char *tmp, int on) {
     }
 }
 
-io_hooks cli_io = { cli_temp_hook, NULL, 0 };
+ih_io_hooks cli_io = { sizeof(ih_io_hooks), cli_temp_hook, NULL, 0 };
 
 void cli_io_init(void) {
     const char *e = getenv("IHSIM_FSYNC");

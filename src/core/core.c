@@ -24,6 +24,8 @@ void ih_set_error(const char *fmt, ...) {
         if ((unsigned char)*c < 0x20 || *c == 0x7f) *c = '?';
 }
 
+void ih_set_error_text(const char *text) { ih_set_error("%s", text ? text : ""); }
+
 /* [+-] digits [. digits] [(e|E) [+-] digits], at least one mantissa digit. */
 static int decimal_shape(const char *s, const char *e) {
     int digits = 0;

@@ -84,6 +84,7 @@ static int push_row(core_csv *c, const double *vals, int line, size_t *cap) {
 int core_csv_read(const char *path, const char *kind, int ncol_min, int ncol_max, int flags, core_csv *c, char *err,
                   size_t errlen) {
     memset(c, 0, sizeof *c);
+    c->size = sizeof *c;
     char *text = NULL;
     size_t len = 0, cap = 0;
     if (core_read_text(path, kind, &text, &len, err, errlen) != 0) return -1;
@@ -135,47 +136,4 @@ void core_csv_free(core_csv *c) {
     free(c->v);
     free(c->line);
     memset(c, 0, sizeof *c);
-}
-
-/* ---------------------------------------------------------------- text cells */
-
-static int csv_is_number(const char *s) {
-    char *e;
-    if (!*s) return 0;
-    double v = strtod(s, &e);
-    (void)v;
-    return *e == '\0' && e != s && strchr("+-.0123456789", s[0]) != NULL;
-}
-
-static int csv_risky(const char *s) { return s[0] && strchr("=+-@\t\r'", s[0]) != NULL && !csv_is_number(s); }
-
-void core_csv_cell(FILE *f, const char *s) {
-    if (!s) s = "";
-    int risky = csv_risky(s);
-    if (!risky && !strpbrk(s, ",\"\n\r")) { fputs(s, f); return; }
-    fputc('"', f);
-    if (risky) fputc('\'', f);
-    for (; *s; s++) { if (*s == '"') fputc('"', f); fputc(*s, f); }
-    fputc('"', f);
-}
-
-const char *core_csv_uncell(const char *s) { return s[0] == '\'' && s[1] && strchr("=+-@\t\r'", s[1]) ? s + 1 : s; }
-
-void core_md_escape(char *out, size_t len, const char *s) {
-    size_t k = 0;
-    if (!len) return;
-    if (!s) s = "";
-    for (const char *c = s; *c && k + 2 < len; c++) {
-        if ((c == s && strchr("=+-@", *c)) || *c == '|') out[k++] = '\\';
-        out[k++] = *c == '\n' || *c == '\r' || *c == '\t' ? ' ' : *c;
-    }
-    out[k] = '\0';
-}
-
-void core_md_text(FILE *f, const char *s) {
-    if (!s) s = "";
-    for (const char *c = s; *c; c++) {
-        if ((c == s && strchr("=+-@", *c)) || *c == '|') fputc('\\', f);
-        fputc(*c == '\n' || *c == '\r' || *c == '\t' ? ' ' : *c, f);
-    }
 }

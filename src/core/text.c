@@ -90,38 +90,3 @@ const char *core_tail(const char *s, size_t keep, char *buf, size_t len) {
     snprintf(buf, len, "...%s", s + n - keep);
     return buf;
 }
-
-/* ---------------------------------------------------------------- natural order */
-
-static int nat_group(const char *s) { return s[0] == 'U' && s[1] >= '0' && s[1] <= '9' ? 0 : 1; }
-static int is_digit(char c) { return c >= '0' && c <= '9'; }
-
-static int nat_names(const char *a, const char *b) {
-    int ga = nat_group(a), gb = nat_group(b);
-    if (ga != gb) return ga - gb;
-    while (*a && *b) {
-        if (is_digit(*a) && is_digit(*b)) { /* numbers as numbers: without leading zeros, the longer is larger */
-            while (*a == '0' && is_digit(a[1])) a++;
-            while (*b == '0' && is_digit(b[1])) b++;
-            size_t na = 0, nb = 0;
-            while (is_digit(a[na])) na++;
-            while (is_digit(b[nb])) nb++;
-            if (na != nb) return na < nb ? -1 : 1;
-            int c = strncmp(a, b, na);
-            if (c) return c;
-            a += na;
-            b += nb;
-            continue;
-        }
-        if (*a != *b) return (unsigned char)*a - (unsigned char)*b;
-        a++;
-        b++;
-    }
-    return (unsigned char)*a - (unsigned char)*b;
-}
-
-int core_natcmp(const char *a, const char *b) {
-    const char *sa = strrchr(a, '/'), *sb = strrchr(b, '/');
-    int c = nat_names(sa ? sa + 1 : a, sb ? sb + 1 : b);
-    return c ? c : strcmp(a, b);
-}

@@ -6,7 +6,9 @@
 
 #include <stddef.h>
 
-#define CORE_TEXT_MAX (64u * 1024u * 1024u) /* the largest input file read (bytes) */
+#include "ihsim/ihsim_io.h"
+
+#define CORE_TEXT_MAX IH_TEXT_MAX /* the largest input file read (bytes) */
 
 /* Read path into a NUL-terminated heap buffer (*text, free() it; *len without the terminator).
  * kind names the file in messages ("scenario", "tyre"). 0, or -1 with "PATH[:LINE]: ..." in err. */
@@ -16,7 +18,7 @@ int core_check_text(const char *name, const char *text, size_t len, char *err, s
 
 /* FNV-1a (64 bit) of n bytes, continuing from h (start: CORE_FNV_START): the fingerprints of
  * inputs and plans. */
-#define CORE_FNV_START 1469598103934665603ULL
+#define CORE_FNV_START IH_FNV_START
 unsigned long long core_fnv(unsigned long long h, const void *p, size_t n);
 /* The same over a file's text as core_read_text reads it (with its terminator); a missing or
  * unreadable file hashes as "?", no path ("" or NULL) as "-". */
@@ -24,19 +26,14 @@ unsigned long long core_fnv_file(unsigned long long h, const char *path);
 
 /* A user's value as messages echo it: s itself when at most CORE_ECHO_MAX characters, else its
  * first CORE_ECHO_MAX characters and "...(N characters)" in buf (len >= CORE_ECHO_LEN). */
-#define CORE_ECHO_MAX 60
-#define CORE_ECHO_LEN (CORE_ECHO_MAX + 40)
+#define CORE_ECHO_MAX IH_ECHO_MAX
+#define CORE_ECHO_LEN IH_ECHO_LEN
+_Static_assert(IH_ECHO_LEN == IH_ECHO_MAX + 40, "IH_ECHO_LEN: the first characters and \"...(N characters)\"");
 const char *core_echo(const char *s, char *buf, size_t len);
 /* A file name as messages show it: s itself when at most keep characters, else "..." and its last
  * keep characters in buf (len > keep + 3): the line number and the reason after it always fit. */
 const char *core_tail(const char *s, size_t keep, char *buf, size_t len);
 #define CORE_TAIL_KEEP 200 /* the characters of a long file name that messages keep */
 #define CORE_TAIL_LEN (CORE_TAIL_KEEP + 8)
-
-/* The one natural order of names (batch's files and tables, ihsim report, tools/plotstyle.py's
- * natural_key): by the name after the last '/', the unconnected U<digit>... first (U1..U4, as the
- * paper lists them), then the others, runs of digits compared as numbers (C1, C2, ..., C10, C18);
- * equal names by their full text. */
-int core_natcmp(const char *a, const char *b);
 
 #endif

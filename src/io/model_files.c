@@ -808,6 +808,12 @@ ih_status ih_suspension_load_sized(const char *path, const char *const *ov, int 
     return st != IH_OK ? st : ih_suspension_load_src(path, NULL, ov, nov, out);
 }
 
+ih_status ih_suspension_load_text_sized(const char *name, const char *text, ih_suspension_def *out, size_t out_size) {
+    ih_status st = check_args("ih_suspension_load_text", name, NULL, 0, out, out_size, sizeof *out);
+    if (st == IH_OK && !text) { ih_set_error("ih_suspension_load_text: text is NULL"); st = IH_ERR_INPUT; }
+    return st != IH_OK ? st : ih_suspension_load_src(name, text, NULL, 0, out);
+}
+
 ih_status ih_suspension_load_src(const char *path, const char *text, const char *const *ov, int nov,
                                  ih_suspension_def *out) {
     if (src_name_bad(path)) return IH_ERR_INPUT;

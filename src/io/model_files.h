@@ -6,6 +6,7 @@
 
 #include "core/core.h"
 #include "ihsim/ihsim.h"
+#include "ihsim/ihsim_io.h"
 #include "io/ini.h"
 
 extern const ihini_schema ih_vehicle_schema, ih_suspension_schema, ih_scenario_schema;
@@ -51,9 +52,6 @@ ih_status ih_suspension_load_design_src(const char *path, const char *text, ih_s
 ih_status ih_scenario_load_src(const char *path, const char *text, int models_given, const char *const *ov, int nov,
                                ih_scenario_def *out);
 
-/* Write the Markdown reference of every section and key of the three file kinds. */
-void ih_write_key_reference(FILE *out);
-/* Write a suspension definition as an INI file, after the comment lines (may be NULL). */
-void ih_suspension_write(FILE *f, const ih_suspension_def *s, const char *comment);
+/* ih_write_key_reference and ih_suspension_write are public: ihsim_io.h. */
 
 #endif

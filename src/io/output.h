@@ -7,17 +7,16 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "ihsim/ihsim_io.h"
+
 /* Room for any path the system accepts (PATH_MAX with its terminator); longer ones are refused
  * with a message, never cut. */
 #define IO_PATH PATH_MAX
 
 /* What a writer's files report and whether they are synced: the caller's (a run's options, the
- * CLI's), never a global. A NULL io_hooks pointer: no callback, no sync. */
-typedef struct io_hooks {
-    void (*on_temp)(void *user, const char *tmp, int open); /* each temporary created (1), gone (0) */
-    void *user;
-    int fsync; /* 1: every file is synced before its rename */
-} io_hooks;
+ * CLI's), never a global; the public ih_io_hooks (ihsim_io.h, whose functions check its size; the
+ * library's own callers need not set it). A NULL io_hooks pointer: no callback, no sync. */
+typedef ih_io_hooks io_hooks;
 
 typedef struct io_file {
     FILE *f;
@@ -82,7 +81,7 @@ int io_manifest_older(const char *dir);
  * trusts a file, e.g. ihsim report): IO_MF_OK, IO_MF_UNLISTED (no complete MANIFEST, or the file is
  * not in it), or IO_MF_BAD (listed, but its size or hash differs: truncated or changed; why says
  * how, e.g. "1234 bytes, MANIFEST lists 5678"). */
-enum { IO_MF_OK = 0, IO_MF_UNLISTED = 1, IO_MF_BAD = 2 };
+enum { IO_MF_OK = IH_MANIFEST_OK, IO_MF_UNLISTED = IH_MANIFEST_UNLISTED, IO_MF_BAD = IH_MANIFEST_BAD };
 int io_manifest_verify(const char *dir, const char *name, char *why, size_t len);
 
 /* A set of outputs of one folder, committed together (at most IO_SET_MAX files). */

@@ -7,6 +7,7 @@
 #define IH_SYNTH_EVALUATE_H
 
 #include "ihsim/ihsim.h"
+#include "ihsim/ihsim_study.h"
 #include "synth/wiring.h"
 
 #define SY_P_MIN_PA 1e6   /* the working range of a strut's gauge pressure (docs/SYNTHESIS.md) */
@@ -15,20 +16,9 @@
 #define SY_NCASE 4        /* load cases: payload left, right (the mirror of left), forward; unladen */
 #define SY_PAYLOAD_SHARE 0.4 /* the payload's share of the sprung mass (the unladen case: -40 %) */
 
-typedef struct sy_row {
-    long index;
-    char wiring[160];
-    int pipes, lines, dof, lesis_order;
-    char esis[160];           /* the static groups with the types: the ESIS class key */
-    int feasible;
-    char reason[200];         /* why not, or "" */
-    /* at design height and at -0.04 / +0.04 m (index 0, 1, 2: x = 0, -0.04, +0.04) */
-    double k_bounce_front[3], k_bounce_rear[3], k_roll[3], k_pitch[3], k_warp[3], rsdr[3];
-    double f_bounce_front_Hz, f_bounce_rear_Hz;
-    double c_bounce_front, c_bounce_rear, c_roll_front, c_roll_rear; /* damping force / moment at v_open */
-    double vpi_scale[4], vpi;
-    double p_load_min_Pa, p_load_max_Pa, level_deg_max; /* over the four load cases */
-} sy_row;
+/* A row is the public ih_synth_row (ihsim_study.h); sy_classify clears it (its size too: the public
+ * functions set that). */
+typedef ih_synth_row sy_row;
 
 /* What every evaluation shares: the design template (loads, geometry, targets, fluid) and the
  * vehicle template (tyres, unsprung masses) for the load cases. */

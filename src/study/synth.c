@@ -1,0 +1,171 @@
+/* The synthesis of ihsim_study.h over synth/wiring.c (the space) and synth/evaluate.c (one
+ * wiring): the plan's filters (types, pipes, one of each mirror pair) and the evaluation by index
+ * or by string. Invariant: an ih_synth is not changed after ih_synth_create, so evaluations in
+ * many threads (or forked workers) of one give the rows one after the other would. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/core.h"
+#include "ihsim/ihsim_study.h"
+#include "synth/evaluate.h"
+#include "synth/wiring.h"
+
+#define SYN_MAX_TYPES 16 /* the type strings of a plan: at most the 16 combinations */
+
+struct ih_synth {
+    sy_ctx ctx;
+    sy_space *space;
+    char types[SYN_MAX_TYPES][5];
+    int ntypes, max_pipes;
+};
+
+ih_synth_def ih_synth_default_def(void) {
+    ih_synth_def d;
+    memset(&d, 0, sizeof d);
+    d.size = sizeof d;
+    d.load_cases = 1;
+    d.max_pipes = -1;
+    return d;
+}
+
+static int types_ok(const char *t) { return t && strlen(t) == 4 && strspn(t, "AB") == 4; }
+
+ih_status ih_synth_create(const ih_synth_def *def, ih_synth **out) {
+    if (!out) { ih_set_error("ih_synth_create: out is NULL"); return IH_ERR_INPUT; }
+    *out = NULL;
+    if (!def) { ih_set_error("ih_synth_create: def is NULL"); return IH_ERR_INPUT; }
+    if (ih_check_size("ih_synth_create", "def->size", def->size, sizeof *def) != IH_OK) return IH_ERR_INPUT;
+    if (!def->design || def->design->size != sizeof *def->design) {
+        ih_set_error("ih_synth_create: def->design %s (valid: a design of ih_suspension_load_design)",
+                     def->design ? "of another size than this library's" : "is NULL");
+        return IH_ERR_INPUT;
+    }
+    if (def->load_cases != 0 && def->load_cases != 1) {
+        ih_set_error("ih_synth_create: def->load_cases %d (valid: 0 or 1)", def->load_cases);
+        return IH_ERR_INPUT;
+    }
+    if (def->load_cases && (!def->vehicle || def->vehicle->size != sizeof *def->vehicle)) {
+        ih_set_error("ih_synth_create: def->vehicle %s (valid: a vehicle of this library's size, needed by the load cases)",
+                     def->vehicle ? "of another size" : "is NULL");
+        return IH_ERR_INPUT;
+    }
+    if (def->ntypes < 0 || def->ntypes > SYN_MAX_TYPES || (def->ntypes > 0 && !def->types)) {
+        ih_set_error("ih_synth_create: def->ntypes %d (valid: 0 .. %d with def->types)", def->ntypes, SYN_MAX_TYPES);
+        return IH_ERR_INPUT;
+    }
+    for (int i = 0; i < def->ntypes; i++)
+        if (!types_ok(def->types[i])) {
+            ih_set_error("ih_synth_create: def->types[%d] '%.8s' (valid: four letters A or B, fl fr rl rr)", i,
+                         def->types[i] ? def->types[i] : "(NULL)");
+            return IH_ERR_INPUT;
+        }
+    if (def->max_pipes < -1) { ih_set_error("ih_synth_create: def->max_pipes %d (valid: -1 or >= 0)", def->max_pipes); return IH_ERR_INPUT; }
+    ih_synth *y = calloc(1, sizeof *y);
+    if (!y || !(y->space = sy_space_new())) {
+        free(y);
+        ih_set_error("ih_synth_create: out of memory");
+        return IH_ERR_IO;
+    }
+    y->ctx.design = *def->design;
+    if (def->vehicle) y->ctx.vehicle = *def->vehicle;
+    y->ctx.load_cases = def->load_cases;
+    for (int i = 0; i < def->ntypes; i++) memcpy(y->types[i], def->types[i], 5);
+    y->ntypes = def->ntypes;
+    y->max_pipes = def->max_pipes;
+    *out = y;
+    return IH_OK;
+}
+
+void ih_synth_free(ih_synth *y) {
+    if (!y) return;
+    sy_space_free(y->space);
+    free(y);
+}
+
+long ih_synth_space_size(const ih_synth *y) { return y ? sy_space_size(y->space) : 0; }
+
+/* The cheap filters first (types, pipes), the mirror test last. */
+static int in_plan(const ih_synth *y, const sy_wiring *w) {
+    int typed = y->ntypes == 0;
+    for (int i = 0; i < y->ntypes && !typed; i++) typed = !strcmp(y->types[i], w->types);
+    if (!typed) return 0;
+    if (y->max_pipes >= 0 && sy_pipes(w) > y->max_pipes) return 0;
+    return sy_is_canonical(w);
+}
+
+int ih_synth_in_plan(const ih_synth *y, long index) {
+    sy_wiring w;
+    return y && sy_space_wiring(y->space, index, &w) == 0 && in_plan(y, &w);
+}
+
+/* The space is ordered by type combination: a range outside every chosen type's indices holds
+ * nothing of the plan. */
+int ih_synth_range_in_plan(const ih_synth *y, long lo, long hi) {
+    if (!y) return 0;
+    if (y->ntypes == 0) return 1;
+    for (int i = 0; i < y->ntypes; i++) {
+        long a, b;
+        if (sy_space_types_range(y->space, y->types[i], &a, &b) == 0 && a < hi && lo < b) return 1;
+    }
+    return 0;
+}
+
+static ih_status evaluate(const ih_synth *y, const sy_wiring *w, long index, ih_synth_row *row, ih_suspension_def *sized) {
+    int rc = sy_evaluate(&y->ctx, w, row, sized);
+    row->size = sizeof *row;
+    row->index = index;
+    if (rc != 0) { ih_set_error("%s: internal error", row->wiring); return IH_ERR_SOLVER; }
+    return IH_OK;
+}
+
+static ih_status row_args(const char *fn, const ih_synth *y, const void *row, size_t row_size) {
+    if (!y || !row) { ih_set_error("%s: y or row is NULL", fn); return IH_ERR_INPUT; }
+    return ih_check_size(fn, "row_size", row_size, sizeof(ih_synth_row));
+}
+
+ih_status ih_synth_evaluate_sized(const ih_synth *y, long index, ih_synth_row *row, size_t row_size) {
+    if (row_args("ih_synth_evaluate", y, row, row_size) != IH_OK) return IH_ERR_INPUT;
+    sy_wiring w;
+    if (sy_space_wiring(y->space, index, &w) != 0) {
+        ih_set_error("ih_synth_evaluate: index %ld (valid: 0 .. %ld)", index, sy_space_size(y->space) - 1);
+        return IH_ERR_INPUT;
+    }
+    return evaluate(y, &w, index, row, NULL);
+}
+
+ih_status ih_synth_evaluate_wiring_sized(const ih_synth *y, const char *wiring, ih_synth_row *row, size_t row_size,
+                                         ih_suspension_def *sized) {
+    if (row_args("ih_synth_evaluate_wiring", y, row, row_size) != IH_OK) return IH_ERR_INPUT;
+    sy_wiring w;
+    if (!wiring) { ih_set_error("ih_synth_evaluate_wiring: wiring is NULL"); return IH_ERR_INPUT; }
+    if (sy_parse(wiring, &w) != 0) return IH_ERR_INPUT;
+    return evaluate(y, &w, -1, row, sized);
+}
+
+static ih_status canonical_out(const char *fn, const sy_wiring *w, char *out, size_t len, int *is_canonical) {
+    if (len < IH_WIRING_LEN) { ih_set_error("%s: len %zu (valid: at least IH_WIRING_LEN, %d)", fn, len, IH_WIRING_LEN); return IH_ERR_INPUT; }
+    int canon = sy_is_canonical(w);
+    sy_wiring m;
+    if (!canon) sy_mirror(w, &m);
+    sy_string(canon ? w : &m, out, len);
+    if (is_canonical) *is_canonical = canon;
+    return IH_OK;
+}
+
+ih_status ih_wiring_canonical(const char *wiring, char *out, size_t len, int *is_canonical) {
+    if (!wiring || !out) { ih_set_error("ih_wiring_canonical: wiring or out is NULL"); return IH_ERR_INPUT; }
+    sy_wiring w;
+    if (sy_parse(wiring, &w) != 0) return IH_ERR_INPUT;
+    return canonical_out("ih_wiring_canonical", &w, out, len, is_canonical);
+}
+
+ih_status ih_wiring_of_suspension(const ih_suspension_def *s, char *out, size_t len) {
+    if (!s || !out) { ih_set_error("ih_wiring_of_suspension: s or out is NULL"); return IH_ERR_INPUT; }
+    if (ih_check_size("ih_wiring_of_suspension", "s->size", s->size, sizeof *s) != IH_OK) return IH_ERR_INPUT;
+    sy_wiring w;
+    if (sy_from_suspension(s, &w) != 0) {
+        ih_set_error("%s: a pipe joins two ports of one strut (not a wiring of the space)", s->name);
+        return IH_ERR_INPUT;
+    }
+    return canonical_out("ih_wiring_of_suspension", &w, out, len, NULL);
+}
