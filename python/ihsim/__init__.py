@@ -33,7 +33,9 @@ from . import _abi
 __all__ = ["run", "batch", "table", "Result", "Error", "version", "Model", "Linear", "default_def", "load_vehicle",
            "load_suspension", "load_scenario", "load_design", "size", "suspension_props", "mode_stiffness",
            "compliance_of", "modes_of", "run_scenario", "corner_names", "ride_coordinates", "to_ini", "metrics",
-           "pareto_front", "rank_order", "competition_rank", "Bracket"]
+           "pareto_front", "rank_order", "competition_rank", "Bracket", "FixedBody", "suspension_vary", "vpi",
+           "Synth", "wiring_canonical", "wiring_of_suspension", "load_suspension_text", "suspension_file_text",
+           "key_reference", "manifest_ok", "manifest_verify"]
 
 IH_OK = 0
 IH_ERR_INPUT = 2
@@ -98,9 +100,40 @@ _P = ctypes.POINTER
 _libc = ctypes.CDLL(None)  # fopen/fclose for ih_linear_write's FILE *
 _libc.fopen.restype, _libc.fopen.argtypes = ctypes.c_void_p, [ctypes.c_char_p, ctypes.c_char_p]
 _libc.fclose.argtypes = [ctypes.c_void_p]
+_libc.open_memstream.restype = ctypes.c_void_p  # the text of ih_write_key_reference, ih_suspension_write
+_libc.open_memstream.argtypes = [ctypes.POINTER(ctypes.c_void_p), ctypes.POINTER(ctypes.c_size_t)]
+_libc.free.argtypes = [ctypes.c_void_p]
+
+
+def _written_text(write):
+    """What write(FILE *) writes, as a str (a glibc memory stream)."""
+    buf, n = ctypes.c_void_p(), ctypes.c_size_t()
+    f = _libc.open_memstream(ctypes.byref(buf), ctypes.byref(n))
+    if not f:
+        raise MemoryError("open_memstream")
+    try:
+        write(f)
+    finally:
+        rc = _libc.fclose(f)
+    try:
+        text = ctypes.string_at(buf, n.value).decode(errors="replace") if buf.value else ""
+    finally:
+        _libc.free(buf)
+    if rc != 0:
+        raise Error(3, "cannot write the text")
+    return text
 
 # IH_API functions the package binds (every one, in _abi) but does not wrap, and why
-_C_ONLY = {"ih_run_scenario": "the C one-call shortcut of ih_run without options: run_scenario wraps ih_run"}
+_OUTPUT_FILES = "the safe output files of C clients (ihsim_io.h): Python writes with tempfile and os.replace"
+_READERS = "an input reader of C clients (ihsim_io.h): Python reads with open(), numpy.loadtxt, float() and hashlib"
+_C_ONLY = {"ih_run_scenario": "the C one-call shortcut of ih_run without options: run_scenario wraps ih_run",
+           "ih_set_error_text": "a C client's own failure into ih_last_error; Python raises its exceptions",
+           **{n: _OUTPUT_FILES for n in ("ih_file_open", "ih_file_open_path", "ih_file_stream", "ih_file_commit",
+                                         "ih_file_abort", "ih_mkdirs", "ih_path_join", "ih_dir_lock", "ih_dir_lock_named",
+                                         "ih_dir_unlock", "ih_file_set_new", "ih_file_set_open", "ih_file_set_commit",
+                                         "ih_file_set_abort", "ih_dir_recover", "ih_manifest_older")},
+           **{n: _READERS for n in ("ih_read_text", "ih_csv_read_sized", "ih_csv_col", "ih_csv_free", "ih_parse_double",
+                                    "ih_parse_long", "ih_echo", "ih_fnv", "ih_fnv_file")}}
 
 
 _CriticalRun, _CriticalDef, _CriticalResult = _abi.ih_critical_run, _abi.ih_critical_def, _abi.ih_critical_result
@@ -913,3 +946,237 @@ class Bracket:
     def max_runs(self):
         """The points a search of these bounds takes at most."""
         return _lib.ih_bracket_max_runs(ctypes.byref(self._b))
+
+
+# ---------------------------------------------------------------- definitions as files (ihsim_io.h)
+
+def load_suspension_text(text, name="(text)"):
+    """A suspension file held in a str, loaded and checked as load_suspension does a file
+    (ih_suspension_load_text; name stands for the file in messages, relative paths resolve beside it)."""
+    out = _abi.ih_suspension_def()
+    _check(_lib.ih_suspension_load_text_sized(_text(name, "name"), _text(text, "text"), ctypes.byref(out), ctypes.sizeof(out)))
+    return _to_dict(out)
+
+
+def suspension_file_text(suspension, comment=None):
+    """A suspension (dict, loaded or path) as the INI file `ihsim size` writes (ih_suspension_write),
+    after the comment lines (each starting with ';')."""
+    s = _def_struct("suspension", suspension)
+    c = None if comment is None else _text(comment, "comment")
+    return _written_text(lambda f: _lib.ih_suspension_write(f, ctypes.byref(s), c))
+
+
+def key_reference():
+    """The Markdown reference of every section and key of the three file kinds, as `ihsim keys`
+    prints it before the metrics (ih_write_key_reference)."""
+    return _written_text(_lib.ih_write_key_reference)
+
+
+def manifest_ok(folder, name=None):
+    """True if folder's MANIFEST is complete and every file it lists has its size (and lists name
+    when given): a complete set of outputs (ih_manifest_ok)."""
+    return bool(_lib.ih_manifest_ok(_text(folder, "folder"), None if name is None else _text(name, "name")))
+
+
+_MANIFEST_STATES = {_abi.IH_MANIFEST_OK: "ok", _abi.IH_MANIFEST_UNLISTED: "unlisted", _abi.IH_MANIFEST_BAD: "bad"}
+
+
+def manifest_verify(folder, name):
+    """One file of folder against its MANIFEST by size and hash (ih_manifest_verify): ("ok", ""),
+    ("unlisted", "") or ("bad", why)."""
+    why = ctypes.create_string_buffer(256)
+    v = _lib.ih_manifest_verify(_text(folder, "folder"), _text(name, "name"), why, len(why))
+    return _MANIFEST_STATES[v], why.value.decode(errors="replace") if v == _abi.IH_MANIFEST_BAD else ""
+
+
+# ---------------------------------------------------------------- a suspension on its design geometry
+
+_BODY_MODES = {"bounce": _abi.IH_BODY_BOUNCE, "roll": _abi.IH_BODY_ROLL, "pitch": _abi.IH_BODY_PITCH,
+               "warp": _abi.IH_BODY_WARP}
+
+
+def _body_mode(mode):
+    if mode not in _BODY_MODES:
+        raise ValueError(f"mode {mode!r} (valid: {', '.join(_BODY_MODES)})")
+    return _BODY_MODES[mode]
+
+
+class FixedBody:
+    """A suspension's quasi-static fluid network on its design geometry (ih_fixed_body_*), as `ihsim
+    analyze` and `ihsim props` use it: static groups, ports, and the stiffness and damping of the
+    body modes at one amplitude or speed. suspension and vehicle: dicts, loaded or paths (vehicle
+    None: the suspension's [design] geometry, if any)."""
+
+    def __init__(self, suspension, vehicle=None):
+        self._h = None
+        s = _def_struct("suspension", suspension)
+        v = None if vehicle is None else ctypes.byref(_def_struct("vehicle", vehicle))
+        h = ctypes.c_void_p()
+        _check(_lib.ih_fixed_body_create(ctypes.byref(s), v, ctypes.byref(h)))
+        self._h = h
+
+    @property
+    def has_geometry(self):
+        """True when masses and levers are known (from the vehicle or the [design])."""
+        return bool(_lib.ih_fixed_body_has_geometry(self._h))
+
+    @property
+    def dof(self):
+        """The static groups of the network (its DOF)."""
+        return _lib.ih_fixed_body_groups(self._h)
+
+    @property
+    def edges(self):
+        """The network's edges (valves, orifices, pipes)."""
+        return _lib.ih_fixed_body_edges(self._h)
+
+    @property
+    def static_groups(self):
+        """The node names of each static group, as analyze's static_groups."""
+        groups = [[] for _ in range(self.dof)]
+        g = ctypes.c_int()
+        for i in range(_lib.ih_fixed_body_nodes(self._h)):
+            name = _lib.ih_fixed_body_node(self._h, i, ctypes.byref(g))
+            groups[g.value].append(name.decode())
+        return groups
+
+    @property
+    def port3_piped(self):
+        """Whether port 3 of each strut is piped: {"fl": bool, ...}."""
+        return {c: bool(_lib.ih_fixed_body_port3_piped(self._h, i)) for i, c in enumerate(_CORNERS)}
+
+    def stiffness(self, mode, x_m=0.0):
+        """Stiffness of a mode ("bounce", "roll", "pitch", "warp") at strut amplitude x_m (m) as a row
+        of `ihsim props --defl`: {k_front, k_rear, k_total, k_series, rsdr} (N/m per axle for bounce,
+        N m/rad otherwise; NaN where it does not apply)."""
+        k = _abi.ih_body_stiffness()
+        _check(_lib.ih_fixed_body_stiffness_sized(self._h, _body_mode(mode), float(x_m), ctypes.byref(k), ctypes.sizeof(k)))
+        return _to_dict(k)
+
+    def damping(self, mode, v_mps):
+        """Dissipative force or moment of a mode at strut speed v_mps (m/s) as a row of `ihsim props
+        --vel`: (front, rear) per axle (N or N m; pitch: the moment first, then NaN)."""
+        d = (ctypes.c_double * 2)()
+        _check(_lib.ih_fixed_body_damping(self._h, _body_mode(mode), float(v_mps), d))
+        return (d[0], d[1])
+
+    def close(self):
+        if getattr(self, "_h", None):
+            _lib.ih_fixed_body_free(self._h)
+            self._h = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def __del__(self):
+        self.close()
+
+
+def suspension_vary(suspension, spec):
+    """The suspension (dict, loaded or path) changed as `ihsim analyze --vary SPEC` does, e.g.
+    "fl.A3,fr.A3=+20%" (load capacity and static pressures kept): a dict (ih_suspension_vary)."""
+    s = _def_struct("suspension", suspension)
+    s = type(s).from_buffer_copy(s)  # the caller's struct is not changed
+    _check(_lib.ih_suspension_vary(ctypes.byref(s), _text(spec, "spec")))
+    return _to_dict(s)
+
+
+def vpi(bounce, roll, pitch, warp):
+    """The vehicle property index of the paper's Eq. 1 from the four 1..5 scales (lower is better)."""
+    return _lib.ih_vpi(float(bounce), float(roll), float(pitch), float(warp))
+
+
+# ---------------------------------------------------------------- synthesis of interconnections
+
+def _row_dict(r):
+    out = _to_dict(r)
+    out["feasible"] = bool(r.feasible)
+    return out
+
+
+class Synth:
+    """The synthesis of `ihsim synth` (ih_synth_*): the space of interconnections of four struts, the
+    plan (types: type strings such as "ABBA", max_pipes), and the evaluation of one wiring against the
+    design template (a path of models/designs/ or load_design's dict) with the vehicle's tyres and
+    unsprung masses for the load cases."""
+
+    def __init__(self, design, vehicle=None, load_cases=True, types=None, max_pipes=-1):
+        self._h = None
+        d = _abi.ih_suspension_def()
+        if isinstance(design, dict):
+            d = _fill(_lib.ih_suspension_default_def(), design, "design.")
+        else:
+            _check(_lib.ih_suspension_load_design_sized(_text(design, "design"), ctypes.byref(d), ctypes.sizeof(d)))
+        self._design = d
+        self._vehicle = None if vehicle is None else _def_struct("vehicle", vehicle)
+        types = [] if types is None else list(types)
+        self._types = _cstrings(types, "a type string")
+        sdef = _lib.ih_synth_default_def()
+        sdef.design = ctypes.pointer(self._design)
+        if self._vehicle is not None:
+            sdef.vehicle = ctypes.pointer(self._vehicle)
+        sdef.load_cases = 1 if load_cases else 0
+        sdef.types = self._types if types else None
+        sdef.ntypes = len(types)
+        sdef.max_pipes = int(max_pipes)
+        h = ctypes.c_void_p()
+        _check(_lib.ih_synth_create(ctypes.byref(sdef), ctypes.byref(h)))
+        self._h = h
+
+    @property
+    def space_size(self):
+        """The number of wirings of the whole space (indices 0 .. space_size - 1)."""
+        return _lib.ih_synth_space_size(self._h)
+
+    def in_plan(self, index):
+        """True if wiring index is one the plan evaluates (its types and pipes, canonical)."""
+        return bool(_lib.ih_synth_in_plan(self._h, int(index)))
+
+    def range_in_plan(self, lo, hi):
+        """False if the indices lo .. hi - 1 hold no wiring of the plan's types."""
+        return bool(_lib.ih_synth_range_in_plan(self._h, int(lo), int(hi)))
+
+    def evaluate(self, index):
+        """Wiring index evaluated (a row of synth's catalogue) as a dict."""
+        r = _abi.ih_synth_row()
+        _check(_lib.ih_synth_evaluate_sized(self._h, int(index), ctypes.byref(r), ctypes.sizeof(r)))
+        return _row_dict(r)
+
+    def evaluate_wiring(self, wiring):
+        """A wiring given by its string evaluated, as `ihsim synth --show`: (row dict, the sized
+        suspension as a dict, or None when the wiring is not feasible)."""
+        r, s = _abi.ih_synth_row(), _abi.ih_suspension_def()
+        _check(_lib.ih_synth_evaluate_wiring_sized(self._h, _text(wiring, "wiring"), ctypes.byref(r), ctypes.sizeof(r),
+                                                   ctypes.byref(s)))
+        return _row_dict(r), _to_dict(s) if r.feasible else None
+
+    def close(self):
+        if getattr(self, "_h", None):
+            _lib.ih_synth_free(self._h)
+            self._h = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def __del__(self):
+        self.close()
+
+
+def wiring_canonical(wiring):
+    """The canonical string of a wiring's mirror pair and whether wiring is it: (str, bool)."""
+    out, canon = ctypes.create_string_buffer(_abi.IH_WIRING_LEN), ctypes.c_int()
+    _check(_lib.ih_wiring_canonical(_text(wiring, "wiring"), out, len(out), ctypes.byref(canon)))
+    return out.value.decode(), bool(canon.value)
+
+
+def wiring_of_suspension(suspension):
+    """The canonical wiring string of a suspension or design (dict, loaded, or a suspension path)."""
+    out = ctypes.create_string_buffer(_abi.IH_WIRING_LEN)
+    _check(_lib.ih_wiring_of_suspension(ctypes.byref(_def_struct("suspension", suspension)), out, len(out)))
+    return out.value.decode()
