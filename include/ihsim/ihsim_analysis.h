@@ -193,9 +193,9 @@ typedef struct ih_body_stiffness {
 IH_API ih_status ih_fixed_body_stiffness_sized(const ih_fixed_body *b, ih_body_mode mode, double x_m, ih_body_stiffness *out,
                                                size_t out_size);
 #define ih_fixed_body_stiffness(b, mode, x_m, out) ih_fixed_body_stiffness_sized((b), (mode), (x_m), (out), sizeof *(out))
-/* Dissipative force or moment of mode at strut speed v_mps (m/s, |v| <= 10): out[0] front (pitch:
- * the moment, N m), out[1] rear; bounce N per axle, roll and warp N m per axle (the caller's, 2
- * doubles). IH_ERR_SOLVER where the network has no flow solution. */
+/* Dissipative force or moment of mode at strut speed v_mps (m/s, |v| <= 10): out[0] front, out[1]
+ * rear (the caller's, 2 doubles); bounce N per axle, roll and warp N m per axle, pitch the moment
+ * (N m) in out[0] and NAN in out[1]. IH_ERR_SOLVER where the network has no flow solution. */
 IH_API ih_status ih_fixed_body_damping(const ih_fixed_body *b, ih_body_mode mode, double v_mps, double *out);
 
 /* A sensitivity change of s in place, as `ihsim analyze --vary`: "fl.A3,fr.A3=+20%" (A1, A3 or V40
