@@ -196,6 +196,9 @@ int th_failures;
     X(test_exports_match_headers)             \
     X(test_internal_prefixes)                 \
     X(test_cli_public_includes)               \
+    X(test_io_api_files)                      \
+    X(test_io_api_fixed_body)                 \
+    X(test_io_api_synth)                      \
     X(test_threads_reentrant)                 \
     X(test_embed_example)                     \
     X(test_python_package)                    \

@@ -154,8 +154,9 @@ IH_API int ih_parse_long(const char *s, long lo, long hi, long *out);
 #define IH_ECHO_LEN 100 /* IH_ECHO_MAX + 40 */
 IH_API const char *ih_echo(const char *s, char *buf, size_t len);
 
-/* FNV-1a (64 bit) of n bytes, continuing from h (start: IH_FNV_START): the fingerprints of inputs
- * and plans. */
+/* The FNV-1a step (64 bit: h ^= byte, h *= 1099511628211) over n bytes, continuing from h: the
+ * fingerprints of inputs and plans start at IH_FNV_START, which is one digit short of FNV's
+ * published offset basis 14695981039346656037 (kept: every fingerprint written depends on it). */
 #define IH_FNV_START 1469598103934665603ULL
 IH_API unsigned long long ih_fnv(unsigned long long h, const void *p, size_t n);
 /* The same over a file's text as ih_read_text reads it (with its terminator); a missing or
