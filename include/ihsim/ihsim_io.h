@@ -149,7 +149,7 @@ IH_API int ih_parse_double(const char *s, double *out);
 IH_API int ih_parse_long(const char *s, long lo, long hi, long *out);
 
 /* A user's value as messages echo it: s itself when at most IH_ECHO_MAX characters, else its first
- * IH_ECHO_MAX characters and "...(N characters)" in buf (len >= IH_ECHO_LEN). */
+ * IH_ECHO_MAX characters and "...(N characters)" in buf (len >= IH_ECHO_LEN; a smaller buf: s). */
 #define IH_ECHO_MAX 60
 #define IH_ECHO_LEN 100 /* IH_ECHO_MAX + 40 */
 IH_API const char *ih_echo(const char *s, char *buf, size_t len);

@@ -21,7 +21,7 @@ static ih_status hooks_ok(const char *fn, const ih_io_hooks *hooks) {
 static ih_status file_open(const char *fn, const char *dir, const char *name, const ih_io_hooks *hooks, ih_file **out) {
     if (!out) { ih_set_error("%s: out is NULL", fn); return IH_ERR_INPUT; }
     *out = NULL;
-    if ((dir && !name) || (!dir && !name)) { ih_set_error("%s: %s is NULL", fn, dir ? "name" : "path"); return IH_ERR_INPUT; }
+    if (!name) { ih_set_error("%s: %s is NULL", fn, dir ? "name" : "path"); return IH_ERR_INPUT; }
     if (hooks_ok(fn, hooks) != IH_OK) return IH_ERR_INPUT;
     ih_file *f = calloc(1, sizeof *f);
     if (!f) { ih_set_error("%s: out of memory", fn); return IH_ERR_IO; }
@@ -64,13 +64,24 @@ ih_status ih_path_join(char *out, size_t len, const char *dir, const char *name)
     return io_path(out, len, dir, name) == 0 ? IH_OK : IH_ERR_INPUT;
 }
 
-int ih_dir_lock(const char *dir) { return io_dir_lock(dir); }
-int ih_dir_lock_named(const char *dir, const char *name) { return io_dir_lock_named(dir, name); }
-void ih_dir_unlock(int fd) { io_dir_unlock(fd); }
-int ih_manifest_ok(const char *dir, const char *name) { return io_manifest_ok(dir, name); }
-int ih_manifest_older(const char *dir) { return io_manifest_older(dir); }
+int ih_dir_lock(const char *dir) {
+    if (!dir) { ih_set_error("ih_dir_lock: dir is NULL"); return -1; }
+    return io_dir_lock(dir);
+}
+
+int ih_dir_lock_named(const char *dir, const char *name) {
+    if (!dir || !name) { ih_set_error("ih_dir_lock_named: dir or name is NULL"); return -1; }
+    return io_dir_lock_named(dir, name);
+}
+
+void ih_dir_unlock(int fd) { if (fd >= 0) io_dir_unlock(fd); }
+int ih_manifest_ok(const char *dir, const char *name) { return dir ? io_manifest_ok(dir, name) : 0; }
+int ih_manifest_older(const char *dir) { return dir ? io_manifest_older(dir) : 0; }
+
 int ih_manifest_verify(const char *dir, const char *name, char *why, size_t len) {
-    return io_manifest_verify(dir, name, why, len);
+    if (dir && name) return io_manifest_verify(dir, name, why, len); /* why may be NULL there */
+    if (why && len) why[0] = '\0';
+    return IH_MANIFEST_UNLISTED;
 }
 
 ih_status ih_file_set_new(const char *dir, const ih_io_hooks *hooks, ih_file_set **out) {
@@ -139,6 +150,9 @@ void ih_csv_free(ih_csv *c) { if (c) core_csv_free(c); }
 
 int ih_parse_double(const char *s, double *out) { return s && out ? core_parse_double(s, out) : -1; }
 int ih_parse_long(const char *s, long lo, long hi, long *out) { return s && out ? core_parse_long(s, lo, hi, out) : -1; }
-const char *ih_echo(const char *s, char *buf, size_t len) { return core_echo(s, buf, len); }
-unsigned long long ih_fnv(unsigned long long h, const void *p, size_t n) { return core_fnv(h, p, n); }
+const char *ih_echo(const char *s, char *buf, size_t len) {
+    if (!s) return "(NULL)";
+    return buf && len >= IH_ECHO_LEN ? core_echo(s, buf, len) : s;
+}
+unsigned long long ih_fnv(unsigned long long h, const void *p, size_t n) { return p ? core_fnv(h, p, n) : h; }
 unsigned long long ih_fnv_file(unsigned long long h, const char *path) { return core_fnv_file(h, path); }
