@@ -1,9 +1,9 @@
 /* `ihsim synth`: every way to interconnect four struts, classified, sized and ranked.
  * Invariants: the plan is the wirings of the space (ihsim_study.h's ih_synth) that are mirror
- * representatives and pass --types and --max-pipes; it is cut into chunks of fixed index ranges, each evaluated by one
- * worker into its own file (written atomically), so an interrupted run keeps every finished chunk
- * and a rerun (or another shard) does only what is missing; the outputs are rebuilt from the
- * chunk files in index order, so shards merged give the same bytes as one run. */
+ * representatives and pass --types and --max-pipes; it is cut into chunks of fixed index ranges,
+ * each evaluated by one worker into its own file (written atomically), so an interrupted run keeps
+ * every finished chunk and a rerun (or another shard) does only what is missing; the outputs are
+ * rebuilt from the chunk files in index order, so shards merged give the same bytes as one run. */
 #define _GNU_SOURCE
 #include <ctype.h>
 #include <errno.h>
