@@ -442,13 +442,34 @@ def _cstrings(items, what):
     return (ctypes.c_char_p * max(1, len(items)))(*[_text(x, what) for x in items])
 
 
-class Linear:
+class _Handle:
+    """A library object the Python object owns (its handle _h, released by _free: the name of the
+    ih_*_free function): by close(), at the end of a with block, or when collected."""
+    _free = None
+
+    def close(self):
+        if getattr(self, "_h", None):
+            getattr(_lib, self._free)(self._h)
+            self._h = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def __del__(self):
+        self.close()
+
+
+class Linear(_Handle):
     """A model linearised at its trim: x' = A x + B u, y = C x + D u in deviations from x0, y0.
 
     A, B, C, D: numpy arrays (ready for scipy.signal.StateSpace(A, B, C, D) or control.ss);
     states, inputs, outputs: their names (unit suffixes); x0, y0: the operating point;
     road_class: 0 for the tangent, else the ISO 8608 class (1..8) of the equivalent linearisation.
     """
+    _free = "ih_linear_free"
 
     def __init__(self, handle):
         L = handle.contents
@@ -507,42 +528,35 @@ class Linear:
             if _libc.fclose(f) != 0:
                 raise Error(3, f"{os.fsdecode(path)}: cannot write")
 
-    def close(self):
-        if getattr(self, "_h", None):
-            _lib.ih_linear_free(self._h)
-            self._h = None
-
-    def __del__(self):
-        self.close()
-
     def __repr__(self):
         return f"<ihsim.Linear {len(self.states)} states, {len(self.inputs)} inputs, {len(self.outputs)} outputs>"
 
 
-class Model:
+class Model(_Handle):
     """A scenario with its vehicle and suspension, loaded once (ih_model_load) and changed in place
     with set(); run, trim, linearize, frf, modes and props work on it as it is.
 
     A model is not to be changed (set) while another thread uses it; analyses and runs of one
     model may run in threads at once (the library releases the GIL in them).
     """
+    _free = "ih_model_free"
 
     def __init__(self, scenario, set=None):
         sets = _assignments(set)
         arr = _cstrings(sets, "a set value")
-        self._m = ctypes.c_void_p()
+        self._h = ctypes.c_void_p()
         self.scenario = os.fspath(scenario) if isinstance(scenario, os.PathLike) else scenario
-        _check(_lib.ih_model_load(_text(scenario, "scenario"), arr, len(sets), ctypes.byref(self._m)))
+        _check(_lib.ih_model_load(_text(scenario, "scenario"), arr, len(sets), ctypes.byref(self._h)))
 
     @classmethod
     def from_strings(cls, scenario_ini, vehicle_ini, suspension_ini, base_dir=None):
         """A model from INI texts (ih_model_load_strings): relative paths in them (tyre files, CSV
         profiles) resolve against base_dir (None: the current directory)."""
         self = cls.__new__(cls)
-        self._m, self.scenario = ctypes.c_void_p(), "<text>"
+        self._h, self.scenario = ctypes.c_void_p(), "<text>"
         _check(_lib.ih_model_load_strings(_text(scenario_ini, "scenario text"), _text(vehicle_ini, "vehicle text"),
                                           _text(suspension_ini, "suspension text"),
-                                          None if base_dir is None else _text(base_dir, "base_dir"), ctypes.byref(self._m)))
+                                          None if base_dir is None else _text(base_dir, "base_dir"), ctypes.byref(self._h)))
         return self
 
     @classmethod
@@ -551,14 +565,14 @@ class Model:
         copy of Model.definitions()), a loaded definition or a file's path. They pass the checks
         of a file (ihsim.Error naming section and key); set() works on the result."""
         self = cls.__new__(cls)
-        self._m, self.scenario = ctypes.c_void_p(), "<definitions>"
-        _check(_lib.ih_model_create(*_defs3(scenario, vehicle, suspension), ctypes.byref(self._m)))
+        self._h, self.scenario = ctypes.c_void_p(), "<definitions>"
+        _check(_lib.ih_model_create(*_defs3(scenario, vehicle, suspension), ctypes.byref(self._h)))
         return self
 
     def _handle(self):
-        if not self._m:
+        if not self._h:
             raise ValueError("the model is closed")
-        return self._m
+        return self._h
 
     def set(self, key, value=None):
         """Change one key of the scenario's, vehicle's or suspension's file ("section.key", as --set).
@@ -660,21 +674,6 @@ class Model:
         return {"state": _BRACKET_STATES[out.state], "stopped": out.stopped, "critical_mps": num(out.critical_mps),
                 "below_mps": num(out.below_mps), "above_mps": num(out.above_mps),
                 "amplitude_deg": num(out.amplitude_deg), "runs": out.runs}
-
-    def close(self):
-        """Release the model (also when the object is collected)."""
-        if getattr(self, "_m", None):
-            _lib.ih_model_free(self._m)
-            self._m = ctypes.c_void_p()
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
-
-    def __del__(self):
-        self.close()
 
     def __repr__(self):
         return f"<ihsim.Model {self.scenario}>"
@@ -1001,11 +1000,12 @@ def _body_mode(mode):
     return _BODY_MODES[mode]
 
 
-class FixedBody:
+class FixedBody(_Handle):
     """A suspension's quasi-static fluid network on its design geometry (ih_fixed_body_*), as `ihsim
     analyze` and `ihsim props` use it: static groups, ports, and the stiffness and damping of the
     body modes at one amplitude or speed. suspension and vehicle: dicts, loaded or paths (vehicle
     None: the suspension's [design] geometry, if any)."""
+    _free = "ih_fixed_body_free"
 
     def __init__(self, suspension, vehicle=None):
         self._h = None
@@ -1060,19 +1060,6 @@ class FixedBody:
         _check(_lib.ih_fixed_body_damping(self._h, _body_mode(mode), float(v_mps), d))
         return (d[0], d[1])
 
-    def close(self):
-        if getattr(self, "_h", None):
-            _lib.ih_fixed_body_free(self._h)
-            self._h = None
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
-
-    def __del__(self):
-        self.close()
 
 
 def suspension_vary(suspension, spec):
@@ -1097,11 +1084,12 @@ def _row_dict(r):
     return out
 
 
-class Synth:
+class Synth(_Handle):
     """The synthesis of `ihsim synth` (ih_synth_*): the space of interconnections of four struts, the
     plan (types: type strings such as "ABBA", max_pipes), and the evaluation of one wiring against the
     design template (a path of models/designs/ or load_design's dict) with the vehicle's tyres and
     unsprung masses for the load cases."""
+    _free = "ih_synth_free"
 
     def __init__(self, design, vehicle=None, load_cases=True, types=None, max_pipes=-1):
         self._h = None
@@ -1153,19 +1141,6 @@ class Synth:
                                                    ctypes.byref(s)))
         return _row_dict(r), _to_dict(s) if r.feasible else None
 
-    def close(self):
-        if getattr(self, "_h", None):
-            _lib.ih_synth_free(self._h)
-            self._h = None
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
-
-    def __del__(self):
-        self.close()
 
 
 def wiring_canonical(wiring):
