@@ -33,8 +33,8 @@ typedef struct ih_io_hooks {
 /* One output file being written under a temporary name (opaque). */
 typedef struct ih_file ih_file;
 /* Open dir/name (name may hold a subfolder, which must exist) for writing as .NAME.tmp.PID beside
- * it, reported to hooks (may be NULL; it must outlive the file). *out: release with ih_file_commit
- * or ih_file_abort. */
+ * it, reported to hooks (may be NULL; it must outlive the file); a target that exists and is not a
+ * regular file is refused. *out: release with ih_file_commit or ih_file_abort. */
 IH_API ih_status ih_file_open(const char *dir, const char *name, const ih_io_hooks *hooks, ih_file **out);
 /* One output named by a path (-o FILE): its folder created and a lock on the file taken
  * (DIR/.NAME.lock; a second writer gets IH_ERR_IO naming the holder), then opened as ih_file_open. */
