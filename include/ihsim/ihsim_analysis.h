@@ -164,7 +164,8 @@ typedef enum { IH_BODY_BOUNCE = 0, IH_BODY_ROLL = 1, IH_BODY_PITCH = 2, IH_BODY_
 typedef struct ih_fixed_body ih_fixed_body;
 /* Build from s with the geometry (masses, strut spacing, levers) of v, or else s's [design], or
  * none (NULL v and no [design]: stiffnesses that need it are NAN). The definitions get the checks
- * of a file (sizes first); *out: release with ih_fixed_body_free. */
+ * of a file (sizes first) and stay valid and unchanged while b lives; *out: release with
+ * ih_fixed_body_free. */
 IH_API ih_status ih_fixed_body_create(const ih_suspension_def *s, const ih_vehicle_def *v, ih_fixed_body **out);
 /* Release (NULL is ignored). */
 IH_API void ih_fixed_body_free(ih_fixed_body *b);

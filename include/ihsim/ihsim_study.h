@@ -155,9 +155,10 @@ typedef struct ih_synth ih_synth;
 /* Fill with ih_synth_default_def(). */
 typedef struct ih_synth_def {
     size_t size;                       /* sizeof(ih_synth_def), set by ih_synth_default_def(); checked */
-    const ih_suspension_def *design;   /* the design template (ih_suspension_load_design): copied; required */
-    const ih_vehicle_def *vehicle;     /* the vehicle of the load cases (tyres, unsprung masses): copied;
-                                          required when load_cases is 1 */
+    const ih_suspension_def *design;   /* the design template (ih_suspension_load_design); required */
+    const ih_vehicle_def *vehicle;     /* the vehicle of the load cases (tyres, unsprung masses); required
+                                          when load_cases is 1. Both stay valid and unchanged while the
+                                          ih_synth lives */
     int load_cases;                    /* 1 (default): each feasible wiring's four load cases; 0: none */
     const char *const *types;          /* the plan's type strings ("ABBA", four of A or B), ntypes of them;
                                           NULL / 0 (default): all. A canonical wiring's types are the smaller

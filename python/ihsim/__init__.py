@@ -1010,9 +1010,10 @@ class FixedBody(_Handle):
     def __init__(self, suspension, vehicle=None):
         self._h = None
         s = _def_struct("suspension", suspension)
-        v = None if vehicle is None else ctypes.byref(_def_struct("vehicle", vehicle))
+        v = None if vehicle is None else _def_struct("vehicle", vehicle)
+        self._defs = (s, v)  # valid while the body lives (ih_fixed_body_create)
         h = ctypes.c_void_p()
-        _check(_lib.ih_fixed_body_create(ctypes.byref(s), v, ctypes.byref(h)))
+        _check(_lib.ih_fixed_body_create(ctypes.byref(s), None if v is None else ctypes.byref(v), ctypes.byref(h)))
         self._h = h
 
     @property
