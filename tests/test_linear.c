@@ -59,7 +59,7 @@ void test_quarter_car_closed_form(void) {
     snprintf(spath, sizeof spath, "%s/U1_front_all.ini", vdir);
     FILE *f = fopen(spath, "w");
     if (!f) { CHECK(0); return; }
-    ih_suspension_write(f, &s, "; U1's front strut at every corner (test_quarter_car_closed_form)\n");
+    io_suspension_write(f, &s, "; U1's front strut at every corner (test_quarter_car_closed_form)\n");
     fclose(f);
     char cwd[900];
     CHECK(getcwd(cwd, sizeof cwd) != NULL);

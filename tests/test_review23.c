@@ -193,7 +193,7 @@ void test_write_roundtrip_beyond(void) {
         size_t len = 0;
         FILE *m = open_memstream(&text, &len);
         if (!m) { CHECK(0); continue; }
-        ih_suspension_write(m, &a, "");
+        io_suspension_write(m, &a, "");
         fclose(m);
         if (ih_suspension_load_src("roundtrip.ini", text, NULL, 0, &b) != IH_OK) { CHECK_MSG(0, "%s", ih_last_error()); free(text); continue; }
         free(text);

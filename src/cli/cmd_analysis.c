@@ -10,15 +10,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "analysis/analysis.h"
-#include "analysis/props.h"
-#include "run/run_internal.h"
 #include "ihsim/ihsim_analysis.h"
-#include "cli/args.h"
-#include "core/text.h"
-#include "cli/commands.h"
-#include "io/model_files.h"
-#include "io/output.h"
+#include "args.h"
+#include "commands.h"
 
 #define MAX_VARY 8
 #define MAX_SET 64
@@ -74,7 +68,7 @@ static int on_opt(void *user, int c, const char *arg) {
     case OPT_DEFL: o->defl = arg; break;
     case OPT_VEL: o->vel = arg; break;
     case OPT_CLASS:
-        if (strlen(arg) != 1 || !strchr("ABCDEFGH", arg[0])) { char eb[CORE_ECHO_LEN]; return cli_error(o->cmd, "--road-class '%s' (valid: A..H, ISO 8608)", core_echo(arg, eb, sizeof eb)); }
+        if (strlen(arg) != 1 || !strchr("ABCDEFGH", arg[0])) { char eb[IH_ECHO_LEN]; return cli_error(o->cmd, "--road-class '%s' (valid: A..H, ISO 8608)", ih_echo(arg, eb, sizeof eb)); }
         o->road_class = arg[0] - 'A' + 1;
         break;
     case OPT_SET:
@@ -114,66 +108,78 @@ static int parse_opts(const char *cmd, int argc, char **argv, opts *o) {
 }
 
 /* Output to -o FILE (atomic) or stdout. */
-typedef struct sink { io_file f; FILE *fp; int file; } sink;
+typedef struct sink { ih_file *f; FILE *fp; int file; } sink;
 static int sink_open(sink *s, const char *path) {
     s->file = path != NULL;
     if (!path) { s->fp = stdout; return 0; }
-    if (io_open_path(&s->f, path, &cli_io) != 0) return -1;
-    s->fp = s->f.f;
+    if (ih_file_open_path(path, &cli_io, &s->f) != IH_OK) return -1;
+    s->fp = ih_file_stream(s->f);
     return 0;
 }
 static int sink_close(sink *s) {
-    if (s->file) return io_commit(&s->f);
-    if (fflush(stdout) != 0 || ferror(stdout)) { ih_set_error("stdout: cannot write: %s", strerror(errno)); return -1; }
+    if (s->file) return ih_file_commit(s->f) == IH_OK ? 0 : -1;
+    if (fflush(stdout) != 0 || ferror(stdout)) { cli_set_error("stdout: cannot write: %s", strerror(errno)); return -1; }
     return 0;
 }
 
 /* A file with a [scenario] section (at the start of a line, blanks before it allowed). An
  * unreadable file is not one: the suspension loader then reports it (FIFOs are refused unopened). */
 static int file_is_scenario(const char *path) {
-    char *text = NULL, err[256];
-    size_t len;
-    if (core_read_text(path, "input", &text, &len, err, sizeof err) != 0) return 0;
+    char *text = NULL;
+    if (ih_read_text(path, "input", &text, NULL) != IH_OK) return 0;
     int yes = 0;
     for (const char *p = text; p && *p && !yes; p = strchr(p, '\n'), p = p ? p + 1 : NULL) {
         p += strspn(p, " \t");
         yes = !strncmp(p, "[scenario]", 10);
     }
-    free(text);
+    ih_free(text);
     return yes;
 }
 
 /* What analyze and props work on: the suspension (after --vary), the vehicle if one is known. */
 typedef struct loaded {
-    pm_model m;
-    def_suspension s;
-    def_vehicle v;
-    def_scenario scn;
+    ih_fixed_body *m;          /* the suspension (after --vary) on its geometry */
+    ih_suspension_def s;
+    ih_vehicle_def v;
+    ih_scenario_def scn;
     int have_v, is_scn;
 } loaded;
 
+/* Release what load_model holds (the definitions' blocks, the fixed body). */
+static void loaded_release(loaded *L) {
+    ih_suspension_def_release(&L->s);
+    ih_vehicle_def_release(&L->v);
+    ih_scenario_def_release(&L->scn);
+    ih_fixed_body_free(L->m);
+    L->m = NULL;
+}
+
 static int load_model(const opts *o, loaded *L) {
+    loaded_release(L);
     L->have_v = 0;
     L->is_scn = file_is_scenario(o->file);
     const char *spath = o->file;
-    if (!L->is_scn && o->nset > 0) { ih_set_error("%s: --set needs a scenario file (its keys are a scenario's files')", o->file); return -1; }
+    if (!L->is_scn && o->nset > 0) { cli_set_error("%s: --set needs a scenario file (its keys are a scenario's files')", o->file); return -1; }
     if (L->is_scn) { /* the scenario with its --set changes, as ihsim run loads it */
         ih_model *mdl = NULL;
         if (ih_model_load(o->file, o->set, o->nset, &mdl) != IH_OK) return -1;
-        L->scn = *run_model_scn(mdl);
-        L->v = *run_model_veh(mdl);
-        L->s = *run_model_susp(mdl);
+        /* copies of their own: the model's definitions go with it */
+        ih_status st = ih_scenario_def_copy(ih_model_scenario(mdl), &L->scn);
+        if (st == IH_OK) st = ih_vehicle_def_copy(ih_model_vehicle(mdl), &L->v);
+        if (st == IH_OK) st = ih_suspension_def_copy(ih_model_suspension(mdl), &L->s);
         ih_model_free(mdl);
+        if (st != IH_OK) return -1;
         L->have_v = 1;
     }
     if (o->vehicle) {
-        if (ih_vehicle_load_src(o->vehicle, NULL, NULL, 0, &L->v) != IH_OK) return -1;
+        ih_vehicle_def_release(&L->v);
+        if (ih_vehicle_load(o->vehicle, NULL, 0, &L->v) != IH_OK) return -1;
         L->have_v = 1;
     }
-    if (!L->is_scn && ih_suspension_load_src(spath, NULL, NULL, 0, &L->s) != IH_OK) return -1;
+    if (!L->is_scn && ih_suspension_load(spath, NULL, 0, &L->s) != IH_OK) return -1;
     for (int i = 0; i < o->nvary; i++)
-        if (pm_apply_vary(&L->s, o->vary[i]) != 0) return -1;
-    return pm_model_init(&L->m, &L->s, L->have_v ? &L->v : NULL);
+        if (ih_suspension_vary(&L->s, o->vary[i]) != IH_OK) return -1;
+    return ih_fixed_body_create(&L->s, L->have_v ? &L->v : NULL, &L->m) == IH_OK ? 0 : -1;
 }
 
 static int fail(void) {
@@ -207,26 +213,27 @@ static int key_line(const char *path, const char *key) {
 /* The sized suspension checked by the loader itself (its text read back): a design whose sizing
  * falls below the loader's floors or outside its ranges is refused, naming the design key that sets
  * the value (area_ratio for the annulus areas, p0_Pa the bore areas, f_bounce_Hz the gas). 0 or -1. */
-static int size_check(const char *design, const def_suspension *s) {
+static int size_check(const char *design, const ih_suspension_def *s) {
     char *text = NULL;
     size_t len = 0;
     FILE *m = open_memstream(&text, &len);
-    if (!m) { ih_set_error("size: out of memory"); return -1; }
-    ih_suspension_write(m, s, "");
+    if (!m) { cli_set_error("size: out of memory"); return -1; }
+    ih_status st = ih_suspension_write(m, s, "");
     fclose(m);
-    def_suspension chk;
-    ih_status st = ih_suspension_load_src("sized", text, NULL, 0, &chk);
+    if (st != IH_OK) { free(text); return -1; }
+    ih_suspension_def chk;
+    st = ih_suspension_load_text("sized", text, &chk);
     free(text);
-    if (st == IH_OK) return 0;
+    if (st == IH_OK) { ih_suspension_def_release(&chk); return 0; }
     static const char *const map[][2] = { { "A3_m2", "area_ratio" }, { "V30", "area_ratio" }, { "A1_m2", "p0_Pa" }, { "gas", "f_bounce_Hz" } };
     char err[1024]; /* a copy: ih_set_error below writes the same buffer */
     snprintf(err, sizeof err, "%s", ih_last_error());
     const char *key = "f_bounce_Hz";
     for (size_t i = 0; i < sizeof map / sizeof *map; i++)
         if (strstr(err, map[i][0])) { key = map[i][1]; break; }
-    char eb[CORE_ECHO_LEN];
+    char eb[IH_ECHO_LEN];
     const char *why = strstr(err, ": [") ? strstr(err, ": [") + 2 : err;
-    ih_set_error("%s:%d: [design] %s: the suspension it sizes is outside the loader's ranges: %s", core_echo(design, eb, sizeof eb),
+    cli_set_error("%s:%d: [design] %s: the suspension it sizes is outside the loader's ranges: %s", ih_echo(design, eb, sizeof eb),
                  key_line(design, key), key, why);
     return -1;
 }
@@ -236,21 +243,30 @@ int cmd_size(int argc, char **argv) {
     int rc = parse_opts("size", argc, argv, &o);
     if (rc != 0) return rc > 0 ? 0 : 2;
     if (cli_dry_run) return 0; /* the options fuzzer: parsing and validation only */
-    def_suspension d, s;
+    ih_suspension_def d = ih_suspension_default_def(), s = ih_suspension_default_def();
     char report[512];
-    if (ih_suspension_load_design_src(o.file, NULL, &d) != IH_OK || an_size(&d, &s, report, sizeof report) != IH_OK || size_check(o.file, &s) != 0)
-        return fail();
-    char comment[2048];
-    snprintf(comment, sizeof comment,
-             "; %s: generated by `ihsim size %s`; edit the design input, not this file.\n"
-             "; %s\n; Sizing: %s.\n",
-             s.name, o.file, s.design.note[0] ? s.design.note : "(no note)", report);
-    sink k;
-    if (sink_open(&k, o.out) != 0) return fail_io();
-    ih_suspension_write(k.fp, &s, comment);
-    if (sink_close(&k) != 0) return fail_io();
-    fprintf(stderr, "size %s: %s\n", s.name, report);
-    return 0;
+    int rc2 = 0;
+    if (ih_suspension_load_design(o.file, &d) != IH_OK || ih_size(&d, &s, report, sizeof report) != 0 || size_check(o.file, &s) != 0)
+        rc2 = fail();
+    else {
+        char comment[2048];
+        snprintf(comment, sizeof comment,
+                 "; %s: generated by `ihsim size %s`; edit the design input, not this file.\n"
+                 "; %s\n; Sizing: %s.\n",
+                 s.name, o.file, s.design.note && s.design.note[0] ? s.design.note : "(no note)", report);
+        sink k;
+        if (sink_open(&k, o.out) != 0) rc2 = fail_io();
+        else {
+            if (ih_suspension_write(k.fp, &s, comment) != IH_OK) { /* nothing half-written left behind */
+                if (k.file) ih_file_abort(k.f);
+                rc2 = fail_io();
+            } else if (sink_close(&k) != 0) rc2 = fail_io();
+            else fprintf(stderr, "size %s: %s\n", s.name, report);
+        }
+    }
+    ih_suspension_def_release(&d);
+    ih_suspension_def_release(&s);
+    return rc2;
 }
 
 /* ---------------------------------------------------------------- analyze */
@@ -267,26 +283,29 @@ typedef struct report {
 
 static int build_report(const loaded *L, report *r) {
     memset(r, 0, sizeof *r);
-    return an_props_of(&L->s, L->have_v ? &L->v : NULL, &r->p) == IH_OK ? 0 : -1;
+    return ih_suspension_props_of(&L->s, L->have_v ? &L->v : NULL, &r->p) == IH_OK ? 0 : -1;
 }
 
 /* A number, or null where it is not finite (JSON has no NaN). */
 static json_t *jnum(double v) { return isfinite(v) ? json_real(v) : json_null(); }
 
-static json_t *json_groups(const fl_network *net) {
+static json_t *json_groups(const ih_fixed_body *b) {
     json_t *a = json_array();
-    for (int g = 0; g < net->ngroup; g++) {
+    for (int g = 0; g < ih_fixed_body_groups(b); g++) {
         json_t *grp = json_array();
-        for (int i = 0; i < net->nnode; i++)
-            if (net->node[i].group == g) json_array_append_new(grp, json_string(net->node[i].name));
+        for (int i = 0, gi; i < ih_fixed_body_nodes(b); i++)
+            if (ih_fixed_body_node(b, i, &gi) && gi == g) json_array_append_new(grp, json_string(ih_fixed_body_node(b, i, NULL)));
         json_array_append_new(a, grp);
     }
     return a;
 }
 
-static json_t *json_struts(const def_suspension *s) {
+/* Wheel station c's name ("fl" ...) of a suspension: one strut per station, two per axle. */
+static const char *station(const ih_suspension_def *s, int c) { return ih_station_name(s->nstrut / 2, c); }
+
+static json_t *json_struts(const ih_suspension_def *s) {
     json_t *o = json_object();
-    for (int c = 0; c < IH_NCORNER; c++) {
+    for (int c = 0; c < s->nstrut; c++) {
         const ih_strut_def *t = &s->strut[c];
         double F0 = t->p0_Pa * t->A1_m2 - (t->type == IH_STRUT_A ? t->p3_Pa : t->p0_Pa) * t->A3_m2;
         json_t *u = json_pack("{s:s, s:f, s:f, s:f}", "type", t->type == IH_STRUT_A ? "A" : "B", "A1_m2", t->A1_m2, "A3_m2",
@@ -295,17 +314,17 @@ static json_t *json_struts(const def_suspension *s) {
         json_object_set_new(u, "p0_Pa", jnum(t->p0_Pa));
         json_object_set_new(u, "n", jnum(s->fluid.gas_n));
         json_object_set_new(u, "F0_N", jnum(F0));
-        json_object_set_new(o, ih_corner_name[c], u);
+        json_object_set_new(o, station(s, c), u);
     }
     return o;
 }
 
-static json_t *json_ports(const def_suspension *s, const fl_network *net) {
+static json_t *json_ports(const ih_suspension_def *s, const ih_fixed_body *b) {
     json_t *o = json_object();
-    for (int c = 0; c < IH_NCORNER; c++)
-        json_object_set_new(o, ih_corner_name[c], json_pack("{s:s, s:s, s:s, s:b}", "1", "oil", "3",
+    for (int c = 0; c < s->nstrut; c++)
+        json_object_set_new(o, station(s, c), json_pack("{s:s, s:s, s:s, s:b}", "1", "oil", "3",
                                                             s->strut[c].type == IH_STRUT_A ? "gas" : "oil", "4", "gas",
-                                                            "port3_piped", net->port3_piped[c]));
+                                                            "port3_piped", ih_fixed_body_port3_piped(b, c) == 1));
     return o;
 }
 
@@ -341,19 +360,17 @@ static json_t *json_modes(const ih_mode *modes, int nmodes) {
 }
 
 /* The analysis as JSON (jansson: names and reasons escaped). 0, or -1 on a write error. */
-static int write_json(FILE *f, const pm_model *m, const report *r, const ih_mode *modes, int nmodes) {
-    const def_suspension *s = &m->susp;
-    const fl_network *net = &m->net;
-    int dof = net->ngroup;
+static int write_json(FILE *f, const ih_suspension_def *s, const ih_fixed_body *b, const report *r, const ih_mode *modes, int nmodes) {
+    int dof = ih_fixed_body_groups(b);
     json_t *o = json_object();
     json_object_set_new(o, "name", json_string(s->name));
-    json_object_set_new(o, "ports", json_ports(s, net));
-    json_object_set_new(o, "static_groups", json_groups(net));
+    json_object_set_new(o, "ports", json_ports(s, b));
+    json_object_set_new(o, "static_groups", json_groups(b));
     json_object_set_new(o, "dof", json_integer(dof));
     json_object_set_new(o, "lesis_order", json_integer(8 - dof));
     json_object_set_new(o, "feasible", json_boolean(r->p.feasible));
     json_object_set_new(o, r->p.feasible ? "feasible_reason" : "infeasible_reason", json_string(r->p.reason));
-    json_object_set_new(o, "vpi_qualitative", jnum(s->vpi.present ? pm_vpi(s->vpi.bounce, s->vpi.roll, s->vpi.pitch, s->vpi.warp) : NAN));
+    json_object_set_new(o, "vpi_qualitative", jnum(s->vpi.present ? ih_vpi(s->vpi.bounce, s->vpi.roll, s->vpi.pitch, s->vpi.warp) : NAN));
     if (s->vpi.present)
         json_object_set_new(o, "vpi_scales", json_pack("{s:f, s:f, s:f, s:f}", "bounce", s->vpi.bounce, "roll", s->vpi.roll, "pitch",
                                                        s->vpi.pitch, "warp", s->vpi.warp));
@@ -382,21 +399,20 @@ static int write_json(FILE *f, const pm_model *m, const report *r, const ih_mode
     return rc;
 }
 
-static void write_text(FILE *f, const pm_model *m, const report *r, const ih_mode *modes, int nmodes) {
-    const def_suspension *s = &m->susp;
-    const fl_network *net = &m->net;
+static void write_text(FILE *f, const ih_suspension_def *s, const ih_fixed_body *b, const report *r, const ih_mode *modes, int nmodes) {
     const ih_props *p = &r->p;
-    fprintf(f, "%s: %d nodes, %d edges, DOF %d, LESIS order %d, %s (%s)\n", s->name, net->nnode, net->nedge,
-            net->ngroup, 8 - net->ngroup, p->feasible ? "feasible" : "INFEASIBLE", p->reason);
-    for (int g = 0; g < net->ngroup; g++) {
+    int ngroup = ih_fixed_body_groups(b);
+    fprintf(f, "%s: %d nodes, %d edges, DOF %d, LESIS order %d, %s (%s)\n", s->name, ih_fixed_body_nodes(b), ih_fixed_body_edges(b),
+            ngroup, 8 - ngroup, p->feasible ? "feasible" : "INFEASIBLE", p->reason);
+    for (int g = 0; g < ngroup; g++) {
         fprintf(f, "  static group %d:", g + 1);
-        for (int i = 0; i < net->nnode; i++)
-            if (net->node[i].group == g) fprintf(f, " %s", net->node[i].name);
+        for (int i = 0, gi; i < ih_fixed_body_nodes(b); i++)
+            if (ih_fixed_body_node(b, i, &gi) && gi == g) fprintf(f, " %s", ih_fixed_body_node(b, i, NULL));
         fprintf(f, "\n");
     }
     if (s->vpi.present)
         fprintf(f, "  VPI (Table 1 scales %g/%g/%g/%g): %.3g\n", s->vpi.bounce, s->vpi.roll, s->vpi.pitch, s->vpi.warp,
-                pm_vpi(s->vpi.bounce, s->vpi.roll, s->vpi.pitch, s->vpi.warp));
+                ih_vpi(s->vpi.bounce, s->vpi.roll, s->vpi.pitch, s->vpi.warp));
     fprintf(f, "  VPI quantitative (scales %.2f/%.2f/%.2f/%.2f): %.3g\n", p->vpi_scale[0], p->vpi_scale[1], p->vpi_scale[2],
             p->vpi_scale[3], p->vpi_quantitative);
     fprintf(f, "  bounce  %.4g / %.4g N/m (front/rear), %.3f / %.3f Hz\n", p->k_bounce_front_N_per_m,
@@ -407,11 +423,11 @@ static void write_text(FILE *f, const pm_model *m, const report *r, const ih_mod
             p->k_warp_front_Nm_per_rad, p->k_warp_rear_Nm_per_rad, p->k_warp_series_Nm_per_rad);
     fprintf(f, "  bounce damping per axle: %.0f / %.0f N at crack speed, %.0f / %.0f N full open\n", p->damping_bounce_crack_N[0],
             p->damping_bounce_crack_N[1], p->damping_bounce_open_N[0], p->damping_bounce_open_N[1]);
-    for (int c = 0; c < IH_NCORNER; c++) {
+    for (int c = 0; c < s->nstrut; c++) {
         const ih_strut_def *t = &s->strut[c];
         double F0 = t->p0_Pa * t->A1_m2 - (t->type == IH_STRUT_A ? t->p3_Pa : t->p0_Pa) * t->A3_m2;
         fprintf(f, "  strut %s: type %s, A1 %.4g m^2, A3 %.4g m^2, V40 %.4g m^3, p0 %.4g Pa, F0 %.5g N\n",
-                ih_corner_name[c], t->type == IH_STRUT_A ? "A" : "B", t->A1_m2, t->A3_m2, t->V40_m3, t->p0_Pa, F0);
+                station(s, c), t->type == IH_STRUT_A ? "A" : "B", t->A1_m2, t->A3_m2, t->V40_m3, t->p0_Pa, F0);
     }
     if (nmodes > 0 && r->road_class > 0)
         fprintf(f, "  modes of the ride model at trim, its valves and pipes equivalent-linearised for an ISO 8608 class %c "
@@ -431,13 +447,13 @@ static void write_text(FILE *f, const pm_model *m, const report *r, const ih_mod
 /* Modes and static compliance of the scenario's vehicle at trim: those of the ride model (7
  * vertical DOF and the fluid), also for a handling scenario, whose planar motion (sideslip, yaw,
  * wheel spin, tyre lags) is not linearised here. The number of modes, or -1. */
-static int scenario_modes(const def_scenario *scn, const def_vehicle *v, const def_suspension *s, int cls,
+static int scenario_modes(const ih_scenario_def *scn, const ih_vehicle_def *v, const ih_suspension_def *s, int cls,
                           report *r) {
     /* with a road class: the valves equivalent-linearised for that road at the scenario speed */
     int n = -1;
-    if (an_modes_of_defs(scn, v, s, cls, 30.0, r->modes, MAX_MODES, &n) != IH_OK) return -1;
+    if (ih_modes_of_defs(scn, v, s, cls, 30.0, r->modes, MAX_MODES, &n) != IH_OK) return -1;
     r->road_class = cls;
-    if (an_compliance_of_defs(scn, v, s, r->C) != IH_OK) return -1;
+    if (ih_compliance_of_defs(scn, v, s, r->C) != IH_OK) return -1;
     r->has_compliance = 1;
     return n;
 }
@@ -457,9 +473,9 @@ int cmd_analyze(int argc, char **argv) {
     sink k;
     if (sink_open(&k, o.out) != 0) return fail_io();
     int werr = 0;
-    if (o.json) werr = write_json(k.fp, &L.m, &r, r.modes, nmodes) != 0;
-    else write_text(k.fp, &L.m, &r, r.modes, nmodes);
-    if (werr) ih_set_error("%s: cannot write the JSON", o.out ? o.out : "stdout");
+    if (o.json) werr = write_json(k.fp, &L.s, L.m, &r, r.modes, nmodes) != 0;
+    else write_text(k.fp, &L.s, L.m, &r, r.modes, nmodes);
+    if (werr) cli_set_error("%s: cannot write the JSON", o.out ? o.out : "stdout");
     return sink_close(&k) != 0 || werr ? fail_io() : 0;
 }
 
@@ -472,11 +488,11 @@ static int parse_range(const char *s, double *lo, double *hi, int *n) {
     long nn = 0;
     snprintf(buf, sizeof buf, "%s", s);
     char *a = strtok_r(buf, ":", &save), *b = strtok_r(NULL, ":", &save), *c = strtok_r(NULL, ":", &save);
-    int ok = strlen(s) < sizeof buf && c && !strtok_r(NULL, ":", &save) && core_parse_double(a, lo) == 0 &&
-             core_parse_double(b, hi) == 0 && core_parse_long(c, 2, 100000, &nn) == 0 && *hi > *lo && fabs(*lo) <= 10 &&
+    int ok = strlen(s) < sizeof buf && c && !strtok_r(NULL, ":", &save) && ih_parse_double(a, lo) == 0 &&
+             ih_parse_double(b, hi) == 0 && ih_parse_long(c, 2, 100000, &nn) == 0 && *hi > *lo && fabs(*lo) <= 10 &&
              fabs(*hi) <= 10 && (*lo == 0 || fabs(*lo) >= 1e-9) && (*hi == 0 || fabs(*hi) >= 1e-9) && (*hi - *lo) / (double)(nn - 1) >= 1e-9;
     if (!ok) {
-        ih_set_error("range '%.40s' (valid: MIN:MAX:N, -10 <= MIN < MAX <= 10, nonzero ends and the step at least 1e-9, "
+        cli_set_error("range '%.40s' (valid: MIN:MAX:N, -10 <= MIN < MAX <= 10, nonzero ends and the step at least 1e-9, "
                      "2 <= N <= 100000)", s);
         return -1;
     }
@@ -484,45 +500,47 @@ static int parse_range(const char *s, double *lo, double *hi, int *n) {
     return 0;
 }
 
+/* --mode's names, in the order of ih_body_mode. */
 static int mode_index(const char *name) {
+    static const char *const names[4] = { "bounce", "roll", "pitch", "warp" };
     for (int i = 0; i < 4; i++)
-        if (name && !strcmp(name, pm_mode_name[i])) return i;
+        if (name && !strcmp(name, names[i])) return i;
     return -1;
 }
 
-static void stiffness_header(FILE *f, pm_mode mode) {
+static void stiffness_header(FILE *f, ih_body_mode mode) {
     static const char *const cols[4] = { "k_front_N_per_m,k_rear_N_per_m", "k_front_Nm_per_rad,k_rear_Nm_per_rad,rsdr",
                                          "k_pitch_Nm_per_rad",
                                          "k_warp_front_Nm_per_rad,k_warp_rear_Nm_per_rad,k_warp_Nm_per_rad,k_warp_series_Nm_per_rad" };
     fprintf(f, "defl_m,%s\n", cols[mode]);
 }
 
-static int stiffness_sweep(FILE *f, const pm_model *m, pm_mode mode, double lo, double hi, int n) {
+static int stiffness_sweep(FILE *f, const ih_fixed_body *m, ih_body_mode mode, double lo, double hi, int n) {
     stiffness_header(f, mode);
     int gaps = 0;
     for (int i = 0; i < n; i++) {
         double x = lo + (hi - lo) * i / (n - 1);
-        pm_stiffness k;
-        int ok = pm_stiffness_at(m, mode, x, &k) == 0;
+        ih_body_stiffness k;
+        int ok = ih_fixed_body_stiffness(m, mode, x, &k) == IH_OK;
         gaps += !ok;
         if (!ok) k.k_front = k.k_rear = k.k_total = k.rsdr = k.k_series = NAN; /* a gas volume vanishes here */
         fprintf(f, "%.6g", x);
-        if (mode == PM_BOUNCE) fprintf(f, ",%.9g,%.9g\n", k.k_front, k.k_rear);
-        else if (mode == PM_ROLL) fprintf(f, ",%.9g,%.9g,%.9g\n", k.k_front, k.k_rear, k.rsdr);
-        else if (mode == PM_PITCH) fprintf(f, ",%.9g\n", k.k_total);
+        if (mode == IH_BODY_BOUNCE) fprintf(f, ",%.9g,%.9g\n", k.k_front, k.k_rear);
+        else if (mode == IH_BODY_ROLL) fprintf(f, ",%.9g,%.9g,%.9g\n", k.k_front, k.k_rear, k.rsdr);
+        else if (mode == IH_BODY_PITCH) fprintf(f, ",%.9g\n", k.k_total);
         else fprintf(f, ",%.9g,%.9g,%.9g,%.9g\n", k.k_front, k.k_rear, k.k_total, k.k_series);
     }
     return gaps;
 }
 
-static int damping_sweep(FILE *f, const pm_model *m, pm_mode mode, double lo, double hi, int n) {
+static int damping_sweep(FILE *f, const ih_fixed_body *m, ih_body_mode mode, double lo, double hi, int n) {
     static const char *const cols[4] = { "f_front_N,f_rear_N", "m_front_Nm,m_rear_Nm", "m_pitch_Nm", "m_front_Nm,m_rear_Nm" };
     fprintf(f, "vel_mps,%s\n", cols[mode]);
     int gaps = 0;
     for (int i = 0; i < n; i++) {
         double v = lo + (hi - lo) * i / (n - 1), d[2];
-        if (pm_damping_at(m, mode, v, d) != 0) { d[0] = d[1] = NAN; gaps++; }
-        if (mode == PM_PITCH) fprintf(f, "%.6g,%.9g\n", v, d[0]);
+        if (ih_fixed_body_damping(m, mode, v, d) != IH_OK) { d[0] = d[1] = NAN; gaps++; }
+        if (mode == IH_BODY_PITCH) fprintf(f, "%.6g,%.9g\n", v, d[0]);
         else fprintf(f, "%.6g,%.9g,%.9g\n", v, d[0], d[1]);
     }
     return gaps;
@@ -544,13 +562,13 @@ int cmd_props(int argc, char **argv) {
     if (cli_dry_run) return 0; /* the options fuzzer: parsing and validation only */
     static loaded L;
     if (load_model(&o, &L) != 0) return fail();
-    if (mode == PM_ROLL && !L.m.has_geometry) {
+    if (mode == IH_BODY_ROLL && !ih_fixed_body_has_geometry(L.m)) {
         fprintf(stderr, "ihsim: %s has no [design] geometry: give --vehicle FILE for the roll lever and RSDR\n", o.file);
         return 2;
     }
     sink k;
     if (sink_open(&k, o.out) != 0) return fail_io();
-    int gaps = o.vel ? damping_sweep(k.fp, &L.m, (pm_mode)mode, lo, hi, n) : stiffness_sweep(k.fp, &L.m, (pm_mode)mode, lo, hi, n);
+    int gaps = o.vel ? damping_sweep(k.fp, L.m, (ih_body_mode)mode, lo, hi, n) : stiffness_sweep(k.fp, L.m, (ih_body_mode)mode, lo, hi, n);
     if (sink_close(&k) != 0) return fail_io();
     if (gaps)
         fprintf(stderr, "ihsim: %d of %d points are nan: a gas volume reaches zero there (the struts would be on their "

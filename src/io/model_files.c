@@ -822,6 +822,17 @@ ih_status ih_suspension_load_sized(const char *path, const char *const *ov, int 
     return st;
 }
 
+ih_status ih_suspension_load_text_sized(const char *name, const char *text, ih_suspension_def *out, size_t out_size) {
+    ih_status st = check_args("ih_suspension_load_text", name, NULL, 0, out, out_size, sizeof *out);
+    if (st == IH_OK && !text) { ih_set_error("ih_suspension_load_text: text is NULL"); st = IH_ERR_INPUT; }
+    def_suspension *d = st == IH_OK ? malloc(sizeof *d) : NULL;
+    if (st == IH_OK && !d) { ih_set_error("out of memory"); st = IH_ERR_IO; }
+    if (st == IH_OK) st = ih_suspension_load_src(name, text, NULL, 0, d);
+    if (st == IH_OK) st = defs_suspension_out(d, out);
+    free(d);
+    return st;
+}
+
 ih_status ih_suspension_load_src(const char *path, const char *text, const char *const *ov, int nov,
                                  def_suspension *out) {
     if (src_name_bad(path)) return IH_ERR_INPUT;

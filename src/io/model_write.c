@@ -2,9 +2,11 @@
  * Invariant: ih_suspension_load of the written file gives back the same definition to 9
  * significant digits (every key the loader reads is written). */
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "fluid/seal.h"
+#include "io/defs_public.h"
 #include "io/model_files.h"
 
 static void valve(FILE *f, const char *pre, const ih_valve_def *v) {
@@ -30,7 +32,7 @@ static void design(FILE *f, const def_design *d) {
     fprintf(f, "\n");
 }
 
-void ih_suspension_write(FILE *f, const def_suspension *s, const char *comment) {
+void io_suspension_write(FILE *f, const def_suspension *s, const char *comment) {
     if (comment && comment[0]) fprintf(f, "%s", comment);
     fprintf(f, "[suspension]\nname = %s\n\n", s->name);
     const ih_fluid_def *fl = &s->fluid;
@@ -79,4 +81,15 @@ void ih_suspension_write(FILE *f, const def_suspension *s, const char *comment) 
     static const char *const axle[2] = { "front", "rear" };
     for (int a = 0; a < 2; a++)
         if (s->bar_Nm_per_rad[a] > 0) fprintf(f, "[bar.%s]\nk_Nm_per_rad = %.9g\n\n", axle[a], s->bar_Nm_per_rad[a]);
+}
+
+ih_status ih_suspension_write(FILE *f, const ih_suspension_def *s, const char *comment) {
+    if (!f || !s) { ih_set_error("ih_suspension_write: %s is NULL", f ? "s" : "f"); return IH_ERR_INPUT; }
+    def_suspension *e = malloc(sizeof *e);
+    if (!e) { ih_set_error("out of memory"); return IH_ERR_IO; }
+    ih_status st = defs_suspension_in("ih_suspension_write", s, e);
+    if (st == IH_OK) io_suspension_write(f, e, comment);
+    free(e);
+    if (st == IH_OK && ferror(f)) { ih_set_error("ih_suspension_write: write error"); st = IH_ERR_IO; }
+    return st;
 }
