@@ -219,6 +219,7 @@ static void emit_comfort(run_ctx *R, double tc) {
 /* Emit every output time up to the integrator's current time tn. */
 static void emit_outputs(run_ctx *R, double tn, double dt, long *k, long kmax) {
     double t0 = -1.0;
+    if (R->rows_off) return;
     while (*k <= kmax && (double)(*k) * dt <= tn + 1e-12 && !R->stop_now) {
         if (t0 < 0) t0 = run_now_s();
         double tout = (double)(*k) * dt;
@@ -385,8 +386,11 @@ int run_integrate(run_ctx *R) {
     double T = R->S.scn.duration_s, dt = R->S.scn.output_step_s, t = 0.0, t_wall0 = run_now_s();
     long kmax = (long)floor(T / dt + 1e-9), k = 1;
     int ib = 0;
-    emit_comfort(R, 0.0);
-    run_observe(R, 0.0, R->y0);
+    if (R->rows_off) R->comfort_n = -1, R->seat_on = 0; /* no comfort figures either */
+    else {
+        emit_comfort(R, 0.0);
+        run_observe(R, 0.0, R->y0);
+    }
     if (R->stop_now) { R->sum.sim_s = 0.0; return 0; }
     if (next_stop(R, &ib, 0.0)) return -1;
     while (t < T) {
@@ -410,7 +414,8 @@ int run_integrate(run_ctx *R) {
         }
         if (act == ROOT_STOP) { /* the rows up to the event are out; the last row is the event's */
             emit_comfort(R, t);
-            if (R->nrows == 0 || t > R->prev_t + 1e-12) run_observe(R, t, N_VGetArrayPointer(R->y));
+            if (R->rows_off) R->prev_t = t;
+            else if (R->nrows == 0 || t > R->prev_t + 1e-12) run_observe(R, t, N_VGetArrayPointer(R->y));
             return 0;
         }
         emit_outputs(R, tn, dt, &k, kmax);

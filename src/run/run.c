@@ -362,6 +362,7 @@ static ih_status run_defs(const ih_model *m, const ih_run_options *opt, ih_summa
     run_init_metrics(R);
     R->sum.size = sizeof R->sum;
     R->stop_on_0p3g = stop_on_0p3g;
+    R->rows_off = stop_on_0p3g && !(opt && (opt->outdir || opt->on_columns || opt->on_row || opt->on_event));
     R->sis_delta_deg = sis_deg;
     R->phase_s[0] = load_s;
     ih_status st = sim_init(&R->S, &m->veh, &m->susp, &m->scn) == 0 ? IH_OK : IH_ERR_INPUT;

@@ -80,6 +80,9 @@ typedef struct run_ctx {
     int slip_max_corner;       /* the first row with a tyre input outside its file's ranges */
     /* handling metrics */
     int stop_now, stop_on_0p3g;
+    int rows_off;               /* the fishhook's SIS pre-run without a kept trace: no output rows and no
+                                   comfort samples (nothing reads them: its one figure, the 0.3 g angle,
+                                   is a root function's, and rows do not change the integration) */
     char end_reason[64];
     double prev_t, prev_X, prev_Y, path_m;
     int tracked;                /* run_track has seen a point (prev_X, prev_Y) */
