@@ -4,6 +4,7 @@
  * step sequence's alignment; every SUNDIALS return code goes through check_flag; counters span
  * restarts (CVodeReInit zeroes CVODE's); the step and wall-clock limits are per run. */
 #include <cvode/cvode.h>
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -198,6 +199,61 @@ void run_free_cvode(run_ctx *R) {
     R->y = R->yout = R->ydout = R->atol = NULL;
 }
 
+/* The interpolant of the step just taken, in the velocities a comfort sample reads, as its Taylor
+ * polynomial about the step's end tn: cp[j] = y^(j)(tn) / j! from CVodeGetDky at tn, j = 0..q (q
+ * the order the step used, which the Nordsieck array keeps until the next step). This is the
+ * polynomial CVodeGetDky sums, to rounding, so a sample costs a few multiplications per velocity
+ * instead of sums over the whole state of the Nordsieck array (y' and, for handling, y). Worth it
+ * when the step holds more samples than the q + 2 sums it costs (a handling sample is two sums);
+ * otherwise (cp_ok = 2) the samples call CVodeGetDky. 0, or -1 when CVODE refuses. */
+static const int comfort_vel[6] = { VH_Z, VH_PHI, VH_THETA, VH_X, VH_Y, VH_PSI }; /* observe.c's comfort_add reads these */
+
+static int comfort_poly(run_ctx *R, double t) {
+    if (R->cp_ok) return 0;
+    int q = 0;
+    double tn = 0.0, hu = 0.0;
+    if (CVodeGetLastOrder(R->cv, &q) < 0 || CVodeGetCurrentTime(R->cv, &tn) < 0 || CVodeGetLastStep(R->cv, &hu) < 0 ||
+        q < 1 || q > RUN_MAX_ORDER)
+        return -1;
+    double m = floor((tn - t) / R->comfort_dt + 1e-9) + 1.0; /* the step's samples from t on */
+    R->cp_ok = 2;
+    if (m * (R->S.handling ? 2.0 : 1.0) <= q + 2) return 0;
+    int nv = R->S.handling ? 6 : 3, vel = R->S.L.vel;
+    double fact = 1.0;
+    for (int j = 0; j <= q; j++) {
+        fact *= j > 0 ? j : 1;
+        if (CVodeGetDky(R->cv, tn, j, R->ydout) < 0) return -1;
+        const double *d = N_VGetArrayPointer(R->ydout);
+        for (int i = 0; i < nv; i++) R->cp[j][i] = d[vel + comfort_vel[i]] / fact;
+    }
+    R->cp_q = q;
+    R->cp_tn = tn;
+    R->cp_t0 = tn - hu - 100.0 * DBL_EPSILON * (fabs(tn) + fabs(hu)); /* CVodeGetDky's own slack */
+    R->cp_ok = 1;
+    return 0;
+}
+
+/* The velocities a comfort sample reads (into v) and their rates (into a) at t, at their places of
+ * full state vectors. 0, or -1 when CVODE refuses t (outside the step). */
+static int comfort_at(run_ctx *R, double t, N_Vector v, N_Vector a) {
+    if (comfort_poly(R, t) != 0) return -1;
+    if (R->cp_ok == 2)
+        return CVodeGetDky(R->cv, t, 1, a) < 0 || (R->S.handling && CVodeGetDky(R->cv, t, 0, v) < 0) ? -1 : 0;
+    if (t < R->cp_t0 || t > R->cp_tn + 100.0 * DBL_EPSILON * (fabs(R->cp_tn) + 1.0)) return -1;
+    int nv = R->S.handling ? 6 : 3, vel = R->S.L.vel, q = R->cp_q;
+    double x = t - R->cp_tn, *pv = N_VGetArrayPointer(v), *pa = N_VGetArrayPointer(a);
+    for (int i = 0; i < nv; i++) {
+        double y = R->cp[q][i], d = 0.0;
+        for (int j = q - 1; j >= 0; j--) { /* Horner, the derivative alongside */
+            d = d * x + y;
+            y = y * x + R->cp[j][i];
+        }
+        pv[vel + comfort_vel[i]] = y;
+        pa[vel + comfort_vel[i]] = d;
+    }
+    return 0;
+}
+
 /* The comfort grid's samples up to tc, from the dense output (within the last step). Should the
  * interpolant refuse a time (it cannot: each is within the step just taken), the comfort figures
  * are withdrawn (NaN, null in summary.json) rather than computed from the samples before it. */
@@ -206,8 +262,7 @@ static void emit_comfort(run_ctx *R, double tc) {
         double t = (double)R->comfort_k * R->comfort_dt;
         if (t > tc + 1e-12 || R->stop_now || R->comfort_n < 0) return;
         if (R->comfort_k == 0) run_comfort_sample(R, 0.0, R->y0);
-        else if (CVodeGetDky(R->cv, t, 1, R->ydout) < 0 ||
-                 (R->S.handling && CVodeGetDky(R->cv, t, 0, R->yout) < 0)) { /* u, v, r for ax, ay */
+        else if (comfort_at(R, t, R->yout, R->ydout) < 0) { /* u, v, r for ax, ay */
             R->comfort_n = -1;
             R->seat_on = 0;
             return;
@@ -395,6 +450,7 @@ int run_integrate(run_ctx *R) {
     if (next_stop(R, &ib, 0.0)) return -1;
     while (t < T) {
         int flag = CVode(R->cv, T, R->y, &t, CV_ONE_STEP);
+        R->cp_ok = 0; /* a new step, a new interpolant */
         if (flag >= 0 && over_limit(R, t, t_wall0)) { R->sum.fail_time_s = t; return 1; }
         if (flag < 0) {
             diagnose(R, t, flag);

@@ -259,7 +259,9 @@ void run_comfort_sample(run_ctx *R, double t, const double *y) {
 void run_comfort_rates(run_ctx *R, const double *y, const double *ydot) {
     const sim_layout *L = &R->S.L;
     sim_sample s;
-    for (int i = 0; i < VH_NPOS; i++) s.acc[i] = ydot[L->vel + i];
+    /* the body's heave, roll and pitch rates, and u, v, r's: all comfort_add reads, and all that
+     * integrate.c's comfort_at fills */
+    for (int i = 0; i < 3; i++) s.acc[VH_Z + i] = ydot[L->vel + VH_Z + i];
     if (R->S.handling) {
         double u = y[L->vel + VH_X], v = y[L->vel + VH_Y], r = y[L->vel + VH_PSI];
         s.ax = ydot[L->vel + VH_X] - v * r;

@@ -19,6 +19,7 @@
 #define RUN_MAX_BREAKS 256
 #define RUN_MAX_COLS 160
 #define RUN_PIPE_INERTIA_WARN 0.5 /* pipe_inertia_force_ratio_max above this warns (docs/MODEL.md, Pipes) */
+#define RUN_MAX_ORDER 5 /* CVODE's BDF: orders 1-5 */
 #define RUN_COMFORT_DT 5e-4 /* the comfort grid's largest interval (s): Wk, Wd, We within 1.1 % of Table 3 up to 80 Hz */
 
 typedef struct run_ctx {
@@ -58,6 +59,12 @@ typedef struct run_ctx {
      * output step */
     double comfort_dt;
     long comfort_k, comfort_n;  /* the next sample's index, the samples taken */
+    /* the samples' interpolant: the Taylor coefficients about the last step's end cp_tn of the
+     * velocities they read, cp[j][i] = d^j y / dt^j (cp_tn) / j!, j = 0..cp_q (integrate.c,
+     * comfort_poly); cp_ok: 0 not yet looked at in this step, 1 these are the step's, 2 the step's
+     * samples call CVodeGetDky */
+    double cp[RUN_MAX_ORDER + 1][6], cp_tn, cp_t0;
+    int cp_q, cp_ok;
     /* oil pipes: flow at the last row, peak inertial pressure rho L / A |dQ/dt| and peak friction loss */
     double pipe_q_prev[FL_MAX_EDGES], pipe_in_max[FL_MAX_EDGES], pipe_loss_max[FL_MAX_EDGES];
     double pipe_inertia_ratio_max; /* largest over the pipes of peak inertial / peak friction (NaN: no pipe) */
