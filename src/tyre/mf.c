@@ -40,7 +40,7 @@ static mf_x long_params(const mf_tyre *t, double Fz, double mu) {
     p.C = t->PCX1 * t->LCX;
     p.mu = (t->PDX1 + t->PDX2 * p.dfz) * t->LMUX * mu;
     p.D = p.mu * Fz;
-    p.K = Fz * (t->PKX1 + t->PKX2 * p.dfz) * exp(t->PKX3 * p.dfz) * t->LKX;
+    p.K = Fz * (t->PKX1 + t->PKX2 * p.dfz) * (t->PKX3 != 0.0 ? exp(t->PKX3 * p.dfz) : 1.0) * t->LKX; /* exp(0) = 1 */
     p.SV = Fz * (t->PVX1 + t->PVX2 * p.dfz) * t->LVX * t->LMUX * mu;
     return p;
 }
@@ -80,21 +80,28 @@ double mf_fy0(const mf_tyre *t, double Fz, double alpha, double mu) {
     return magic(By, p.C, p.D, Ey, ay) + p.SV;
 }
 
+/* The weighting function's shape cos(C atan(B x - E (B x - atan(B x)))), Eq. 4.E55 / 4.E63; 1 at
+ * x = 0 (atan 0 = 0, cos 0 = 1: exactly, so a zero shift S_H skips its libm calls). */
+static double g_shape(double B, double C, double E, double x) {
+    if (x == 0.0) return 1.0;
+    double bx = B * x;
+    return cos(C * atan(bx - E * (bx - atan(bx))));
+}
+
 /* Combined slip weighting functions, Eq. 4.E50-4.E67 (argument alpha, as in PAC2002). */
 static void weighted(const mf_tyre *t, double Fz, double kappa, double alpha, double mu, double *Fx, double *Fy) {
     double dfz = dfz_of(t, Fz);
     double Bxa = t->RBX1 * cos_atan(t->RBX2 * kappa) * t->LXAL, Cxa = t->RCX1, Exa = upto1(t->REX1 + t->REX2 * dfz);
     double SHxa = t->RHX1, as = alpha + SHxa;
-    double Gxa = cos(Cxa * atan(Bxa * as - Exa * (Bxa * as - atan(Bxa * as)))) /
-                 cos(Cxa * atan(Bxa * SHxa - Exa * (Bxa * SHxa - atan(Bxa * SHxa))));
+    double Gxa = g_shape(Bxa, Cxa, Exa, as) / g_shape(Bxa, Cxa, Exa, SHxa);
     *Fx = Gxa * mf_fx0(t, Fz, kappa, mu);
     double Byk = t->RBY1 * cos_atan(t->RBY2 * (alpha - t->RBY3)) * t->LYKA, Cyk = t->RCY1;
     double Eyk = upto1(t->REY1 + t->REY2 * dfz), SHyk = t->RHY1 + t->RHY2 * dfz, ks = kappa + SHyk;
-    double Gyk = cos(Cyk * atan(Byk * ks - Eyk * (Byk * ks - atan(Byk * ks)))) /
-                 cos(Cyk * atan(Byk * SHyk - Eyk * (Byk * SHyk - atan(Byk * SHyk))));
+    double Gyk = g_shape(Byk, Cyk, Eyk, ks) / g_shape(Byk, Cyk, Eyk, SHyk);
     double muy = (t->PDY1 + t->PDY2 * dfz) * t->LMUY * mu;
     double DVyk = muy * Fz * (t->RVY1 + t->RVY2 * dfz) * cos_atan(t->RVY4 * alpha);
-    double SVyk = DVyk * sin(t->RVY5 * atan(t->RVY6 * kappa)) * t->LVYKA;
+    /* Eq. 4.E66-4.E67; DVyk = 0 (no RVY1, RVY2) makes SVyk 0 whatever the sine */
+    double SVyk = DVyk != 0.0 ? DVyk * sin(t->RVY5 * atan(t->RVY6 * kappa)) * t->LVYKA : 0.0;
     *Fy = Gyk * mf_fy0(t, Fz, alpha, mu) + SVyk;
 }
 

@@ -69,7 +69,7 @@ void hd_wheel_eval(const hd_model *h, int c, double u, double v, double r, doubl
     w->delta = delta;
     w->Re = hd_rolling_radius(h, c, d);
     double vx = u - r * h->yw[c], vy = v + r * h->xw[c]; /* contact point velocity, vehicle frame */
-    double cd = cos(delta), sd = sin(delta);
+    double cd = delta != 0.0 ? cos(delta) : 1.0, sd = delta != 0.0 ? sin(delta) : 0.0; /* the rear, straight running */
     w->vcx = cd * vx + sd * vy;
     w->vcy = -sd * vx + cd * vy;
     double den = sqrt(w->vcx * w->vcx + t->VXLOW * t->VXLOW);
