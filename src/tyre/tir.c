@@ -125,10 +125,11 @@ static int check_unit(tir_ctx *c, const char *key, const char *val) {
 static int assign_number(tir_ctx *c, size_t i, const char *key, const char *val) {
     double v;
     const tir_key *k = &keys[i];
-    char range[96];
-    snprintf(range, sizeof range, "a decimal number in [%g, %g]%s", k->lo, k->hi, k->nonzero ? ", not 0" : "");
-    if (core_parse_double(val, &v) != 0) return fail(c, c->line, "%s = '%s' is not a number (valid: %s)", key, val, range);
-    if (!(v >= k->lo && v <= k->hi) || (k->nonzero && v == 0.0)) {
+    int bad = core_parse_double(val, &v) != 0;
+    if (bad || !(v >= k->lo && v <= k->hi) || (k->nonzero && v == 0.0)) { /* the range is formatted for messages only */
+        char range[96];
+        snprintf(range, sizeof range, "a decimal number in [%g, %g]%s", k->lo, k->hi, k->nonzero ? ", not 0" : "");
+        if (bad) return fail(c, c->line, "%s = '%s' is not a number (valid: %s)", key, val, range);
         return fail(c, c->line, "%s = %s is out of range (valid: %s)", key, val, range);
     }
     if (c->seen[i]) return fail(c, c->line, "%s is set twice (first at line %d)", key, c->seen[i]);
