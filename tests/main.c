@@ -191,6 +191,9 @@ int th_failures;
     X(test_model_in_memory)                   \
     X(test_model_create)                      \
     X(test_sis_cache)                         \
+    X(test_mf_weighting_reference)            \
+    X(test_comfort_poly_vs_dky)               \
+    X(test_root_lateral_accel)                \
     X(test_api_bad_arguments)                 \
     X(test_api_struct_sizes)                  \
     X(test_exports_match_headers)             \

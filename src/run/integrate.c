@@ -207,6 +207,9 @@ void run_free_cvode(run_ctx *R) {
  * when the step holds more samples than the q + 2 sums it costs (a handling sample is two sums);
  * otherwise (cp_ok = 2) the samples call CVodeGetDky. 0, or -1 when CVODE refuses. */
 static const int comfort_vel[6] = { VH_Z, VH_PHI, VH_THETA, VH_X, VH_Y, VH_PSI }; /* observe.c's comfort_add reads these */
+static int comfort_poly_off; /* the tests' reference: every sample from CVodeGetDky (run_comfort_poly_enable) */
+
+void run_comfort_poly_enable(int on) { comfort_poly_off = !on; }
 
 static int comfort_poly(run_ctx *R, double t) {
     if (R->cp_ok) return 0;
@@ -217,14 +220,14 @@ static int comfort_poly(run_ctx *R, double t) {
         return -1;
     double m = floor((tn - t) / R->comfort_dt + 1e-9) + 1.0; /* the step's samples from t on */
     R->cp_ok = 2;
-    if (m * (R->S.handling ? 2.0 : 1.0) <= q + 2) return 0;
+    if (comfort_poly_off || m * (R->S.handling ? 2.0 : 1.0) <= q + 2) return 0;
     int nv = R->S.handling ? 6 : 3, vel = R->S.L.vel;
     double fact = 1.0;
     for (int j = 0; j <= q; j++) {
         fact *= j > 0 ? j : 1;
         if (CVodeGetDky(R->cv, tn, j, R->ydout) < 0) return -1;
         const double *d = N_VGetArrayPointer(R->ydout);
-        for (int i = 0; i < nv; i++) R->cp[j][i] = d[vel + comfort_vel[i]] / fact;
+        for (int i = 0; i < 6; i++) R->cp[j][i] = i < nv ? d[vel + comfort_vel[i]] / fact : 0.0;
     }
     R->cp_q = q;
     R->cp_tn = tn;
@@ -241,15 +244,16 @@ static int comfort_at(run_ctx *R, double t, N_Vector v, N_Vector a) {
         return CVodeGetDky(R->cv, t, 1, a) < 0 || (R->S.handling && CVodeGetDky(R->cv, t, 0, v) < 0) ? -1 : 0;
     if (t < R->cp_t0 || t > R->cp_tn + 100.0 * DBL_EPSILON * (fabs(R->cp_tn) + 1.0)) return -1;
     int nv = R->S.handling ? 6 : 3, vel = R->S.L.vel, q = R->cp_q;
-    double x = t - R->cp_tn, *pv = N_VGetArrayPointer(v), *pa = N_VGetArrayPointer(a);
-    for (int i = 0; i < nv; i++) {
-        double y = R->cp[q][i], d = 0.0;
-        for (int j = q - 1; j >= 0; j--) { /* Horner, the derivative alongside */
-            d = d * x + y;
-            y = y * x + R->cp[j][i];
+    double x = t - R->cp_tn, *pv = N_VGetArrayPointer(v), *pa = N_VGetArrayPointer(a), y[6], d[6];
+    for (int i = 0; i < 6; i++) y[i] = R->cp[q][i], d[i] = 0.0;
+    for (int j = q - 1; j >= 0; j--) /* Horner, the derivative alongside */
+        for (int i = 0; i < 6; i++) {
+            d[i] = d[i] * x + y[i];
+            y[i] = y[i] * x + R->cp[j][i];
         }
-        pv[vel + comfort_vel[i]] = y;
-        pa[vel + comfort_vel[i]] = d;
+    for (int i = 0; i < nv; i++) {
+        pv[vel + comfort_vel[i]] = y[i];
+        pa[vel + comfort_vel[i]] = d[i];
     }
     return 0;
 }

@@ -109,6 +109,9 @@ void run_find_breaks(run_ctx *R);
 /* Integrate to the end (or a stop): 0 done, 1 solver failure (R->fail_msg), -1 set-up error. */
 int run_integrate(run_ctx *R);
 void run_collect_stats(run_ctx *R);
+/* For the tests: 0 takes every comfort sample from CVodeGetDky instead of the step's polynomial
+ * (integrate.c, comfort_poly), 1 (the default) restores it; not to be changed while runs are going. */
+void run_comfort_poly_enable(int on);
 
 /* observe.c */
 void run_init_metrics(run_ctx *R);

@@ -295,10 +295,10 @@ void sim_start_rolling(sim *S, double *y, double u) {
     }
 }
 
-/* The lateral acceleration ay of sim_eval at (t, y) from the part of it that ay depends on: the
+/* The lateral acceleration ay of sim_eval at (t, y) (sim.h) from the part of it that ay depends on: the
  * tyre loads and deflections (road, linearisation inputs, the tyre law) and handling_terms, the
  * same operations in the same order, without the fluid network, struts and ride accelerations. */
-static double lateral_accel(sim *S, double t, const double *y) {
+double sim_lateral_accel(sim *S, double t, const double *y) {
     const double *pos = y + S->L.pos, *vel = y + S->L.vel, *u = S->lin_u;
     sim_sample smp;
     double dx, x = travel(S, t, y, &dx);
@@ -316,7 +316,7 @@ static double lateral_accel(sim *S, double t, const double *y) {
 /* The handling root functions, each positive until its event and falling through zero there:
  * the fishhook's trigger (the roll rate, in the first steer's direction, falls to the threshold),
  * rollover (|roll| past rollover_deg, the absolute attitude as the summary's rollover), 0.3 g of
- * |ay| (needs the tyre forces: lateral_accel, only while S->root_0p3g and the handwheel is
+ * |ay| (needs the tyre forces: sim_lateral_accel, only while S->root_0p3g and the handwheel is
  * off zero; the constant 1 before, as the function's value is positive there), and while braking the
  * speed's falls to stopped_mps and to 0.8 and 0.1 of the speed at brake application. */
 static void handling_roots(sim *S, double t, const double *y, double *g) {
@@ -327,7 +327,7 @@ static void handling_roots(sim *S, double t, const double *y, double *g) {
     g[SIM_ROOT_ROLLOVER] = S->scn.rollover_deg - fabs(pos[VH_PHI]) * 180.0 / M_PI;
     g[SIM_ROOT_0P3G] = 1.0;
     if (S->root_0p3g && dr_handwheel_deg(&S->dr, t) != 0.0 && !S->trimming) /* straight running: |ay| is 0 */
-        g[SIM_ROOT_0P3G] = 0.3 * IH_G_MPS2 - fabs(lateral_accel(S, t, y));
+        g[SIM_ROOT_0P3G] = 0.3 * IH_G_MPS2 - fabs(sim_lateral_accel(S, t, y));
     int braking = dr_braking(&S->dr, t) && S->brake_v0 > 0.0;
     g[SIM_ROOT_STOPPED] = braking ? u - S->scn.stopped_mps : 1.0;
     g[SIM_ROOT_V08] = braking && S->root_v08 ? u - 0.8 * S->brake_v0 : 1.0;

@@ -87,6 +87,9 @@ int sim_init(sim *S, const ih_vehicle_def *v, const ih_suspension_def *s, const 
 void sim_free(sim *S);
 /* Evaluate the model at (t, y): ydot (may be NULL), sample (may be NULL). 0 ok, 1 recoverable. */
 int sim_eval(sim *S, double t, const double *y, double *ydot, sim_sample *sample);
+/* A handling model's lateral acceleration at (t, y): sim_eval's sample's ay, the same bits, from the
+ * tyre loads and the tyre forces alone (the 0.3 g root function's). */
+double sim_lateral_accel(sim *S, double t, const double *y);
 /* Road height (m) under wheel c at (t, y) and its time rate (m/s). */
 double sim_road_under(const sim *S, double t, const double *y, int c, double *rate);
 /* Drive torque per driven wheel (N m) of a handling model's PI speed control at (t, y), and the
