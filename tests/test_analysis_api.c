@@ -66,8 +66,10 @@ void test_analysis_api_modes_are_eigenvalues(void) {
     if (!m) return;
     CHECK_MSG(ih_linearize(m, 0, &L) == IH_OK && L, "%s", ih_last_error());
     ih_mode modes[32];
-    int n = 0;
-    CHECK_MSG(ih_modes(m, 0, 30.0, modes, 32, &n) == IH_OK, "%s", ih_last_error());
+    int n = 0, nr = ih_ride_coord_count(ih_model_vehicle(m)->naxle);
+    double share[32 * 7];
+    CHECK(nr == 7 && !strcmp(ih_ride_coord(2, 3), "zu_fl_m") && ih_ride_coord(2, 7) == NULL && ih_ride_coord_count(3) == 0);
+    CHECK_MSG(ih_modes(m, 0, 30.0, modes, 32, &n, share, nr) == IH_OK, "%s", ih_last_error());
     CHECK(n >= 7);
     if (L) {
         int nx = L->nx, lwork = 8 * nx, info = 0, one = 1;
@@ -85,7 +87,8 @@ void test_analysis_api_modes_are_eigenvalues(void) {
             CHECK_REL(modes[i].f_Hz, w / (2 * M_PI), 1e-12);
             CHECK_REL(modes[i].zeta, -modes[i].re / w, 1e-12);
             double sum = 0;
-            for (int c = 0; c < IH_NRIDE; c++) sum += modes[i].share[c];
+            CHECK(modes[i].share == share + i * nr); /* into the caller's array */
+            for (int c = 0; c < nr; c++) sum += modes[i].share[c];
             CHECK_NEAR(sum, 1.0, 1e-9);
             CHECK(modes[i].name[0] != '\0' && (i == 0 || modes[i].f_Hz >= modes[i - 1].f_Hz));
         }
@@ -106,8 +109,10 @@ void test_analysis_api_frf_low_frequency(void) {
     ih_linear *L = NULL;
     if (!m) return;
     CHECK_MSG(ih_linearize(m, 0, &L) == IH_OK && L, "%s", ih_last_error());
-    double C[IH_NRIDE * IH_NRIDE];
-    CHECK_MSG(ih_compliance(m, C) == IH_OK, "%s", ih_last_error());
+    enum { NR = 7 }; /* two axles: heave, roll, pitch and four wheel hops */
+    double C[NR * NR];
+    CHECK(ih_compliance(m, C, 6) == IH_ERR_INPUT && strstr(ih_last_error(), "n 6 (valid: 7"));
+    CHECK_MSG(ih_compliance(m, C, NR) == IH_OK, "%s", ih_last_error());
     static const char *const in[3] = { "force_z_N", "moment_roll_Nm", "moment_pitch_Nm" };
     static const char *const out[3] = { "z_m", "roll_rad", "pitch_rad" };
     for (int k = 0; L && k < 3; k++) {
@@ -127,11 +132,11 @@ void test_analysis_api_frf_low_frequency(void) {
             double complex g = L->D[r * L->nu + u];
             for (int j = 0; j < nx; j++) g += L->C[r * nx + j] * b[j];
             /* the cross terms vanish by symmetry (roll from a heave force): absolute on the direct term's scale */
-            double scale = C[k * IH_NRIDE + k];
+            double scale = C[k * NR + k];
             CHECK_NEAR(mag[o], cabs(g), 1e-6 * fmax(cabs(g), scale));
             if (cabs(g) > 1e-3 * scale) CHECK_NEAR(ph[o], carg(g) * 180 / M_PI, 1e-3);
             if (o == k) {
-                CHECK_REL(mag[o], C[k * IH_NRIDE + k], 2e-3);
+                CHECK_REL(mag[o], C[k * NR + k], 2e-3);
                 CHECK_NEAR(ph[o], 0.0, 0.1); /* a load raises the coordinate it acts on */
             }
         }
@@ -240,9 +245,10 @@ void test_analysis_api_matches_cli(void) {
     o = json_load_file(an, 0, &je);
     ih_props p;
     ih_mode modes[32];
+    double share[32 * 7];
     int n = 0;
     CHECK_MSG(ih_props_of(m, &p) == IH_OK, "%s", ih_last_error());
-    CHECK(ih_modes(m, 0, 30.0, modes, 32, &n) == IH_OK);
+    CHECK(ih_modes(m, 0, 30.0, modes, 32, &n, share, 7) == IH_OK);
     if (o) {
         const struct { const char *key; double v; } num[] = {
             { "k_bounce_front_N_per_m", p.k_bounce_front_N_per_m }, { "k_bounce_rear_N_per_m", p.k_bounce_rear_N_per_m },
@@ -300,11 +306,12 @@ void test_analysis_api_errors(void) {
     ih_trim_result *t = (ih_trim_result *)1;
     ih_mode md[4];
     int n = -1;
-    double C[IH_NRIDE * IH_NRIDE];
+    double C[7 * 7], share[4 * 7];
     CHECK(ih_linearize(NULL, 0, &L) == IH_ERR_INPUT && L == NULL);
     CHECK(ih_trim(NULL, &t) == IH_ERR_INPUT && t == NULL);
-    CHECK(ih_modes(NULL, 0, 30, md, 4, &n) == IH_ERR_INPUT);
-    CHECK(ih_compliance(NULL, C) == IH_ERR_INPUT);
+    CHECK(ih_modes(NULL, 0, 30, md, 4, &n, share, 7) == IH_ERR_INPUT);
+    CHECK(ih_modes(NULL, 0, 30, md, 4, &n, NULL, 7) == IH_ERR_INPUT && strstr(ih_last_error(), "share"));
+    CHECK(ih_compliance(NULL, C, 7) == IH_ERR_INPUT);
     ih_linear_free(NULL);
     ih_trim_free(NULL);
     ih_model *m = load("scenarios/bump.ini");
@@ -320,8 +327,9 @@ void test_analysis_api_errors(void) {
         f = 0.0;
         CHECK(ih_frf(L, "road_fl_m", outs, 1, &f, 1, &mag, &ph) == IH_ERR_INPUT && mag == -1);
         CHECK(ih_frf(NULL, "road_fl_m", outs, 1, &f, 1, &mag, &ph) == IH_ERR_INPUT);
-        CHECK(ih_modes(m, 0, 0.0, md, 4, &n) == IH_ERR_INPUT);
-        CHECK(ih_modes(m, 0, 30, md, 4, &n) == IH_OK && n == 4); /* at most max */
+        CHECK(ih_modes(m, 0, 0.0, md, 4, &n, share, 7) == IH_ERR_INPUT);
+        CHECK(ih_modes(m, 0, 30, md, 4, &n, share, 8) == IH_ERR_INPUT && strstr(ih_last_error(), "nride 8 (valid: 7"));
+        CHECK(ih_modes(m, 0, 30, md, 4, &n, share, 7) == IH_OK && n == 4); /* at most max */
         ih_props p;
         CHECK(ih_props_sized(m, &p, sizeof p - 8) == IH_ERR_INPUT && strstr(ih_last_error(), "bytes"));
         double k[3];
@@ -349,6 +357,7 @@ typedef struct an_job {
     const char *set;
     double A00, mag[6], ph[6];
     ih_mode modes[16];
+    double share[16 * 7];
     int nmodes, ok;
 } an_job;
 
@@ -361,7 +370,8 @@ static void *an_run(void *p) {
     double f[3] = { 0.7, 2.0, 9.0 };
     j->ok = ih_model_load("scenarios/bump.ini", sets, 1, &m) == IH_OK && ih_linearize(m, 0, &L) == IH_OK &&
             ih_frf(L, "road_m", outs, 2, f, 3, j->mag, j->ph) == IH_OK &&
-            ih_modes(m, 0, 30.0, j->modes, 16, &j->nmodes) == IH_OK;
+            ih_modes(m, 0, 30.0, j->modes, 16, &j->nmodes, j->share, 7) == IH_OK;
+    for (int i = 0; i < j->nmodes; i++) j->modes[i].share = NULL; /* each job's own array: compared below */
     if (L) j->A00 = L->A[L->nx + 7];
     ih_linear_free(L);
     ih_model_free(m);
@@ -384,7 +394,8 @@ void test_analysis_api_reentrant(void) {
     for (int i = 0; i < 2; i++) {
         CHECK(par[i].ok);
         CHECK(memcmp(serial[i].mag, par[i].mag, sizeof par[i].mag) == 0 && memcmp(serial[i].ph, par[i].ph, sizeof par[i].ph) == 0);
-        CHECK(serial[i].nmodes == par[i].nmodes && memcmp(serial[i].modes, par[i].modes, sizeof par[i].modes) == 0);
+        CHECK(serial[i].nmodes == par[i].nmodes && memcmp(serial[i].modes, par[i].modes, sizeof par[i].modes) == 0 &&
+              memcmp(serial[i].share, par[i].share, sizeof par[i].share) == 0);
         CHECK(serial[i].A00 == par[i].A00);
     }
     CHECK(serial[0].mag[0] != serial[1].mag[0]); /* two different suspensions */

@@ -17,10 +17,13 @@
 
 #include "ihsim/ihsim.h"
 
-/* The ride coordinates of the static compliance and of a mode's kinetic-energy shares:
- * z_m, roll_rad, pitch_rad, zu_fl_m, zu_fr_m, zu_rl_m, zu_rr_m (body heave, roll, pitch, wheel hops). */
-#define IH_NRIDE 7
-IH_API extern const char *const ih_ride_coord_name[IH_NRIDE];
+/* The ride coordinates of the static compliance and of a mode's kinetic-energy shares for a
+ * vehicle of naxle axles: body heave, roll and pitch, then a wheel hop per station (z_m, roll_rad,
+ * pitch_rad, zu_fl_m, zu_fr_m, zu_rl_m, zu_rr_m for two axles). Their count, 3 + 2 naxle; 0 for
+ * an axle count this library does not model (it models 2). */
+IH_API int ih_ride_coord_count(int naxle);
+/* Coordinate i's name (a static string); NULL when i or naxle is out of range. */
+IH_API const char *ih_ride_coord(int naxle, int i);
 
 /* ------------------------------------------------------------------ trim and compliance */
 
@@ -40,12 +43,13 @@ IH_API ih_status ih_trim(const ih_model *m, ih_trim_result **out);
 IH_API void ih_trim_free(ih_trim_result *t);
 
 /* Static compliance of the trimmed ride model (also for a handling scenario):
- * C[i * IH_NRIDE + j] = d q_i / d f_j, ride coordinate i (m or rad) per generalised load on j
- * (N or N m), each group's oil held at its charge. C is the caller's, IH_NRIDE^2 doubles. */
-IH_API ih_status ih_compliance(const ih_model *m, double *C);
+ * C[i * n + j] = d q_i / d f_j, ride coordinate i (m or rad) per generalised load on j (N or
+ * N m), each group's oil held at its charge. n: the model's ride coordinates (ih_ride_coord_count
+ * of its vehicle's naxle; another n is IH_ERR_INPUT); C is the caller's, n * n doubles. */
+IH_API ih_status ih_compliance(const ih_model *m, double *C, int n);
 /* The same from definitions (e.g. a model's, changed in memory; sizes checked). */
 IH_API ih_status ih_compliance_of_defs(const ih_scenario_def *scenario, const ih_vehicle_def *v, const ih_suspension_def *s,
-                                       double *C);
+                                       double *C, int n);
 
 /* ------------------------------------------------------------------ linear model */
 
@@ -102,18 +106,22 @@ typedef struct ih_mode {
     double f_Hz;                 /* undamped natural frequency |lambda| / (2 pi) */
     double zeta;                 /* damping ratio -Re(lambda) / |lambda| */
     double re, im;               /* the eigenvalue of A (1/s), im > 0 */
-    double share[IH_NRIDE];      /* share of the mode's kinetic energy per ride coordinate (sums to 1) */
+    const double *share;         /* share of the mode's kinetic energy per ride coordinate (nride values
+                                    in ih_ride_coord's order, summing to 1; in the caller's share array) */
     double fluid;                /* the oil's compression energy over the mode's whole energy */
     char name[24];               /* from the shape: bounce, roll, pitch, hop_front_bounce, hop_warp, fluid ... */
 } ih_mode;
 
 /* The oscillating modes below fmax_Hz of the ride model linearised at its trim (also for a
  * handling scenario, whose planar motion is not linearised here), sorted by frequency, as `ihsim
- * analyze SCENARIO`: road_class as ih_linearize. Up to max into out (the caller's); *n the count. */
-IH_API ih_status ih_modes(const ih_model *m, int road_class, double fmax_Hz, ih_mode *out, int max, int *n);
+ * analyze SCENARIO`: road_class as ih_linearize. Up to max into out (the caller's); *n the count;
+ * the energy shares into share (the caller's, max * nride doubles; nride: the model's ride
+ * coordinates, ih_ride_coord_count, else IH_ERR_INPUT), out[i].share pointing at mode i's. */
+IH_API ih_status ih_modes(const ih_model *m, int road_class, double fmax_Hz, ih_mode *out, int max, int *n, double *share,
+                          int nride);
 /* The same from definitions (e.g. a model's with another vehicle or a --vary change; sizes checked). */
 IH_API ih_status ih_modes_of_defs(const ih_scenario_def *scenario, const ih_vehicle_def *v, const ih_suspension_def *s,
-                                  int road_class, double fmax_Hz, ih_mode *out, int max, int *n);
+                                  int road_class, double fmax_Hz, ih_mode *out, int max, int *n, double *share, int nride);
 
 /* ------------------------------------------------------------------ fixed-body properties */
 

@@ -91,7 +91,6 @@ _lib = _abi.bind(ctypes.CDLL(_find_library()))  # every IH_API function with its
 _Event, _Options, _Linear = _abi.ih_event, _abi.ih_run_options, _abi.ih_linear
 _Trim, _Mode, _Props = _abi.ih_trim_result, _abi.ih_mode, _abi.ih_props
 _COLUMNS_FN, _ROW_FN, _EVENT_FN = (dict(_Options._fields_)[k] for k in ("on_columns", "on_row", "on_event"))
-_NRIDE = _abi.IH_NRIDE
 _Metric = _abi.ih_metric
 if _lib.ih_summary_size() != ctypes.sizeof(_abi.ih_summary):  # the one struct the library fills without a caller's size
     raise OSError(f"{_lib._name}: ih_summary is {_lib.ih_summary_size()} bytes there, {ctypes.sizeof(_abi.ih_summary)} "
@@ -401,9 +400,6 @@ def table(entries, metrics=("status", "pitch_max_deg", "roll_max_deg", "az_wk_rm
 
 # ---------------------------------------------------------------- models and analyses
 
-def _library_names(name):
-    return [x.decode() for x in _abi.OBJECTS[name].in_dll(_lib, name)]
-
 
 def corner_names(naxle=2):
     """The wheel stations in the order of every per-station array and column (ih_station_name)."""
@@ -416,12 +412,10 @@ def corner_names(naxle=2):
         i += 1
 
 
-def ride_coordinates():
-    """The ride model's coordinates in the order of compliance and mode shares (ih_ride_coord_name)."""
-    return _library_names("ih_ride_coord_name")
-
-
-_RIDE_COORDS = tuple(ride_coordinates())
+def ride_coordinates(naxle=2):
+    """The ride model's coordinates in the order of compliance and mode shares (ih_ride_coord): body
+    heave, roll, pitch and a wheel hop per station."""
+    return [_lib.ih_ride_coord(naxle, i).decode() for i in range(_lib.ih_ride_coord_count(naxle))]
 _CORNERS = tuple(corner_names())  # events name their corner as summary.json does ("fl")
 
 
@@ -616,11 +610,16 @@ class Model(_Handle):
         finally:
             _lib.ih_trim_free(out)
 
+    def _naxle(self):
+        return _lib.ih_model_vehicle(self._handle()).contents.naxle
+
     def compliance(self):
-        """Static compliance of the trimmed ride model: (names, 7 x 7 numpy array), d q_i / d f_j."""
-        c = (ctypes.c_double * (_NRIDE * _NRIDE))()
-        _check(_lib.ih_compliance(self._handle(), c))
-        return list(_RIDE_COORDS), np.array(c[:], dtype=float).reshape(_NRIDE, _NRIDE)
+        """Static compliance of the trimmed ride model: (names, n x n numpy array), d q_i / d f_j
+        (n = 7 for two axles: heave, roll, pitch and four wheel hops)."""
+        names = ride_coordinates(self._naxle())
+        c = (ctypes.c_double * (len(names) ** 2))()
+        _check(_lib.ih_compliance(self._handle(), c, len(names)))
+        return names, np.array(c[:], dtype=float).reshape(len(names), len(names))
 
     def linearize(self, road_class=None):
         """The linear model at the trim (ihsim linearize): an ihsim.Linear with numpy A, B, C, D and names.
@@ -640,9 +639,11 @@ class Model(_Handle):
     def modes(self, road_class=None, fmax_Hz=30.0):
         """Oscillating modes of the ride model at the trim below fmax_Hz, by frequency: a list of dicts
         {name, f_Hz, zeta, eigenvalue (complex, 1/s), share {coordinate: kinetic energy share}, fluid}."""
-        buf, n = (_Mode * 64)(), ctypes.c_int(0)
-        _check(_lib.ih_modes(self._handle(), _road_class(road_class), float(fmax_Hz), buf, 64, ctypes.byref(n)))
-        return _modes_list(buf, n.value)
+        names = ride_coordinates(self._naxle())
+        buf, n, share = (_Mode * 64)(), ctypes.c_int(0), (ctypes.c_double * (64 * len(names)))()
+        _check(_lib.ih_modes(self._handle(), _road_class(road_class), float(fmax_Hz), buf, 64, ctypes.byref(n), share,
+                             len(names)))
+        return _modes_list(buf, n.value, names)
 
     def props(self):
         """Fixed-body properties of the suspension at design height (ihsim analyze): a dict."""
@@ -927,22 +928,25 @@ def _defs3(scenario, vehicle, suspension):
 def compliance_of(scenario, vehicle, suspension):
     """Static compliance from definitions (dicts, loaded structs or paths; ih_compliance_of_defs):
     (names, 7 x 7 numpy array) as Model.compliance."""
-    c = (ctypes.c_double * (_NRIDE * _NRIDE))()
-    _check(_lib.ih_compliance_of_defs(*_defs3(scenario, vehicle, suspension), c))
-    return list(_RIDE_COORDS), np.array(c[:], dtype=float).reshape(_NRIDE, _NRIDE)
+    defs = _defs3(scenario, vehicle, suspension)
+    names = ride_coordinates(defs[1]._obj.naxle)
+    c = (ctypes.c_double * max(len(names) ** 2, 1))()
+    _check(_lib.ih_compliance_of_defs(*defs, c, len(names)))
+    return names, np.array(c[:len(names) ** 2], dtype=float).reshape(len(names), len(names))
 
 
-def _modes_list(buf, n):
+def _modes_list(buf, n, names):
     return [{"name": m.name.decode(), "f_Hz": m.f_Hz, "zeta": m.zeta, "eigenvalue": complex(m.re, m.im),
-             "share": dict(zip(_RIDE_COORDS, m.share[:])), "fluid": m.fluid} for m in buf[:n]]
+             "share": dict(zip(names, m.share[:len(names)])), "fluid": m.fluid} for m in buf[:n]]
 
 
 def modes_of(scenario, vehicle, suspension, road_class=None, fmax_Hz=30.0):
     """Ride modes from definitions (ih_modes_of_defs): as Model.modes."""
-    buf, n = (_Mode * 64)(), ctypes.c_int(0)
-    _check(_lib.ih_modes_of_defs(*_defs3(scenario, vehicle, suspension), _road_class(road_class), float(fmax_Hz),
-                                 buf, 64, ctypes.byref(n)))
-    return _modes_list(buf, n.value)
+    defs = _defs3(scenario, vehicle, suspension)
+    names = ride_coordinates(defs[1]._obj.naxle)
+    buf, n, share = (_Mode * 64)(), ctypes.c_int(0), (ctypes.c_double * max(64 * len(names), 1))()
+    _check(_lib.ih_modes_of_defs(*defs, _road_class(road_class), float(fmax_Hz), buf, 64, ctypes.byref(n), share, len(names)))
+    return _modes_list(buf, n.value, names)
 
 
 def run_scenario(scenario, outdir, set=None):

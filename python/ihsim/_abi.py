@@ -52,7 +52,6 @@ IH_MODEL_HANDLING = 1
 IH_MODEL_RIDE = 0
 IH_NEWTON_BROYDEN = 0
 IH_NEWTON_CHORD = 1
-IH_NRIDE = 7
 IH_OK = 0
 IH_PATM_PA = 101325.0
 IH_SOVERSION = 3
@@ -541,7 +540,7 @@ class ih_mode(Structure):
         ('zeta', c_double),
         ('re', c_double),
         ('im', c_double),
-        ('share', (c_double) * 7),
+        ('share', POINTER(c_double)),
         ('fluid', c_double),
         ('name', (c_char) * 24),
     ]
@@ -704,7 +703,6 @@ class ih_synth_row(Structure):
 
 
 OBJECTS = {
-    'ih_ride_coord_name': (c_char_p) * 7,
 }
 
 FUNCTIONS = {
@@ -749,17 +747,19 @@ FUNCTIONS = {
     'ih_run_scenario': (c_int, [c_char_p, POINTER(c_char_p), c_int, c_char_p, POINTER(ih_summary), c_int]),
     'ih_run_default_def': (ih_run_def, []),
     'ih_run': (c_int, [POINTER(ih_run_def), POINTER(ih_summary)]),
+    'ih_ride_coord_count': (c_int, [c_int]),
+    'ih_ride_coord': (c_char_p, [c_int, c_int]),
     'ih_trim': (c_int, [c_void_p, POINTER(POINTER(ih_trim_result))]),
     'ih_trim_free': (None, [POINTER(ih_trim_result)]),
-    'ih_compliance': (c_int, [c_void_p, POINTER(c_double)]),
-    'ih_compliance_of_defs': (c_int, [POINTER(ih_scenario_def), POINTER(ih_vehicle_def), POINTER(ih_suspension_def), POINTER(c_double)]),
+    'ih_compliance': (c_int, [c_void_p, POINTER(c_double), c_int]),
+    'ih_compliance_of_defs': (c_int, [POINTER(ih_scenario_def), POINTER(ih_vehicle_def), POINTER(ih_suspension_def), POINTER(c_double), c_int]),
     'ih_linearize': (c_int, [c_void_p, c_int, POINTER(POINTER(ih_linear))]),
     'ih_linear_free': (None, [POINTER(ih_linear)]),
     'ih_frf': (c_int, [POINTER(ih_linear), c_char_p, POINTER(c_char_p), c_int, POINTER(c_double), c_int, POINTER(c_double), POINTER(c_double)]),
     'ih_road_rms': (c_int, [POINTER(ih_linear), c_int, POINTER(c_char_p), c_int, c_int, POINTER(c_double), POINTER(c_double)]),
     'ih_linear_write': (c_int, [POINTER(ih_linear), c_char_p, c_void_p]),
-    'ih_modes': (c_int, [c_void_p, c_int, c_double, POINTER(ih_mode), c_int, POINTER(c_int)]),
-    'ih_modes_of_defs': (c_int, [POINTER(ih_scenario_def), POINTER(ih_vehicle_def), POINTER(ih_suspension_def), c_int, c_double, POINTER(ih_mode), c_int, POINTER(c_int)]),
+    'ih_modes': (c_int, [c_void_p, c_int, c_double, POINTER(ih_mode), c_int, POINTER(c_int), POINTER(c_double), c_int]),
+    'ih_modes_of_defs': (c_int, [POINTER(ih_scenario_def), POINTER(ih_vehicle_def), POINTER(ih_suspension_def), c_int, c_double, POINTER(ih_mode), c_int, POINTER(c_int), POINTER(c_double), c_int]),
     'ih_suspension_props_sized': (c_int, [POINTER(ih_suspension_def), POINTER(ih_vehicle_def), POINTER(ih_props), c_size_t]),
     'ih_props_sized': (c_int, [c_void_p, POINTER(ih_props), c_size_t]),
     'ih_mode_stiffness': (c_int, [POINTER(ih_suspension_def), POINTER(ih_vehicle_def), c_char_p, c_double, POINTER(c_double)]),

@@ -20,9 +20,20 @@
 #include "ihsim/ihsim_analysis.h"
 #include "solver/sim.h"
 
-const char *const ih_ride_coord_name[IH_NRIDE] = { "z_m", "roll_rad", "pitch_rad", "zu_fl_m", "zu_fr_m", "zu_rl_m", "zu_rr_m" };
+static const char *const ride_coord[VH_NPOS] = { "z_m", "roll_rad", "pitch_rad", "zu_fl_m", "zu_fr_m", "zu_rl_m", "zu_rr_m" };
 
-_Static_assert(IH_NRIDE == VH_NPOS, "the public ride coordinates are the model's");
+_Static_assert(VH_NPOS == 3 + IH_NCORNER, "the ride coordinates: body heave, roll, pitch and a hop per wheel station");
+
+int ih_ride_coord_count(int naxle) { return naxle == 2 ? VH_NPOS : 0; }
+
+const char *ih_ride_coord(int naxle, int i) { return naxle == 2 && i >= 0 && i < VH_NPOS ? ride_coord[i] : NULL; }
+
+/* n, the caller's count of ride coordinates, is the model's (VH_NPOS): IH_OK or IH_ERR_INPUT. */
+static ih_status nride_ok(const char *fn, const char *what, int n) {
+    if (n == VH_NPOS) return IH_OK;
+    ih_set_error("%s: %s %d (valid: %d, ih_ride_coord_count of the model's axles)", fn, what, n, VH_NPOS);
+    return IH_ERR_INPUT;
+}
 
 /* A model's sim at its trim; ride: the ride model whatever the scenario's (modes, compliance).
  * Handling models start rolling straight at the scenario speed, as `ihsim linearize`. */
@@ -148,26 +159,24 @@ ih_status ih_trim(const ih_model *m, ih_trim_result **out) {
 
 static ih_status compliance(trimmed *k, ih_status st, double *C);
 
-ih_status ih_compliance(const ih_model *m, double *C) {
+ih_status ih_compliance(const ih_model *m, double *C, int n) {
     if (!C) { ih_set_error("ih_compliance: C is NULL"); return IH_ERR_INPUT; }
+    if (nride_ok("ih_compliance", "n", n) != IH_OK) return IH_ERR_INPUT;
     trimmed k;
     return compliance(&k, trimmed_init(m, 1, &k), C);
 }
 
 ih_status ih_compliance_of_defs(const ih_scenario_def *scenario, const ih_vehicle_def *v, const ih_suspension_def *s,
-                                double *C) {
+                                double *C, int n) {
     if (!C || !scenario || !v) { ih_set_error("ih_compliance_of_defs: NULL %s", C ? "definition" : "C"); return IH_ERR_INPUT; }
+    if (nride_ok("ih_compliance_of_defs", "n", n) != IH_OK) return IH_ERR_INPUT;
     defs3 *d;
     ih_status st = defs_in("ih_compliance_of_defs", scenario, v, s, 0, &d);
     if (st != IH_OK) return st;
-    st = an_compliance_of_defs(&d->scn, &d->v, &d->s, C);
+    trimmed k;
+    st = compliance(&k, trimmed_defs(&d->scn, &d->v, &d->s, 1, &k), C);
     free(d);
     return st;
-}
-
-ih_status an_compliance_of_defs(const def_scenario *scenario, const def_vehicle *v, const def_suspension *s, double *C) {
-    trimmed k;
-    return compliance(&k, trimmed_defs(scenario, v, s, 1, &k), C);
 }
 
 static ih_status compliance(trimmed *kp, ih_status st, double *C) {
@@ -331,38 +340,37 @@ ih_status ih_linear_write(const ih_linear *L, const char *format, FILE *f) {
 
 /* ---------------------------------------------------------------- modes */
 
-static ih_status modes(trimmed *kp, ih_status st, int road_class, double fmax_Hz, ih_mode *out, int max, int *n);
-
-ih_status ih_modes(const ih_model *m, int road_class, double fmax_Hz, ih_mode *out, int max, int *n) {
-    if (!n || max < 0 || (max > 0 && !out)) { ih_set_error("ih_modes: NULL out or n"); return IH_ERR_INPUT; }
-    if (!(fmax_Hz > 0)) { ih_set_error("ih_modes: fmax_Hz %g (valid: above 0)", fmax_Hz); return IH_ERR_INPUT; }
+/* The caller's arrays of ih_modes: out and n, share for max * nride values (IH_OK or IH_ERR_INPUT). */
+static ih_status modes_args(const char *fn, ih_mode *out, int max, int *n, const double *share, int nride, double fmax_Hz) {
+    if (!n || max < 0 || (max > 0 && (!out || !share))) { ih_set_error("%s: NULL out, share or n", fn); return IH_ERR_INPUT; }
+    if (!(fmax_Hz > 0)) { ih_set_error("%s: fmax_Hz %g (valid: above 0)", fn, fmax_Hz); return IH_ERR_INPUT; }
     *n = 0;
+    return nride_ok(fn, "nride", nride);
+}
+
+static ih_status modes(trimmed *kp, ih_status st, int road_class, double fmax_Hz, ih_mode *out, int max, int *n, double *share);
+
+ih_status ih_modes(const ih_model *m, int road_class, double fmax_Hz, ih_mode *out, int max, int *n, double *share,
+                   int nride) {
+    if (modes_args("ih_modes", out, max, n, share, nride, fmax_Hz) != IH_OK) return IH_ERR_INPUT;
     trimmed k;
-    return modes(&k, trimmed_init(m, 1, &k), road_class, fmax_Hz, out, max, n);
+    return modes(&k, trimmed_init(m, 1, &k), road_class, fmax_Hz, out, max, n, share);
 }
 
 ih_status ih_modes_of_defs(const ih_scenario_def *scenario, const ih_vehicle_def *v, const ih_suspension_def *s,
-                           int road_class, double fmax_Hz, ih_mode *out, int max, int *n) {
-    if (!n || max < 0 || (max > 0 && !out)) { ih_set_error("ih_modes: NULL out or n"); return IH_ERR_INPUT; }
-    if (!(fmax_Hz > 0)) { ih_set_error("ih_modes: fmax_Hz %g (valid: above 0)", fmax_Hz); return IH_ERR_INPUT; }
-    *n = 0;
+                           int road_class, double fmax_Hz, ih_mode *out, int max, int *n, double *share, int nride) {
+    if (modes_args("ih_modes_of_defs", out, max, n, share, nride, fmax_Hz) != IH_OK) return IH_ERR_INPUT;
     if (!scenario || !v) { ih_set_error("ih_modes_of_defs: NULL definition"); return IH_ERR_INPUT; }
     defs3 *d;
     ih_status st = defs_in("ih_modes_of_defs", scenario, v, s, 0, &d);
     if (st != IH_OK) return st;
-    st = an_modes_of_defs(&d->scn, &d->v, &d->s, road_class, fmax_Hz, out, max, n);
+    trimmed k;
+    st = modes(&k, trimmed_defs(&d->scn, &d->v, &d->s, 1, &k), road_class, fmax_Hz, out, max, n, share);
     free(d);
     return st;
 }
 
-ih_status an_modes_of_defs(const def_scenario *scenario, const def_vehicle *v, const def_suspension *s, int road_class,
-                           double fmax_Hz, ih_mode *out, int max, int *n) {
-    *n = 0;
-    trimmed k;
-    return modes(&k, trimmed_defs(scenario, v, s, 1, &k), road_class, fmax_Hz, out, max, n);
-}
-
-static ih_status modes(trimmed *kp, ih_status st, int road_class, double fmax_Hz, ih_mode *out, int max, int *n) {
+static ih_status modes(trimmed *kp, ih_status st, int road_class, double fmax_Hz, ih_mode *out, int max, int *n, double *share) {
     if (st != IH_OK) return st;
     trimmed k = *kp;
     ln_model M;
@@ -377,7 +385,8 @@ static ih_status modes(trimmed *kp, ih_status st, int road_class, double fmax_Hz
         ih_mode *o = &out[i];
         memset(o, 0, sizeof *o);
         o->f_Hz = md[i].f_Hz, o->zeta = md[i].zeta, o->re = md[i].re, o->im = md[i].im, o->fluid = md[i].fluid;
-        for (int c = 0; c < VH_NPOS; c++) o->share[c] = md[i].share[c];
+        o->share = share + (size_t)i * VH_NPOS;
+        for (int c = 0; c < VH_NPOS; c++) share[(size_t)i * VH_NPOS + c] = md[i].share[c];
         snprintf(o->name, sizeof o->name, "%s", md[i].dof);
     }
     free(md);

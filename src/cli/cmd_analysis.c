@@ -273,12 +273,16 @@ int cmd_size(int argc, char **argv) {
 
 #define MAX_MODES 32
 
+#define MAX_RIDE (3 + CLI_MAX_STATIONS) /* ride coordinates: body heave, roll, pitch and a hop per station */
+
 typedef struct report {
     ih_props p;                /* fixed-body properties at design height (ih_suspension_props_of) */
     ih_mode modes[MAX_MODES];
+    double share[MAX_MODES * MAX_RIDE]; /* the modes' energy shares (modes[i].share points here) */
     int has_compliance;
     int road_class;            /* modes equivalent-linearised for this ISO 8608 class, 0: the tangent at rest */
-    double C[IH_NRIDE * IH_NRIDE]; /* static compliance of the trimmed vehicle (scenario only), row-major */
+    int naxle, nride;          /* the vehicle's axles and ride coordinates (scenario only) */
+    double C[MAX_RIDE * MAX_RIDE]; /* static compliance of the trimmed vehicle (scenario only), row-major, nride^2 */
 } report;
 
 static int build_report(const loaded *L, report *r) {
@@ -330,23 +334,33 @@ static json_t *json_ports(const ih_suspension_def *s, const ih_fixed_body *b) {
 
 static void json_compliance(json_t *o, const report *r) {
     json_t *names = json_array(), *rows = json_array();
-    for (int i = 0; i < IH_NRIDE; i++) {
-        json_array_append_new(names, json_string(ih_ride_coord_name[i]));
+    for (int i = 0; i < r->nride; i++) {
+        json_array_append_new(names, json_string(ih_ride_coord(r->naxle, i)));
         json_t *row = json_array();
-        for (int j = 0; j < IH_NRIDE; j++) json_array_append_new(row, jnum(r->C[i * IH_NRIDE + j]));
+        for (int j = 0; j < r->nride; j++) json_array_append_new(row, jnum(r->C[i * r->nride + j]));
         json_array_append_new(rows, row);
     }
     json_object_set_new(o, "compliance_coords", names);
     json_object_set_new(o, "compliance_matrix", rows);
 }
 
-static json_t *json_modes(const ih_mode *modes, int nmodes) {
+/* A mode's share key of ride coordinate k: bounce, roll, pitch, then hop_STATION. */
+static void share_key(int naxle, int k, char *key, size_t len) {
+    static const char *const body[3] = { "bounce", "roll", "pitch" };
+    if (k < 3) snprintf(key, len, "%s", body[k]);
+    else snprintf(key, len, "hop_%s", ih_station_name(naxle, k - 3));
+}
+
+static json_t *json_modes(const report *r, const ih_mode *modes, int nmodes) {
     json_t *a = json_array();
     for (int i = 0; i < nmodes; i++) {
         const ih_mode *d = &modes[i];
         json_t *share = json_object();
-        static const char *const part[7] = { "bounce", "roll", "pitch", "hop_fl", "hop_fr", "hop_rl", "hop_rr" };
-        for (int k = 0; k < 7; k++) json_object_set_new(share, part[k], jnum(d->share[k]));
+        for (int k = 0; k < r->nride; k++) {
+            char key[32];
+            share_key(r->naxle, k, key, sizeof key);
+            json_object_set_new(share, key, jnum(d->share[k]));
+        }
         json_t *m = json_pack("{s:s}", "dof", d->name);
         json_object_set_new(m, "f_Hz", jnum(d->f_Hz));
         json_object_set_new(m, "zeta", jnum(d->zeta));
@@ -392,7 +406,7 @@ static int write_json(FILE *f, const ih_suspension_def *s, const ih_fixed_body *
         { "f_bounce_front_Hz", r->p.f_bounce_front_Hz }, { "f_bounce_rear_Hz", r->p.f_bounce_rear_Hz } };
     for (size_t i = 0; i < sizeof num / sizeof *num; i++) json_object_set_new(o, num[i].key, jnum(num[i].v));
     if (r->has_compliance) json_compliance(o, r);
-    if (nmodes >= 0) json_object_set_new(o, "modes", json_modes(modes, nmodes));
+    if (nmodes >= 0) json_object_set_new(o, "modes", json_modes(r, modes, nmodes));
     int rc = json_dumpf(o, f, JSON_INDENT(2) | JSON_PRESERVE_ORDER | JSON_REAL_PRECISION(12));
     json_decref(o);
     if (rc == 0 && fputc('\n', f) == EOF) rc = -1;
@@ -435,12 +449,17 @@ static void write_text(FILE *f, const ih_suspension_def *s, const ih_fixed_body 
     else if (nmodes > 0)
         fprintf(f, "  modes of the ride model linearised at trim (at rest the valves are in their laminar range, so "
                    "the damping ratios are those of vanishing amplitude; --road-class X gives those on a road)\n");
-    if (nmodes > 0)
-        fprintf(f, "  %-22s %9s %7s   kinetic energy shares: bounce roll pitch | hop fl fr rl rr | fluid\n", "", "", "");
+    if (nmodes > 0) {
+        fprintf(f, "  %-22s %9s %7s   kinetic energy shares: bounce roll pitch | hop", "", "", "");
+        for (int c = 0; c < r->nride - 3; c++) fprintf(f, " %s", ih_station_name(r->naxle, c));
+        fprintf(f, " | fluid\n");
+    }
     for (int i = 0; i < nmodes; i++) {
         const double *sh = modes[i].share;
-        fprintf(f, "  mode %-17s %7.3f Hz, damping ratio %.3f   %4.2f %4.2f %4.2f | %4.2f %4.2f %4.2f %4.2f | %4.2f\n",
-                modes[i].name, modes[i].f_Hz, modes[i].zeta, sh[0], sh[1], sh[2], sh[3], sh[4], sh[5], sh[6], modes[i].fluid);
+        fprintf(f, "  mode %-17s %7.3f Hz, damping ratio %.3f   %4.2f %4.2f %4.2f |", modes[i].name, modes[i].f_Hz,
+                modes[i].zeta, sh[0], sh[1], sh[2]);
+        for (int k = 3; k < r->nride; k++) fprintf(f, " %4.2f", sh[k]);
+        fprintf(f, " | %4.2f\n", modes[i].fluid);
     }
 }
 
@@ -451,9 +470,12 @@ static int scenario_modes(const ih_scenario_def *scn, const ih_vehicle_def *v, c
                           report *r) {
     /* with a road class: the valves equivalent-linearised for that road at the scenario speed */
     int n = -1;
-    if (ih_modes_of_defs(scn, v, s, cls, 30.0, r->modes, MAX_MODES, &n) != IH_OK) return -1;
+    r->naxle = v->naxle;
+    r->nride = ih_ride_coord_count(v->naxle);
+    if (r->nride > MAX_RIDE) { cli_set_error("analyze: %d ride coordinates (valid: at most %d)", r->nride, MAX_RIDE); return -1; }
+    if (ih_modes_of_defs(scn, v, s, cls, 30.0, r->modes, MAX_MODES, &n, r->share, r->nride) != IH_OK) return -1;
     r->road_class = cls;
-    if (ih_compliance_of_defs(scn, v, s, r->C) != IH_OK) return -1;
+    if (ih_compliance_of_defs(scn, v, s, r->C, r->nride) != IH_OK) return -1;
     r->has_compliance = 1;
     return n;
 }
