@@ -52,6 +52,7 @@ int th_failures;
     X(test_demo_table)                        \
     X(test_synth_ranking_floor)               \
     X(test_number_format)                     \
+    X(test_number_shortest)                   \
     X(test_default_tolerances)                \
     X(test_batch)                             \
     X(test_road_shapes)                       \

@@ -3,6 +3,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <stdint.h>
 #include <string.h>
 
 #include "harness.h"
@@ -72,6 +73,156 @@ void test_number_format(void) {
     double row[3] = { 1.5, -2e-7, 0.0 };
     l = io_row_nums(&r, row, 3);
     CHECK_MSG(l == 13 && !memcmp(r.buf, "1.5,-2e-07,0\n", 13), "row: %.*s", (int)l, r.buf);
+}
+
+/* The reference text of x with nd significant digits: glibc's %.*e digits (correctly rounded),
+ * trailing zeros off, laid out as the trace lays numbers out (exponent form below 1e-4 and from
+ * 1e9; e+XX with at least two exponent digits). */
+static void ref_text(double x, int nd, char *out) {
+    char e[64], dig[40];
+    snprintf(e, sizeof e, "%.*e", nd - 1, x);
+    const char *p = e;
+    char *o = out;
+    if (*p == '-') *o++ = *p++;
+    int n = 0;
+    for (; *p && *p != 'e'; p++)
+        if (*p >= '0' && *p <= '9') dig[n++] = *p;
+    int ex = atoi(p + 1);
+    while (n > 1 && dig[n - 1] == '0') n--;
+    if (ex < -4 || ex >= 9) {
+        *o++ = dig[0];
+        if (n > 1) { *o++ = '.'; memcpy(o, dig + 1, (size_t)n - 1); o += n - 1; }
+        o += sprintf(o, "e%c%02d", ex < 0 ? '-' : '+', ex < 0 ? -ex : ex);
+    } else if (ex >= 0) {
+        for (int i = 0; i <= ex || i < n; i++) {
+            if (i == ex + 1) *o++ = '.';
+            *o++ = i < n ? dig[i] : '0';
+        }
+    } else {
+        *o++ = '0';
+        *o++ = '.';
+        for (int i = 0; i < -ex - 1; i++) *o++ = '0';
+        memcpy(o, dig, (size_t)n);
+        o += n;
+    }
+    *o = '\0';
+}
+
+static int reads_back(const char *s, double x) {
+    double y = strtod(s, NULL);
+    return memcmp(&x, &y, sizeof x) == 0;
+}
+
+/* One finite x against the reference: reads back to x's bits; no correctly rounded %.Ne with
+ * fewer digits does (all N when all is set, else the one digit fewer, which fails whenever any
+ * shorter one does except at a power of two's lopsided interval); the text is the reference's at
+ * its digit count, or, when that one does not read back (possible only at a power of two), x is a
+ * power of two; nine digits or fewer (and x normal): io_fmt_num's text. */
+static long lopsided;
+static int shortest_ok(double x, int all) {
+    char buf[64], ref[64], e[64];
+    size_t len = io_fmt_shortest(x, buf);
+    buf[len] = '\0';
+    if (!reads_back(buf, x)) { printf("  %.17g: %s does not read back\n", x, buf); return 0; }
+    if (x == 0.0) return !strcmp(buf, signbit(x) ? "-0" : "0");
+    int nd = 0;
+    for (const char *p = buf; *p && *p != 'e'; p++) nd += *p >= '0' && *p <= '9';
+    const char *dot = strchr(buf, '.');
+    if (!dot && !strchr(buf, 'e')) /* an integer: its trailing zeros are not significant */
+        for (const char *p = buf + len - 1; p > buf && *p == '0'; p--) nd--;
+    else if (dot && !strchr(buf, 'e') && fabs(x) < 1) /* 0.000ddd: the leading zeros are not either */
+        for (const char *p = buf + (buf[0] == '-'); *p == '0' || *p == '.'; p++) nd -= *p == '0';
+    for (int m = nd - 1; m >= 1; m--) {
+        snprintf(e, sizeof e, "%.*e", m - 1, x);
+        if (reads_back(e, x)) { printf("  %.17g: %s, but %s (%d digits) reads back\n", x, buf, e, m); return 0; }
+        if (!all) break;
+    }
+    ref_text(x, nd, ref);
+    if (strcmp(buf, ref) != 0) {
+        uint64_t b;
+        memcpy(&b, &x, sizeof b);
+        snprintf(e, sizeof e, "%.*e", nd - 1, x);
+        if (reads_back(e, x) || (b & ((1ull << 52) - 1)) != 0) { printf("  %.17g: %s, correctly rounded %s\n", x, buf, ref); return 0; }
+        lopsided++;
+    }
+    if (nd <= 9 && fabs(x) >= DBL_MIN) { /* a normal number (a subnormal's nine digits need not read back nearest) */
+        char n9[64];
+        size_t l9 = io_fmt_num(x, n9);
+        n9[l9] = '\0';
+        if (strcmp(n9, buf) != 0) { printf("  %.17g: %s, io_fmt_num %s\n", x, buf, n9); return 0; }
+    }
+    return 1;
+}
+
+void test_number_shortest(void) {
+    unsigned long long st = 0x9E3779B97F4A7C15ULL;
+    long bad = 0, n = 0;
+    for (int i = 0; i < 1000000; i++) { /* any finite bit pattern: every exponent, subnormals */
+        unsigned long long b = xs(&st);
+        double x;
+        memcpy(&x, &b, sizeof x);
+        if (!isfinite(x)) continue;
+        bad += !shortest_ok(x, (i & 15) == 0);
+        n++;
+    }
+    for (int i = 0; i < 200000; i++, n++) { /* the decades of a trace */
+        double mant = 1.0 + 9.0 * (double)(xs(&st) >> 11) / 9007199254740992.0;
+        int e = (int)(xs(&st) % 61) - 30;
+        bad += !shortest_ok((xs(&st) & 1 ? -1 : 1) * mant * pow(10.0, e), 0);
+    }
+    for (int i = 0; i < 100000; i++) { /* ties: 17 and 18 significant digits ending in 5, and one ulp either side */
+        char s[64];
+        int e = (int)(xs(&st) % 617) - 308;
+        snprintf(s, sizeof s, "%d.%0*llu5e%d", 1 + (int)(xs(&st) % 9), 15 + (i & 1),
+                 (unsigned long long)(xs(&st) % ((i & 1) ? 10000000000000000ULL : 1000000000000000ULL)), e);
+        double x = strtod(s, NULL);
+        if (!isfinite(x) || x == 0.0) continue;
+        bad += !shortest_ok(x, 0) + !shortest_ok(nextafter(x, 0), 0) + !shortest_ok(nextafter(x, INFINITY), 0);
+        n += 3;
+    }
+    for (int c = 1; c <= 20000; c++, n++) { /* the smallest subnormals, one by one */
+        double x;
+        unsigned long long b = (unsigned long long)c;
+        memcpy(&x, &b, sizeof x);
+        bad += !shortest_ok(x, 1);
+    }
+    for (int k = -1074; k <= 1023; k++) { /* powers of two (the lopsided intervals) and their neighbours */
+        double x = ldexp(1.0, k);
+        bad += !shortest_ok(x, 1) + !shortest_ok(nextafter(x, 0), 1);
+        n += 2;
+        if (k < 1023) { bad += !shortest_ok(nextafter(x, INFINITY), 1); n++; }
+    }
+    for (int e = -323; e <= 308; e++) { /* powers of ten and their neighbours */
+        char s[16];
+        snprintf(s, sizeof s, "1e%d", e);
+        double x = strtod(s, NULL);
+        bad += !shortest_ok(x, 1) + !shortest_ok(nextafter(x, 0), 1) + !shortest_ok(nextafter(x, INFINITY), 1);
+        n += 3;
+    }
+    for (int k = 0; k <= 20000; k++, n++) bad += !shortest_ok((double)k * 0.002, 0); /* a trace's times */
+    static const double special[] = { 0.0, 1.0, 0.1, 0.2, 0.3, 1.0 / 3.0, 2.0 / 3.0, 123456789.0, 1e9, 999999999.5,
+                                      9007199254740992.0, 9007199254740993.0, 18014398509481984.0, 1e16, 1e17, 1e22,
+                                      1e23, 5e-324, 1e-323, DBL_MIN, 2.225073858507201e-308, DBL_MAX,
+                                      1.7976931348623155e308, 9.9999999999999999e-5, 1e-4, 1e-5, 5000000.0 };
+    for (size_t i = 0; i < sizeof special / sizeof *special; i++, n += 2)
+        bad += !shortest_ok(special[i], 1) + !shortest_ok(-special[i], 1);
+    CHECK_MSG(bad == 0, "%ld of %ld numbers not the shortest correctly rounded text", bad, n);
+    printf("  %ld numbers; %ld at powers of two where the nearest digits fall outside the interval\n", n, lopsided);
+    char buf[64];
+    size_t l = io_fmt_shortest(-0.0, buf);
+    CHECK(l == 2 && !memcmp(buf, "-0", 2));
+    l = io_fmt_shortest(NAN, buf);
+    CHECK(l == 3 && !memcmp(buf, "nan", 3));
+    l = io_fmt_shortest(-INFINITY, buf);
+    CHECK(l == 4 && !memcmp(buf, "-inf", 4));
+    l = io_fmt_shortest(INFINITY, buf);
+    CHECK(l == 3 && !memcmp(buf, "inf", 3));
+    l = io_fmt_shortest(0.1, buf);
+    CHECK_MSG(l == 3 && !memcmp(buf, "0.1", 3), "%.*s", (int)l, buf);
+    l = io_fmt_shortest(1.0 / 3.0, buf);
+    CHECK_MSG(l == 18 && !memcmp(buf, "0.3333333333333333", 18), "%.*s", (int)l, buf);
+    l = io_fmt_shortest(-1234567890123.5, buf);
+    CHECK_MSG(l == 20 && !memcmp(buf, "-1.2345678901235e+12", 20), "%.*s", (int)l, buf);
 }
 
 static double metric(const char *dir, const char *key) {

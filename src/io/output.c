@@ -353,3 +353,135 @@ size_t io_row_nums(io_row *r, const double *x, int n) {
     else *p++ = '\n';
     return r->len = (size_t)(p - r->buf);
 }
+
+/* ---------------------------------------------------------------- shortest round trip
+ * The method is Schubfach: R. Giulietti, "The Schubfach way to render doubles" (2020, revised
+ * 2022; the algorithm of Java 19's Double.toString), implemented here from the paper's
+ * description with 128-bit powers of ten (tools/gen_pow10.py writes them, exactly). For x = c 2^q
+ * the doubles that read back as x are those of the rounding interval [x - ulp-/2, x + ulp/2]
+ * (open when c is odd: strtod's ties go to the even neighbour). With k = floor(log10 2^q) (of 3/4
+ * 2^q at the powers of two, whose interval is lopsided) that interval is 1 to 10 units of 10^k
+ * wide, so it holds at most one multiple of 10^(k+1), which is then the shortest, and otherwise
+ * the shortest are multiples of 10^k, of which floor(x 10^-k) or the next is the nearest. The
+ * scaled values are x 10^-k times 4 (the interval's ends are quarter units), computed as the
+ * upper 64 bits of a 64 x 128-bit product with the lowest bit set when the rest is not zero: the
+ * comparisons with multiples of 4 are then exact (the paper's section 9 bounds how near an
+ * integer such a product can fall; 128 bits leave more margin than its 126). */
+__extension__ typedef unsigned __int128 u128;
+
+#include "io/pow10_128.h"
+
+/* floor(g cp / 2^128), its lowest bit set when the remainder (above its lowest 64 bits) is not zero. */
+static inline uint64_t rop(const uint64_t g[2], uint64_t cp) {
+    u128 a = (u128)g[0] * cp, b = (u128)g[1] * cp;
+    u128 mid = (u128)(uint64_t)a + (b >> 64);
+    return ((uint64_t)(a >> 64) + (uint64_t)(mid >> 64)) | ((uint64_t)mid != 0);
+}
+
+/* x > 0 finite (its bits, sign clear): the shortest decimal f 10^k in its rounding interval,
+ * nearest to x (ties to an even f); f < 10^17, with trailing zeros. */
+static inline void shortest(uint64_t bits, uint64_t *fout, int *kout) {
+    uint64_t frac = bits & ((1ull << 52) - 1);
+    int be = (int)(bits >> 52);
+    uint64_t c = be ? frac | (1ull << 52) : frac;
+    int q = be ? be - 1075 : -1074;
+    uint64_t open = c & 1, cb = c << 2, cbr = cb + 2, cbl;
+    int k;
+    if (frac != 0 || be <= 1) { /* the lower neighbour as far as the upper */
+        cbl = cb - 2;
+        k = (q * 1262611) >> 22; /* floor(q log10 2) (checked over every q by tools/gen_pow10.py) */
+    } else { /* a power of two: the lower neighbour half as far */
+        cbl = cb - 1;
+        k = (q * 1262611 - 524031) >> 22; /* floor(log10(3/4 2^q)) */
+    }
+    int h = q + ((-k * 1741647) >> 19) + 1; /* 1..4: 2^q 10^-k = 2^(h-1) g / 2^127 */
+    const uint64_t *g = pow10_128[k - POW10_128_KMIN];
+    uint64_t vb = rop(g, cb << h), vbl = rop(g, cbl << h), vbr = rop(g, cbr << h);
+    uint64_t s = vb >> 2; /* floor(x 10^-k) */
+    if (s >= 10) { /* a multiple of 10^(k+1) in the interval: s rounded down or up to one */
+        uint64_t sp = s / 10 * 10, tp = sp + 10;
+        int upin = vbl + open <= sp << 2, wpin = (tp << 2) + open <= vbr;
+        if (upin != wpin) {
+            *fout = upin ? sp : tp;
+            *kout = k;
+            return;
+        }
+    }
+    uint64_t t = s + 1;
+    int uin = vbl + open <= s << 2, win = (t << 2) + open <= vbr;
+    *kout = k;
+    if (uin != win) { *fout = uin ? s : t; return; }
+    int64_t cmp = (int64_t)(vb - ((s + t) << 1)); /* 4 x 10^-k against 4 (s + 1/2) */
+    *fout = cmp < 0 || (cmp == 0 && !(s & 1)) ? s : t;
+}
+
+static const uint64_t p10u[18] = { 1ull, 10ull, 100ull, 1000ull, 10000ull, 100000ull, 1000000ull, 10000000ull,
+                                   100000000ull, 1000000000ull, 10000000000ull, 100000000000ull, 1000000000000ull,
+                                   10000000000000ull, 100000000000000ull, 1000000000000000ull,
+                                   10000000000000000ull, 100000000000000000ull };
+
+size_t io_fmt_shortest(double x, char *out) {
+    char *p = out;
+    uint64_t bits;
+    memcpy(&bits, &x, sizeof bits);
+    if (bits >> 63) *p++ = '-';
+    bits &= ~(1ull << 63);
+    if (bits >= 0x7ffull << 52) {
+        if (bits > 0x7ffull << 52) { memcpy(out, "nan", 3); return 3; }
+        memcpy(p, "inf", 3);
+        return (size_t)(p - out) + 3;
+    }
+    if (bits == 0) { *p = '0'; return (size_t)(p - out) + 1; }
+    dig4_need();
+    uint64_t f;
+    int k;
+    shortest(bits, &f, &k);
+    /* the trailing zeros off (at most 16): 16, or 8, 4, 2, 1 at a time */
+    if (f % 10000000000000000u == 0) { f /= 10000000000000000u; k += 16; }
+    if (f % 100000000u == 0) { f /= 100000000u; k += 8; }
+    if (f % 10000u == 0) { f /= 10000u; k += 4; }
+    if (f % 100u == 0) { f /= 100u; k += 2; }
+    if (f % 10u == 0) { f /= 10u; k += 1; }
+    int nd = ((64 - __builtin_clzll(f)) * 1233) >> 12; /* floor(log10 2^bits), then the digit count */
+    nd += f >= p10u[nd];
+    /* the 17 digits of f with leading zeros, from the table of four-digit groups */
+    char buf[40];
+    uint64_t hi = f / 100000000u;
+    uint32_t lo = (uint32_t)(f - hi * 100000000u), h8 = (uint32_t)(hi % 100000000u);
+    buf[0] = (char)('0' + hi / 100000000u);
+    memcpy(buf + 1, dig4 + 4 * (h8 / 10000u), 4);
+    memcpy(buf + 5, dig4 + 4 * (h8 % 10000u), 4);
+    memcpy(buf + 9, dig4 + 4 * (lo / 10000u), 4);
+    memcpy(buf + 13, dig4 + 4 * (lo % 10000u), 4);
+    memset(buf + 17, '0', sizeof buf - 17);
+    const char *d = buf + 17 - nd; /* nd digits, then zeros */
+    int e = k + nd - 1;            /* x = d.ddd 10^e */
+    if (e < -4 || e >= 9) {
+        *p++ = d[0];
+        if (nd > 1) {
+            *p++ = '.';
+            memcpy(p, d + 1, 16);
+            p += nd - 1;
+        }
+        *p++ = 'e';
+        *p++ = e < 0 ? '-' : '+';
+        int ae = e < 0 ? -e : e;
+        if (ae >= 100) *p++ = (char)('0' + ae / 100);
+        memcpy(p, dig2 + 2 * (ae % 100), 2);
+        p += 2;
+    } else if (e >= 0) {
+        memcpy(p, d, 17); /* the integer digits, zeros up to the point included when nd <= e */
+        p += e + 1;
+        if (nd > e + 1) {
+            *p++ = '.';
+            memcpy(p, d + e + 1, 16);
+            p += nd - e - 1;
+        }
+    } else { /* "0." then -e-1 zeros (-e <= 4) */
+        memcpy(p, "0.000", 5);
+        p += 1 - e;
+        memcpy(p, d, 17);
+        p += nd;
+    }
+    return (size_t)(p - out);
+}

@@ -50,6 +50,13 @@ void io_abort(io_file *o);
  * fixed and exponent form; -0 as 0), about ten times faster. At most 40 bytes are written
  * (whole blocks are copied beyond the digits that count). Returns the length; no terminator. */
 size_t io_fmt_num(double x, char *out);
+/* The shortest decimal that reads back (strtod) as exactly x, correctly rounded: the fewest
+ * significant digits (1-17) whose nearest double is x and, of those, the nearest to x; laid out
+ * as io_fmt_num lays out its nine (exponent form when the decimal exponent is below -4 or above
+ * 8, no trailing zeros), so that it prints io_fmt_num's text whenever nine digits or fewer
+ * suffice. -0 prints as -0, infinities as inf and -inf, NaN as nan. At most 32 bytes are written.
+ * Returns the length; no terminator. */
+size_t io_fmt_shortest(double x, char *out);
 
 /* One CSV row being built: numbers are appended with commas between. */
 typedef struct io_row { char buf[16384]; size_t len; } io_row;
