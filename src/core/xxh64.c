@@ -54,7 +54,16 @@ void core_xxh64_add(core_xxh64 *x, const void *data, size_t n) {
         stripe(x, x->buf);
         x->nbuf = 0;
     }
-    for (; n >= 32; p += 32, n -= 32) stripe(x, p);
+    if (n >= 32) { /* the lanes in locals: stores through x could alias the bytes read */
+        uint64_t v0 = x->v[0], v1 = x->v[1], v2 = x->v[2], v3 = x->v[3];
+        for (; n >= 32; p += 32, n -= 32) {
+            v0 = round64(v0, read64(p));
+            v1 = round64(v1, read64(p + 8));
+            v2 = round64(v2, read64(p + 16));
+            v3 = round64(v3, read64(p + 24));
+        }
+        x->v[0] = v0, x->v[1] = v1, x->v[2] = v2, x->v[3] = v3;
+    }
     memcpy(x->buf, p, n);
     x->nbuf = n;
 }
