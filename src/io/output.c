@@ -212,9 +212,15 @@ static const char dig2[201] = "0001020304050607080910111213141516171819202122232
                               "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
                               "8081828384858687888990919293949596979899";
 
-/* "0000".."9999" and each group's trailing zeros (built once: 50 kB). */
+/* "0000".."9999" and each group's trailing zeros, and the scales of each binary exponent of the
+ * fast path (built once: 60 kB). */
 static char dig4[4 * 10000];
 static unsigned char tz4[10000];
+/* For 2^e2 <= x < 2^(e2+1), -150 <= e2 <= 150 (index e2 + 150): the decade k0 = floor(e2 log10 2)
+ * (x's decade is k0 or k0 + 1), 10^(k0+1) and the two scales 10^(8-k0), 10^(7-k0) that take x to
+ * nine integer digits. */
+typedef struct scale9_t { double thr, sc[2]; int k0; } scale9_t;
+static scale9_t sc9[301];
 static pthread_once_t dig4_once = PTHREAD_ONCE_INIT;
 static int dig4_ready; /* set (release) when the tables are built: later calls skip pthread_once */
 static void dig4_init(void) {
@@ -225,22 +231,15 @@ static void dig4_init(void) {
             memcpy(dig4 + 4 * v + 2, dig2 + 2 * l, 2);
             tz4[v] = (unsigned char)(l ? (l % 10 ? 0 : 1) : h ? (h % 10 ? 2 : 3) : 4);
         }
+    for (int e2 = -150; e2 <= 150; e2++) {
+        int k = (e2 * 78913) >> 18; /* floor(e2 log10 2), exact for |e2| < 2^11 */
+        sc9[e2 + 150] = (scale9_t){ POW10(k + 1), { POW10(8 - k), POW10(7 - k) }, k };
+    }
     __atomic_store_n(&dig4_ready, 1, __ATOMIC_RELEASE);
 }
 
 static void dig4_need(void) {
     if (!__atomic_load_n(&dig4_ready, __ATOMIC_ACQUIRE)) pthread_once(&dig4_once, dig4_init);
-}
-
-/* The nine digits of m (1e8 <= m < 1e9) into d[0..8]: the leading digit and two four-digit groups
- * from the table; the count of significant digits (without trailing zeros) returned. */
-static inline __attribute__((always_inline)) int digits9(uint32_t m, char *d) {
-    uint32_t hi = m / 100000000u, lo = m - hi * 100000000u;
-    uint32_t a = lo / 10000u, b = lo - a * 10000u;
-    d[0] = (char)('0' + hi);
-    memcpy(d + 1, dig4 + 4 * a, 4);
-    memcpy(d + 5, dig4 + 4 * b, 4);
-    return 9 - (b ? tz4[b] : a ? 4 + tz4[a] : 8);
 }
 
 /* printf's own %.9g: the exact answer where the fast path cannot decide. */
@@ -251,57 +250,49 @@ static size_t fmt_slow(double x, char *out) {
     return (size_t)n;
 }
 
-/* x > 0, 2^-150 <= x < 2^151: the correctly rounded 9-digit integer m
- * (1e8 <= m < 1e9) and decade e with x ~ m 10^(e-8); 0 when x lies too near a rounding tie to
- * decide in double precision (the caller asks printf). The decade comes from the binary
- * exponent: floor(e2 log10 2) is the decade or one below it. s = x 10^(8-e) carries at most two
- * roundings (the power's and the product's), below 2.3e-7 for s < 1e9 (ulp(s) <= 2^-23), so a
- * fraction of s farther than 1e-6 from one half rounds the same as the exact value. */
-static inline __attribute__((always_inline)) int scale9(double x, uint64_t bits, uint32_t *m, int *e) {
-    int e2 = (int)(bits >> 52) - 1023;
-    int k = (e2 * 78913) >> 18; /* floor(e2 log10 2), exact for |e2| < 2^11 */
-    k += x >= POW10(k + 1);     /* the decade (an x at a power's rounding ends with i = 1e8 or 1e9 below) */
-    double s = x * POW10(8 - k);
-    int64_t i = (int64_t)s; /* s < 1e10: signed conversion, one instruction */
-    double f = s - (double)i; /* exact: s and i share their binade */
-    if (fabs(f - 0.5) < 1e-6) return 0;
-    i += f > 0.5;
-    if (i >= 1000000000) { i = 100000000; k++; } /* 999999999.5 and up: the next decade */
-    if (i < 100000000) return 0;                  /* cannot happen; printf decides */
-    *m = (uint32_t)i;
-    *e = k;
-    return 1;
-}
-
 /* Nine significant digits, correctly rounded, in printf's %.9g form (the shorter of fixed and
  * exponent notation, no trailing zeros): byte for byte what glibc prints, except that -0 prints
- * as 0 and a NaN as nan whatever its sign. The digits come from integer arithmetic on the scaled value; the rare values within 1e-6
- * of a rounding tie in the ninth digit (one in 10^5.7), and those beyond 1e+-45, go to printf. */
+ * as 0 and a NaN as nan whatever its sign. For x > 0, 2^-150 <= x < 2^151 the digits are the
+ * integer m (1e8 <= m < 1e9) nearest s = x 10^(8-k), k the decade (from the binary exponent:
+ * floor(e2 log10 2) or one more). s carries at most two roundings (the power's and the
+ * product's), below 2.3e-7 for s < 1e9 (ulp(s) <= 2^-23), so a fraction of s farther than
+ * 2^-20 (9.5e-7) from one half rounds the same as the exact value; s 2^26 is an integer (s >=
+ * 2^26), whose low 26 bits are that fraction. The rare values nearer a tie (one in 5 10^5) and
+ * those beyond the table's range go to printf. */
 static inline __attribute__((always_inline)) size_t fmt9(double x, char *out) {
     char *p = out;
     uint64_t bits;
     memcpy(&bits, &x, sizeof bits);
-    if (bits >> 63) {
-        if (x == 0.0) { *p = '0'; return 1; }
-        *p++ = '-';
-        x = -x;
-        bits &= ~(1ull << 63);
-    }
+    *p = '-';
+    p += bits >> 63;
+    bits &= ~(1ull << 63);
     unsigned be = (unsigned)(bits >> 52);
-    if (be < 1023 - 150 || be > 1023 + 150) { /* zero, subnormal, inf, nan, beyond the table's decades */
-        if (x == 0.0) { *p = '0'; return (size_t)(p - out) + 1; }
-        if (isnan(x)) { memcpy(out, "nan", 3); return 3; }
-        if (isinf(x)) { memcpy(p, "inf", 3); return (size_t)(p - out) + 3; }
-        return (size_t)(p - out) + fmt_slow(x, p);
+    double ax; /* |x| */
+    memcpy(&ax, &bits, sizeof ax);
+    if (be - (1023u - 150u) > 300u) { /* zero, subnormal, inf, nan, beyond the table's decades */
+        if (bits == 0) { *out = '0'; return 1; } /* -0 as 0 */
+        if (bits > 0x7ffull << 52) { memcpy(out, "nan", 3); return 3; }
+        if (bits == 0x7ffull << 52) { memcpy(p, "inf", 3); return (size_t)(p - out) + 3; }
+        return (size_t)(p - out) + fmt_slow(ax, p);
     }
-    uint32_t m;
-    int e;
-    if (!scale9(x, bits, &m, &e)) return (size_t)(p - out) + fmt_slow(x, p);
-    char d[24]; /* nine digits; the copies below may read up to d[17] (unused bytes are never kept) */
-    int nd = digits9(m, d); /* d[0] is not '0' */
+    const scale9_t *t = &sc9[be - (1023u - 150u)];
+    int up = ax >= t->thr, e = t->k0 + up;
+    uint64_t u = (uint64_t)(int64_t)(ax * t->sc[up] * 67108864.0); /* s 2^26, exact */
+    uint32_t fr = (uint32_t)u & 0x3ffffffu;
+    if (fr - 0x2000000u + 64u < 128u) return (size_t)(p - out) + fmt_slow(ax, p); /* within 2^-20 of a tie */
+    uint32_t m = (uint32_t)(u >> 26) + (fr >> 25);
+    if (m >= 1000000000u) { m = 100000000u; e++; } /* 999999999.5 and up: the next decade */
+    /* the nine digits: the leading one and two four-digit groups from the table */
+    char d[24]; /* the copies below may read up to d[17] (unused bytes are never kept) */
+    uint32_t hi = m / 100000000u, lo = m - hi * 100000000u;
+    uint32_t a = lo / 10000u, b = lo - a * 10000u;
+    d[0] = (char)('0' + hi);
+    memcpy(d + 1, dig4 + 4 * a, 4);
+    memcpy(d + 5, dig4 + 4 * b, 4);
+    int nd = 9 - (b ? tz4[b] : 4 + tz4[a]); /* significant digits (tz4[0] = 4) */
     /* below, whole 9-digit blocks are copied (fixed-size copies compile inline) and p advanced by
      * the digits that count: the caller's buffer has 40 bytes of room per number */
-    if (e < -4 || e >= 9) { /* d.ddde+XX like %g */
+    if ((unsigned)(e + 4) > 12u) { /* e < -4 or e >= 9: d.ddde+XX like %g */
         *p++ = d[0];
         if (nd > 1) { *p++ = '.'; memcpy(p, d + 1, 8); p += nd - 1; }
         *p++ = 'e';
