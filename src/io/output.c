@@ -217,8 +217,9 @@ static const char dig2[201] = "0001020304050607080910111213141516171819202122232
 static char dig4[4 * 10000];
 static unsigned char tz4[10000];
 /* For 2^e2 <= x < 2^(e2+1), -150 <= e2 <= 150 (index e2 + 150): the decade k0 = floor(e2 log10 2)
- * (x's decade is k0 or k0 + 1), 10^(k0+1) and the two scales 10^(8-k0), 10^(7-k0) that take x to
- * nine integer digits. */
+ * (x's decade is k0 or k0 + 1), 10^(k0+1) and the two scales 10^(8-k0) 2^26, 10^(7-k0) 2^26 that
+ * take x to nine integer digits and 26 bits of fraction (the factor 2^26 is exact: x 10^(8-k0)
+ * 2^26 rounds as x 10^(8-k0) does). */
 typedef struct scale9_t { double thr, sc[2]; int k0; } scale9_t;
 static scale9_t sc9[301];
 static pthread_once_t dig4_once = PTHREAD_ONCE_INIT;
@@ -233,7 +234,7 @@ static void dig4_init(void) {
         }
     for (int e2 = -150; e2 <= 150; e2++) {
         int k = (e2 * 78913) >> 18; /* floor(e2 log10 2), exact for |e2| < 2^11 */
-        sc9[e2 + 150] = (scale9_t){ POW10(k + 1), { POW10(8 - k), POW10(7 - k) }, k };
+        sc9[e2 + 150] = (scale9_t){ POW10(k + 1), { POW10(8 - k) * 67108864.0, POW10(7 - k) * 67108864.0 }, k };
     }
     __atomic_store_n(&dig4_ready, 1, __ATOMIC_RELEASE);
 }
@@ -277,46 +278,44 @@ static inline __attribute__((always_inline)) size_t fmt9(double x, char *out) {
     }
     const scale9_t *t = &sc9[be - (1023u - 150u)];
     int up = ax >= t->thr, e = t->k0 + up;
-    uint64_t u = (uint64_t)(int64_t)(ax * t->sc[up] * 67108864.0); /* s 2^26, exact */
+    uint64_t u = (uint64_t)(int64_t)(ax * t->sc[up]); /* s 2^26, exact */
     uint32_t fr = (uint32_t)u & 0x3ffffffu;
     if (fr - 0x2000000u + 64u < 128u) return (size_t)(p - out) + fmt_slow(ax, p); /* within 2^-20 of a tie */
     uint32_t m = (uint32_t)(u >> 26) + (fr >> 25);
     if (m >= 1000000000u) { m = 100000000u; e++; } /* 999999999.5 and up: the next decade */
-    /* the nine digits: the leading one and two four-digit groups from the table */
-    char d[24]; /* the copies below may read up to d[17] (unused bytes are never kept) */
+    /* the nine digits (the leading one and two four-digit groups from the table) go where the
+     * layout wants them: at p for fixed notation from 1 up (the point is put in after), after
+     * "0.000" cut to its -e-1 zeros below 1, one byte on for the exponent form (the first digit
+     * is moved before the point); whole blocks are copied beyond the digits that count and p
+     * advanced by those: the caller's buffer has 40 bytes of room per number */
     uint32_t hi = m / 100000000u, lo = m - hi * 100000000u;
     uint32_t a = lo / 10000u, b = lo - a * 10000u;
-    d[0] = (char)('0' + hi);
-    memcpy(d + 1, dig4 + 4 * a, 4);
-    memcpy(d + 5, dig4 + 4 * b, 4);
     int nd = 9 - (b ? tz4[b] : 4 + tz4[a]); /* significant digits (tz4[0] = 4) */
-    /* below, whole 9-digit blocks are copied (fixed-size copies compile inline) and p advanced by
-     * the digits that count: the caller's buffer has 40 bytes of room per number */
-    if ((unsigned)(e + 4) > 12u) { /* e < -4 or e >= 9: d.ddde+XX like %g */
-        *p++ = d[0];
-        if (nd > 1) { *p++ = '.'; memcpy(p, d + 1, 8); p += nd - 1; }
-        *p++ = 'e';
-        *p++ = e < 0 ? '-' : '+';
-        int ae = e < 0 ? -e : e;
-        if (ae >= 100) *p++ = (char)('0' + ae / 100);
-        memcpy(p, dig2 + 2 * (ae % 100), 2);
-        p += 2;
-    } else if (e >= 0) {
-        memcpy(p, d, 9);
-        if (nd > e + 1) { /* the integer digits, '.', the rest */
-            p[e + 1] = '.';
-            memcpy(p + e + 2, d + e + 1, 8);
-            p += nd + 1;
-        } else { /* an integer: trailing zeros up to the decimal point */
-            memcpy(p + nd, "000000000", 9);
-            p += e + 1;
-        }
-    } else { /* "0." then -e-1 zeros (-e <= 4) */
-        memcpy(p, "0.000", 5);
-        p += 1 - e;
-        memcpy(p, d, 9);
-        p += nd;
+    int fixed = (unsigned)(e + 4) <= 12u;   /* -4 <= e < 9 */
+    char *q = p;
+    if (!fixed) q = p + 1;
+    else if (e < 0) { memcpy(p, "0.000", 5); q = p + 1 - e; }
+    q[0] = (char)('0' + hi);
+    memcpy(q + 1, dig4 + 4 * a, 4);
+    memcpy(q + 5, dig4 + 4 * b, 4);
+    if (fixed) {
+        if (e < 0) return (size_t)(q + nd - out);
+        if (nd <= e + 1) return (size_t)(p + e + 1 - out); /* an integer: its zeros are digits already */
+        uint64_t tail; /* the digits after the point, one byte on */
+        memcpy(&tail, q + e + 1, 8);
+        memcpy(q + e + 2, &tail, 8);
+        q[e + 1] = '.';
+        return (size_t)(p + nd + 1 - out);
     }
+    p[0] = q[0]; /* d.ddde+XX like %g */
+    if (nd > 1) { p[1] = '.'; p += nd + 1; }
+    else p += 1;
+    *p++ = 'e';
+    *p++ = e < 0 ? '-' : '+';
+    int ae = e < 0 ? -e : e;
+    if (ae >= 100) *p++ = (char)('0' + ae / 100);
+    memcpy(p, dig2 + 2 * (ae % 100), 2);
+    p += 2;
     return (size_t)(p - out);
 }
 
