@@ -416,6 +416,7 @@ int io_run_open(io_run_files *r, const char *dir, const io_hooks *hooks) {
     roll_forward(dir, hooks);
     io_remove_stale_temps(dir);
     if (io_open(&r->trace, dir, "trace.csv", hooks) != 0) { io_run_abort(r); return -1; }
+    io_unbuffered(&r->trace); /* the run hands it 64 kB blocks of rows (run_flush_trace) */
     if (io_open(&r->summary, dir, "summary.json", hooks) != 0) { io_run_abort(r); return -1; }
     return 0;
 }

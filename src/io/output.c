@@ -108,6 +108,12 @@ int io_open(io_file *o, const char *dir, const char *name, const io_hooks *hooks
     return 0;
 }
 
+void io_unbuffered(io_file *o) {
+    if (!o->f || setvbuf(o->f, NULL, _IONBF, 0) != 0) return; /* buffered as it was: slower, not wrong */
+    free(o->buf);
+    o->buf = NULL;
+}
+
 /* fsync before a rename only when the writer's hooks ask (ih_run_options.fsync; the CLI's
  * IHSIM_FSYNC=1): the renames are atomic against a crash of the process (the page cache survives
  * it) without it; against a crash of the machine (power loss) a renamed file is on disk only when
@@ -330,18 +336,21 @@ void io_row_num(io_row *r, double x) {
     r->len += io_fmt_num(x, r->buf + r->len);
 }
 
-size_t io_row_nums(io_row *r, const double *x, int n) {
+size_t io_fmt_row(char *out, const double *x, int n) {
     dig4_need();
-    r->len = 0;
-    if ((size_t)n * 41 + 1 > sizeof r->buf) n = (int)((sizeof r->buf - 1) / 41);
-    char *p = r->buf;
+    char *p = out;
     for (int i = 0; i < n; i++) {
         p += fmt9(x[i], p);
         *p++ = ',';
     }
     if (n > 0) p[-1] = '\n';
     else *p++ = '\n';
-    return r->len = (size_t)(p - r->buf);
+    return (size_t)(p - out);
+}
+
+size_t io_row_nums(io_row *r, const double *x, int n) {
+    if ((size_t)n * 41 + 1 > sizeof r->buf) n = (int)((sizeof r->buf - 1) / 41);
+    return r->len = io_fmt_row(r->buf, x, n);
 }
 
 /* ---------------------------------------------------------------- shortest round trip

@@ -38,6 +38,9 @@ int io_open(io_file *o, const char *dir, const char *name, const io_hooks *hooks
  * (DIR/.NAME.lock: a second writer of the same file exits 3 naming the holder), opened as io_open
  * does. 0 or -1 with ih_last_error. */
 int io_open_path(io_file *o, const char *path, const io_hooks *hooks);
+/* Make o's stream unbuffered, before anything is written to it: for a writer that hands it large
+ * blocks of its own (no copy through the stream's buffer). */
+void io_unbuffered(io_file *o);
 /* Flush, close and rename into place. 0 or -1 with ih_last_error (the OS's reason). */
 int io_commit(io_file *o);
 /* The two halves of io_commit: flush and close the temporary (-1 with the OS's reason, the
@@ -64,6 +67,8 @@ void io_row_num(io_row *r, double x);
 /* The whole row: n numbers, commas between, a newline after (replaces r's contents; a row of
  * more than 399 numbers is cut there). Returns the length. */
 size_t io_row_nums(io_row *r, const double *x, int n);
+/* The same row into out, which has room for 41 n + 1 bytes. Returns the length; no terminator. */
+size_t io_fmt_row(char *out, const double *x, int n);
 
 /* ---- output folders (outdir.c): one discipline for every command that writes a folder.
  * A writer holds an exclusive lock (flock on DIR/.ihsim.lock, its pid inside) for the whole

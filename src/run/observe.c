@@ -59,10 +59,11 @@ void run_name_columns(run_ctx *R) {
 
 int run_begin_trace(run_ctx *R) {
     run_name_columns(R);
-    if (R->have_files) {
-        FILE *f = R->files.trace.f;
-        for (int i = 0; i < R->ncol; i++) fprintf(f, "%s%s", i ? "," : "", R->colname[i]);
-        fputc('\n', f);
+    if (R->have_files) { /* the header into the rows' buffer (the file is unbuffered): at most 160 x 48 bytes */
+        char *p = R->trace_buf + R->trace_len;
+        for (int i = 0; i < R->ncol; i++) p += sprintf(p, "%s%s", i ? "," : "", R->colname[i]);
+        *p++ = '\n';
+        R->trace_len = (size_t)(p - R->trace_buf);
     }
     const ih_run_options *o = R->opt;
     if (o && o->on_columns && o->on_columns(o->user, R->ncol, R->colptr) != 0) { /* the run ends before its first step */
@@ -349,8 +350,8 @@ void run_observe(run_ctx *R, double t, const double *y) {
     if (R->S.net.n2) n2_range(R, t, &s);
     fl_network_diagnose(&R->S.net, s.p, y + R->S.L.q, &R->S.diag);
     if (R->have_files && R->S.scn.output_trace) {
-        size_t len = io_row_nums(&R->line, R->row, n);
-        fwrite(R->line.buf, 1, len, R->files.trace.f);
+        if (R->trace_len + 41 * (size_t)n + 1 > sizeof R->trace_buf) run_flush_trace(R); /* n <= RUN_MAX_COLS */
+        R->trace_len += io_fmt_row(R->trace_buf + R->trace_len, R->row, n);
     }
     const ih_run_options *o = R->opt;
     if (o && o->on_row && o->on_row(o->user, n, R->row) != 0) {
@@ -359,6 +360,11 @@ void run_observe(run_ctx *R, double t, const double *y) {
     }
     R->prev_t = t;
     R->nrows++;
+}
+
+void run_flush_trace(run_ctx *R) {
+    if (R->trace_len > 0 && R->have_files) fwrite(R->trace_buf, 1, R->trace_len, R->files.trace.f);
+    R->trace_len = 0;
 }
 
 void run_report_event(run_ctx *R, const sim_event *e) {

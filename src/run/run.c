@@ -315,6 +315,7 @@ static ih_status finish(run_ctx *R, int integ, double t_start) {
     snprintf(R->sum.message, sizeof R->sum.message, "%s", R->fail_msg);
     ih_status st = IH_OK;
     if (R->have_files) {
+        run_flush_trace(R);
         if (run_write_summary(R, integ == 0 ? "ok" : "solver_failure") != 0 || io_run_commit(&R->files, integ != 0) != 0)
             st = IH_ERR_IO;
         R->have_files = 0;

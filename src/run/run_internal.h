@@ -43,7 +43,10 @@ typedef struct run_ctx {
     char colname[RUN_MAX_COLS][48];
     const char *colptr[RUN_MAX_COLS];
     double row[RUN_MAX_COLS];
-    io_row line;
+    /* the rows' text not yet handed to the trace file: one fwrite per 64 kB, not per row
+     * (run_flush_trace writes it; finish() does before the commit) */
+    char trace_buf[1 << 16];
+    size_t trace_len;
     long nrows;
     int user_stop;              /* a callback asked to stop */
     /* metrics */
@@ -114,6 +117,8 @@ int run_begin_trace(run_ctx *R);
 void run_name_columns(run_ctx *R);
 /* One output row at time t from state y: the trace, the callback, the running metrics. */
 void run_observe(run_ctx *R, double t, const double *y);
+/* The staged rows into the trace file. */
+void run_flush_trace(run_ctx *R);
 /* The events recorded by the root functions, to the callback. */
 void run_report_event(run_ctx *R, const sim_event *e);
 /* Handling: fold the point (t, y) into the path length and note the brake application. */
