@@ -226,8 +226,8 @@ static unsigned char tz4[10000];
  * (x's decade is k0 or k0 + 1), 10^(k0+1) and the two scales 10^(8-k0) 2^26, 10^(7-k0) 2^26 that
  * take x to nine integer digits and 26 bits of fraction (the factor 2^26 is exact: x 10^(8-k0)
  * 2^26 rounds as x 10^(8-k0) does). */
-typedef struct scale9_t { double thr, sc[2]; int k0; } scale9_t;
-static scale9_t sc9[301];
+static double sc9_thr[301], sc9_sc[301][2];
+static signed char sc9_k0[301];
 static pthread_once_t dig4_once = PTHREAD_ONCE_INIT;
 static int dig4_ready; /* set (release) when the tables are built: later calls skip pthread_once */
 static void dig4_init(void) {
@@ -240,7 +240,10 @@ static void dig4_init(void) {
         }
     for (int e2 = -150; e2 <= 150; e2++) {
         int k = (e2 * 78913) >> 18; /* floor(e2 log10 2), exact for |e2| < 2^11 */
-        sc9[e2 + 150] = (scale9_t){ POW10(k + 1), { POW10(8 - k) * 67108864.0, POW10(7 - k) * 67108864.0 }, k };
+        sc9_thr[e2 + 150] = POW10(k + 1);
+        sc9_sc[e2 + 150][0] = POW10(8 - k) * 67108864.0;
+        sc9_sc[e2 + 150][1] = POW10(7 - k) * 67108864.0;
+        sc9_k0[e2 + 150] = (signed char)k;
     }
     __atomic_store_n(&dig4_ready, 1, __ATOMIC_RELEASE);
 }
@@ -282,9 +285,9 @@ static inline __attribute__((always_inline)) size_t fmt9(double x, char *out) {
         if (bits == 0x7ffull << 52) { memcpy(p, "inf", 3); return (size_t)(p - out) + 3; }
         return (size_t)(p - out) + fmt_slow(ax, p);
     }
-    const scale9_t *t = &sc9[be - (1023u - 150u)];
-    int up = ax >= t->thr, e = t->k0 + up;
-    uint64_t u = (uint64_t)(int64_t)(ax * t->sc[up]); /* s 2^26, exact */
+    unsigned ti = be - (1023u - 150u);
+    int up = ax >= sc9_thr[ti], e = sc9_k0[ti] + up;
+    uint64_t u = (uint64_t)(int64_t)(ax * sc9_sc[ti][up]); /* s 2^26, exact */
     uint32_t fr = (uint32_t)u & 0x3ffffffu;
     if (fr - 0x2000000u + 64u < 128u) return (size_t)(p - out) + fmt_slow(ax, p); /* within 2^-20 of a tie */
     uint32_t m = (uint32_t)(u >> 26) + (fr >> 25);
@@ -296,7 +299,7 @@ static inline __attribute__((always_inline)) size_t fmt9(double x, char *out) {
      * advanced by those: the caller's buffer has 40 bytes of room per number */
     uint32_t hi = m / 100000000u, lo = m - hi * 100000000u;
     uint32_t a = lo / 10000u, b = lo - a * 10000u;
-    int nd = 9 - (b ? tz4[b] : 4 + tz4[a]); /* significant digits (tz4[0] = 4) */
+    int nd = b ? 9 - tz4[b] : 5 - tz4[a]; /* significant digits (tz4[0] = 4) */
     int fixed = (unsigned)(e + 4) <= 12u;   /* -4 <= e < 9 */
     char *q = p;
     if (!fixed) q = p + 1;
@@ -435,25 +438,21 @@ size_t io_fmt_shortest(double x, char *out) {
     uint64_t f;
     int k;
     shortest(bits, &f, &k);
-    /* the trailing zeros off (at most 16): 16, or 8, 4, 2, 1 at a time */
-    if (f % 10000000000000000u == 0) { f /= 10000000000000000u; k += 16; }
-    if (f % 100000000u == 0) { f /= 100000000u; k += 8; }
-    if (f % 10000u == 0) { f /= 10000u; k += 4; }
-    if (f % 100u == 0) { f /= 100u; k += 2; }
-    if (f % 10u == 0) { f /= 10u; k += 1; }
     int nd = ((64 - __builtin_clzll(f)) * 1233) >> 12; /* floor(log10 2^bits), then the digit count */
     nd += f >= p10u[nd];
-    /* the 17 digits of f with leading zeros, from the table of four-digit groups */
+    /* the 17 digits of f with leading zeros, from the table of four-digit groups; the trailing
+     * zeros counted on the groups */
     char buf[40];
     uint64_t hi = f / 100000000u;
     uint32_t lo = (uint32_t)(f - hi * 100000000u), h8 = (uint32_t)(hi % 100000000u);
+    uint32_t g[4] = { h8 / 10000u, h8 % 10000u, lo / 10000u, lo % 10000u };
     buf[0] = (char)('0' + hi / 100000000u);
-    memcpy(buf + 1, dig4 + 4 * (h8 / 10000u), 4);
-    memcpy(buf + 5, dig4 + 4 * (h8 % 10000u), 4);
-    memcpy(buf + 9, dig4 + 4 * (lo / 10000u), 4);
-    memcpy(buf + 13, dig4 + 4 * (lo % 10000u), 4);
+    for (int i = 0; i < 4; i++) memcpy(buf + 1 + 4 * i, dig4 + 4 * g[i], 4);
     memset(buf + 17, '0', sizeof buf - 17);
-    const char *d = buf + 17 - nd; /* nd digits, then zeros */
+    int tz = g[3] ? tz4[g[3]] : g[2] ? 4 + tz4[g[2]] : g[1] ? 8 + tz4[g[1]] : 12 + tz4[g[0]]; /* f < 10^17: at most 16 */
+    const char *d = buf + 17 - nd; /* the significant digits, then zeros */
+    nd -= tz;
+    k += tz;
     int e = k + nd - 1;            /* x = d.ddd 10^e */
     if (e < -4 || e >= 9) {
         *p++ = d[0];
