@@ -7,7 +7,6 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <math.h>
-#include <pthread.h>
 #include <stdio.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -208,49 +207,14 @@ void io_json_string(FILE *f, const char *s) {
     fputc('"', f);
 }
 
-/* 10^k for -60 <= k <= 60 (decimal literals, correctly rounded; exact for 0 <= k <= 22): the
- * scales of the fast path, which takes 2^-150 <= x < 2^151 (about 7e-46 to 2.8e45). */
-static const double p10[121] = { 1e-60, 1e-59, 1e-58, 1e-57, 1e-56, 1e-55, 1e-54, 1e-53, 1e-52, 1e-51, 1e-50, 1e-49, 1e-48, 1e-47, 1e-46, 1e-45, 1e-44, 1e-43, 1e-42, 1e-41, 1e-40, 1e-39, 1e-38, 1e-37, 1e-36, 1e-35, 1e-34, 1e-33, 1e-32, 1e-31, 1e-30, 1e-29, 1e-28, 1e-27, 1e-26, 1e-25, 1e-24, 1e-23, 1e-22, 1e-21, 1e-20, 1e-19, 1e-18, 1e-17, 1e-16, 1e-15, 1e-14, 1e-13, 1e-12, 1e-11, 1e-10, 1e-9, 1e-8, 1e-7, 1e-6, 1e-5, 1e-4, 1e-3, 1e-2, 1e-1, 1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22, 1e23, 1e24, 1e25, 1e26, 1e27, 1e28, 1e29, 1e30, 1e31, 1e32, 1e33, 1e34, 1e35, 1e36, 1e37, 1e38, 1e39, 1e40, 1e41, 1e42, 1e43, 1e44, 1e45, 1e46, 1e47, 1e48, 1e49, 1e50, 1e51, 1e52, 1e53, 1e54, 1e55, 1e56, 1e57, 1e58, 1e59, 1e60 };
-#define POW10(k) (p10[(k) + 60])
-
 /* "00" "01" ... "99" */
 static const char dig2[201] = "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
                               "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
                               "8081828384858687888990919293949596979899";
 
-/* "0000".."9999" and each group's trailing zeros, and the scales of each binary exponent of the
- * fast path (built once: 60 kB). */
-static char dig4[4 * 10000];
-static unsigned char tz4[10000];
-/* For 2^e2 <= x < 2^(e2+1), -150 <= e2 <= 150 (index e2 + 150): the decade k0 = floor(e2 log10 2)
- * (x's decade is k0 or k0 + 1), 10^(k0+1) and the two scales 10^(8-k0) 2^26, 10^(7-k0) 2^26 that
- * take x to nine integer digits and 26 bits of fraction (the factor 2^26 is exact: x 10^(8-k0)
- * 2^26 rounds as x 10^(8-k0) does). */
-static double sc9_thr[301], sc9_sc[301][2];
-static signed char sc9_k0[301];
-static pthread_once_t dig4_once = PTHREAD_ONCE_INIT;
-static int dig4_ready; /* set (release) when the tables are built: later calls skip pthread_once */
-static void dig4_init(void) {
-    for (int h = 0; h < 100; h++)
-        for (int l = 0; l < 100; l++) {
-            int v = 100 * h + l;
-            memcpy(dig4 + 4 * v, dig2 + 2 * h, 2);
-            memcpy(dig4 + 4 * v + 2, dig2 + 2 * l, 2);
-            tz4[v] = (unsigned char)(l ? (l % 10 ? 0 : 1) : h ? (h % 10 ? 2 : 3) : 4);
-        }
-    for (int e2 = -150; e2 <= 150; e2++) {
-        int k = (e2 * 78913) >> 18; /* floor(e2 log10 2), exact for |e2| < 2^11 */
-        sc9_thr[e2 + 150] = POW10(k + 1);
-        sc9_sc[e2 + 150][0] = POW10(8 - k) * 67108864.0;
-        sc9_sc[e2 + 150][1] = POW10(7 - k) * 67108864.0;
-        sc9_k0[e2 + 150] = (signed char)k;
-    }
-    __atomic_store_n(&dig4_ready, 1, __ATOMIC_RELEASE);
-}
-
-static void dig4_need(void) {
-    if (!__atomic_load_n(&dig4_ready, __ATOMIC_ACQUIRE)) pthread_once(&dig4_once, dig4_init);
-}
+/* io_fmt_num's four-digit groups and scales per binary exponent, io_fmt_shortest's powers of
+ * ten: constants (tools/gen_fmt_tables.py), so no process builds them. */
+#include "io/fmt_tables.h"
 
 /* printf's own %.9g: the exact answer where the fast path cannot decide. */
 static size_t fmt_slow(double x, char *out) {
@@ -329,7 +293,6 @@ static inline __attribute__((always_inline)) size_t fmt9(double x, char *out) {
 }
 
 size_t io_fmt_num(double x, char *out) {
-    dig4_need();
     return fmt9(x, out);
 }
 
@@ -340,7 +303,6 @@ void io_row_num(io_row *r, double x) {
 }
 
 size_t io_fmt_row(char *out, const double *x, int n) {
-    dig4_need();
     char *p = out;
     for (int i = 0; i < n; i++) {
         p += fmt9(x[i], p);
@@ -359,7 +321,7 @@ size_t io_row_nums(io_row *r, const double *x, int n) {
 /* ---------------------------------------------------------------- shortest round trip
  * The method is Schubfach: R. Giulietti, "The Schubfach way to render doubles" (2020, revised
  * 2022; the algorithm of Java 19's Double.toString), implemented here from the paper's
- * description with 128-bit powers of ten (tools/gen_pow10.py writes them, exactly). For x = c 2^q
+ * description with 128-bit powers of ten (tools/gen_fmt_tables.py writes them, exactly). For x = c 2^q
  * the doubles that read back as x are those of the rounding interval [x - ulp-/2, x + ulp/2]
  * (open when c is odd: strtod's ties go to the even neighbour). With k = floor(log10 2^q) (of 3/4
  * 2^q at the powers of two, whose interval is lopsided) that interval is 1 to 10 units of 10^k
@@ -370,8 +332,6 @@ size_t io_row_nums(io_row *r, const double *x, int n) {
  * comparisons with multiples of 4 are then exact (the paper's section 9 bounds how near an
  * integer such a product can fall; 128 bits leave more margin than its 126). */
 __extension__ typedef unsigned __int128 u128;
-
-#include "io/pow10_128.h"
 
 /* floor(g cp / 2^128), its lowest bit set when the remainder (above its lowest 64 bits) is not zero. */
 static inline uint64_t rop(const uint64_t g[2], uint64_t cp) {
@@ -391,7 +351,7 @@ static inline void shortest(uint64_t bits, uint64_t *fout, int *kout) {
     int k;
     if (frac != 0 || be <= 1) { /* the lower neighbour as far as the upper */
         cbl = cb - 2;
-        k = (q * 1262611) >> 22; /* floor(q log10 2) (checked over every q by tools/gen_pow10.py) */
+        k = (q * 1262611) >> 22; /* floor(q log10 2) (checked over every q by tools/gen_fmt_tables.py) */
     } else { /* a power of two: the lower neighbour half as far */
         cbl = cb - 1;
         k = (q * 1262611 - 524031) >> 22; /* floor(log10(3/4 2^q)) */
@@ -434,7 +394,6 @@ size_t io_fmt_shortest(double x, char *out) {
         return (size_t)(p - out) + 3;
     }
     if (bits == 0) { *p = '0'; return (size_t)(p - out) + 1; }
-    dig4_need();
     uint64_t f;
     int k;
     shortest(bits, &f, &k);
