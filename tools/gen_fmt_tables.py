@@ -115,6 +115,14 @@ for i in range(0, 301, 30):
     out.write("    " + ",".join(str(k) for k in k0[i:i + 30]) + ",\n")
 out.write("};\n\n")
 
+lo, hi = min(k0), max(k0) + 1  # the decades io_fmt_num's fast path can reach
+out.write("/* io_fmt_num's exponents \"e%+03d\" .. \"e%+03d\" (index e - (%d)) */\n" % (lo, hi, lo))
+out.write("#define EXP4_MIN (%d)\n#define EXP4_MAX %d\n" % (lo, hi))
+out.write("static const char exp4[4 * %d] =\n" % (hi - lo + 1))
+ex = ["e%c%02d" % ("-" if e < 0 else "+", abs(e)) for e in range(lo, hi + 1)]
+for i in range(0, len(ex), 20):
+    out.write('    "' + "".join(ex[i:i + 20]) + '"' + (";\n\n" if i + 20 >= len(ex) else "\n"))
+
 out.write("/* io_fmt_shortest: for K_MIN <= k <= K_MAX, 10^-k rounded up to 128 significant bits: g(k) =\n"
           " * floor(10^-k 2^(127 - floor(log2 10^-k))) + 1, as { high, low } words */\n")
 out.write("#define POW10_128_KMIN (%d)\n#define POW10_128_KMAX %d\n" % (K_MIN, K_MAX))

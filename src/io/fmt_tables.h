@@ -882,6 +882,16 @@ static const signed char sc9_k0[301] = {
     45,
 };
 
+/* io_fmt_num's exponents "e-46" .. "e+46" (index e - (-46)) */
+#define EXP4_MIN (-46)
+#define EXP4_MAX 46
+static const char exp4[4 * 93] =
+    "e-46e-45e-44e-43e-42e-41e-40e-39e-38e-37e-36e-35e-34e-33e-32e-31e-30e-29e-28e-27"
+    "e-26e-25e-24e-23e-22e-21e-20e-19e-18e-17e-16e-15e-14e-13e-12e-11e-10e-09e-08e-07"
+    "e-06e-05e-04e-03e-02e-01e+00e+01e+02e+03e+04e+05e+06e+07e+08e+09e+10e+11e+12e+13"
+    "e+14e+15e+16e+17e+18e+19e+20e+21e+22e+23e+24e+25e+26e+27e+28e+29e+30e+31e+32e+33"
+    "e+34e+35e+36e+37e+38e+39e+40e+41e+42e+43e+44e+45e+46";
+
 /* io_fmt_shortest: for K_MIN <= k <= K_MAX, 10^-k rounded up to 128 significant bits: g(k) =
  * floor(10^-k 2^(127 - floor(log2 10^-k))) + 1, as { high, low } words */
 #define POW10_128_KMIN (-324)

@@ -283,13 +283,8 @@ static inline __attribute__((always_inline)) size_t fmt9(double x, char *out) {
     p[0] = q[0]; /* d.ddde+XX like %g */
     if (nd > 1) { p[1] = '.'; p += nd + 1; }
     else p += 1;
-    *p++ = 'e';
-    *p++ = e < 0 ? '-' : '+';
-    int ae = e < 0 ? -e : e;
-    if (ae >= 100) *p++ = (char)('0' + ae / 100);
-    memcpy(p, dig2 + 2 * (ae % 100), 2);
-    p += 2;
-    return (size_t)(p - out);
+    memcpy(p, exp4 + 4 * (e - EXP4_MIN), 4); /* e-XX, e+XX: |e| <= 46 on this path */
+    return (size_t)(p + 4 - out);
 }
 
 size_t io_fmt_num(double x, char *out) {
