@@ -257,32 +257,36 @@ static inline __attribute__((always_inline)) size_t fmt9(double x, char *out) {
     uint32_t m = (uint32_t)(u >> 26) + (fr >> 25);
     if (m >= 1000000000u) { m = 100000000u; e++; } /* 999999999.5 and up: the next decade */
     /* the nine digits (the leading one and two four-digit groups from the table) go where the
-     * layout wants them: at p for fixed notation from 1 up (the point is put in after), after
-     * "0.000" cut to its -e-1 zeros below 1, one byte on for the exponent form (the first digit
-     * is moved before the point); whole blocks are copied beyond the digits that count and p
-     * advanced by those: the caller's buffer has 40 bytes of room per number */
+     * layout wants them; whole blocks are copied beyond the digits that count and p advanced by
+     * those: the caller's buffer has 40 bytes of room per number */
     uint32_t hi = m / 100000000u, lo = m - hi * 100000000u;
     uint32_t a = lo / 10000u, b = lo - a * 10000u;
     int nd = b ? 9 - tz4[b] : 5 - tz4[a]; /* significant digits (tz4[0] = 4) */
-    int fixed = (unsigned)(e + 4) <= 12u;   /* -4 <= e < 9 */
-    char *q = p;
-    if (!fixed) q = p + 1;
-    else if (e < 0) { memcpy(p, "0.000", 5); q = p + 1 - e; }
-    q[0] = (char)('0' + hi);
-    memcpy(q + 1, dig4 + 4 * a, 4);
-    memcpy(q + 5, dig4 + 4 * b, 4);
-    if (fixed) {
-        if (e < 0) return (size_t)(q + nd - out);
+    const char *da = dig4 + 4 * a, *db = dig4 + 4 * b;
+    if ((unsigned)e <= 8u) { /* 1 <= x < 1e9: the integer digits, then the point moved in */
+        p[0] = (char)('0' + hi);
+        memcpy(p + 1, da, 4);
+        memcpy(p + 5, db, 4);
         if (nd <= e + 1) return (size_t)(p + e + 1 - out); /* an integer: its zeros are digits already */
         uint64_t tail; /* the digits after the point, one byte on */
-        memcpy(&tail, q + e + 1, 8);
-        memcpy(q + e + 2, &tail, 8);
-        q[e + 1] = '.';
+        memcpy(&tail, p + e + 1, 8);
+        memcpy(p + e + 2, &tail, 8);
+        p[e + 1] = '.';
         return (size_t)(p + nd + 1 - out);
     }
-    p[0] = q[0]; /* d.ddde+XX like %g */
-    if (nd > 1) { p[1] = '.'; p += nd + 1; }
-    else p += 1;
+    if ((unsigned)(e + 4) < 4u) { /* -4 <= e < 0, 1e-4 <= x < 1: "0." then -e-1 zeros, the digits */
+        memcpy(p, "0.000", 5);
+        char *q = p + 1 - e;
+        q[0] = (char)('0' + hi);
+        memcpy(q + 1, da, 4);
+        memcpy(q + 5, db, 4);
+        return (size_t)(q + nd - out);
+    }
+    p[0] = (char)('0' + hi); /* d.ddde+XX like %g */
+    p[1] = '.';
+    memcpy(p + 2, da, 4);
+    memcpy(p + 6, db, 4);
+    p += nd > 1 ? nd + 1 : 1;
     memcpy(p, exp4 + 4 * (e - EXP4_MIN), 4); /* e-XX, e+XX: |e| <= 46 on this path */
     return (size_t)(p + 4 - out);
 }
