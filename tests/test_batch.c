@@ -172,9 +172,10 @@ void test_number_shortest(void) {
     }
     for (int i = 0; i < 100000; i++) { /* ties: 17 and 18 significant digits ending in 5, and one ulp either side */
         char s[64];
-        int e = (int)(xs(&st) % 617) - 308;
-        snprintf(s, sizeof s, "%d.%0*llu5e%d", 1 + (int)(xs(&st) % 9), 15 + (i & 1),
-                 (unsigned long long)(xs(&st) % ((i & 1) ? 10000000000000000ULL : 1000000000000000ULL)), e);
+        int e = (int)(xs(&st) % 617) - 308; /* one draw a statement: the same values whatever the compiler's argument order */
+        int lead = 1 + (int)(xs(&st) % 9);
+        unsigned long long rest = xs(&st) % ((i & 1) ? 10000000000000000ULL : 1000000000000000ULL);
+        snprintf(s, sizeof s, "%d.%0*llu5e%d", lead, 15 + (i & 1), rest, e);
         double x = strtod(s, NULL);
         if (!isfinite(x) || x == 0.0) continue;
         bad += !shortest_ok(x, 0) + !shortest_ok(nextafter(x, 0), 0) + !shortest_ok(nextafter(x, INFINITY), 0);
