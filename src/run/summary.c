@@ -16,11 +16,13 @@
 
 #define RAD2DEG (180.0 / M_PI)
 
-/* A number as JSON, or null when it is not finite; 9 significant digits as printed before. */
+/* A number as JSON, or null when it is not finite; 9 significant digits as printed before
+ * (io_fmt_num's text is printf's %.9g, but for -0, which is kept as it is). */
 static json_t *num(double v) {
     if (!isfinite(v)) return json_null();
-    char buf[40];
-    snprintf(buf, sizeof buf, "%.9g", v);
+    if (v == 0.0) return json_real(v);
+    char buf[48];
+    buf[io_fmt_num(v, buf)] = '\0';
     return json_real(strtod(buf, NULL));
 }
 
