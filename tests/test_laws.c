@@ -400,8 +400,13 @@ void test_network_volumes(void) {
     p[net.edge[k].a] += 2e4;
     double Q = fabs(fl_edge_flow(&net, k, p, q)), D = net.edge[k].diameter_m;
     fl_diag d = { 0, 0.0 };
-    fl_network_diagnose(&net, p, q, &d);
+    fl_network_diagnose(&net, p, q, NULL, &d);
     CHECK_REL(d.pipe_re_max, 4 * net.fluid.rho_kg_per_m3 * Q / (M_PI * D * net.fluid.mu_Pa_s), 1e-9);
+    double qe[FL_MAX_EDGES] = { 0 }; /* the flows handed in: the same number from the flow */
+    qe[k] = Q;
+    fl_diag d2 = { 0, 0.0 };
+    fl_network_diagnose(&net, p, q, qe, &d2);
+    CHECK_REL(d2.pipe_re_max, d.pipe_re_max, 1e-12);
 }
 
 /* The tyre cannot pull: a fast unloading (rate below -kt ds / ct) gives zero, not a negative load. */

@@ -508,12 +508,13 @@ void fl_network_rates(const fl_network *net, const double *p, const double *q, d
 
 /* The same diagnostics as fl_network_rates gathers, without the flows: the pipes' Reynolds
  * numbers (from the pressure drop directly, or the flow state) and the cavitation margin. */
-void fl_network_diagnose(const fl_network *net, const double *p, const double *q, fl_diag *diag) {
+void fl_network_diagnose(const fl_network *net, const double *p, const double *q, const double *qe, fl_diag *diag) {
     const ih_fluid_def *f = &net->fluid;
     for (int k = 0; k < net->nedge; k++) {
         const fl_edge *e = &net->edge[k];
         if (e->kind != FL_EDGE_PIPE) continue;
         double re = e->q >= 0 ? fl_pipe_reynolds(f, e->diameter_m, q[e->q])
+                    : qe      ? fl_pipe_reynolds(f, e->diameter_m, qe[k])
                               : fl_pipe_reynolds_at(f, e->length_m, e->diameter_m, p[e->a] - p[e->b]);
         if (re > diag->pipe_re_max) diag->pipe_re_max = re;
     }

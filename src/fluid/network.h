@@ -82,8 +82,9 @@ double fl_edge_conductance_at(const fl_network *net, int k, double dp);
 /* Flow of edge k at chamber pressures p and flow states q (m^3/s, from a to b). */
 double fl_edge_flow(const fl_network *net, int k, const double *p, const double *q);
 /* Fold the state's pipe Reynolds numbers and cavitation into diag (p from fl_pressures, q the
- * flow states). */
-void fl_network_diagnose(const fl_network *net, const double *p, const double *q, fl_diag *diag);
+ * flow states; qe, when not NULL, each pipe edge's flow at that state, already known to the
+ * caller: the pipe law is not inverted again). */
+void fl_network_diagnose(const fl_network *net, const double *p, const double *q, const double *qe, fl_diag *diag);
 
 /* Slopes of the pressure law p_i(v_i, C_i) of each node (fl_pressures): by its inventory
  * (Pa/m^3) and by its container volume (Pa/m^3). */

@@ -348,7 +348,7 @@ void run_observe(run_ctx *R, double t, const double *y) {
     oil_drift(R, y);
     pipe_inertia(R, t, y, &s);
     if (R->S.net.n2) n2_range(R, t, &s);
-    fl_network_diagnose(&R->S.net, s.p, y + R->S.L.q, &R->S.diag);
+    fl_network_diagnose(&R->S.net, s.p, y + R->S.L.q, R->pipe_q_prev, &R->S.diag); /* the pipes' flows of pipe_inertia */
     if (R->have_files && R->S.scn.output_trace) {
         if (R->trace_len + 41 * (size_t)n + 1 > sizeof R->trace_buf) run_flush_trace(R); /* n <= RUN_MAX_COLS */
         R->trace_len += io_fmt_row(R->trace_buf + R->trace_len, R->row, n);
