@@ -7,7 +7,6 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <math.h>
-#include <pthread.h>
 #include <stdio.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -108,6 +107,12 @@ int io_open(io_file *o, const char *dir, const char *name, const io_hooks *hooks
     return 0;
 }
 
+void io_unbuffered(io_file *o) {
+    if (!o->f || setvbuf(o->f, NULL, _IONBF, 0) != 0) return; /* buffered as it was: slower, not wrong */
+    free(o->buf);
+    o->buf = NULL;
+}
+
 /* fsync before a rename only when the writer's hooks ask (ih_run_options.fsync; the CLI's
  * IHSIM_FSYNC=1): the renames are atomic against a crash of the process (the page cache survives
  * it) without it; against a crash of the machine (power loss) a renamed file is on disk only when
@@ -202,46 +207,14 @@ void io_json_string(FILE *f, const char *s) {
     fputc('"', f);
 }
 
-/* 10^k for -60 <= k <= 60 (decimal literals, correctly rounded; exact for 0 <= k <= 22): the
- * scales of the fast path, which takes 2^-150 <= x < 2^151 (about 7e-46 to 2.8e45). */
-static const double p10[121] = { 1e-60, 1e-59, 1e-58, 1e-57, 1e-56, 1e-55, 1e-54, 1e-53, 1e-52, 1e-51, 1e-50, 1e-49, 1e-48, 1e-47, 1e-46, 1e-45, 1e-44, 1e-43, 1e-42, 1e-41, 1e-40, 1e-39, 1e-38, 1e-37, 1e-36, 1e-35, 1e-34, 1e-33, 1e-32, 1e-31, 1e-30, 1e-29, 1e-28, 1e-27, 1e-26, 1e-25, 1e-24, 1e-23, 1e-22, 1e-21, 1e-20, 1e-19, 1e-18, 1e-17, 1e-16, 1e-15, 1e-14, 1e-13, 1e-12, 1e-11, 1e-10, 1e-9, 1e-8, 1e-7, 1e-6, 1e-5, 1e-4, 1e-3, 1e-2, 1e-1, 1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22, 1e23, 1e24, 1e25, 1e26, 1e27, 1e28, 1e29, 1e30, 1e31, 1e32, 1e33, 1e34, 1e35, 1e36, 1e37, 1e38, 1e39, 1e40, 1e41, 1e42, 1e43, 1e44, 1e45, 1e46, 1e47, 1e48, 1e49, 1e50, 1e51, 1e52, 1e53, 1e54, 1e55, 1e56, 1e57, 1e58, 1e59, 1e60 };
-#define POW10(k) (p10[(k) + 60])
-
 /* "00" "01" ... "99" */
 static const char dig2[201] = "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
                               "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
                               "8081828384858687888990919293949596979899";
 
-/* "0000".."9999" and each group's trailing zeros (built once: 50 kB). */
-static char dig4[4 * 10000];
-static unsigned char tz4[10000];
-static pthread_once_t dig4_once = PTHREAD_ONCE_INIT;
-static int dig4_ready; /* set (release) when the tables are built: later calls skip pthread_once */
-static void dig4_init(void) {
-    for (int h = 0; h < 100; h++)
-        for (int l = 0; l < 100; l++) {
-            int v = 100 * h + l;
-            memcpy(dig4 + 4 * v, dig2 + 2 * h, 2);
-            memcpy(dig4 + 4 * v + 2, dig2 + 2 * l, 2);
-            tz4[v] = (unsigned char)(l ? (l % 10 ? 0 : 1) : h ? (h % 10 ? 2 : 3) : 4);
-        }
-    __atomic_store_n(&dig4_ready, 1, __ATOMIC_RELEASE);
-}
-
-static void dig4_need(void) {
-    if (!__atomic_load_n(&dig4_ready, __ATOMIC_ACQUIRE)) pthread_once(&dig4_once, dig4_init);
-}
-
-/* The nine digits of m (1e8 <= m < 1e9) into d[0..8]: the leading digit and two four-digit groups
- * from the table; the count of significant digits (without trailing zeros) returned. */
-static inline __attribute__((always_inline)) int digits9(uint32_t m, char *d) {
-    uint32_t hi = m / 100000000u, lo = m - hi * 100000000u;
-    uint32_t a = lo / 10000u, b = lo - a * 10000u;
-    d[0] = (char)('0' + hi);
-    memcpy(d + 1, dig4 + 4 * a, 4);
-    memcpy(d + 5, dig4 + 4 * b, 4);
-    return 9 - (b ? tz4[b] : a ? 4 + tz4[a] : 8);
-}
+/* io_fmt_num's four-digit groups and scales per binary exponent, io_fmt_shortest's powers of
+ * ten: constants (tools/gen_fmt_tables.py), so no process builds them. */
+#include "io/fmt_tables.h"
 
 /* printf's own %.9g: the exact answer where the fast path cannot decide. */
 static size_t fmt_slow(double x, char *out) {
@@ -251,86 +224,74 @@ static size_t fmt_slow(double x, char *out) {
     return (size_t)n;
 }
 
-/* x > 0, 2^-150 <= x < 2^151: the correctly rounded 9-digit integer m
- * (1e8 <= m < 1e9) and decade e with x ~ m 10^(e-8); 0 when x lies too near a rounding tie to
- * decide in double precision (the caller asks printf). The decade comes from the binary
- * exponent: floor(e2 log10 2) is the decade or one below it. s = x 10^(8-e) carries at most two
- * roundings (the power's and the product's), below 2.3e-7 for s < 1e9 (ulp(s) <= 2^-23), so a
- * fraction of s farther than 1e-6 from one half rounds the same as the exact value. */
-static inline __attribute__((always_inline)) int scale9(double x, uint64_t bits, uint32_t *m, int *e) {
-    int e2 = (int)(bits >> 52) - 1023;
-    int k = (e2 * 78913) >> 18; /* floor(e2 log10 2), exact for |e2| < 2^11 */
-    k += x >= POW10(k + 1);     /* the decade (an x at a power's rounding ends with i = 1e8 or 1e9 below) */
-    double s = x * POW10(8 - k);
-    int64_t i = (int64_t)s; /* s < 1e10: signed conversion, one instruction */
-    double f = s - (double)i; /* exact: s and i share their binade */
-    if (fabs(f - 0.5) < 1e-6) return 0;
-    i += f > 0.5;
-    if (i >= 1000000000) { i = 100000000; k++; } /* 999999999.5 and up: the next decade */
-    if (i < 100000000) return 0;                  /* cannot happen; printf decides */
-    *m = (uint32_t)i;
-    *e = k;
-    return 1;
-}
-
 /* Nine significant digits, correctly rounded, in printf's %.9g form (the shorter of fixed and
  * exponent notation, no trailing zeros): byte for byte what glibc prints, except that -0 prints
- * as 0 and a NaN as nan whatever its sign. The digits come from integer arithmetic on the scaled value; the rare values within 1e-6
- * of a rounding tie in the ninth digit (one in 10^5.7), and those beyond 1e+-45, go to printf. */
+ * as 0 and a NaN as nan whatever its sign. For x > 0, 2^-150 <= x < 2^151 the digits are the
+ * integer m (1e8 <= m < 1e9) nearest s = x 10^(8-k), k the decade (from the binary exponent:
+ * floor(e2 log10 2) or one more). s carries at most two roundings (the power's and the
+ * product's), below 2.3e-7 for s < 1e9 (ulp(s) <= 2^-23), so a fraction of s farther than
+ * 2^-20 (9.5e-7) from one half rounds the same as the exact value; s 2^26 is an integer (s >=
+ * 2^26), whose low 26 bits are that fraction. The rare values nearer a tie (one in 5 10^5) and
+ * those beyond the table's range go to printf. */
 static inline __attribute__((always_inline)) size_t fmt9(double x, char *out) {
     char *p = out;
     uint64_t bits;
     memcpy(&bits, &x, sizeof bits);
-    if (bits >> 63) {
-        if (x == 0.0) { *p = '0'; return 1; }
-        *p++ = '-';
-        x = -x;
-        bits &= ~(1ull << 63);
-    }
+    *p = '-';
+    p += bits >> 63;
+    bits &= ~(1ull << 63);
     unsigned be = (unsigned)(bits >> 52);
-    if (be < 1023 - 150 || be > 1023 + 150) { /* zero, subnormal, inf, nan, beyond the table's decades */
-        if (x == 0.0) { *p = '0'; return (size_t)(p - out) + 1; }
-        if (isnan(x)) { memcpy(out, "nan", 3); return 3; }
-        if (isinf(x)) { memcpy(p, "inf", 3); return (size_t)(p - out) + 3; }
-        return (size_t)(p - out) + fmt_slow(x, p);
+    double ax; /* |x| */
+    memcpy(&ax, &bits, sizeof ax);
+    if (be - (1023u - 150u) > 300u) { /* zero, subnormal, inf, nan, beyond the table's decades */
+        if (bits == 0) { *out = '0'; return 1; } /* -0 as 0 */
+        if (bits > 0x7ffull << 52) { memcpy(out, "nan", 3); return 3; }
+        if (bits == 0x7ffull << 52) { memcpy(p, "inf", 3); return (size_t)(p - out) + 3; }
+        return (size_t)(p - out) + fmt_slow(ax, p);
     }
-    uint32_t m;
-    int e;
-    if (!scale9(x, bits, &m, &e)) return (size_t)(p - out) + fmt_slow(x, p);
-    char d[24]; /* nine digits; the copies below may read up to d[17] (unused bytes are never kept) */
-    int nd = digits9(m, d); /* d[0] is not '0' */
-    /* below, whole 9-digit blocks are copied (fixed-size copies compile inline) and p advanced by
-     * the digits that count: the caller's buffer has 40 bytes of room per number */
-    if (e < -4 || e >= 9) { /* d.ddde+XX like %g */
-        *p++ = d[0];
-        if (nd > 1) { *p++ = '.'; memcpy(p, d + 1, 8); p += nd - 1; }
-        *p++ = 'e';
-        *p++ = e < 0 ? '-' : '+';
-        int ae = e < 0 ? -e : e;
-        if (ae >= 100) *p++ = (char)('0' + ae / 100);
-        memcpy(p, dig2 + 2 * (ae % 100), 2);
-        p += 2;
-    } else if (e >= 0) {
-        memcpy(p, d, 9);
-        if (nd > e + 1) { /* the integer digits, '.', the rest */
-            p[e + 1] = '.';
-            memcpy(p + e + 2, d + e + 1, 8);
-            p += nd + 1;
-        } else { /* an integer: trailing zeros up to the decimal point */
-            memcpy(p + nd, "000000000", 9);
-            p += e + 1;
-        }
-    } else { /* "0." then -e-1 zeros (-e <= 4) */
+    unsigned ti = be - (1023u - 150u);
+    int up = ax >= sc9_thr[ti], e = sc9_k0[ti] + up;
+    uint64_t u = (uint64_t)(int64_t)(ax * sc9_sc[ti][up]); /* s 2^26, exact */
+    uint32_t fr = (uint32_t)u & 0x3ffffffu;
+    if (fr - 0x2000000u + 64u < 128u) return (size_t)(p - out) + fmt_slow(ax, p); /* within 2^-20 of a tie */
+    uint32_t m = (uint32_t)(u >> 26) + (fr >> 25);
+    if (m >= 1000000000u) { m = 100000000u; e++; } /* 999999999.5 and up: the next decade */
+    /* the nine digits (the leading one and two four-digit groups from the table) go where the
+     * layout wants them; whole blocks are copied beyond the digits that count and p advanced by
+     * those: the caller's buffer has 40 bytes of room per number */
+    uint32_t hi = m / 100000000u, lo = m - hi * 100000000u;
+    uint32_t a = lo / 10000u, b = lo - a * 10000u;
+    int nd = b ? 9 - tz4[b] : 5 - tz4[a]; /* significant digits (tz4[0] = 4) */
+    const char *da = dig4 + 4 * a, *db = dig4 + 4 * b;
+    if ((unsigned)e <= 8u) { /* 1 <= x < 1e9: the integer digits, then the point moved in */
+        p[0] = (char)('0' + hi);
+        memcpy(p + 1, da, 4);
+        memcpy(p + 5, db, 4);
+        if (nd <= e + 1) return (size_t)(p + e + 1 - out); /* an integer: its zeros are digits already */
+        uint64_t tail; /* the digits after the point, one byte on */
+        memcpy(&tail, p + e + 1, 8);
+        memcpy(p + e + 2, &tail, 8);
+        p[e + 1] = '.';
+        return (size_t)(p + nd + 1 - out);
+    }
+    if ((unsigned)(e + 4) < 4u) { /* -4 <= e < 0, 1e-4 <= x < 1: "0." then -e-1 zeros, the digits */
         memcpy(p, "0.000", 5);
-        p += 1 - e;
-        memcpy(p, d, 9);
-        p += nd;
+        char *q = p + 1 - e;
+        q[0] = (char)('0' + hi);
+        memcpy(q + 1, da, 4);
+        memcpy(q + 5, db, 4);
+        return (size_t)(q + nd - out);
     }
-    return (size_t)(p - out);
+    p[0] = (char)('0' + hi); /* d.ddde+XX like %g */
+    p[1] = '.';
+    memcpy(p + 2, da, 4);
+    memcpy(p + 6, db, 4);
+    p += nd > 1 ? nd + 1 : 1;
+    memcpy(p, exp4 + 4 * (e - EXP4_MIN), 4); /* e-XX, e+XX: |e| <= 46 on this path */
+    return (size_t)(p + 4 - out);
 }
 
 size_t io_fmt_num(double x, char *out) {
-    dig4_need();
     return fmt9(x, out);
 }
 
@@ -340,16 +301,143 @@ void io_row_num(io_row *r, double x) {
     r->len += io_fmt_num(x, r->buf + r->len);
 }
 
-size_t io_row_nums(io_row *r, const double *x, int n) {
-    dig4_need();
-    r->len = 0;
-    if ((size_t)n * 41 + 1 > sizeof r->buf) n = (int)((sizeof r->buf - 1) / 41);
-    char *p = r->buf;
+size_t io_fmt_row(char *out, const double *x, int n) {
+    char *p = out;
     for (int i = 0; i < n; i++) {
         p += fmt9(x[i], p);
         *p++ = ',';
     }
     if (n > 0) p[-1] = '\n';
     else *p++ = '\n';
-    return r->len = (size_t)(p - r->buf);
+    return (size_t)(p - out);
+}
+
+size_t io_row_nums(io_row *r, const double *x, int n) {
+    if ((size_t)n * 41 + 1 > sizeof r->buf) n = (int)((sizeof r->buf - 1) / 41);
+    return r->len = io_fmt_row(r->buf, x, n);
+}
+
+/* ---------------------------------------------------------------- shortest round trip
+ * The method is Schubfach: R. Giulietti, "The Schubfach way to render doubles" (2020, revised
+ * 2022; the algorithm of Java 19's Double.toString), implemented here from the paper's
+ * description with 128-bit powers of ten (tools/gen_fmt_tables.py writes them, exactly). For x = c 2^q
+ * the doubles that read back as x are those of the rounding interval [x - ulp-/2, x + ulp/2]
+ * (open when c is odd: strtod's ties go to the even neighbour). With k = floor(log10 2^q) (of 3/4
+ * 2^q at the powers of two, whose interval is lopsided) that interval is 1 to 10 units of 10^k
+ * wide, so it holds at most one multiple of 10^(k+1), which is then the shortest, and otherwise
+ * the shortest are multiples of 10^k, of which floor(x 10^-k) or the next is the nearest. The
+ * scaled values are x 10^-k times 4 (the interval's ends are quarter units), computed as the
+ * upper 64 bits of a 64 x 128-bit product with the lowest bit set when the rest is not zero: the
+ * comparisons with multiples of 4 are then exact (the paper's section 9 bounds how near an
+ * integer such a product can fall; 128 bits leave more margin than its 126). */
+__extension__ typedef unsigned __int128 u128;
+
+/* floor(g cp / 2^128), its lowest bit set when the remainder (above its lowest 64 bits) is not zero. */
+static inline uint64_t rop(const uint64_t g[2], uint64_t cp) {
+    u128 a = (u128)g[0] * cp, b = (u128)g[1] * cp;
+    u128 mid = (u128)(uint64_t)a + (b >> 64);
+    return ((uint64_t)(a >> 64) + (uint64_t)(mid >> 64)) | ((uint64_t)mid != 0);
+}
+
+/* x > 0 finite (its bits, sign clear): the shortest decimal f 10^k in its rounding interval,
+ * nearest to x (ties to an even f); f < 10^17, with trailing zeros. */
+static inline void shortest(uint64_t bits, uint64_t *fout, int *kout) {
+    uint64_t frac = bits & ((1ull << 52) - 1);
+    int be = (int)(bits >> 52);
+    uint64_t c = be ? frac | (1ull << 52) : frac;
+    int q = be ? be - 1075 : -1074;
+    uint64_t open = c & 1, cb = c << 2, cbr = cb + 2, cbl;
+    int k;
+    if (frac != 0 || be <= 1) { /* the lower neighbour as far as the upper */
+        cbl = cb - 2;
+        k = (q * 1262611) >> 22; /* floor(q log10 2) (checked over every q by tools/gen_fmt_tables.py) */
+    } else { /* a power of two: the lower neighbour half as far */
+        cbl = cb - 1;
+        k = (q * 1262611 - 524031) >> 22; /* floor(log10(3/4 2^q)) */
+    }
+    int h = q + ((-k * 1741647) >> 19) + 1; /* 1..4: 2^q 10^-k = 2^(h-1) g / 2^127 */
+    const uint64_t *g = pow10_128[k - POW10_128_KMIN];
+    uint64_t vb = rop(g, cb << h), vbl = rop(g, cbl << h), vbr = rop(g, cbr << h);
+    uint64_t s = vb >> 2; /* floor(x 10^-k) */
+    if (s >= 10) { /* a multiple of 10^(k+1) in the interval: s rounded down or up to one */
+        uint64_t sp = s / 10 * 10, tp = sp + 10;
+        int upin = vbl + open <= sp << 2, wpin = (tp << 2) + open <= vbr;
+        if (upin != wpin) {
+            *fout = upin ? sp : tp;
+            *kout = k;
+            return;
+        }
+    }
+    uint64_t t = s + 1;
+    int uin = vbl + open <= s << 2, win = (t << 2) + open <= vbr;
+    *kout = k;
+    if (uin != win) { *fout = uin ? s : t; return; }
+    int64_t cmp = (int64_t)(vb - ((s + t) << 1)); /* 4 x 10^-k against 4 (s + 1/2) */
+    *fout = cmp < 0 || (cmp == 0 && !(s & 1)) ? s : t;
+}
+
+static const uint64_t p10u[18] = { 1ull, 10ull, 100ull, 1000ull, 10000ull, 100000ull, 1000000ull, 10000000ull,
+                                   100000000ull, 1000000000ull, 10000000000ull, 100000000000ull, 1000000000000ull,
+                                   10000000000000ull, 100000000000000ull, 1000000000000000ull,
+                                   10000000000000000ull, 100000000000000000ull };
+
+size_t io_fmt_shortest(double x, char *out) {
+    char *p = out;
+    uint64_t bits;
+    memcpy(&bits, &x, sizeof bits);
+    if (bits >> 63) *p++ = '-';
+    bits &= ~(1ull << 63);
+    if (bits >= 0x7ffull << 52) {
+        if (bits > 0x7ffull << 52) { memcpy(out, "nan", 3); return 3; }
+        memcpy(p, "inf", 3);
+        return (size_t)(p - out) + 3;
+    }
+    if (bits == 0) { *p = '0'; return (size_t)(p - out) + 1; }
+    uint64_t f;
+    int k;
+    shortest(bits, &f, &k);
+    int nd = ((64 - __builtin_clzll(f)) * 1233) >> 12; /* floor(log10 2^bits), then the digit count */
+    nd += f >= p10u[nd];
+    /* the 17 digits of f with leading zeros, from the table of four-digit groups; the trailing
+     * zeros counted on the groups */
+    char buf[40];
+    uint64_t hi = f / 100000000u;
+    uint32_t lo = (uint32_t)(f - hi * 100000000u), h8 = (uint32_t)(hi % 100000000u);
+    uint32_t g[4] = { h8 / 10000u, h8 % 10000u, lo / 10000u, lo % 10000u };
+    buf[0] = (char)('0' + hi / 100000000u);
+    for (int i = 0; i < 4; i++) memcpy(buf + 1 + 4 * i, dig4 + 4 * g[i], 4);
+    memset(buf + 17, '0', sizeof buf - 17);
+    int tz = g[3] ? tz4[g[3]] : g[2] ? 4 + tz4[g[2]] : g[1] ? 8 + tz4[g[1]] : 12 + tz4[g[0]]; /* f < 10^17: at most 16 */
+    const char *d = buf + 17 - nd; /* the significant digits, then zeros */
+    nd -= tz;
+    k += tz;
+    int e = k + nd - 1;            /* x = d.ddd 10^e */
+    if (e < -4 || e >= 9) {
+        *p++ = d[0];
+        if (nd > 1) {
+            *p++ = '.';
+            memcpy(p, d + 1, 16);
+            p += nd - 1;
+        }
+        *p++ = 'e';
+        *p++ = e < 0 ? '-' : '+';
+        int ae = e < 0 ? -e : e;
+        if (ae >= 100) *p++ = (char)('0' + ae / 100);
+        memcpy(p, dig2 + 2 * (ae % 100), 2);
+        p += 2;
+    } else if (e >= 0) {
+        memcpy(p, d, 17); /* the integer digits, zeros up to the point included when nd <= e */
+        p += e + 1;
+        if (nd > e + 1) {
+            *p++ = '.';
+            memcpy(p, d + e + 1, 16);
+            p += nd - e - 1;
+        }
+    } else { /* "0." then -e-1 zeros (-e <= 4) */
+        memcpy(p, "0.000", 5);
+        p += 1 - e;
+        memcpy(p, d, 17);
+        p += nd;
+    }
+    return (size_t)(p - out);
 }
