@@ -191,6 +191,8 @@ int th_failures;
     X(test_analysis_api_reentrant)            \
     X(test_model_in_memory)                   \
     X(test_model_create)                      \
+    X(test_defs_text_round_trip)              \
+    X(test_defs_boundaries)                   \
     X(test_sis_cache)                         \
     X(test_mf_weighting_reference)            \
     X(test_comfort_poly_vs_dky)               \

@@ -1,6 +1,7 @@
 /* The library as others embed it: models in memory, callbacks, two runs at once in two threads
  * giving what one after the other gives (run under ThreadSanitizer by make tsan), the embedding
  * example and the Python package (each checks its own answers). */
+#include <glob.h>
 #include <pthread.h>
 #include <sys/wait.h>
 #include <stdio.h>
@@ -402,7 +403,7 @@ void test_model_create(void) {
     CHECK_MSG(strstr(ih_last_error(), "suspension.nstrut is 3 (valid: 4"), "%s", ih_last_error());
     s.nstrut = 4, s.npipe = 2, s.pipe = NULL; /* a count without its array */
     CHECK(ih_model_create(&sc, &v, &s, &m) == IH_ERR_INPUT);
-    CHECK_MSG(strstr(ih_last_error(), "suspension.npipe is 2 but its array is NULL"), "%s", ih_last_error());
+    CHECK_MSG(strstr(ih_last_error(), "suspension.npipe is 2 but suspension.pipe is NULL"), "%s", ih_last_error());
     ih_model *a = NULL;
     CHECK(ih_model_load("scenarios/bump.ini", NULL, 0, &a) == IH_OK);
     if (!a) return;
@@ -578,5 +579,140 @@ void test_sis_cache(void) {
     CHECK(system(cmd) == 0);
     CHECK(fishhook_rows(m, &a, &s1, NULL) == IH_OK && run_sis_cache_hits() == h2 + 1); /* the road edited: a miss */
     free(a.v);
+    ih_model_free(m);
+}
+
+/* Every shipped definition, as the public definition a model gives (ih_model_* views) or a
+ * loader fills, writes the same INI text as the engine's definition it came from: nothing of it
+ * is lost, swapped or changed in either direction of io/defs_public.c (the texts hold every key
+ * that is not at its default; the overrides give the scenario a steering table, bumps past the
+ * runs' first second and relaxation lengths, which no shipped file sets). */
+static void text_round_trip(const char *scenario, const char *const *ov, int nov) {
+    ih_model *m = NULL;
+    CHECK_MSG(ih_model_load(scenario, ov, nov, &m) == IH_OK, "%s: %s", scenario, ih_last_error());
+    if (!m) return;
+    char *a = NULL, *b = NULL;
+    CHECK(ih_scenario_text_of(run_model_scn(m), &a) == IH_OK && ih_scenario_to_ini(ih_model_scenario(m), &b) == IH_OK);
+    CHECK_MSG(a && b && !strcmp(a, b), "%s: the scenario's public definition writes another text", scenario);
+    free(a), ih_free(b), a = b = NULL;
+    CHECK(ih_vehicle_text_of(run_model_veh(m), &a) == IH_OK && ih_vehicle_to_ini(ih_model_vehicle(m), &b) == IH_OK);
+    CHECK_MSG(a && b && !strcmp(a, b), "%s: the vehicle's public definition writes another text", scenario);
+    free(a), ih_free(b), a = b = NULL;
+    CHECK(ih_suspension_text_of(run_model_susp(m), &a) == IH_OK && ih_suspension_to_ini(ih_model_suspension(m), &b) == IH_OK);
+    CHECK_MSG(a && b && !strcmp(a, b), "%s: the suspension's public definition writes another text", scenario);
+    free(a), ih_free(b);
+    ih_model_free(m);
+}
+
+void test_defs_text_round_trip(void) {
+    static const char *const scen[] = { "scenarios/bump.ini", "scenarios/bump_left.ini", "scenarios/flat.ini",
+                                        "scenarios/random_road.ini", "scenarios/braking.ini", "scenarios/brake_in_turn.ini",
+                                        "scenarios/step_steer.ini", "scenarios/sis.ini", "scenarios/fishhook.ini" };
+    for (size_t i = 0; i < sizeof scen / sizeof *scen; i++) text_round_trip(scen[i], NULL, 0);
+    const char *ov[] = { "steer.input=table", "steer.table=0:0, 1:0, 1.5:90, 4:-30", "axle.front.relax_long_m=0.31",
+                         "axle.rear.relax_lat_m=0.77", "axle.rear.tyre_limits=extrapolate", "scenario.oil_temperature_C=60" };
+    text_round_trip("scenarios/brake_in_turn.ini", ov, 6);
+    glob_t g;
+    int n = 0;
+    if (glob("models/suspensions/*.ini", 0, NULL, &g) == 0) {
+        for (size_t i = 0; i < g.gl_pathc; i++, n++) {
+            char set[300];
+            snprintf(set, sizeof set, "scenario.suspension=../%s", g.gl_pathv[i]);
+            const char *o1[1] = { set };
+            text_round_trip("scenarios/bump.ini", o1, 1);
+        }
+        globfree(&g);
+    }
+    CHECK(n >= 26);
+    /* design inputs (sizes absent, [design] targets): the loader's public definition against its own */
+    n = 0;
+    if (glob("models/designs/*.ini", 0, NULL, &g) == 0) {
+        for (size_t i = 0; i < g.gl_pathc; i++, n++) {
+            def_suspension *e = malloc(sizeof *e);
+            ih_suspension_def d;
+            char *a = NULL, *b = NULL;
+            CHECK(e && ih_suspension_load_design_src(g.gl_pathv[i], NULL, e) == IH_OK && ih_suspension_load_design(g.gl_pathv[i], &d) == IH_OK);
+            CHECK(d.design.present == 1 && d.design.naxle == 2 && d.design.m_corner_kg[1] == e->design.m_corner_kg[1] &&
+                  d.design.ts_m[0] == e->design.ts_m[0] && d.design.zeta_crack == e->design.zeta_crack &&
+                  d.design.zeta_open == e->design.zeta_open && !strcmp(d.design.note, e->design.note));
+            CHECK(ih_suspension_text_of(e, &a) == IH_OK && ih_suspension_to_ini(&d, &b) == IH_OK);
+            CHECK_MSG(a && b && !strcmp(a, b), "%s: the design's public definition writes another text", g.gl_pathv[i]);
+            free(a), ih_free(b), free(e);
+            ih_suspension_def_release(&d);
+        }
+        globfree(&g);
+    }
+    CHECK(n >= 26);
+}
+
+/* The counts and lengths at their bounds: the engine's arrays hold 16 pipes, 16 bumps, 64 table
+ * rows and 63-byte names; one more is refused by name, never written past; a count without its
+ * array is refused. */
+void test_defs_boundaries(void) {
+    ih_model *m = NULL;
+    CHECK(ih_model_load("scenarios/bump.ini", NULL, 0, &m) == IH_OK);
+    if (!m) return;
+    ih_suspension_def s = *ih_model_suspension(m), c;
+    ih_scenario_def sc = *ih_model_scenario(m), cc;
+    ih_pipe_def pipes[17];
+    ih_bump_def bumps[17];
+    double t[65], deg[65];
+    for (int i = 0; i < 17; i++) pipes[i] = s.npipe ? s.pipe[0] : (ih_pipe_def){ 0 }, bumps[i] = (ih_bump_def){ 0 };
+    for (int i = 0; i < 65; i++) t[i] = i, deg[i] = 0;
+    s.pipe = pipes, s.npipe = 16;
+    CHECK_MSG(ih_suspension_def_copy(&s, &c) == IH_OK && c.npipe == 16, "%s", ih_last_error());
+    ih_suspension_def_release(&c);
+    s.npipe = 17;
+    CHECK(ih_suspension_def_copy(&s, &c) == IH_ERR_INPUT && strstr(ih_last_error(), "suspension.npipe is 17 (valid: 0 to 16)"));
+    s.npipe = -1;
+    CHECK(ih_suspension_def_copy(&s, &c) == IH_ERR_INPUT && strstr(ih_last_error(), "suspension.npipe is -1"));
+    s.npipe = 1, s.pipe = NULL;
+    CHECK(ih_suspension_def_copy(&s, &c) == IH_ERR_INPUT && strstr(ih_last_error(), "suspension.npipe is 1 but suspension.pipe is NULL"));
+    s = *ih_model_suspension(m);
+    sc.road.bump = bumps, sc.road.nbump = 16;
+    CHECK(ih_scenario_def_copy(&sc, &cc) == IH_OK && cc.road.nbump == 16);
+    ih_scenario_def_release(&cc);
+    sc.road.nbump = 17;
+    CHECK(ih_scenario_def_copy(&sc, &cc) == IH_ERR_INPUT && strstr(ih_last_error(), "scenario.road.nbump is 17 (valid: 0 to 16)"));
+    sc = *ih_model_scenario(m);
+    sc.steer.table_t = t, sc.steer.table_deg = deg, sc.steer.ntable = 64;
+    CHECK(ih_scenario_def_copy(&sc, &cc) == IH_OK && cc.steer.ntable == 64 && cc.steer.table_t[63] == 63);
+    ih_scenario_def_release(&cc);
+    sc.steer.ntable = 65;
+    CHECK(ih_scenario_def_copy(&sc, &cc) == IH_ERR_INPUT && strstr(ih_last_error(), "scenario.steer.ntable is 65 (valid: 0 to 64)"));
+    sc.steer.ntable = 2, sc.steer.table_deg = NULL;
+    CHECK(ih_scenario_def_copy(&sc, &cc) == IH_ERR_INPUT && strstr(ih_last_error(), "table_deg is NULL"));
+    sc = *ih_model_scenario(m);
+    char name[65];
+    memset(name, 'n', sizeof name);
+    name[63] = 0; /* 63 bytes: the most a name holds */
+    sc.name = name;
+    CHECK_MSG(ih_scenario_def_copy(&sc, &cc) == IH_OK && strlen(cc.name) == 63, "%s", ih_last_error());
+    ih_scenario_def_release(&cc);
+    name[63] = 'n', name[64] = 0;
+    CHECK(ih_scenario_def_copy(&sc, &cc) == IH_ERR_INPUT && strstr(ih_last_error(), "scenario.name is 64 bytes long (valid: at most 63)"));
+    sc = *ih_model_scenario(m);
+    /* a design's per-axle targets come with it and only with it */
+    s.design.present = 1, s.design.naxle = 0;
+    CHECK(ih_suspension_def_copy(&s, &c) == IH_ERR_INPUT && strstr(ih_last_error(), "design.naxle is 0 (valid: 2"));
+    s.design.present = 0, s.design.naxle = 2;
+    CHECK(ih_suspension_def_copy(&s, &c) == IH_ERR_INPUT && strstr(ih_last_error(), "valid: 0 while design.present is 0"));
+    s = *ih_model_suspension(m);
+    /* a view has no block of its own: a release of it (or of a copy by value) frees nothing */
+    ih_suspension_def v = *ih_model_suspension(m);
+    CHECK(v.alloc == NULL);
+    ih_suspension_def_release(&v);
+    CHECK(v.strut == ih_model_suspension(m)->strut && v.nstrut == 4);
+    /* a copy onto itself replaces its block (nothing leaks: make asan) */
+    CHECK(ih_suspension_def_copy(ih_model_suspension(m), &c) == IH_OK);
+    void *old = c.alloc;
+    CHECK(ih_suspension_def_copy(&c, &c) == IH_OK && c.alloc && c.alloc != old && c.nstrut == 4);
+    /* release leaves what the caller pointed at its own memory */
+    ih_strut_def own[4];
+    memcpy(own, c.strut, sizeof own);
+    char myname[] = "mine";
+    c.strut = own, c.name = myname;
+    ih_suspension_def_release(&c);
+    CHECK(c.strut == own && c.nstrut == 4 && c.name == myname && c.pipe == NULL && c.alloc == NULL);
     ih_model_free(m);
 }

@@ -111,7 +111,7 @@ typedef struct ih_design_def {
     double p0_Pa;              /* static charge pressure */
     double area_ratio;         /* A3 / A1 */
     double f_bounce_Hz;        /* target bounce frequency, suspension rate alone */
-    int naxle;                 /* entries of the two per-axle arrays (0 without [design]) */
+    int naxle;                 /* entries of the two per-axle arrays: 2 with [design] (present), 0 without */
     double *m_corner_kg;       /* sprung mass per wheel station, per axle, front first */
     double *ts_m;              /* strut half spacing per axle */
     double lf_m, lr_m;         /* CG to front and rear axle */
@@ -138,9 +138,13 @@ typedef struct ih_vpi_def {
  * Definitions hold their variable parts (names, paths, struts, pipes, axles, bumps, tables) as
  * pointers with counts. The library only reads the definitions it is handed: point the fields at
  * your own arrays and strings (NULL with a count of 0: none; a NULL string: ""). A definition the
- * library fills (a loader, ih_model_*'s copy) keeps all of them in one block of its own, `alloc`:
- * release it with ih_*_def_release, which frees that block only, so fields you pointed elsewhere
- * stay yours. Copying such a definition by value shares its block: release one copy only. */
+ * library fills (a loader, ih_*_def_copy, ih_size) keeps all of them in one block of its own,
+ * `alloc`: release it with ih_*_def_release, which frees that block only, so fields you pointed
+ * elsewhere stay yours. Copying such a definition by value shares its block: release one copy
+ * only. A definition the library fills is overwritten: release the block it held first (the
+ * library cannot tell a held block from uninitialised memory). The `size` fields cover the
+ * top-level structs; the layouts of the parts (struts, pipes, axles, bumps) are covered by the
+ * soname, which changes with any public struct. */
 typedef struct ih_suspension_def {
     size_t size;          /* sizeof(ih_suspension_def), set by the library */
     char *name;
@@ -151,7 +155,7 @@ typedef struct ih_suspension_def {
     ih_strut_def *strut;
     int npipe;            /* pipes between the struts' ports */
     ih_pipe_def *pipe;
-    int naxle;            /* entries of bar_Nm_per_rad (0: no bars) */
+    int naxle;            /* entries of bar_Nm_per_rad (0: no bars; read back as two rates of 0) */
     double *bar_Nm_per_rad; /* anti-roll bar torsional rate per axle, front first (0: none) */
     ih_fluid_def fluid;
     void *alloc;          /* the library's block behind a definition it filled; NULL in yours */
@@ -313,14 +317,15 @@ IH_API ih_axle_def ih_axle_default_def(void);
 IH_API ih_suspension_def ih_suspension_default_def(void);
 IH_API ih_vehicle_def ih_vehicle_default_def(void);
 IH_API ih_scenario_def ih_scenario_default_def(void);
-/* Release the block of a definition the library filled (its alloc; NULL is ignored) and set its
- * pointers that point into it to NULL with their counts 0; fields you pointed elsewhere are left. */
+/* Release the block of a definition the library filled (its alloc; NULL, or a definition without
+ * a block, is ignored) and set its pointers that point into it to NULL with their counts 0 (also a
+ * tyre_file of your own axles that points into it); fields you pointed elsewhere are left. */
 IH_API void ih_suspension_def_release(ih_suspension_def *d);
 IH_API void ih_vehicle_def_release(ih_vehicle_def *d);
 IH_API void ih_scenario_def_release(ih_scenario_def *d);
-/* A deep copy of src into *dst (a block of dst's own, to change freely and release): src checked
- * as the library checks any definition it is handed (size, counts, string lengths). IH_OK,
- * IH_ERR_INPUT (nothing allocated) or IH_ERR_IO. */
+/* A deep copy of src into *dst (a block of dst's own, to change freely and release; dst == src
+ * replaces src's block): src checked as the library checks any definition it is handed (size,
+ * counts, string lengths). IH_OK, IH_ERR_INPUT (nothing allocated, dst unchanged) or IH_ERR_IO. */
 IH_API ih_status ih_suspension_def_copy(const ih_suspension_def *src, ih_suspension_def *dst);
 IH_API ih_status ih_vehicle_def_copy(const ih_vehicle_def *src, ih_vehicle_def *dst);
 IH_API ih_status ih_scenario_def_copy(const ih_scenario_def *src, ih_scenario_def *dst);
@@ -459,8 +464,8 @@ IH_API ih_status ih_suspension_to_ini(const ih_suspension_def *def, char **text)
 /* Change one key of any of the three files, as --set does; on an error (IH_ERR_INPUT) the model is
  * unchanged. Not while another thread uses the same model. */
 IH_API ih_status ih_model_set(ih_model *m, const char *assignment);
-/* The model's definitions: owned by the model (do not release them), valid until its next
- * ih_model_set or ih_model_free. */
+/* The model's definitions: owned by the model, valid until its next ih_model_set or ih_model_free
+ * (their alloc is NULL, so a release of one frees nothing; ih_*_def_copy one to keep or change it). */
 IH_API const ih_scenario_def *ih_model_scenario(const ih_model *m);
 IH_API const ih_vehicle_def *ih_model_vehicle(const ih_model *m);
 IH_API const ih_suspension_def *ih_model_suspension(const ih_model *m);

@@ -217,8 +217,9 @@ IH_API double ih_vpi(double bounce, double roll, double pitch, double warp);
 
 /* ------------------------------------------------------------------ sizing */
 
-/* Size a design input (ih_suspension_load_design) into a complete suspension *out (the caller's),
- * as `ihsim size`; a one-line account of what was and was not matched into report (len bytes). */
+/* Size a design input (ih_suspension_load_design) into a complete suspension *out (on IH_OK its
+ * parts in a block of its own: release with ih_suspension_def_release), as `ihsim size`; a
+ * one-line account of what was and was not matched into report (len bytes). */
 IH_API ih_status ih_size(const ih_suspension_def *design, ih_suspension_def *out, char *report, size_t len);
 
 #endif

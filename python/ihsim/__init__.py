@@ -747,11 +747,17 @@ def _element(t, x, where):
             raise TypeError(f"{where}: a dict of its fields, not {type(x).__name__}")
         fn = _ELEMENT_DEFAULT.get(t.__name__)
         return _fill(getattr(_lib, fn)() if fn else t(), x, where + ".")
-    return x
+    try:
+        return t(x).value
+    except TypeError as e:
+        raise TypeError(f"{where}: {e}") from None
 
 
 def _fill_part(s, k, v, where):
-    """Field k of s (a pointer with a count) from list v: a ctypes array that s keeps alive."""
+    """Field k of s (a pointer with a count) from list v (or a numpy array): a ctypes array that s
+    keeps alive."""
+    if isinstance(v, np.ndarray):
+        v = v.tolist()
     if not isinstance(v, (list, tuple)):
         raise TypeError(f"{where}{k}: a list, not {type(v).__name__}")
     t = dict(s._fields_)[k]._type_

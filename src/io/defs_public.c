@@ -27,8 +27,10 @@ static ih_status str_in(const char *fn, const char *field, const char *s, char *
     return IH_OK;
 }
 
-/* A count n of an array p: in [lo, hi] (or 0 when zero_ok), and p not NULL when n > 0. */
-static ih_status count_in(const char *fn, const char *field, int n, const void *p, int lo, int hi, int zero_ok) {
+/* A count n (field) of an array p (named arr): in [lo, hi] (or 0 when zero_ok), and p not NULL
+ * when n > 0. */
+static ih_status count_in(const char *fn, const char *field, int n, const char *arr, const void *p, int lo, int hi,
+                          int zero_ok) {
     if ((n < lo || n > hi) && !(zero_ok && n == 0)) {
         if (lo == hi)
             ih_set_error("%s: %s is %d (valid: %s%d, the count this library models)", fn, field, n, zero_ok ? "0 or " : "", lo);
@@ -36,7 +38,7 @@ static ih_status count_in(const char *fn, const char *field, int n, const void *
             ih_set_error("%s: %s is %d (valid: %d to %d)", fn, field, n, zero_ok ? 0 : lo, hi);
         return IH_ERR_INPUT;
     }
-    if (n > 0 && !p) { ih_set_error("%s: %s is %d but its array is NULL", fn, field, n); return IH_ERR_INPUT; }
+    if (n > 0 && !p) { ih_set_error("%s: %s is %d but %s is NULL", fn, field, n, arr); return IH_ERR_INPUT; }
     return IH_OK;
 }
 
@@ -55,8 +57,15 @@ static ih_status design_in(const char *fn, const ih_design_def *p, def_design *o
     o->gas3_length_m = p->gas3_length_m;
     o->oil_pipe_d_m = p->oil_pipe_d_m;
     o->gas_pipe_d_m = p->gas_pipe_d_m;
-    ih_status st = count_in(fn, "suspension.design.naxle", p->naxle, p->m_corner_kg, 2, 2, 1);
-    if (st == IH_OK && p->naxle && !p->ts_m) { ih_set_error("%s: suspension.design.naxle is %d but ts_m is NULL", fn, p->naxle); st = IH_ERR_INPUT; }
+    /* the per-axle targets come with [design] and only with it */
+    ih_status st = IH_OK;
+    if (p->present)
+        st = count_in(fn, "suspension.design.naxle", p->naxle, "suspension.design.m_corner_kg", p->m_corner_kg, 2, 2, 0);
+    else if (p->naxle != 0) {
+        ih_set_error("%s: suspension.design.naxle is %d (valid: 0 while design.present is 0)", fn, p->naxle);
+        st = IH_ERR_INPUT;
+    }
+    if (st == IH_OK && p->naxle && !p->ts_m) { ih_set_error("%s: suspension.design.naxle is %d but suspension.design.ts_m is NULL", fn, p->naxle); st = IH_ERR_INPUT; }
     for (int a = 0; st == IH_OK && a < p->naxle; a++) {
         o->m_corner_kg[a] = p->m_corner_kg[a];
         o->ts_m[a] = p->ts_m[a];
@@ -72,9 +81,9 @@ ih_status defs_suspension_in(const char *fn, const ih_suspension_def *p, def_sus
     ih_status st = str_in(fn, "suspension.name", p->name, o->name, sizeof o->name);
     if (st == IH_OK) st = str_in(fn, "suspension.path", p->path, o->path, sizeof o->path);
     if (st == IH_OK) st = design_in(fn, &p->design, &o->design);
-    if (st == IH_OK) st = count_in(fn, "suspension.nstrut", p->nstrut, p->strut, IH_NCORNER, IH_NCORNER, 0);
-    if (st == IH_OK) st = count_in(fn, "suspension.npipe", p->npipe, p->pipe, 0, IH_MAX_PIPES, 0);
-    if (st == IH_OK) st = count_in(fn, "suspension.naxle", p->naxle, p->bar_Nm_per_rad, 2, 2, 1);
+    if (st == IH_OK) st = count_in(fn, "suspension.nstrut", p->nstrut, "suspension.strut", p->strut, IH_NCORNER, IH_NCORNER, 0);
+    if (st == IH_OK) st = count_in(fn, "suspension.npipe", p->npipe, "suspension.pipe", p->pipe, 0, IH_MAX_PIPES, 0);
+    if (st == IH_OK) st = count_in(fn, "suspension.naxle", p->naxle, "suspension.bar_Nm_per_rad", p->bar_Nm_per_rad, 2, 2, 1);
     if (st != IH_OK) return st;
     o->vpi = p->vpi;
     for (int c = 0; c < IH_NCORNER; c++) o->strut[c] = p->strut[c];
@@ -109,7 +118,7 @@ ih_status defs_vehicle_in(const char *fn, const ih_vehicle_def *p, def_vehicle *
     memset(o, 0, sizeof *o);
     ih_status st = str_in(fn, "vehicle.name", p->name, o->name, sizeof o->name);
     if (st == IH_OK) st = str_in(fn, "vehicle.path", p->path, o->path, sizeof o->path);
-    if (st == IH_OK) st = count_in(fn, "vehicle.naxle", p->naxle, p->axle, 2, 2, 0);
+    if (st == IH_OK) st = count_in(fn, "vehicle.naxle", p->naxle, "vehicle.axle", p->axle, 2, 2, 0);
     for (int a = 0; st == IH_OK && a < 2; a++) st = axle_in(fn, a, &p->axle[a], &o->axle[a]);
     if (st != IH_OK) return st;
     o->mass_kg = p->mass_kg;
@@ -128,7 +137,7 @@ ih_status defs_vehicle_in(const char *fn, const ih_vehicle_def *p, def_vehicle *
 }
 
 static ih_status road_in(const char *fn, const ih_road_def *p, def_road *o) {
-    ih_status st = count_in(fn, "scenario.road.nbump", p->nbump, p->bump, 0, IH_MAX_BUMPS, 0);
+    ih_status st = count_in(fn, "scenario.road.nbump", p->nbump, "scenario.road.bump", p->bump, 0, IH_MAX_BUMPS, 0);
     if (st == IH_OK) st = str_in(fn, "scenario.road.csv_path", p->csv_path, o->csv_path, sizeof o->csv_path);
     if (st != IH_OK) return st;
     o->nbump = p->nbump;
@@ -144,8 +153,8 @@ static ih_status road_in(const char *fn, const ih_road_def *p, def_road *o) {
 }
 
 static ih_status steer_in(const char *fn, const ih_steer_def *p, def_steer *o) {
-    ih_status st = count_in(fn, "scenario.steer.ntable", p->ntable, p->table_t, 0, IH_MAX_TABLE, 0);
-    if (st == IH_OK && p->ntable && !p->table_deg) { ih_set_error("%s: scenario.steer.ntable is %d but table_deg is NULL", fn, p->ntable); st = IH_ERR_INPUT; }
+    ih_status st = count_in(fn, "scenario.steer.ntable", p->ntable, "scenario.steer.table_t", p->table_t, 0, IH_MAX_TABLE, 0);
+    if (st == IH_OK && p->ntable && !p->table_deg) { ih_set_error("%s: scenario.steer.ntable is %d but scenario.steer.table_deg is NULL", fn, p->ntable); st = IH_ERR_INPUT; }
     if (st == IH_OK) st = str_in(fn, "scenario.steer.csv_path", p->csv_path, o->csv_path, sizeof o->csv_path);
     if (st != IH_OK) return st;
     o->kind = p->kind;
@@ -504,8 +513,10 @@ ih_status ih_suspension_def_copy(const ih_suspension_def *src, ih_suspension_def
     if (!src || !dst) { ih_set_error("ih_suspension_def_copy: %s is NULL", src ? "dst" : "src"); return IH_ERR_INPUT; }
     def_suspension *e = malloc(sizeof *e);
     if (!e) { ih_set_error("out of memory"); return IH_ERR_IO; }
+    void *old = src == dst ? dst->alloc : NULL; /* a copy onto itself replaces its own block */
     ih_status st = defs_suspension_in("ih_suspension_def_copy", src, e);
     if (st == IH_OK) st = defs_suspension_out(e, dst);
+    if (st == IH_OK) free(old);
     free(e);
     return st;
 }
@@ -514,8 +525,10 @@ ih_status ih_vehicle_def_copy(const ih_vehicle_def *src, ih_vehicle_def *dst) {
     if (!src || !dst) { ih_set_error("ih_vehicle_def_copy: %s is NULL", src ? "dst" : "src"); return IH_ERR_INPUT; }
     def_vehicle *e = malloc(sizeof *e);
     if (!e) { ih_set_error("out of memory"); return IH_ERR_IO; }
+    void *old = src == dst ? dst->alloc : NULL; /* a copy onto itself replaces its own block */
     ih_status st = defs_vehicle_in("ih_vehicle_def_copy", src, e);
     if (st == IH_OK) st = defs_vehicle_out(e, dst);
+    if (st == IH_OK) free(old);
     free(e);
     return st;
 }
@@ -524,8 +537,10 @@ ih_status ih_scenario_def_copy(const ih_scenario_def *src, ih_scenario_def *dst)
     if (!src || !dst) { ih_set_error("ih_scenario_def_copy: %s is NULL", src ? "dst" : "src"); return IH_ERR_INPUT; }
     def_scenario *e = malloc(sizeof *e);
     if (!e) { ih_set_error("out of memory"); return IH_ERR_IO; }
+    void *old = src == dst ? dst->alloc : NULL; /* a copy onto itself replaces its own block */
     ih_status st = defs_scenario_in("ih_scenario_def_copy", src, e);
     if (st == IH_OK) st = defs_scenario_out(e, dst);
+    if (st == IH_OK) free(old);
     free(e);
     return st;
 }

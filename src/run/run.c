@@ -27,17 +27,19 @@ struct ih_model {
     def_vehicle veh;
     def_suspension susp;
     /* the same three as public definitions (ih_model_scenario ...), rebuilt from them on every
-     * (re)load: views, never read by the engine */
+     * (re)load: views, never read by the engine. Their blocks are kept in views_blk and their own
+     * alloc is NULL, so that a caller's ih_*_def_release of a view (or of a copy by value) frees
+     * nothing of the model's. */
     ih_scenario_def pub_scn;
     ih_vehicle_def pub_veh;
     ih_suspension_def pub_susp;
+    void *views_blk[3];
     unsigned long long fingerprint;
 };
 
 static void views_release(ih_model *m) {
-    ih_scenario_def_release(&m->pub_scn);
-    ih_vehicle_def_release(&m->pub_veh);
-    ih_suspension_def_release(&m->pub_susp);
+    for (int i = 0; i < 3; i++) free(m->views_blk[i]);
+    memset(m->views_blk, 0, sizeof m->views_blk);
 }
 
 /* The public views of the model's definitions, replacing the old ones only when all three are
@@ -51,6 +53,8 @@ static ih_status views_build(ih_model *m) {
     if ((st = defs_vehicle_out(&m->veh, &v)) != IH_OK) { ih_scenario_def_release(&c); return st; }
     if ((st = defs_suspension_out(&m->susp, &s)) != IH_OK) { ih_scenario_def_release(&c); ih_vehicle_def_release(&v); return st; }
     views_release(m);
+    m->views_blk[0] = c.alloc, m->views_blk[1] = v.alloc, m->views_blk[2] = s.alloc;
+    c.alloc = v.alloc = s.alloc = NULL;
     m->pub_scn = c, m->pub_veh = v, m->pub_susp = s;
     return IH_OK;
 }
@@ -571,9 +575,7 @@ ih_status run_model_copy(const ih_model *m, ih_model **out) {
     ih_model *c = malloc(sizeof *c);
     if (!c) { ih_set_error("out of memory"); return IH_ERR_IO; }
     *c = *m;
-    memset(&c->pub_scn, 0, sizeof c->pub_scn); /* its own views, built below */
-    memset(&c->pub_veh, 0, sizeof c->pub_veh);
-    memset(&c->pub_susp, 0, sizeof c->pub_susp);
+    memset(c->views_blk, 0, sizeof c->views_blk); /* its own views, built below */
     c->scn_text = dup_or_null(m->scn_text);
     c->veh_text = dup_or_null(m->veh_text);
     c->susp_text = dup_or_null(m->susp_text);
