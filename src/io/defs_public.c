@@ -509,38 +509,19 @@ void ih_scenario_def_release(ih_scenario_def *d) {
     free(a);
 }
 
-ih_status ih_suspension_def_copy(const ih_suspension_def *src, ih_suspension_def *dst) {
-    if (!src || !dst) { ih_set_error("ih_suspension_def_copy: %s is NULL", src ? "dst" : "src"); return IH_ERR_INPUT; }
-    def_suspension *e = malloc(sizeof *e);
-    if (!e) { ih_set_error("out of memory"); return IH_ERR_IO; }
-    void *old = src == dst ? dst->alloc : NULL; /* a copy onto itself replaces its own block */
-    ih_status st = defs_suspension_in("ih_suspension_def_copy", src, e);
-    if (st == IH_OK) st = defs_suspension_out(e, dst);
-    if (st == IH_OK) free(old);
-    free(e);
-    return st;
-}
-
-ih_status ih_vehicle_def_copy(const ih_vehicle_def *src, ih_vehicle_def *dst) {
-    if (!src || !dst) { ih_set_error("ih_vehicle_def_copy: %s is NULL", src ? "dst" : "src"); return IH_ERR_INPUT; }
-    def_vehicle *e = malloc(sizeof *e);
-    if (!e) { ih_set_error("out of memory"); return IH_ERR_IO; }
-    void *old = src == dst ? dst->alloc : NULL; /* a copy onto itself replaces its own block */
-    ih_status st = defs_vehicle_in("ih_vehicle_def_copy", src, e);
-    if (st == IH_OK) st = defs_vehicle_out(e, dst);
-    if (st == IH_OK) free(old);
-    free(e);
-    return st;
-}
-
-ih_status ih_scenario_def_copy(const ih_scenario_def *src, ih_scenario_def *dst) {
-    if (!src || !dst) { ih_set_error("ih_scenario_def_copy: %s is NULL", src ? "dst" : "src"); return IH_ERR_INPUT; }
-    def_scenario *e = malloc(sizeof *e);
-    if (!e) { ih_set_error("out of memory"); return IH_ERR_IO; }
-    void *old = src == dst ? dst->alloc : NULL; /* a copy onto itself replaces its own block */
-    ih_status st = defs_scenario_in("ih_scenario_def_copy", src, e);
-    if (st == IH_OK) st = defs_scenario_out(e, dst);
-    if (st == IH_OK) free(old);
-    free(e);
-    return st;
-}
+/* ih_*_def_copy: src into the engine's definition (checked) and out again into a new block. */
+#define DEF_COPY(kind)                                                                                           \
+    ih_status ih_##kind##_def_copy(const ih_##kind##_def *src, ih_##kind##_def *dst) {                           \
+        if (!src || !dst) { ih_set_error("ih_" #kind "_def_copy: %s is NULL", src ? "dst" : "src"); return IH_ERR_INPUT; } \
+        def_##kind *e = malloc(sizeof *e);                                                                       \
+        if (!e) { ih_set_error("out of memory"); return IH_ERR_IO; }                                            \
+        void *old = src == dst ? dst->alloc : NULL; /* a copy onto itself replaces its own block */             \
+        ih_status st = defs_##kind##_in("ih_" #kind "_def_copy", src, e);                                       \
+        if (st == IH_OK) st = defs_##kind##_out(e, dst);                                                        \
+        if (st == IH_OK) free(old);                                                                             \
+        free(e);                                                                                                \
+        return st;                                                                                              \
+    }
+DEF_COPY(suspension)
+DEF_COPY(vehicle)
+DEF_COPY(scenario)
