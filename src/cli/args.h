@@ -78,6 +78,8 @@ void cli_temp_hook(void *user, const char *tmp, int open);
 void cli_remove_temps_on_signal(void);
 /* Remove the registered temporaries (async-signal-safe). */
 void cli_remove_open_temps(void);
+/* Forget every registered temporary without removing it (a worker, of its parent's outputs). */
+void cli_forget_temps(void);
 ih_run_options cli_run_options(void);
 ih_run_def cli_run_def(void);
 

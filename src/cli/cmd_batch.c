@@ -28,6 +28,7 @@
 #include "args.h"
 #include "commands.h"
 #include "critical.h"
+#include "pool.h"
 #include "table.h"
 #include "ihsim/ihsim.h"
 
@@ -69,18 +70,6 @@ typedef struct batch {
     int reused, ran, io_failed;
     crit_opts crit;             /* --critical-speed (critical.c) */
 } batch;
-
-static volatile sig_atomic_t interrupted = 0;
-static pid_t *volatile g_pids; /* the workers, for the signal handler */
-static volatile int g_npids;
-
-/* Stop: no new runs, and every running worker is told to end (kill is async-signal-safe). */
-static void on_sigint(int sig) {
-    (void)sig;
-    interrupted = 1;
-    for (int i = 0; i < g_npids; i++)
-        if (g_pids && g_pids[i] > 0) kill(g_pids[i], SIGTERM);
-}
 
 /* ---------------------------------------------------------------- names */
 
@@ -339,11 +328,11 @@ static void write_failure(const run_item *r, const char *status, const char *msg
     ih_dir_unlock(lock);
 }
 
-static void child(const batch *b, const run_item *r, const sigset_t *old) {
-    signal(SIGINT, SIG_DFL);
-    signal(SIGTERM, SIG_DFL);
-    cli_remove_temps_on_signal();
-    sigprocmask(SIG_SETMASK, old, NULL); /* signals were blocked across the fork */
+/* The worker of run i (pool.c has set its signals): the run into its folder, its exit status. */
+static int child(void *ctx, long i, void *result) {
+    (void)result;
+    const batch *b = ctx;
+    const run_item *r = &b->runs[i];
     const char *sets[RUN_SETS];
     static char store[MAX_VARY + 1][SET_LEN];
     ih_summary m;
@@ -370,78 +359,39 @@ static void child(const batch *b, const run_item *r, const sigset_t *old) {
                 strncmp(ih_last_error(), r->dir, strlen(r->dir)) ? ": " : "", ih_last_error());
     if (st != IH_OK && (!m.end_reason[0] || st == IH_ERR_IO)) /* no summary of its own */
         write_failure(r, st == IH_ERR_INPUT ? "bad_input" : st == IH_ERR_IO ? "io_error" : "solver_failure", ih_last_error());
-    fflush(NULL);
-    _exit((int)st);
+    return (int)st;
 }
 
+/* Before run i: reused (--resume and its folder holds this plan's result: 1), its folder made (0),
+ * or not run (-1: the folder cannot be made, io_error). */
+static int prepare(void *ctx, long i) {
+    batch *b = ctx;
+    run_item *r = &b->runs[i];
+    if (b->resume && current(r)) { b->reused++; return 1; }
+    if (ih_mkdirs(r->dir) != 0) { fprintf(stderr, "ihsim: %s\n", ih_last_error()); r->exit_status = 3; return -1; }
+    b->ran++;
+    return 0;
+}
 
-
-
-static void reap(batch *b, pid_t pid, int status, pid_t *pids, int *running) {
-    for (int i = 0; i < b->nruns; i++) {
-        if (pids[i] != pid) continue;
-        pids[i] = 0;
-        (*running)--;
-        b->runs[i].exit_status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-        if (WIFSIGNALED(status) && !interrupted) {
-            char msg[128];
-            snprintf(msg, sizeof msg, "the run crashed with signal %d", WTERMSIG(status));
-            write_failure(&b->runs[i], "crash", msg);
-        }
-        ih_dir_recover(b->runs[i].dir); /* under the folder's lock, when free: a killed run's temporaries (its pid is gone) */
-        return;
+/* After run i's worker: its status; a crash recorded (not a run the interrupt stopped). */
+static void reap(void *ctx, long i, int status, const void *result, int stopping) {
+    (void)result;
+    batch *b = ctx;
+    b->runs[i].exit_status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    if (WIFSIGNALED(status) && !stopping) {
+        char msg[128];
+        snprintf(msg, sizeof msg, "the run crashed with signal %d", WTERMSIG(status));
+        write_failure(&b->runs[i], "crash", msg);
     }
+    ih_dir_recover(b->runs[i].dir); /* under the folder's lock, when free: a killed run's temporaries (its pid is gone) */
 }
 
+/* The plan's runs on the pool: 0, -1 interrupted, -2 the wall-clock limit (a caller's: synth --evaluate). */
 static int execute(batch *b) {
-    pid_t *pids = calloc((size_t)b->nruns, sizeof *pids);
-    if (!pids) return -1;
-    g_pids = pids;
-    g_npids = b->nruns;
-    sigset_t block, old;
-    sigemptyset(&block);
-    sigaddset(&block, SIGINT);
-    sigaddset(&block, SIGTERM);
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_sigint;
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
-    fflush(NULL);
-    int next = 0, running = 0, done = 0, stopped = 0;
-    cli_progress prog;
-    cli_progress_start(&prog, "batch", "runs", b->nruns);
-    while ((next < b->nruns && !interrupted && !cli_wall_expired) || running > 0) {
-        if (cli_wall_expired && !stopped) { /* a caller's wall-clock limit (synth --evaluate): the workers end */
-            stopped = 1;
-            for (int i = 0; i < b->nruns; i++)
-                if (pids[i] > 0) kill(pids[i], SIGTERM);
-        }
-        while (next < b->nruns && running < b->jobs && !interrupted && !cli_wall_expired) {
-            run_item *r = &b->runs[next];
-            if (b->resume && current(r)) { next++; done++; b->reused++; cli_progress_step(&prog, done); continue; }
-            if (ih_mkdirs(r->dir) != 0) { fprintf(stderr, "ihsim: %s\n", ih_last_error()); r->exit_status = 3; next++; continue; }
-            sigprocmask(SIG_BLOCK, &block, &old); /* a signal now waits until the pid is recorded */
-            pid_t pid = fork();
-            if (pid == 0) child(b, r, &old);
-            if (pid > 0) { pids[next++] = pid; running++; b->ran++; }
-            sigprocmask(SIG_SETMASK, &old, NULL);
-            if (pid < 0) { fprintf(stderr, "ihsim: batch: fork failed: %s\n", strerror(errno)); break; }
-        }
-        if (running == 0) break;
-        int status;
-        pid_t pid = waitpid(-1, &status, 0);
-        if (pid < 0 && errno == EINTR) continue; /* the handler has told the workers to stop */
-        if (pid < 0) break;
-        reap(b, pid, status, pids, &running);
-        cli_progress_step(&prog, ++done);
-    }
-    cli_progress_end(&prog);
-    g_npids = 0;
-    g_pids = NULL;
-    free(pids);
+    const cli_pool p = { b->jobs, b->nruns, b, prepare, child, reap, 0, "batch", "runs", b->nruns };
+    int rc = cli_pool_run(&p);
     for (int i = 0; i < b->nruns; i++) { ih_model_free(b->runs[i].model); b->runs[i].model = NULL; }
-    return interrupted ? -1 : cli_wall_expired ? -2 : 0;
+    return rc == CLI_POOL_INTERRUPTED ? -1 : rc == CLI_POOL_WALL ? -2 : 0;
 }
 
 /* ---------------------------------------------------------------- tables */

@@ -22,6 +22,7 @@
 
 #include "args.h"
 #include "commands.h"
+#include "pool.h"
 #include "table.h"
 #include "ihsim/ihsim.h"
 #include "ihsim/ihsim_study.h"
@@ -39,9 +40,6 @@ typedef struct synth {
     ih_synth *syn;             /* the space, the plan's filters, the evaluation (ihsim_study.h) */
     char plan_id[32];
 } synth;
-
-static volatile sig_atomic_t interrupted = 0;
-static void on_signal(int sig) { (void)sig; interrupted = 1; }
 
 /* ---------------------------------------------------------------- plan */
 
@@ -97,22 +95,27 @@ static void write_row(FILE *f, const ih_synth_row *r) {
 
 /* ---------------------------------------------------------------- workers */
 
-static int run_chunk(synth *y, long k) {
+/* The pool's view of the chunks (pool.h): the plan, and the chunks that could not be written. */
+typedef struct chunk_tally { const synth *y; long failed; } chunk_tally;
+
+/* The worker of chunk k (pool.c: a signal removes its temporary and ends it): 0, or 1 after a message. */
+static int run_chunk(void *ctx, long k, void *result) {
+    (void)result;
+    const synth *y = ((chunk_tally *)ctx)->y;
     char dir[PATH_MAX];
     snprintf(dir, sizeof dir, "%s/parts/%s", y->outdir, y->plan_id);
     ih_file *f;
     char name[64];
     snprintf(name, sizeof name, "chunk_%06ld.csv", k);
-    if (ih_file_open(dir, name, &cli_io, &f) != IH_OK) { fprintf(stderr, "ihsim synth: %s\n", ih_last_error()); return -1; }
+    if (ih_file_open(dir, name, &cli_io, &f) != IH_OK) { fprintf(stderr, "ihsim synth: %s\n", ih_last_error()); return 1; }
     long size = ih_synth_space_size(y->syn), lo = k * CHUNK, hi = lo + CHUNK < size ? lo + CHUNK : size;
-    for (long i = lo; i < hi && !interrupted; i++) {
+    for (long i = lo; i < hi; i++) {
         if (!ih_synth_in_plan(y->syn, i)) continue;
         ih_synth_row r;
         if (ih_synth_evaluate(y->syn, i, &r) == IH_ERR_SOLVER) { r.feasible = 0; snprintf(r.reason, sizeof r.reason, "internal error"); }
         write_row(ih_file_stream(f), &r);
     }
-    if (interrupted) { ih_file_abort(f); return -1; }
-    if (ih_file_commit(f) != IH_OK) { fprintf(stderr, "ihsim synth: %s\n", ih_last_error()); return -1; }
+    if (ih_file_commit(f) != IH_OK) { fprintf(stderr, "ihsim synth: %s\n", ih_last_error()); return 1; }
     return 0;
 }
 
@@ -130,9 +133,20 @@ static double now_s(void) {
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
-/* Evaluate every missing chunk of this shard with -j workers; progress with ETA on stderr. */
+/* Chunk k is this shard's, of the plan and not on disk yet: 0 evaluate it, else -1 (not counted). */
+static int chunk_prepare(void *ctx, long k) {
+    const synth *y = ((chunk_tally *)ctx)->y;
+    return mine(y, k) && chunk_in_plan(y, k) && !chunk_done(y, k) ? 0 : -1;
+}
+
+static void chunk_reaped(void *ctx, long k, int status, const void *result, int stopping) {
+    (void)k, (void)result, (void)stopping;
+    ((chunk_tally *)ctx)->failed += !WIFEXITED(status) || WEXITSTATUS(status) != 0;
+}
+
+/* Evaluate every missing chunk of this shard with -j workers on the pool; progress with ETA on stderr. */
 static int compute(synth *y) {
-    long n = nchunks(y), todo = 0, done = 0, own = 0;
+    long n = nchunks(y), todo = 0, own = 0;
     for (long k = 0; k < n; k++) {
         int m = mine(y, k) && chunk_in_plan(y, k);
         own += m;
@@ -141,54 +155,22 @@ static int compute(synth *y) {
     if (todo == 0) return 0;
     fprintf(stderr, "synth: %ld chunks of %d wirings to evaluate (%ld done before), %d workers, into %s/\n", todo, CHUNK,
             own - todo, y->jobs, y->outdir);
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
     char dir[PATH_MAX];
     snprintf(dir, sizeof dir, "%s/parts/%s", y->outdir, y->plan_id);
     if (ih_mkdirs(dir) != 0) { fprintf(stderr, "ihsim synth: %s\n", ih_last_error()); return 3; }
     ih_dir_recover(dir); /* chunk temporaries of runs that were killed */
     double t0 = now_s();
-    cli_progress prog;
-    cli_progress_start(&prog, "synth", "chunks", todo);
-    int running = 0, failed = 0;
-    pid_t pids[256] = { 0 }; /* the running workers (at most -j 256), told to stop at the wall-clock limit */
-    long next = 0;
-    fflush(NULL);
-    while ((next < n && !interrupted && !cli_wall_expired) || running > 0) {
-        while (next < n && running < y->jobs && !interrupted && !cli_wall_expired) {
-            long k = next++;
-            if (!mine(y, k) || !chunk_in_plan(y, k) || chunk_done(y, k)) continue;
-            pid_t pid = fork();
-            if (pid == 0) { signal(SIGALRM, SIG_DFL); _exit(run_chunk(y, k) == 0 ? 0 : 1); }
-            if (pid < 0) { fprintf(stderr, "ihsim synth: fork: %s\n", strerror(errno)); return -1; }
-            for (int i = 0; i < 256; i++) if (!pids[i]) { pids[i] = pid; break; }
-            running++;
-        }
-        if (running == 0) break;
-        int status;
-        pid_t pid = waitpid(-1, &status, 0);
-        if (pid < 0 && errno == EINTR) {
-            for (int i = 0; i < 256 && cli_wall_expired; i++) if (pids[i]) kill(pids[i], SIGTERM);
-            continue;
-        }
-        if (pid < 0) break;
-        for (int i = 0; i < 256; i++) if (pids[i] == pid) pids[i] = 0;
-        running--;
-        done++;
-        failed += !WIFEXITED(status) || WEXITSTATUS(status) != 0;
-        cli_progress_step(&prog, done);
-    }
-    cli_progress_end(&prog);
-    if (cli_wall_expired) return 1; /* the limit's message is out; finished chunks are kept */
-    if (interrupted) { fprintf(stderr, "ihsim synth: interrupted: finished chunks are kept; rerun to continue\n"); return 130; }
-    if (failed) {
-        fprintf(stderr, "ihsim synth: %d chunks could not be written into %s (see above); the others are kept\n", failed, dir);
+    chunk_tally tally = { y, 0 };
+    const cli_pool p = { y->jobs, n, &tally, chunk_prepare, run_chunk, chunk_reaped, 0, "synth", "chunks", todo };
+    int rc = cli_pool_run(&p);
+    if (rc == CLI_POOL_WALL) return 1; /* the limit's message is out; finished chunks are kept */
+    if (rc == CLI_POOL_INTERRUPTED) { fprintf(stderr, "ihsim synth: interrupted: finished chunks are kept; rerun to continue\n"); return 130; }
+    if (rc == CLI_POOL_FORK) { fprintf(stderr, "ihsim synth: the chunks not started are missing; rerun to continue\n"); return 3; }
+    if (tally.failed) {
+        fprintf(stderr, "ihsim synth: %ld chunks could not be written into %s (see above); the others are kept\n", tally.failed, dir);
         return 3;
     }
-    fprintf(stderr, "synth: %ld chunks in %.1f s\n", done, now_s() - t0);
+    fprintf(stderr, "synth: %ld chunks in %.1f s\n", todo, now_s() - t0);
     return 0;
 }
 

@@ -47,6 +47,10 @@ void cli_remove_open_temps(void) {
         if (open_used[i] == 2) unlink(open_tmp[i]);
 }
 
+void cli_forget_temps(void) {
+    for (int i = 0; i < CLI_MAX_OPEN; i++) open_used[i] = 0;
+}
+
 static void on_signal(int sig) {
     cli_remove_open_temps();
     signal(sig, SIG_DFL);
