@@ -773,6 +773,7 @@ static int on_opt(void *user, int c, const char *arg) {
     return 0;
 }
 
+static int validate(batch *b);
 static int parse(batch *b, int argc, char **argv) {
     static const struct option lo[] = {
         { "scenarios", required_argument, NULL, OPT_SCEN }, { "suspensions", required_argument, NULL, OPT_SUSP },
@@ -784,13 +785,25 @@ static int parse(batch *b, int argc, char **argv) {
         { "critical-speed", required_argument, NULL, OPT_CRIT }, { "criterion", required_argument, NULL, OPT_CRITERION },
         { "resolution", required_argument, NULL, OPT_RES }, { NULL, 0, NULL, 0 } };
     const cli_parse p = { "batch", usage_batch, "j:o:", lo, 0, 0, "--scenarios", 0 };
+    char *pos[CLI_MAX_POS];
+    int npos, rc = cli_args(&p, argc, argv, on_opt, b, pos, &npos);
+    return rc != 0 ? rc : validate(b);
+}
+
+/* A fresh plan with batch's defaults (what an earlier call in this process allocated released). */
+static void batch_release(batch *b);
+static void begin(batch *b, const char *self) {
+    batch_release(b);
+    memset(b, 0, sizeof *b);
+    b->self = self;
     b->outdir = "out/batch";
     long nc = sysconf(_SC_NPROCESSORS_ONLN);
     b->jobs = nc > 0 ? (int)nc : 1;
     b->crit.res_kmh = 0.5;
-    char *pos[CLI_MAX_POS];
-    int npos, rc = cli_args(&p, argc, argv, on_opt, b, pos, &npos);
-    if (rc != 0) return rc;
+}
+
+/* The options' bounds together, after they were all given: 0, or -1 after a message. */
+static int validate(batch *b) {
     if (b->nscen == 0) return cli_error("batch", "--scenarios is needed (see ihsim batch --help)");
     /* the suspensions in the one natural order (U1..U4bar, C1..C18) whatever order they were given
      * in: the tables, the report and the plot tools list them alike */
@@ -821,37 +834,51 @@ static void batch_release(batch *b) {
     for (int i = 0; i < b->nsusp; i++) free(b->susp[i]);
 }
 
-int cmd_batch(int argc, char **argv, const char *self) {
-    static batch b; /* large; kept (reachable) until the next call releases it */
-    batch_release(&b);
-    memset(&b, 0, sizeof b);
-    b.self = self;
-    int rc = parse(&b, argc, argv);
-    if (rc != 0) return rc > 0 ? 0 : 2;
-    if (plan(&b) != 0 || check_baseline(&b) != 0) return 2;
+/* The plan's runs and tables, after its options: the exit status. */
+static int batch_main(batch *b) {
+    if (plan(b) != 0 || check_baseline(b) != 0) return 2;
     if (cli_dry_run) return 0; /* the options fuzzer: parsing and validation only */
-    if (b.list) return list_commands(&b) == 0 ? 0 : 2;
-    if (lock_outdir(&b) != 0) return 3;
-    if (b.crit.on) return critical(&b);
-    if (!b.merge) {
-        fprintf(stderr, "batch: %d runs (%d scenarios x %d suspensions", b.nruns, b.nscen, b.nsusp ? b.nsusp : 1);
-        for (int k = 0; k < b.nvary; k++) fprintf(stderr, " x %d %s", b.vary[k].nvalues, b.vary[k].key);
-        fprintf(stderr, "%s), %d workers, into %s/\n", b.shard_n ? ", this shard" : "", b.jobs, b.outdir);
-        int ex = execute(&b);
+    if (b->list) return list_commands(b) == 0 ? 0 : 2;
+    if (lock_outdir(b) != 0) return 3;
+    if (b->crit.on) return critical(b);
+    if (!b->merge) {
+        fprintf(stderr, "batch: %d runs (%d scenarios x %d suspensions", b->nruns, b->nscen, b->nsusp ? b->nsusp : 1);
+        for (int k = 0; k < b->nvary; k++) fprintf(stderr, " x %d %s", b->vary[k].nvalues, b->vary[k].key);
+        fprintf(stderr, "%s), %d workers, into %s/\n", b->shard_n ? ", this shard" : "", b->jobs, b->outdir);
+        int ex = execute(b);
         if (ex == -2) return 1; /* the wall-clock limit: its message is out; no table claims the plan */
         if (ex != 0) {
-            summarise(&b);
+            summarise(b);
             fprintf(stderr, "ihsim: batch interrupted: finished runs are kept; rerun with --resume to continue\n");
             return 130;
         }
-        if (b.resume) fprintf(stderr, "batch: %d runs reused (same inputs), %d run\n", b.reused, b.ran);
+        if (b->resume) fprintf(stderr, "batch: %d runs reused (same inputs), %d run\n", b->reused, b->ran);
     }
-    int bad = summarise(&b), io = 0;
-    for (int r = 0; r < b.nruns; r++) io += b.runs[r].exit_status == 3;
+    int bad = summarise(b), io = 0;
+    for (int r = 0; r < b->nruns; r++) io += b->runs[r].exit_status == 3;
     if (bad < 0) return 3;
-    if (b.shard_n && !b.merge) printf("batch: shard %d/%d: %d runs, %d not ok; ihsim batch <same plan> -o %s --merge builds the tables\n",
-                                      b.shard_k, b.shard_n, b.nruns, bad, b.outdir);
-    else printf("%s/summary.csv, %s/summary.md: %d runs, %d not ok\n", b.outdir, b.outdir, b.nruns, bad);
+    if (b->shard_n && !b->merge) printf("batch: shard %d/%d: %d runs, %d not ok; ihsim batch <same plan> -o %s --merge builds the tables\n",
+                                        b->shard_k, b->shard_n, b->nruns, bad, b->outdir);
+    else printf("%s/summary.csv, %s/summary.md: %d runs, %d not ok\n", b->outdir, b->outdir, b->nruns, bad);
     if (io) { fprintf(stderr, "ihsim: batch: %d runs could not write their folders (the reasons above): exit 3\n", io); return 3; }
     return bad ? 1 : 0;
+}
+
+static batch the_batch; /* large; kept (reachable) until the next call releases it */
+
+int cmd_batch(int argc, char **argv, const char *self) {
+    begin(&the_batch, self);
+    int rc = parse(&the_batch, argc, argv);
+    if (rc != 0) return rc > 0 ? 0 : 2;
+    return batch_main(&the_batch);
+}
+
+int cli_batch(const cli_batch_plan *p) {
+    begin(&the_batch, p->self);
+    batch *b = &the_batch;
+    if (p->outdir) b->outdir = p->outdir;
+    if (p->jobs > 0) b->jobs = p->jobs;
+    if (!p->scenarios || expand("--scenarios", p->scenarios, b->scen, &b->nscen) != 0) return 2;
+    if (p->suspensions && expand("--suspensions", p->suspensions, b->susp, &b->nsusp) != 0) return 2;
+    return validate(b) != 0 ? 2 : batch_main(b);
 }

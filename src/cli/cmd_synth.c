@@ -894,9 +894,7 @@ static int evaluate(synth *y, const char *self) {
     free(list);
     snprintf(outdir, sizeof outdir, "%s/evaluate", y->outdir);
     snprintf(jobs, sizeof jobs, "%d", y->jobs);
-    /* ihsim batch itself, in this process: no shell parses the paths, no second program starts */
-    char *argv[] = { "batch", "--scenarios", (char *)y->evaluate, "--suspensions", sus, "-j", jobs, "-o", outdir, NULL };
-    fprintf(stderr, "synth: ihsim batch --scenarios "); /* as a command line: every word quoted for sh */
+    fprintf(stderr, "synth: ihsim batch --scenarios "); /* the plan as a command line: every word quoted for sh */
     cli_sh_word(stderr, y->evaluate);
     fprintf(stderr, " --suspensions "); /* the top ntop and the paper's configurations */
     cli_sh_word(stderr, sus);
@@ -904,7 +902,8 @@ static int evaluate(synth *y, const char *self) {
     cli_sh_word(stderr, outdir);
     fputc('\n', stderr);
     fflush(NULL);
-    int rc = cmd_batch((int)(sizeof argv / sizeof *argv) - 1, argv, self);
+    const cli_batch_plan plan = { y->evaluate, sus, y->jobs, outdir, self }; /* batch's C call: no argv */
+    int rc = cli_batch(&plan);
     free(sus);
     if (cli_wall_expired) return 1; /* the limit's message is out: no ranking of a part of the runs */
     if (rc > 1) return rc;
