@@ -388,7 +388,7 @@ static void reap(void *ctx, long i, int status, const void *result, int stopping
 
 /* The plan's runs on the pool: 0, -1 interrupted, -2 the wall-clock limit (a caller's: synth --evaluate). */
 static int execute(batch *b) {
-    const cli_pool p = { b->jobs, b->nruns, b, prepare, child, reap, 0, "batch", "runs", b->nruns };
+    const cli_pool p = { b->jobs, b->nruns, b, prepare, child, reap, 0, "batch", "runs", b->nruns, 0 };
     int rc = cli_pool_run(&p);
     for (int i = 0; i < b->nruns; i++) { ih_model_free(b->runs[i].model); b->runs[i].model = NULL; }
     return rc == CLI_POOL_INTERRUPTED ? -1 : rc == CLI_POOL_WALL ? -2 : 0;

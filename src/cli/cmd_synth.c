@@ -161,7 +161,7 @@ static int compute(synth *y) {
     ih_dir_recover(dir); /* chunk temporaries of runs that were killed */
     double t0 = now_s();
     chunk_tally tally = { y, 0 };
-    const cli_pool p = { y->jobs, n, &tally, chunk_prepare, run_chunk, chunk_reaped, 0, "synth", "chunks", todo };
+    const cli_pool p = { y->jobs, n, &tally, chunk_prepare, run_chunk, chunk_reaped, 0, "synth", "chunks", todo, 0 };
     int rc = cli_pool_run(&p);
     if (rc == CLI_POOL_WALL) return 1; /* the limit's message is out; finished chunks are kept */
     if (rc == CLI_POOL_INTERRUPTED) { fprintf(stderr, "ihsim synth: interrupted: finished chunks are kept; rerun to continue\n"); return 130; }

@@ -46,8 +46,30 @@ static void worker(const cli_pool *p, long i, void *slot, const sigset_t *old) {
     _exit(rc);
 }
 
+/* jobs 1 and inline_single: the tasks in this process (no fork, no handler of the pool's). */
+static int run_inline(const cli_pool *p) {
+    void *res = p->result_size ? malloc(p->result_size) : NULL;
+    if (p->result_size && !res) { fprintf(stderr, "ihsim: out of memory\n"); return CLI_POOL_FORK; }
+    cli_progress prog;
+    if (p->what) cli_progress_start(&prog, p->what, p->unit, p->total);
+    long done = 0;
+    for (long i = 0; i < p->ntasks; i++) {
+        int pre = p->prepare ? p->prepare(p->ctx, i) : 0;
+        if (pre == 0) {
+            if (res) memset(res, 0, p->result_size);
+            int rc = p->work(p->ctx, i, res);
+            if (p->done) p->done(p->ctx, i, (rc & 0xff) << 8, res, 0); /* as waitpid reports an exit(rc) */
+        }
+        if (pre >= 0 && p->what) cli_progress_step(&prog, ++done);
+    }
+    if (p->what) cli_progress_end(&prog);
+    free(res);
+    return CLI_POOL_OK;
+}
+
 int cli_pool_run(const cli_pool *p) {
     int jobs = p->jobs > 0 ? p->jobs : 1;
+    if (jobs == 1 && p->inline_single) return run_inline(p);
     pid_t *pids = calloc((size_t)jobs, sizeof *pids);
     long *task = calloc((size_t)jobs, sizeof *task);
     void *shared = NULL;

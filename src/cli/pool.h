@@ -35,6 +35,8 @@ typedef struct cli_pool {
     size_t result_size;
     const char *what, *unit;   /* progress on stderr (cli_progress): NULL none */
     long total;                /* the progress' total (tasks counted by prepare) */
+    int inline_single;         /* 1: with jobs 1, run the tasks in this process, one after the other, under
+                                  the process's own signal handling (sweep's default, as it always ran) */
 } cli_pool;
 
 /* Run the pool's tasks in index order of dispatch; CLI_POOL_OK or one of the codes above. */
