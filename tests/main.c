@@ -221,6 +221,9 @@ int th_failures;
     X(test_synth_pipe_layout)                 \
     X(test_synth_front_and_score)             \
     X(test_synth_plans)                       \
+    X(test_pool_batch_interrupt_resume)       \
+    X(test_pool_sweep_jobs)                   \
+    X(test_pool_evaluate_is_batch)            \
     X(test_docs_numbers)                      \
     X(test_report_odd_traces)                 \
     X(test_plot_paths_with_equals)            \

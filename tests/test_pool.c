@@ -1,0 +1,177 @@
+/* The CLI's one execution engine (src/cli/pool.c) through the commands that use it: an interrupted
+ * batch stops its running workers at once (the signal forwarded), leaves no temporary and no
+ * process behind, and --resume completes it to the bytes of an uninterrupted batch; sweep -j N
+ * runs ahead of its search but leaves the folders, traces and sweep.csv of -j 1 (and never touches
+ * a folder the search does not take); synth --evaluate, now a C call of batch, writes the tables the
+ * batch command it logs writes. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "harness.h"
+
+static const char *bin(void) { return getenv("IHSIM_BIN") ? getenv("IHSIM_BIN") : "build/ihsim"; }
+
+/* 1 if the two files hold the same bytes (both readable). */
+static int same_file(const char *a, const char *b) {
+    char *x = th_slurp(a), *y = th_slurp(b);
+    int same = x && y && !strcmp(x, y);
+    free(x);
+    free(y);
+    return same;
+}
+
+/* The list of files under dir (relative, sorted; locks left out) as one string (malloc'd). */
+static char *listing(const char *dir) {
+    char cmd[4096], out[1400];
+    snprintf(out, sizeof out, "%s.list", dir);
+    snprintf(cmd, sizeof cmd, "(cd '%s' && find . ! -name .ihsim.lock | LC_ALL=C sort) > '%s'", dir, out);
+    if (system(cmd) != 0) return NULL;
+    return th_slurp(out);
+}
+
+/* Every trace.csv under a has the bytes of the one at the same place under b; their number. */
+static int same_traces(const char *a, const char *b, int *differ) {
+    char cmd[4096], path[1200];
+    snprintf(cmd, sizeof cmd, "cd '%s' && find . -name trace.csv | LC_ALL=C sort", a);
+    FILE *f = popen(cmd, "r");
+    int n = 0;
+    *differ = 0;
+    while (f && fgets(path, sizeof path, f)) {
+        path[strcspn(path, "\n")] = '\0';
+        char pa[2400], pb[2400];
+        snprintf(pa, sizeof pa, "%s/%s", a, path);
+        snprintf(pb, sizeof pb, "%s/%s", b, path);
+        n++;
+        if (!same_file(pa, pb)) { (*differ)++; printf("  %s differs\n", path); }
+    }
+    if (f) pclose(f);
+    return n;
+}
+
+/* SIGINT to a batch whose first run is long: exit 130 within a moment (its worker was told, not
+ * waited for), no temporary, no worker left; --resume runs what is missing, and the tables and
+ * traces are those of the same plan run without interruption. */
+void test_pool_batch_interrupt_resume(void) {
+    char d[600], ref[600], cmd[4096], err[8192], p[700];
+    snprintf(d, sizeof d, "%s", th_tmp("pool_int"));
+    snprintf(ref, sizeof ref, "%s", th_tmp("pool_int_ref"));
+    const char *plan = "batch --scenarios scenarios/random_road.ini --vary scenario.duration_s=900,1,2,3 "
+                       "--set output.step_s=0.1 -j 2";
+    snprintf(cmd, sizeof cmd,
+             "rm -rf '%s' '%s'; %s %s -o '%s' >/dev/null 2>'%s.err' & pid=$!; i=0; "
+             "while [ ! -d '%s/random_road/default__scenario.duration_s=900' ] && [ $i -lt 200 ]; do sleep 0.05; i=$((i+1)); done; "
+             "sleep 1; t0=$(date +%%s%%N); kill -INT $pid; wait $pid; rc=$?; t1=$(date +%%s%%N); "
+             "echo $rc $(( (t1 - t0) / 1000000 )) > '%s.rc'",
+             d, ref, bin(), plan, d, d, d, d);
+    CHECK(system(cmd) == 0);
+    snprintf(p, sizeof p, "%s.rc", d);
+    FILE *f = fopen(p, "r");
+    int rc = -1, ms = -1;
+    if (f) { CHECK(fscanf(f, "%d %d", &rc, &ms) == 2); fclose(f); }
+    printf("  interrupted batch: exit %d, %d ms after SIGINT\n", rc, ms);
+    CHECK_MSG(rc == 130, "exit %d", rc);
+    CHECK_MSG(ms >= 0 && ms < 1000, "the batch ended %d ms after SIGINT (its 900 s run was waited for: no forwarding?)", ms);
+    snprintf(cmd, sizeof cmd, "test -z \"$(find '%s' -name '*.tmp*')\"", d);
+    CHECK_MSG(system(cmd) == 0, "temporaries left in %s", d);
+    snprintf(cmd, sizeof cmd, "! pgrep -f -- '[-]o %s$' >/dev/null", d); /* [-]: not this shell's own line */
+    CHECK_MSG(system(cmd) == 0, "a worker of %s still runs", d);
+    snprintf(p, sizeof p, "%s/random_road/default__scenario.duration_s=900/summary.json", d);
+    CHECK_MSG(access(p, F_OK) != 0, "the stopped run has a summary");
+    snprintf(cmd, sizeof cmd, "%s -o '%s' --resume", plan, d);
+    rc = th_run(cmd, err, sizeof err);
+    CHECK_MSG(rc == 0 && strstr(err, "3 runs reused (same inputs), 1 run"), "resume: exit %d, %s", rc, err);
+    snprintf(cmd, sizeof cmd, "%s -o '%s'", plan, ref);
+    CHECK(th_run(cmd, err, sizeof err) == 0);
+    static const char *const tables[] = { "summary.csv", "summary.md" };
+    for (int i = 0; i < 2; i++) {
+        char a[700], b[700];
+        snprintf(a, sizeof a, "%s/%s", d, tables[i]);
+        snprintf(b, sizeof b, "%s/%s", ref, tables[i]);
+        CHECK_MSG(same_file(a, b), "%s differs from the uninterrupted batch's", tables[i]);
+    }
+    int differ, n = same_traces(ref, d, &differ);
+    CHECK_MSG(n == 4 && differ == 0, "%d traces, %d differ", n, differ);
+}
+
+/* sweep -j 1 and -j 3 over the same grid: the same folders, sweep.csv, traces and stdout; a folder
+ * the search never takes (42.5 km/h: the midpoint -j 3 runs ahead in its third round, for a lift at 45 that does not come) is not run ahead when it exists. */
+void test_pool_sweep_jobs(void) {
+    char d1[600], d3[600], cmd[4096], err[8192], p[700];
+    snprintf(d1, sizeof d1, "%s", th_tmp("pool_sweep1"));
+    snprintf(d3, sizeof d3, "%s", th_tmp("pool_sweep3"));
+    snprintf(cmd, sizeof cmd, "rm -rf '%s' '%s' && mkdir -p '%s/v042.50' && echo keep > '%s/v042.50/mine'", d1, d3, d3, d3);
+    CHECK(system(cmd) == 0);
+    const char *args = "sweep scenarios/fishhook.ini --speed 30:70:5 --resolution 0.5";
+    char out1[8192] = "", out3[8192] = "";
+    for (int j = 1; j <= 3; j += 2) {
+        snprintf(cmd, sizeof cmd, "%s -j %d -o '%s'", args, j, j == 1 ? d1 : d3);
+        int rc = th_run(cmd, err, sizeof err);
+        CHECK_MSG(rc == 0, "-j %d: exit %d, %s", j, rc, err);
+        char *o = th_slurp(th_tmp("last_stderr.txt.out"));
+        snprintf(j == 1 ? out1 : out3, sizeof out1, "%s", o ? o : "");
+        free(o);
+    }
+    printf("  %s", out1);
+    char want[8192]; /* -j 1's line, naming -j 3's folder */
+    char *at = strstr(out1, d1);
+    if (at) snprintf(want, sizeof want, "%.*s%s%s", (int)(at - out1), out1, d3, at + strlen(d1));
+    CHECK_MSG(at && strstr(out1, "critical speed") && !strcmp(want, out3), "-j 3 printed %s", out3);
+    snprintf(p, sizeof p, "%s/v042.50/mine", d3);
+    char *mine = th_slurp(p);
+    CHECK_MSG(mine && !strcmp(mine, "keep\n"), "the existing folder v042.50 was touched");
+    free(mine);
+    snprintf(cmd, sizeof cmd, "rm -rf '%s/v042.50'", d3);
+    CHECK(system(cmd) == 0);
+    char *l1 = listing(d1), *l3 = listing(d3);
+    CHECK_MSG(l1 && l3 && !strcmp(l1, l3), "the folders differ:\n%s\nvs\n%s", l1 ? l1 : "", l3 ? l3 : "");
+    free(l1);
+    free(l3);
+    char a[700], b[700];
+    snprintf(a, sizeof a, "%s/sweep.csv", d1);
+    snprintf(b, sizeof b, "%s/sweep.csv", d3);
+    CHECK(same_file(a, b));
+    int differ, n = same_traces(d1, d3, &differ);
+    printf("  %d runs, %d traces differ\n", n, differ);
+    CHECK(n >= 5 && differ == 0);
+}
+
+/* synth --evaluate runs batch as a C call: its tables are the bytes the batch command it logs
+ * writes (run here as a command into another folder). */
+void test_pool_evaluate_is_batch(void) {
+    char d[600], other[600], cmd[16384], err[16384];
+    snprintf(d, sizeof d, "%s", th_tmp("pool_eval"));
+    snprintf(other, sizeof other, "%s", th_tmp("pool_eval_batch"));
+    snprintf(cmd, sizeof cmd, "rm -rf '%s' '%s'", d, other);
+    CHECK(system(cmd) == 0);
+    snprintf(cmd, sizeof cmd, "synth --types BBBB --max-pipes 2 --top 1 -j 2 -o '%s'", d);
+    CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+    snprintf(cmd, sizeof cmd, "synth --evaluate scenarios/bump.ini --top 1 -j 2 -o '%s'", d);
+    int rc = th_run(cmd, err, sizeof err);
+    CHECK_MSG(rc == 0, "exit %d, %s", rc, err);
+    char *line = strstr(err, "synth: ihsim batch ");
+    CHECK(line != NULL);
+    if (!line) return;
+    line += strlen("synth: ihsim ");
+    line[strcspn(line, "\n")] = '\0';
+    char *o = strstr(line, " -o ");
+    CHECK(o != NULL);
+    if (!o) return;
+    *o = '\0';
+    snprintf(cmd, sizeof cmd, "%s -o '%s'", line, other);
+    rc = th_run(cmd, err, sizeof err);
+    CHECK_MSG(rc == 0, "the logged batch: exit %d, %s", rc, err);
+    static const char *const tables[] = { "summary.csv", "summary.md" };
+    for (int i = 0; i < 2; i++) {
+        char a[700], b[700];
+        snprintf(a, sizeof a, "%s/evaluate/%s", d, tables[i]);
+        snprintf(b, sizeof b, "%s/%s", other, tables[i]);
+        CHECK_MSG(same_file(a, b), "%s: --evaluate's differs from its batch's", tables[i]);
+    }
+    char ev[700];
+    snprintf(ev, sizeof ev, "%s/evaluate", d);
+    int differ, n = same_traces(other, ev, &differ);
+    printf("  --evaluate: %d runs, %d traces differ from the logged batch's\n", n, differ);
+    CHECK(n == 27 && differ == 0);
+}
