@@ -50,6 +50,17 @@ static int same_traces(const char *a, const char *b, int *differ) {
     return n;
 }
 
+/* A batch's summary.csv and summary.md in folder a hold the bytes of those in b. */
+static void same_tables(const char *a, const char *b) {
+    static const char *const tables[] = { "summary.csv", "summary.md" };
+    for (int i = 0; i < 2; i++) {
+        char pa[700], pb[700];
+        snprintf(pa, sizeof pa, "%s/%s", a, tables[i]);
+        snprintf(pb, sizeof pb, "%s/%s", b, tables[i]);
+        CHECK_MSG(same_file(pa, pb), "%s of %s differs from %s's", tables[i], a, b);
+    }
+}
+
 /* SIGINT to a batch whose first run is long: exit 130 within a moment (its worker was told, not
  * waited for), no temporary, no worker left; --resume runs what is missing, and the tables and
  * traces are those of the same plan run without interruption. */
@@ -84,13 +95,7 @@ void test_pool_batch_interrupt_resume(void) {
     CHECK_MSG(rc == 0 && strstr(err, "3 runs reused (same inputs), 1 run"), "resume: exit %d, %s", rc, err);
     snprintf(cmd, sizeof cmd, "%s -o '%s'", plan, ref);
     CHECK(th_run(cmd, err, sizeof err) == 0);
-    static const char *const tables[] = { "summary.csv", "summary.md" };
-    for (int i = 0; i < 2; i++) {
-        char a[700], b[700];
-        snprintf(a, sizeof a, "%s/%s", d, tables[i]);
-        snprintf(b, sizeof b, "%s/%s", ref, tables[i]);
-        CHECK_MSG(same_file(a, b), "%s differs from the uninterrupted batch's", tables[i]);
-    }
+    same_tables(d, ref);
     int differ, n = same_traces(ref, d, &differ);
     CHECK_MSG(n == 4 && differ == 0, "%d traces, %d differ", n, differ);
 }
@@ -162,15 +167,9 @@ void test_pool_evaluate_is_batch(void) {
     snprintf(cmd, sizeof cmd, "%s -o '%s'", line, other);
     rc = th_run(cmd, err, sizeof err);
     CHECK_MSG(rc == 0, "the logged batch: exit %d, %s", rc, err);
-    static const char *const tables[] = { "summary.csv", "summary.md" };
-    for (int i = 0; i < 2; i++) {
-        char a[700], b[700];
-        snprintf(a, sizeof a, "%s/evaluate/%s", d, tables[i]);
-        snprintf(b, sizeof b, "%s/%s", other, tables[i]);
-        CHECK_MSG(same_file(a, b), "%s: --evaluate's differs from its batch's", tables[i]);
-    }
     char ev[700];
     snprintf(ev, sizeof ev, "%s/evaluate", d);
+    same_tables(ev, other);
     int differ, n = same_traces(other, ev, &differ);
     printf("  --evaluate: %d runs, %d traces differ from the logged batch's\n", n, differ);
     CHECK(n == 27 && differ == 0);
