@@ -295,7 +295,11 @@ int cmd_sweep(int argc, char **argv) {
     if (rc != 0) return rc > 0 ? 0 : 2;
     if (cli_dry_run) return 0; /* the options fuzzer: parsing and validation only */
     ih_file_set *set = NULL;
-    if (ih_file_set_new(w.outdir, &cli_io, &set) != IH_OK || ih_dir_lock(w.outdir) < 0 || !(w.csv = ih_file_set_open(set, "sweep.csv"))) { fprintf(stderr, "ihsim: %s\n", ih_last_error()); return 3; }
+    if (ih_file_set_new(w.outdir, &cli_io, &set) != IH_OK || ih_dir_lock(w.outdir) < 0 || !(w.csv = ih_file_set_open(set, "sweep.csv"))) {
+        fprintf(stderr, "ihsim: %s\n", ih_last_error());
+        ih_file_set_abort(set); /* NULL-safe: what ih_file_set_new made */
+        return 3;
+    }
     fprintf(w.csv, "speed_kmh,two_wheel_lift,two_wheel_lift_height,ltr_max,roll_max_deg,ay_max_mps2,rollover,status\n");
     fprintf(stderr, "sweep %s (%s criterion):\n", w.scenario, w.use_height ? "height" : "load");
     ih_bracket b; /* the scan and bisection (ihsim_study.h); parse checked its bounds */

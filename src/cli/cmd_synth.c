@@ -449,7 +449,7 @@ static long write_top(synth *y, cat_row **ranked, long n, ih_file_set *set) {
             cli_set_error("%s: cannot be sized again for top/", ranked[i]->wiring);
             return -1;
         }
-        char name[64], comment[600], top[16];
+        char name[64], comment[600], top[24]; /* "top" and any long */
         snprintf(name, sizeof name, "top/top%02ld.ini", written + 1);
         snprintf(top, sizeof top, "top%02ld", written + 1);
         s.name = top; /* the caller's string: the release below frees the library's block only */
