@@ -217,4 +217,89 @@ IH_API ih_status ih_wiring_canonical(const char *wiring, char *out, size_t len, 
  * the catalogue). IH_ERR_INPUT if a pipe joins what the space does not (two ports of one strut). */
 IH_API ih_status ih_wiring_of_suspension(const ih_suspension_def *s, char *out, size_t len);
 
+/* ---- Batch plans: scenarios x suspensions x varied values, as `ihsim batch` expands them ----
+ * A plan names every run's folder, tags, --set list and inputs fingerprint (loading its model)
+ * and says which folders already hold its result; it runs nothing (the CLI runs the plan on its
+ * pool, Python's ihsim.plan gives the same runs). Folders: OUTDIR/SCENARIO/SUSPENSION[__key=value
+ * ...], SCENARIO and SUSPENSION the files' stems (a stable ~suffix where two collide); runs in the
+ * order scenario, suspension, then each vary, the last fastest. */
+#define IH_PLAN_MAX_RUNS 8192
+
+typedef struct ih_plan_vary {
+    const char *key;                 /* section.key */
+    const char *const *values;       /* nvalues >= 1 values, as --set takes them */
+    int nvalues;
+} ih_plan_vary;
+
+typedef struct ih_plan_def {
+    size_t size;                     /* sizeof(ih_plan_def): ih_plan_default_def sets it */
+    const char *outdir;              /* the folders' root (NULL: out/batch) */
+    const char *const *scenarios;    /* scenario paths (no globs), nscenarios >= 1 */
+    int nscenarios;
+    const char *const *suspensions;  /* suspension paths; nsuspensions 0: each scenario's own ("default") */
+    int nsuspensions;
+    const char *const *sets;         /* section.key=value for every run */
+    int nsets;
+    const ih_plan_vary *vary;
+    int nvary;
+    int shard_k, shard_n;            /* every shard_n-th run from the shard_k-th (both 0: all) */
+} ih_plan_def;
+
+/* An opaque plan; its strings and models are its own (the def's may go after ih_plan_create). */
+typedef struct ih_plan ih_plan;
+
+/* One run of a plan, as ih_plan_get gives it: every pointer is the plan's, valid until ih_plan_free. */
+typedef struct ih_plan_run {
+    size_t size;                     /* sizeof(ih_plan_run), set by ih_plan_get */
+    int scenario, suspension;        /* indices into the def's lists (suspension -1: the scenario's own) */
+    const int *value;                /* per vary, the index of its value */
+    const char *scenario_name;       /* the scenario's folder name */
+    const char *suspension_name;     /* the suspension's ("default": the scenario's own) */
+    const char *name;                /* the run's folder name under OUTDIR/SCENARIO */
+    const char *dir;                 /* OUTDIR/SCENARIO/NAME */
+    const char *tags;                /* scenario_file=...;suspension_file=...;key=value... (ih_run_options.tags) */
+    const char *const *sets;         /* its --set list: the def's sets, scenario.suspension=ABSPATH, the varied values */
+    int nsets;
+    const char *fingerprint;         /* the loaded model's, 16 hex digits ("" when the inputs do not load) */
+    const ih_model *model;           /* the loaded inputs (NULL when they do not load), to run without loading again */
+} ih_plan_run;
+
+/* A run of a base plan with more --sets and a name suffix (a critical-speed round's speed). */
+typedef struct ih_plan_variant {
+    int run;                         /* the base plan's run */
+    const char *const *sets;         /* appended to its --set list ("" entries skipped) */
+    int nsets;
+    const char *suffix;              /* appended to its folder name (NULL: none) */
+} ih_plan_variant;
+
+/* The defaults: no lists, OUTDIR out/batch, size set. */
+IH_API ih_plan_def ih_plan_default_def(void);
+/* The number of runs of def before sharding (at least IH_PLAN_MAX_RUNS + 1 once past it, never
+ * overflowing); -1 for a NULL def or a size mismatch. */
+IH_API long ih_plan_size_sized(const ih_plan_def *def, size_t def_size);
+#define ih_plan_size(def) ih_plan_size_sized((def), sizeof *(def))
+/* The plan of def into *out (free with ih_plan_free). IH_ERR_INPUT (message in ih_last_error)
+ * for bad lists, a plan over IH_PLAN_MAX_RUNS, a folder name past NAME_MAX or a folder past
+ * PATH_MAX - 32, a ';' in a path or value (tags); IH_ERR_IO out of memory. Inputs that do not load
+ * are no error: that run's fingerprint is "" (running it says why). */
+IH_API ih_status ih_plan_create_sized(const ih_plan_def *def, size_t def_size, ih_plan **out);
+#define ih_plan_create(def, out) ih_plan_create_sized((def), sizeof *(def), (out))
+/* The plan of n variants of base's runs (n runs, in that order) into *out; errors as ih_plan_create. */
+IH_API ih_status ih_plan_variant_sized(const ih_plan *base, const ih_plan_variant *variants, int n, size_t variant_size,
+                                       ih_plan **out);
+#define ih_plan_variant(base, v, n, out) ih_plan_variant_sized((base), (v), (n), sizeof *(v), (out))
+/* The runs of a plan (0 for NULL). */
+IH_API int ih_plan_count(const ih_plan *p);
+/* Run i into *out (out_size = sizeof *out: the macro passes it); IH_ERR_INPUT for i out of range. */
+IH_API ih_status ih_plan_get_sized(const ih_plan *p, int i, ih_plan_run *out, size_t out_size);
+#define ih_plan_get(p, i, out) ih_plan_get_sized((p), (i), (out), sizeof *(out))
+/* The folder names of the def's scenario i and suspension i (-1: "default"); the plan's strings, NULL out of range. */
+IH_API const char *ih_plan_scenario_name(const ih_plan *p, int i);
+IH_API const char *ih_plan_suspension_name(const ih_plan *p, int i);
+/* 1 when run i's folder holds this plan's result (a committed summary.json with its fingerprint
+ * beside a committed trace.csv: --resume reuses it), else 0; reads the folder, writes nothing. */
+IH_API int ih_plan_run_done(const ih_plan *p, int i);
+/* Release a plan and its models (NULL: nothing). */
+IH_API void ih_plan_free(ih_plan *p);
+
 #endif

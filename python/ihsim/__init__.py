@@ -30,7 +30,7 @@ import numpy as np
 
 from . import _abi
 
-__all__ = ["run", "batch", "table", "Result", "Error", "version", "Model", "Linear", "default_def", "load_vehicle",
+__all__ = ["run", "batch", "Plan", "table", "Result", "Error", "version", "Model", "Linear", "default_def", "load_vehicle",
            "load_suspension", "load_scenario", "load_design", "size", "suspension_props", "mode_stiffness",
            "compliance_of", "modes_of", "run_scenario", "corner_names", "ride_coordinates", "to_ini", "metrics",
            "pareto_front", "rank_order", "competition_rank", "Bracket", "FixedBody", "suspension_vary", "vpi",
@@ -134,6 +134,8 @@ _C_ONLY = {"ih_run_scenario": "the C one-call shortcut of ih_run without options
                                          "ih_file_set_abort", "ih_dir_recover", "ih_manifest_older")},
            **{n: _READERS for n in ("ih_read_text", "ih_csv_read_sized", "ih_csv_col", "ih_csv_free", "ih_parse_double",
                                     "ih_parse_long", "ih_echo", "ih_fnv", "ih_fnv_file")},
+           "ih_plan_variant_sized": "a plan's runs with more --sets (a bisection round's speeds on the CLI's pool, batch "
+                                    "--critical-speed); Python's critical speed runs in-process: Model.critical_speed",
            **{n: "definitions are dicts here, copied with copy.deepcopy"
               for n in ("ih_suspension_def_copy", "ih_vehicle_def_copy", "ih_scenario_def_copy")}}
 
@@ -468,6 +470,72 @@ class _Handle:
 
     def __del__(self):
         self.close()
+
+
+class Plan(_Handle):
+    """The runs of `ihsim batch` for the same options, planned by the library (ihsim_study.h's
+    ih_plan; nothing runs): each run's folder under outdir, name, tags, --set list and inputs
+    fingerprint, as the CLI names them (so a Python driver writes where the CLI would, and
+    `ihsim batch --resume`/`--merge` take its folders). scenarios and suspensions are paths (no globs),
+    in the order given (the CLI sorts --suspensions in its natural order U1..U4bar, C1..C18);
+    vary={"section.key": [values]}; shard=(k, n) keeps every n-th run from the k-th.
+
+        p = ihsim.Plan(["scenarios/bump.ini"], ["models/suspensions/C1.ini"], vary={"body.mass_kg": [6000, 7000]})
+        [r["dir"] for r in p]          # out/batch/bump/C1__body.mass_kg=6000, ...
+        p.done(0)                      # its folder holds this plan's result (what --resume reuses)
+    """
+    _free = "ih_plan_free"
+
+    def __init__(self, scenarios, suspensions=None, set=None, vary=None, outdir="out/batch", shard=None):
+        self._h = None
+        if isinstance(scenarios, (str, os.PathLike)):
+            scenarios = [scenarios]
+        scenarios, suspensions = list(scenarios), list(suspensions or [])
+        keys = list((vary or {}).keys())
+        values = [[_assignments({k: v})[0].split("=", 1)[1] for v in (vary or {})[k]] for k in keys]  # as --set writes them
+        self._keep = [_cstrings(scenarios, "a scenario path"), _cstrings(suspensions, "a suspension path"),
+                      _cstrings(_assignments(set), "a set value"), [_cstrings(v, "a vary value") for v in values],
+                      [_text(k, "a vary key") for k in keys]]
+        vary_arr = (_abi.ih_plan_vary * max(1, len(keys)))(
+            *[_abi.ih_plan_vary(self._keep[4][i], self._keep[3][i], len(values[i])) for i in range(len(keys))])
+        d = _lib.ih_plan_default_def()
+        d.outdir = _text(outdir, "outdir")
+        d.scenarios, d.nscenarios = self._keep[0], len(scenarios)
+        d.suspensions, d.nsuspensions = self._keep[1], len(suspensions)
+        d.sets, d.nsets = self._keep[2], len(_assignments(set))
+        d.vary, d.nvary = vary_arr, len(keys)
+        if shard is not None:
+            d.shard_k, d.shard_n = int(shard[0]), int(shard[1])
+        self.total = _lib.ih_plan_size_sized(ctypes.byref(d), ctypes.sizeof(d))  # runs before sharding
+        h = ctypes.c_void_p()
+        _check(_lib.ih_plan_create_sized(ctypes.byref(d), ctypes.sizeof(d), ctypes.byref(h)))
+        self._h = h
+        self.scenario_names = [_lib.ih_plan_scenario_name(h, i).decode() for i in range(len(scenarios))]
+        self.suspension_names = [_lib.ih_plan_suspension_name(h, i).decode() for i in range(len(suspensions))]
+        self.runs = []
+        for i in range(_lib.ih_plan_count(h)):
+            r = _abi.ih_plan_run()
+            _check(_lib.ih_plan_get_sized(h, i, ctypes.byref(r), ctypes.sizeof(r)))
+            self.runs.append({"scenario": scenarios[r.scenario], "suspension": suspensions[r.suspension] if r.suspension >= 0 else None,
+                              "values": {k: values[j][r.value[j]] for j, k in enumerate(keys)},
+                              "scenario_name": r.scenario_name.decode(), "suspension_name": r.suspension_name.decode(),
+                              "name": r.name.decode(), "dir": r.dir.decode(), "tags": r.tags.decode(),
+                              "sets": [r.sets[k].decode() for k in range(r.nsets)], "fingerprint": r.fingerprint.decode()})
+
+    def done(self, i):
+        """True when run i's folder holds this plan's result (what `ihsim batch --resume` reuses)."""
+        if not 0 <= i < len(self.runs):
+            raise IndexError(i)
+        return bool(_lib.ih_plan_run_done(self._h, i))
+
+    def __len__(self):
+        return len(self.runs)
+
+    def __iter__(self):
+        return iter(self.runs)
+
+    def __getitem__(self, i):
+        return self.runs[i]
 
 
 class Linear(_Handle):

@@ -55,6 +55,7 @@ IH_NEWTON_CHORD = 1
 IH_NRIDE = 7
 IH_OK = 0
 IH_PATM_PA = 101325.0
+IH_PLAN_MAX_RUNS = 8192
 IH_SOVERSION = 3
 IH_SPEED_COAST = 1
 IH_SPEED_HOLD = 0
@@ -78,6 +79,7 @@ ih_file = c_void_p  # opaque: handled by pointer only
 ih_file_set = c_void_p  # opaque: handled by pointer only
 ih_fixed_body = c_void_p  # opaque: handled by pointer only
 ih_model = c_void_p  # opaque: handled by pointer only
+ih_plan = c_void_p  # opaque: handled by pointer only
 ih_synth = c_void_p  # opaque: handled by pointer only
 ih_temp_fn = CFUNCTYPE(None, c_void_p, c_char_p, c_int)
 
@@ -703,6 +705,58 @@ class ih_synth_row(Structure):
     ]
 
 
+class ih_plan_vary(Structure):
+    _fields_ = [
+        ('key', c_char_p),
+        ('values', POINTER(c_char_p)),
+        ('nvalues', c_int),
+    ]
+
+
+class ih_plan_def(Structure):
+    _fields_ = [
+        ('size', c_size_t),
+        ('outdir', c_char_p),
+        ('scenarios', POINTER(c_char_p)),
+        ('nscenarios', c_int),
+        ('suspensions', POINTER(c_char_p)),
+        ('nsuspensions', c_int),
+        ('sets', POINTER(c_char_p)),
+        ('nsets', c_int),
+        ('vary', POINTER(ih_plan_vary)),
+        ('nvary', c_int),
+        ('shard_k', c_int),
+        ('shard_n', c_int),
+    ]
+
+
+class ih_plan_run(Structure):
+    _fields_ = [
+        ('size', c_size_t),
+        ('scenario', c_int),
+        ('suspension', c_int),
+        ('value', POINTER(c_int)),
+        ('scenario_name', c_char_p),
+        ('suspension_name', c_char_p),
+        ('name', c_char_p),
+        ('dir', c_char_p),
+        ('tags', c_char_p),
+        ('sets', POINTER(c_char_p)),
+        ('nsets', c_int),
+        ('fingerprint', c_char_p),
+        ('model', c_void_p),
+    ]
+
+
+class ih_plan_variant(Structure):
+    _fields_ = [
+        ('run', c_int),
+        ('sets', POINTER(c_char_p)),
+        ('nsets', c_int),
+        ('suffix', c_char_p),
+    ]
+
+
 OBJECTS = {
     'ih_ride_coord_name': (c_char_p) * 7,
 }
@@ -825,9 +879,19 @@ FUNCTIONS = {
     'ih_synth_evaluate_wiring_sized': (c_int, [c_void_p, c_char_p, POINTER(ih_synth_row), c_size_t, POINTER(ih_suspension_def)]),
     'ih_wiring_canonical': (c_int, [c_char_p, c_char_p, c_size_t, POINTER(c_int)]),
     'ih_wiring_of_suspension': (c_int, [POINTER(ih_suspension_def), c_char_p, c_size_t]),
+    'ih_plan_default_def': (ih_plan_def, []),
+    'ih_plan_size_sized': (c_long, [POINTER(ih_plan_def), c_size_t]),
+    'ih_plan_create_sized': (c_int, [POINTER(ih_plan_def), c_size_t, POINTER(c_void_p)]),
+    'ih_plan_variant_sized': (c_int, [c_void_p, POINTER(ih_plan_variant), c_int, c_size_t, POINTER(c_void_p)]),
+    'ih_plan_count': (c_int, [c_void_p]),
+    'ih_plan_get_sized': (c_int, [c_void_p, c_int, POINTER(ih_plan_run), c_size_t]),
+    'ih_plan_scenario_name': (c_char_p, [c_void_p, c_int]),
+    'ih_plan_suspension_name': (c_char_p, [c_void_p, c_int]),
+    'ih_plan_run_done': (c_int, [c_void_p, c_int]),
+    'ih_plan_free': (None, [c_void_p]),
 }
 
-STRUCTS = [ih_valve_def, ih_strut_def, ih_pipe_def, ih_fluid_def, ih_design_def, ih_vpi_def, ih_suspension_def, ih_axle_def, ih_vehicle_def, ih_bump_def, ih_road_def, ih_solver_def, ih_steer_def, ih_brake_def, ih_speed_def, ih_scenario_def, ih_summary, ih_metric, ih_event, ih_run_options, ih_run_def, ih_trim_result, ih_linear, ih_mode, ih_props, ih_body_stiffness, ih_io_hooks, ih_csv, ih_bracket, ih_critical_run, ih_critical_def, ih_critical_result, ih_synth_def, ih_synth_row]
+STRUCTS = [ih_valve_def, ih_strut_def, ih_pipe_def, ih_fluid_def, ih_design_def, ih_vpi_def, ih_suspension_def, ih_axle_def, ih_vehicle_def, ih_bump_def, ih_road_def, ih_solver_def, ih_steer_def, ih_brake_def, ih_speed_def, ih_scenario_def, ih_summary, ih_metric, ih_event, ih_run_options, ih_run_def, ih_trim_result, ih_linear, ih_mode, ih_props, ih_body_stiffness, ih_io_hooks, ih_csv, ih_bracket, ih_critical_run, ih_critical_def, ih_critical_result, ih_synth_def, ih_synth_row, ih_plan_vary, ih_plan_def, ih_plan_run, ih_plan_variant]
 
 
 def bind(lib):

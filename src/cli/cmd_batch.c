@@ -31,94 +31,49 @@
 #include "pool.h"
 #include "table.h"
 #include "ihsim/ihsim.h"
+#include "ihsim/ihsim_study.h"
 
 #define MAX_FILES 256
 #define MAX_VARY 8
 #define MAX_VALUES 32
 #define MAX_SETS 64
-#define MAX_RUNS 8192
+#define MAX_RUNS IH_PLAN_MAX_RUNS
 #define MAX_KEYS 96
-#define NAME_LEN 160
-#define RUN_SETS (MAX_SETS + MAX_VARY + 3) /* the user's, the suspension, the varied values, speed and amplitude */
 
 typedef struct vary_def { char key[128]; char values[MAX_VALUES][64]; int nvalues; } vary_def;
 
+/* A run of the plan: the library's view of it (ih_plan_run, the plan's strings and model) and how its
+ * worker ended. */
 typedef struct run_item {
     int scen, susp;             /* indices into the file lists (susp -1: the scenario's own) */
-    int value[MAX_VARY];        /* index into each vary_def's values */
-    char name[600];             /* the run's folder name under OUTDIR/SCENARIO: SUSPENSION[__k=v...] */
-    char *dir, *tags;           /* allocated: OUTDIR may be as long as the system allows */
+    const int *value;           /* index into each vary_def's values */
+    const char *name;           /* the run's folder name under OUTDIR/SCENARIO: SUSPENSION[__k=v...] */
+    const char *dir, *tags;
+    const char *const *sets;    /* its --set list */
+    int nsets;
+    const char *fingerprint;    /* inputs fingerprint the run must carry ("" if its inputs do not load) */
+    const ih_model *model;      /* the inputs, loaded once by the plan for the fingerprint; the forked run
+                                   takes them from there (NULL: they did not load) */
     int exit_status;            /* the worker's (3: it could not write its folder) */
-    char fingerprint[20];       /* inputs fingerprint the run must carry ("" if its inputs do not load) */
-    ih_model *model;            /* the inputs, loaded once by the parent for the fingerprint; the
-                                   forked run takes them from there (NULL: they did not load) */
-    const char *extra[2], *suffix; /* --critical-speed: the run's speed and amplitude --sets, its name's end */
 } run_item;
 
 typedef struct batch {
     const char *self, *outdir, *baseline;
     char *scen[MAX_FILES], *susp[MAX_FILES];
-    char scen_name[MAX_FILES][NAME_LEN], susp_name[MAX_FILES][NAME_LEN];
     int nscen, nsusp;
     const char *sets[MAX_SETS];
     int nset;
     vary_def vary[MAX_VARY];
     int nvary;
     int jobs, resume, list, merge, keep_sis, shard_k, shard_n;
+    ih_plan *plan;              /* the runs' names, folders, --sets and fingerprints (ihsim_study.h) */
     run_item *runs;
     int nruns;
     int reused, ran, io_failed;
     crit_opts crit;             /* --critical-speed (critical.c) */
 } batch;
 
-/* ---------------------------------------------------------------- names */
-
-static unsigned long long fnv(unsigned long long h, const char *s) { return ih_fnv(h, s, strlen(s)); }
-
-static void stem(const char *path, char *out, size_t len) {
-    const char *b = strrchr(path, '/');
-    b = b ? b + 1 : path;
-    snprintf(out, len, "%s", b);
-    char *dot = strrchr(out, '.');
-    if (dot && !strcmp(dot, ".ini")) *dot = '\0';
-}
-
-/* A folder-name component: letters, digits and . _ + - = , % kept, anything else (a '/', a
- * blank) as '_'; when that changed the text, a stable suffix from the original keeps it unique. */
-static void safe_component(const char *in, char *out, size_t len) {
-    size_t k = 0;
-    int changed = 0;
-    for (const char *c = in; *c && k + 1 < len; c++) {
-        int ok = (*c >= 'a' && *c <= 'z') || (*c >= 'A' && *c <= 'Z') || (*c >= '0' && *c <= '9') || strchr("._+-=,%", *c);
-        out[k++] = ok ? *c : '_';
-        changed |= !ok;
-    }
-    out[k] = '\0';
-    if (k > 0 && out[0] == '.') { out[0] = '_'; changed = 1; } /* never "." or ".." or hidden */
-    if (changed) snprintf(out + k, len > k ? len - k : 0, "~%06llx", fnv(IH_FNV_START, in) & 0xffffff);
-}
-
-/* Names for the files' folders: their stems, with a suffix from the full path where two stems
- * of the list collide (models/a/C1.ini and models/b/C1.ini become C1~xxxxxx and C1~yyyyyy) or a
- * stem is cut to fit (two long stems may share what is kept). */
-static void name_files(char **files, int n, char names[][NAME_LEN]) {
-    for (int i = 0; i < n; i++) {
-        char st[NAME_LEN - 8], safe[NAME_LEN - 8], full[PATH_MAX];
-        stem(files[i], st, sizeof st);
-        stem(files[i], full, sizeof full);
-        safe_component(st, safe, sizeof safe);
-        int clash = strlen(full) >= sizeof st; /* a cut stem: another file may share what is kept */
-        for (int j = 0; j < n; j++) {
-            char o[NAME_LEN - 8]; /* cut as st is: stems equal in what is kept clash */
-            stem(files[j], o, sizeof o);
-            clash |= j != i && !strcmp(o, st);
-        }
-        char abs[PATH_MAX];
-        if (!realpath(files[i], abs)) snprintf(abs, sizeof abs, "%s", files[i]);
-        if (clash) snprintf(names[i], NAME_LEN, "%s~%06llx", safe, fnv(IH_FNV_START, abs) & 0xffffff);
-        else snprintf(names[i], NAME_LEN, "%s", safe);
-    }
-}
+/* ---------------------------------------------------------------- options */
 
 static int natural(const void *a, const void *b) { return cli_natcmp(*(char *const *)a, *(char *const *)b); }
 
@@ -172,119 +127,59 @@ static int parse_vary(batch *b, const char *spec) {
 
 /* ---------------------------------------------------------------- the plan */
 
-/* The --set list of one run: the user's, the suspension (absolute: paths in a scenario are
- * relative to it), the varied values. */
-#define SET_LEN (PATH_MAX + 32)
-static int run_sets(const batch *b, const run_item *r, const char **sets, char store[][SET_LEN]) {
-    int n = 0;
-    for (int i = 0; i < b->nset; i++) sets[n++] = b->sets[i];
-    if (r->susp >= 0) {
-        char abs[PATH_MAX];
-        if (!realpath(b->susp[r->susp], abs)) snprintf(abs, sizeof abs, "%s", b->susp[r->susp]);
-        snprintf(store[0], SET_LEN, "scenario.suspension=%s", abs);
-        sets[n++] = store[0];
-    }
+/* The library's definition of the plan (ihsim_study.h) over the options; its vary lists in v and vals. */
+typedef struct plan_lists { ih_plan_vary v[MAX_VARY]; const char *vals[MAX_VARY][MAX_VALUES]; } plan_lists;
+static ih_plan_def plan_def(const batch *b, plan_lists *l) {
+    ih_plan_def d = ih_plan_default_def();
     for (int k = 0; k < b->nvary; k++) {
-        snprintf(store[1 + k], SET_LEN, "%s=%s", b->vary[k].key, b->vary[k].values[r->value[k]]);
-        sets[n++] = store[1 + k];
+        for (int j = 0; j < b->vary[k].nvalues; j++) l->vals[k][j] = b->vary[k].values[j];
+        l->v[k] = (ih_plan_vary){ b->vary[k].key, l->vals[k], b->vary[k].nvalues };
     }
-    for (int k = 0; k < 2; k++)
-        if (r->extra[k] && r->extra[k][0]) sets[n++] = r->extra[k];
-    return n;
+    d.outdir = b->outdir;
+    d.scenarios = (const char *const *)b->scen;
+    d.nscenarios = b->nscen;
+    d.suspensions = (const char *const *)b->susp;
+    d.nsuspensions = b->nsusp;
+    d.sets = b->sets;
+    d.nsets = b->nset;
+    d.vary = l->v;
+    d.nvary = b->nvary;
+    d.shard_k = b->shard_k;
+    d.shard_n = b->shard_n;
+    return d;
 }
 
-/* The fingerprint the run's summary must carry: the library's, of the loaded model. */
-static void expected_fingerprint(const batch *b, run_item *r) {
-    const char *sets[RUN_SETS];
-    static char store[MAX_VARY + 1][SET_LEN];
-    int n = run_sets(b, r, sets, store);
-    ih_model *m = NULL;
-    r->fingerprint[0] = '\0';
-    if (ih_model_load(b->scen[r->scen], sets, n, &m) == IH_OK)
-        snprintf(r->fingerprint, sizeof r->fingerprint, "%016llx", ih_model_fingerprint(m));
-    r->model = m;
-}
-
-/* A value a run's tags carry: ';' separates the tags (run --tag refuses it too), so it is refused
- * here, before any run starts, never cut. 0, or 1 after a message. */
-static int tag_bad(const char *v, const char *opt) {
-    char eb[IH_ECHO_LEN];
-    if (!strchr(v, ';')) return 0;
-    cli_error("batch", "%s '%s': a ';' cannot be recorded in the run's tags (valid: paths and values without ';')", opt,
-              ih_echo(v, eb, sizeof eb));
-    return 1;
-}
-
-/* The run's folder name, tags and folder; -1 after a message when a name would exceed the file
- * system's NAME_MAX or the folder PATH_MAX (refused before any run starts). */
-static int make_item(batch *b, run_item *r) {
-    size_t n = (size_t)snprintf(r->name, sizeof r->name, "%s", r->susp >= 0 ? b->susp_name[r->susp] : "default");
-    char *tags = NULL;
-    if (tag_bad(b->scen[r->scen], "--scenarios") || (r->susp >= 0 && tag_bad(b->susp[r->susp], "--suspensions"))) return -1;
-    for (int k = 0; k < b->nvary; k++)
-        if (tag_bad(b->vary[k].key, "--vary") || tag_bad(b->vary[k].values[r->value[k]], "--vary")) return -1;
-    if (asprintf(&tags, "scenario_file=%s;suspension_file=%s", b->scen[r->scen], r->susp >= 0 ? b->susp[r->susp] : "(scenario)") < 0)
-        return cli_error("batch", "out of memory");
-    for (int k = 0; k < b->nvary; k++) {
-        const char *val = b->vary[k].values[r->value[k]];
-        char kv[300], safe[320], *t2 = NULL;
-        snprintf(kv, sizeof kv, "%s=%s", b->vary[k].key, val);
-        safe_component(kv, safe, sizeof safe);
-        n += (size_t)snprintf(r->name + n, n < sizeof r->name ? sizeof r->name - n : 0, "__%s", safe);
-        n = n < sizeof r->name ? n : sizeof r->name;
-        if (asprintf(&t2, "%s;%s=%s", tags, b->vary[k].key, val) < 0) { free(tags); return cli_error("batch", "out of memory"); }
-        free(tags);
-        tags = t2;
-    }
-    if (r->suffix) n += (size_t)snprintf(r->name + n, n < sizeof r->name ? sizeof r->name - n : 0, "%s", r->suffix);
-    n = n < sizeof r->name ? n : sizeof r->name;
-    r->tags = tags;
-    if (n >= NAME_MAX || strlen(b->scen_name[r->scen]) >= NAME_MAX)
-        return cli_error("batch", "run folder name '%.60s...' has %zu bytes (valid: at most %d, the file system's NAME_MAX): "
-                         "use fewer or shorter --vary values", n >= NAME_MAX ? r->name : b->scen_name[r->scen],
-                         n >= NAME_MAX ? n : strlen(b->scen_name[r->scen]), NAME_MAX - 1);
-    if (asprintf(&r->dir, "%s/%s/%s", b->outdir, b->scen_name[r->scen], r->name) < 0) return cli_error("batch", "out of memory");
-    if (strlen(r->dir) + 32 > PATH_MAX) /* room for the temporaries' names */
-        return cli_error("batch", "-o: run folder %.60s... has %zu characters (valid: at most %d, the system's PATH_MAX "
-                         "less room for temporary names)", r->dir, strlen(r->dir), PATH_MAX - 32);
-    expected_fingerprint(b, r);
-    return 0;
-}
-
-/* The number of runs, in 64 bits: every factor is at most MAX_VALUES or MAX_FILES, so the product
- * of at most 2 + MAX_VARY of them is checked after each step and never overflows. */
+/* The number of runs before sharding (capped past MAX_RUNS: ih_plan_size). */
 static long long plan_size(const batch *b) {
-    long long total = (long long)b->nscen * (b->nsusp ? b->nsusp : 1);
-    for (int k = 0; k < b->nvary && total <= MAX_RUNS; k++) total *= b->vary[k].nvalues;
-    return total;
+    plan_lists l;
+    ih_plan_def d = plan_def(b, &l);
+    return ih_plan_size(&d);
 }
 
-/* Cartesian product: scenario (outer), suspension, then each --vary in order. */
-static int plan(batch *b) {
-    int ns = b->nsusp ? b->nsusp : 1;
-    long long total = plan_size(b);
-    if (total > MAX_RUNS)
-        return cli_error("batch", "the plan has %s%lld runs (valid: at most %d): fewer files or --vary values, or split it "
-                         "into several batches", total > MAX_RUNS ? "more than " : "", total > MAX_RUNS ? (long long)MAX_RUNS : total, MAX_RUNS);
-    name_files(b->scen, b->nscen, b->scen_name);
-    name_files(b->susp, b->nsusp, b->susp_name);
-    b->runs = calloc((size_t)total, sizeof *b->runs);
-    if (!b->runs) return cli_error("batch", "out of memory");
-    for (long i = 0; i < total; i++) {
-        run_item *r = &b->runs[b->nruns];
-        long rest = i;
-        for (int k = b->nvary - 1; k >= 0; k--) {
-            r->value[k] = (int)(rest % b->vary[k].nvalues);
-            rest /= b->vary[k].nvalues;
-        }
-        r->susp = b->nsusp ? (int)(rest % ns) : -1;
-        r->scen = (int)(rest / ns);
-        if (b->shard_n > 0 && i % b->shard_n != b->shard_k - 1) continue;
-        if (make_item(b, r) != 0) { b->nruns++; return -1; } /* counted: batch_release frees what it allocated */
-        b->nruns++;
+/* The runs of plan p as batch's items (b->runs, allocated). 0, or -1 after a message. */
+static int take_runs(batch *b, const ih_plan *p) {
+    int n = ih_plan_count(p);
+    free(b->runs);
+    b->nruns = 0;
+    if (!(b->runs = calloc((size_t)(n > 0 ? n : 1), sizeof *b->runs))) return cli_error("batch", "out of memory");
+    for (int i = 0; i < n; i++) {
+        ih_plan_run r;
+        if (ih_plan_get(p, i, &r) != IH_OK) return cli_error("batch", "%s", ih_last_error());
+        b->runs[i] = (run_item){ r.scenario, r.suspension, r.value, r.name, r.dir, r.tags, r.sets, r.nsets, r.fingerprint, r.model, 0 };
     }
+    b->nruns = n;
     return 0;
 }
+
+/* Cartesian product: scenario (outer), suspension, then each --vary in order (ih_plan_create). */
+static int plan(batch *b) {
+    plan_lists l;
+    ih_plan_def d = plan_def(b, &l);
+    if (ih_plan_create(&d, &b->plan) != IH_OK) return cli_error("batch", "%s", ih_last_error());
+    return take_runs(b, b->plan);
+}
+
+static const char *scen_name(const batch *b, int i) { return ih_plan_scenario_name(b->plan, i); }
 
 /* ---------------------------------------------------------------- run folders */
 
@@ -299,15 +194,6 @@ static json_t *load_summary(const char *dir) {
 static const char *jstr(json_t *o, const char *key) {
     json_t *v = json_object_get(o, key);
     return json_is_string(v) ? json_string_value(v) : "";
-}
-
-/* A folder holds this plan's result: a summary with the expected fingerprint, beside its trace. */
-static int current(const run_item *r) {
-    if (!r->fingerprint[0]) return 0;
-    json_t *s = load_summary(r->dir);
-    int ok = s && !strcmp(jstr(s, "inputs_fingerprint"), r->fingerprint);
-    json_decref(s);
-    return ok && ih_manifest_ok(r->dir, "trace.csv");
 }
 
 /* A run that produced no summary (bad input, a failed pre-run, a crash): record why, as JSON. */
@@ -333,8 +219,6 @@ static int child(void *ctx, long i, void *result) {
     (void)result;
     const batch *b = ctx;
     const run_item *r = &b->runs[i];
-    const char *sets[RUN_SETS];
-    static char store[MAX_VARY + 1][SET_LEN];
     ih_summary m;
     memset(&m, 0, sizeof m);
     ih_status st;
@@ -347,8 +231,8 @@ static int child(void *ctx, long i, void *result) {
     } else { /* the inputs do not load: ih_run says why */
         ih_run_def d = cli_run_def();
         d.scenario_path = b->scen[r->scen];
-        d.overrides = sets;
-        d.noverride = run_sets(b, r, sets, store);
+        d.overrides = r->sets;
+        d.noverride = r->nsets;
         d.outdir = r->dir;
         d.tags = r->tags;
         d.keep_sis_trace = b->keep_sis;
@@ -367,7 +251,7 @@ static int child(void *ctx, long i, void *result) {
 static int prepare(void *ctx, long i) {
     batch *b = ctx;
     run_item *r = &b->runs[i];
-    if (b->resume && current(r)) { b->reused++; return 1; }
+    if (b->resume && ih_plan_run_done(b->plan, (int)i)) { b->reused++; return 1; }
     if (ih_mkdirs(r->dir) != 0) { fprintf(stderr, "ihsim: %s\n", ih_last_error()); r->exit_status = 3; return -1; }
     b->ran++;
     return 0;
@@ -390,7 +274,6 @@ static void reap(void *ctx, long i, int status, const void *result, int stopping
 static int execute(batch *b) {
     const cli_pool p = { b->jobs, b->nruns, b, prepare, child, reap, 0, "batch", "runs", b->nruns, 0 };
     int rc = cli_pool_run(&p);
-    for (int i = 0; i < b->nruns; i++) { ih_model_free(b->runs[i].model); b->runs[i].model = NULL; }
     return rc == CLI_POOL_INTERRUPTED ? -1 : rc == CLI_POOL_WALL ? -2 : 0;
 }
 
@@ -459,7 +342,7 @@ static void read_summary(table *t, row *w, const run_item *r) {
 /* A text cell: RFC 4180 quotes, formula injection neutralised (cli_csv_cell). */
 static void csv_field(FILE *f, const char *s) { cli_csv_cell(f, s); }
 
-static const char *susp_label(const batch *b, const run_item *it) { return it->susp >= 0 ? b->susp_name[it->susp] : "default"; }
+static const char *susp_label(const batch *b, const run_item *it) { return ih_plan_suspension_name(b->plan, it->susp); }
 
 typedef struct { FILE *f; } file_view;
 static int write_csv(const batch *b, const table *t, ih_file_set *set) {
@@ -473,7 +356,7 @@ static int write_csv(const batch *b, const table *t, ih_file_set *set) {
     for (int r = 0; r < b->nruns; r++) {
         const run_item *it = &b->runs[r];
         const row *w = &t->rows[r];
-        csv_field(o.f, b->scen_name[it->scen]);
+        csv_field(o.f, scen_name(b, it->scen));
         fputc(',', o.f);
         csv_field(o.f, susp_label(b, it));
         fputc(',', o.f);
@@ -498,7 +381,7 @@ static int write_timing(const batch *b, const table *t, ih_file_set *set) {
     if (!o.f) return -1;
     fprintf(o.f, "scenario,run,wall_s,realtime_factor\n");
     for (int r = 0; r < b->nruns; r++) {
-        csv_field(o.f, b->scen_name[b->runs[r].scen]);
+        csv_field(o.f, scen_name(b, b->runs[r].scen));
         fputc(',', o.f);
         csv_field(o.f, b->runs[r].name);
         fprintf(o.f, ",%.6g,%.6g\n", t->rows[r].wall_s, t->rows[r].rtf);
@@ -544,7 +427,7 @@ static void md_scenario(FILE *f, const batch *b, table *t, int sc) {
         n++;
     }
     fprintf(f, "## ");
-    cli_md_text(f, b->scen_name[sc]);
+    cli_md_text(f, scen_name(b, sc));
     fprintf(f, " (");
     cli_md_text(f, b->scen[sc]);
     fprintf(f, ")\n\n");
@@ -618,9 +501,8 @@ static int list_word(FILE *f, const char *opt, const char *w) {
 }
 
 static int list_one(FILE *f, const batch *b, const run_item *it) {
-    const char *sets[RUN_SETS];
-    static char store[MAX_VARY + 1][SET_LEN];
-    int n = run_sets(b, it, sets, store);
+    const char *const *sets = it->sets;
+    int n = it->nsets;
     int rc = list_word(f, NULL, b->self) || list_word(f, "run", b->scen[it->scen]) || list_word(f, "-o", it->dir);
     for (int i = 0; i < n && rc == 0; i++) rc = list_word(f, "--set", sets[i]);
     char *tags = strdup(it->tags), *save = NULL;
@@ -657,32 +539,35 @@ static int lock_outdir(const batch *b) {
  * (run 0, --merge: only their folders and fingerprints). 0, or -1 when stopped. */
 static int crit_round(void *ctx, crit_run *cr, int n, int run) {
     batch *b = ctx;
-    run_item *base = b->runs, *items = calloc((size_t)n, sizeof *items);
-    int nbase = b->nruns, rc = items ? 0 : -1;
+    run_item *base = b->runs;
+    ih_plan *whole = b->plan, *round = NULL;
+    int nbase = b->nruns, rc = 0;
+    ih_plan_variant *v = calloc((size_t)(n > 0 ? n : 1), sizeof *v);
+    const char *(*sets)[2] = calloc((size_t)(n > 0 ? n : 1), sizeof *sets);
+    if (!v || !sets) rc = cli_error("batch", "out of memory");
     for (int i = 0; i < n && rc == 0; i++) {
-        const run_item *o = &base[cr[i].item];
-        run_item *r = &items[i];
-        r->scen = o->scen;
-        r->susp = o->susp;
-        memcpy(r->value, o->value, sizeof r->value);
-        r->extra[0] = cr[i].speed_set;
-        r->extra[1] = cr[i].amp_set;
-        r->suffix = cr[i].suffix;
-        rc = make_item(b, r);
+        sets[i][0] = cr[i].speed_set;
+        sets[i][1] = cr[i].amp_set;
+        v[i] = (ih_plan_variant){ cr[i].item, sets[i], 2, cr[i].suffix };
     }
-    b->runs = items;
-    b->nruns = n;
+    if (rc == 0 && ih_plan_variant(whole, v, n, &round) != IH_OK) rc = cli_error("batch", "%s", ih_last_error());
+    b->runs = NULL;
+    b->plan = round;
+    if (rc == 0) rc = take_runs(b, round);
     if (rc == 0 && run) rc = execute(b);
-    for (int i = 0; items && i < n; i++) {
-        cr[i].dir = items[i].dir;
-        memcpy(cr[i].fingerprint, items[i].fingerprint, sizeof cr[i].fingerprint);
-        cr[i].exit_status = items[i].exit_status;
-        ih_model_free(items[i].model); /* loaded by make_item for the fingerprint (execute frees its own) */
-        free(items[i].tags);
+    for (int i = 0; rc == 0 && i < n; i++) {
+        cr[i].dir = strdup(b->runs[i].dir);
+        snprintf(cr[i].fingerprint, sizeof cr[i].fingerprint, "%s", b->runs[i].fingerprint);
+        cr[i].exit_status = b->runs[i].exit_status;
+        if (!cr[i].dir) rc = cli_error("batch", "out of memory");
     }
+    free(b->runs);
+    ih_plan_free(round);
     b->runs = base;
     b->nruns = nbase;
-    free(items);
+    b->plan = whole;
+    free(v);
+    free(sets);
     return rc;
 }
 
@@ -703,7 +588,7 @@ static int critical(batch *b) {
                **file = calloc((size_t)b->nruns + 1, sizeof *file);
     if (!scen || !run || !file) { free(scen); free(run); free(file); return cli_error("batch", "out of memory") ? 3 : 3; }
     for (int i = 0; i < b->nruns; i++) {
-        scen[i] = b->scen_name[b->runs[i].scen];
+        scen[i] = scen_name(b, b->runs[i].scen);
         run[i] = b->runs[i].name;
         file[i] = b->scen[b->runs[i].scen];
     }
@@ -821,15 +706,15 @@ static int check_baseline(const batch *b) {
         if (!strcmp(susp_label(b, &b->runs[r]), b->baseline)) return 0;
     char eb[IH_ECHO_LEN];
     fprintf(stderr, "ihsim batch: --baseline '%s' names no run; the runs are:", ih_echo(b->baseline, eb, sizeof eb));
-    for (int i = 0; i < b->nsusp; i++) fprintf(stderr, " %s", b->susp_name[i]);
+    for (int i = 0; i < b->nsusp; i++) fprintf(stderr, " %s", ih_plan_suspension_name(b->plan, i));
     fprintf(stderr, "\n");
     return -1;
 }
 
 /* What an earlier call in this process allocated (synth --evaluate, the options fuzzer). */
 static void batch_release(batch *b) {
-    for (int i = 0; i < b->nruns; i++) { free(b->runs[i].dir); free(b->runs[i].tags); ih_model_free(b->runs[i].model); }
     free(b->runs);
+    ih_plan_free(b->plan);
     for (int i = 0; i < b->nscen; i++) free(b->scen[i]);
     for (int i = 0; i < b->nsusp; i++) free(b->susp[i]);
 }
