@@ -252,7 +252,8 @@ int th_failures;
     X(test_study_critical_hostile)            \
     X(test_study_critical_reentrant)          \
     X(test_study_pareto)                      \
-    X(test_study_ranks)
+    X(test_study_ranks)                       \
+    X(test_study_plan)
 
 #define DECLARE(name) void name(void);
 TESTS(DECLARE)

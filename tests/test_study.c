@@ -4,6 +4,7 @@
  * dominance check and, in two objectives, against a sort-and-sweep; the rank order and the
  * competition ranks against hand-made cases; hostile arguments refused with the field named. */
 #include <dirent.h>
+#include <limits.h>
 #include <math.h>
 #include <pthread.h>
 #include <stdio.h>
@@ -11,6 +12,7 @@
 #include <string.h>
 
 #include "harness.h"
+#include "ihsim/ihsim_io.h"
 #include "ihsim/ihsim_study.h"
 
 static unsigned long long rng_state;
@@ -370,4 +372,133 @@ void test_study_ranks(void) {
     badfl[1] = NAN;
     CHECK(ih_competition_rank(key, badfl, 7, rank) == IH_ERR_INPUT && has(ih_last_error(), "floor_abs[1]", "valid"));
     CHECK(ih_competition_rank(NULL, NULL, 7, rank) == IH_ERR_INPUT && has(ih_last_error(), "key is NULL", "valid"));
+}
+
+/* ---------------------------------------------------------------- batch plans (ih_plan) */
+
+/* Two scenarios x three suspensions (two of them files named C1.ini in different folders) x two
+ * values: the runs in batch's order with the names written out here by hand, each fingerprint the
+ * one of the model the test loads itself from the run's --set list, a shard the every-n-th runs of
+ * the whole, ih_plan_run_done true only for a folder this test ran the run into, a variant's name
+ * and --sets extended, and the bounds refused with their reason. */
+void test_study_plan(void) {
+    char c1copy[700], dup_dir[600];
+    snprintf(dup_dir, sizeof dup_dir, "%s", th_tmp("plan_dup"));
+    char cmd[1400];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s' && mkdir -p '%s'", dup_dir, dup_dir);
+    CHECK(system(cmd) == 0);
+    snprintf(c1copy, sizeof c1copy, "%s/C1.ini", dup_dir);
+    CHECK(th_copy_edit("models/suspensions/C1.ini", c1copy, NULL, NULL) == 0);
+    const char *scen[] = { "scenarios/bump.ini", "scenarios/flat.ini" };
+    const char *susp[] = { "models/suspensions/C1.ini", "models/suspensions/U1.ini", c1copy };
+    const char *vals[] = { "6000", "7000" }, *sets[] = { "solver.rtol=1e-6" };
+    ih_plan_vary vary = { "body.mass_kg", vals, 2 };
+    char out[600];
+    snprintf(out, sizeof out, "%s", th_tmp("plan_out"));
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", out);
+    CHECK(system(cmd) == 0);
+    ih_plan_def d = ih_plan_default_def();
+    d.outdir = out;
+    d.scenarios = scen, d.nscenarios = 2;
+    d.suspensions = susp, d.nsuspensions = 3;
+    d.sets = sets, d.nsets = 1;
+    d.vary = &vary, d.nvary = 1;
+    CHECK(ih_plan_size(&d) == 12);
+    ih_plan *p = NULL;
+    CHECK(ih_plan_create(&d, &p) == IH_OK && ih_plan_count(p) == 12);
+    if (!p) return;
+    const char *s0 = ih_plan_suspension_name(p, 0), *s2 = ih_plan_suspension_name(p, 2);
+    CHECK_MSG(s0 && s2 && !strncmp(s0, "C1~", 3) && !strncmp(s2, "C1~", 3) && strlen(s0) == 9 && strcmp(s0, s2) != 0,
+              "colliding stems: %s, %s", s0 ? s0 : "-", s2 ? s2 : "-");
+    CHECK(!strcmp(ih_plan_suspension_name(p, 1), "U1") && !strcmp(ih_plan_suspension_name(p, -1), "default"));
+    CHECK(!strcmp(ih_plan_scenario_name(p, 0), "bump") && !strcmp(ih_plan_scenario_name(p, 1), "flat"));
+    for (int i = 0; i < 12; i++) {
+        ih_plan_run r;
+        CHECK(ih_plan_get(p, i, &r) == IH_OK);
+        int sc = i / 6, su = (i / 2) % 3, v = i % 2; /* scenario outer, suspension, the value fastest */
+        char name[300], dir[1000];
+        snprintf(name, sizeof name, "%s__body.mass_kg=%s", su == 1 ? "U1" : su == 0 ? s0 : s2, vals[v]);
+        snprintf(dir, sizeof dir, "%s/%s/%s", out, sc ? "flat" : "bump", name);
+        CHECK_MSG(r.scenario == sc && r.suspension == su && r.value[0] == v && !strcmp(r.name, name) && !strcmp(r.dir, dir),
+                  "run %d: %d %d %d %s", i, r.scenario, r.suspension, r.value[0], r.dir);
+        char abs[PATH_MAX], want[PATH_MAX + 32];
+        CHECK(realpath(susp[su], abs) != NULL);
+        snprintf(want, sizeof want, "scenario.suspension=%s", abs);
+        CHECK(r.nsets == 3 && !strcmp(r.sets[0], sets[0]) && !strcmp(r.sets[1], want) && !strncmp(r.sets[2], "body.mass_kg=", 13));
+        ih_model *m = NULL;
+        char fp[20] = "";
+        if (ih_model_load(scen[sc], r.sets, r.nsets, &m) == IH_OK) snprintf(fp, sizeof fp, "%016llx", ih_model_fingerprint(m));
+        ih_model_free(m);
+        CHECK_MSG(fp[0] && !strcmp(fp, r.fingerprint) && r.model, "run %d: fingerprint %s, the plan's %s", i, fp, r.fingerprint);
+        CHECK(strstr(r.tags, "scenario_file=") == r.tags && strstr(r.tags, ";body.mass_kg="));
+        CHECK(!ih_plan_run_done(p, i));
+    }
+    /* a run committed into its folder is done; the others are not */
+    ih_plan_run r0;
+    CHECK(ih_plan_get(p, 0, &r0) == IH_OK);
+    ih_run_options o = ih_run_default_options();
+    o.outdir = r0.dir;
+    ih_summary sum;
+    CHECK(ih_mkdirs(r0.dir) == 0 && ih_model_run(r0.model, &o, &sum) == IH_OK);
+    CHECK(ih_plan_run_done(p, 0) && !ih_plan_run_done(p, 1));
+    /* the same folder under another plan's inputs (another --set) is not done */
+    const char *sets2[] = { "solver.rtol=1e-7" };
+    ih_plan_def d2 = d;
+    d2.sets = sets2;
+    ih_plan *p2 = NULL;
+    CHECK(ih_plan_create(&d2, &p2) == IH_OK && !ih_plan_run_done(p2, 0));
+    ih_plan_free(p2);
+    /* a shard: every fifth run from the second */
+    d2 = d;
+    d2.shard_k = 2, d2.shard_n = 5;
+    CHECK(ih_plan_create(&d2, &p2) == IH_OK && ih_plan_count(p2) == 3);
+    for (int k = 0; p2 && k < 3; k++) {
+        ih_plan_run a, b;
+        CHECK(ih_plan_get(p2, k, &a) == IH_OK && ih_plan_get(p, 1 + 5 * k, &b) == IH_OK && !strcmp(a.dir, b.dir));
+    }
+    ih_plan_free(p2);
+    /* a variant: more --sets and a name suffix */
+    const char *extra[] = { "scenario.speed_kmh=40", "" };
+    ih_plan_variant var = { 3, extra, 2, "__v40" };
+    CHECK(ih_plan_variant(p, &var, 1, &p2) == IH_OK && ih_plan_count(p2) == 1);
+    ih_plan_run a, b;
+    if (p2 && ih_plan_get(p2, 0, &a) == IH_OK && ih_plan_get(p, 3, &b) == IH_OK) {
+        char want[400];
+        snprintf(want, sizeof want, "%s__v40", b.name);
+        CHECK(!strcmp(a.name, want) && a.nsets == b.nsets + 1 && !strcmp(a.sets[a.nsets - 1], extra[0]));
+        CHECK(a.fingerprint[0] && strcmp(a.fingerprint, b.fingerprint) != 0);
+    }
+    ih_plan_free(p2);
+    ih_plan_free(p);
+    /* a value outside the folder-name characters: '_' and a stable suffix; inputs that do not load: no fingerprint */
+    const char *odd[] = { "a/b c" };
+    ih_plan_vary vo = { "body.mass_kg", odd, 1 };
+    d2 = d;
+    d2.vary = &vo, d2.nsuspensions = 0;
+    CHECK(ih_plan_create(&d2, &p2) == IH_OK && ih_plan_get(p2, 0, &a) == IH_OK);
+    CHECK_MSG(p2 && !strncmp(a.name, "default__body.mass_kg=a_b_c~", 28) && !strchr(a.name, '/') && !a.fingerprint[0] && !a.model,
+              "%s", p2 ? a.name : "-");
+    ih_plan_free(p2);
+    /* bounds: more than IH_PLAN_MAX_RUNS, a name past NAME_MAX, a ';' in a tag, a size mismatch */
+    static const char *many[32];
+    static char manyv[32][8];
+    for (int i = 0; i < 32; i++) { snprintf(manyv[i], sizeof manyv[i], "%d", i); many[i] = manyv[i]; }
+    ih_plan_vary big[3] = { { "body.mass_kg", many, 32 }, { "body.ixx", many, 32 }, { "body.iyy", many, 32 } };
+    d2 = d;
+    d2.vary = big, d2.nvary = 3;
+    CHECK(ih_plan_size(&d2) > IH_PLAN_MAX_RUNS);
+    CHECK(ih_plan_create(&d2, &p2) == IH_ERR_INPUT && !p2 && strstr(ih_last_error(), "8192"));
+    static char longv[300];
+    memset(longv, '1', sizeof longv - 1);
+    const char *lv[] = { longv }, *semi[] = { "1;2" };
+    ih_plan_vary vl = { "body.mass_kg", lv, 1 }, vs = { "body.mass_kg", semi, 1 };
+    d2 = d;
+    d2.vary = &vl;
+    CHECK(ih_plan_create(&d2, &p2) == IH_ERR_INPUT && strstr(ih_last_error(), "NAME_MAX"));
+    d2.vary = &vs;
+    CHECK(ih_plan_create(&d2, &p2) == IH_ERR_INPUT && strstr(ih_last_error(), "';'"));
+    CHECK(ih_plan_create_sized(&d, sizeof d - 8, &p2) == IH_ERR_INPUT && !p2);
+    d2 = d;
+    d2.nscenarios = 0;
+    CHECK(ih_plan_create(&d2, &p2) == IH_ERR_INPUT && !p2);
 }

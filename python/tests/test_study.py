@@ -2,8 +2,10 @@
 same shipped case (the CLI's own search, its sweep.csv read here), and pareto_front, rank_order and
 competition_rank on hand-made sets whose answers are worked out by hand."""
 import csv
+import json
 import math
 import os
+import shlex
 import subprocess
 import sys
 import tempfile
@@ -96,3 +98,43 @@ class ParetoTest(unittest.TestCase):
 
 if __name__ == "__main__":
     unittest.main()
+
+
+class PlanTest(unittest.TestCase):
+    """ihsim.Plan names the folders `ihsim batch` writes: the same run folders as the CLI's --list
+    for the same options, the fingerprints of the summaries the CLI's batch then writes there, and
+    done() true for exactly the runs that batch has run."""
+
+    def test_plan_is_the_cli_batch(self):
+        out = tempfile.mkdtemp()
+        susp = ["models/suspensions/C1.ini", "models/suspensions/U1.ini"]
+        args = ["batch", "--scenarios", "scenarios/bump.ini", "--suspensions", ",".join(susp), "--vary",
+                "body.mass_kg=6000,7000", "--set", "solver.rtol=1e-6", "-j", "2", "-o", out]
+        listed = subprocess.run([BIN, *args, "--list"], capture_output=True, text=True)
+        self.assertEqual(listed.returncode, 0, listed.stderr)
+        dirs = []
+        for line in listed.stdout.splitlines():
+            words = shlex.split(line)
+            dirs.append(words[words.index("-o") + 1])
+        natural = susp[::-1]  # the CLI's natural order of --suspensions: U1..U4bar before C1..C18
+        with ihsim.Plan(["scenarios/bump.ini"], natural, set={"solver.rtol": "1e-6"}, vary={"body.mass_kg": [6000, 7000]},
+                        outdir=out) as p:
+            self.assertEqual([r["dir"] for r in p], dirs)
+            self.assertEqual(p.total, 4)
+            self.assertEqual([r["suspension_name"] for r in p], ["U1", "U1", "C1", "C1"])
+            self.assertFalse(any(p.done(i) for i in range(len(p))))
+            ran = subprocess.run([BIN, *args], capture_output=True, text=True)
+            self.assertEqual(ran.returncode, 0, ran.stderr)
+            for i, r in enumerate(p):
+                with open(os.path.join(r["dir"], "summary.json")) as f:
+                    self.assertEqual(json.load(f)["inputs_fingerprint"], r["fingerprint"])
+                self.assertTrue(p.done(i))
+        with ihsim.Plan(["scenarios/bump.ini"], natural, set={"solver.rtol": "1e-7"}, vary={"body.mass_kg": [6000, 7000]},
+                        outdir=out, shard=(1, 2)) as other:  # other inputs: the folders hold no result of theirs
+            self.assertEqual([r["dir"] for r in other], dirs[0::2])
+            self.assertFalse(any(other.done(i) for i in range(len(other))))
+
+    def test_plan_errors_are_the_library_s(self):
+        with self.assertRaises(ihsim.Error) as e:
+            ihsim.Plan(["scenarios/bump.ini"], vary={"body.mass_kg": ["1;2"]})
+        self.assertIn("';'", str(e.exception))
