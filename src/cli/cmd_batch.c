@@ -136,16 +136,11 @@ static ih_plan_def plan_def(const batch *b, plan_lists *l) {
         l->v[k] = (ih_plan_vary){ b->vary[k].key, l->vals[k], b->vary[k].nvalues };
     }
     d.outdir = b->outdir;
-    d.scenarios = (const char *const *)b->scen;
-    d.nscenarios = b->nscen;
-    d.suspensions = (const char *const *)b->susp;
-    d.nsuspensions = b->nsusp;
-    d.sets = b->sets;
-    d.nsets = b->nset;
-    d.vary = l->v;
-    d.nvary = b->nvary;
-    d.shard_k = b->shard_k;
-    d.shard_n = b->shard_n;
+    d.scenarios = (const char *const *)b->scen, d.nscenarios = b->nscen; /* each list with its count */
+    d.suspensions = (const char *const *)b->susp, d.nsuspensions = b->nsusp;
+    d.sets = b->sets, d.nsets = b->nset;
+    d.vary = l->v, d.nvary = b->nvary;
+    d.shard_k = b->shard_k, d.shard_n = b->shard_n;
     return d;
 }
 
