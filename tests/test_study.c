@@ -392,7 +392,7 @@ void test_study_plan(void) {
     const char *scen[] = { "scenarios/bump.ini", "scenarios/flat.ini" };
     const char *susp[] = { "models/suspensions/C1.ini", "models/suspensions/U1.ini", c1copy };
     const char *vals[] = { "6000", "7000" }, *sets[] = { "solver.rtol=1e-6" };
-    ih_plan_vary vary = { "body.mass_kg", vals, 2 };
+    ih_plan_vary vary = { sizeof vary, "body.mass_kg", vals, 2 };
     char out[600];
     snprintf(out, sizeof out, "%s", th_tmp("plan_out"));
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", out);
@@ -459,8 +459,8 @@ void test_study_plan(void) {
     ih_plan_free(p2);
     /* a variant: more --sets and a name suffix */
     const char *extra[] = { "scenario.speed_kmh=40", "" };
-    ih_plan_variant var = { 3, extra, 2, "__v40" };
-    CHECK(ih_plan_variant(p, &var, 1, &p2) == IH_OK && ih_plan_count(p2) == 1);
+    ih_plan_variant var = { sizeof var, 3, extra, 2, "__v40" };
+    CHECK(ih_plan_variants(p, &var, 1, &p2) == IH_OK && ih_plan_count(p2) == 1);
     ih_plan_run a, b;
     if (p2 && ih_plan_get(p2, 0, &a) == IH_OK && ih_plan_get(p, 3, &b) == IH_OK) {
         char want[400];
@@ -472,7 +472,7 @@ void test_study_plan(void) {
     ih_plan_free(p);
     /* a value outside the folder-name characters: '_' and a stable suffix; inputs that do not load: no fingerprint */
     const char *odd[] = { "a/b c" };
-    ih_plan_vary vo = { "body.mass_kg", odd, 1 };
+    ih_plan_vary vo = { sizeof vo, "body.mass_kg", odd, 1 };
     d2 = d;
     d2.vary = &vo, d2.nsuspensions = 0;
     CHECK(ih_plan_create(&d2, &p2) == IH_OK && ih_plan_get(p2, 0, &a) == IH_OK);
@@ -483,7 +483,8 @@ void test_study_plan(void) {
     static const char *many[32];
     static char manyv[32][8];
     for (int i = 0; i < 32; i++) { snprintf(manyv[i], sizeof manyv[i], "%d", i); many[i] = manyv[i]; }
-    ih_plan_vary big[3] = { { "body.mass_kg", many, 32 }, { "body.ixx", many, 32 }, { "body.iyy", many, 32 } };
+    ih_plan_vary big[3] = { { sizeof big[0], "body.mass_kg", many, 32 }, { sizeof big[0], "body.ixx", many, 32 },
+                             { sizeof big[0], "body.iyy", many, 32 } };
     d2 = d;
     d2.vary = big, d2.nvary = 3;
     CHECK(ih_plan_size(&d2) > IH_PLAN_MAX_RUNS);
@@ -491,13 +492,18 @@ void test_study_plan(void) {
     static char longv[300];
     memset(longv, '1', sizeof longv - 1);
     const char *lv[] = { longv }, *semi[] = { "1;2" };
-    ih_plan_vary vl = { "body.mass_kg", lv, 1 }, vs = { "body.mass_kg", semi, 1 };
+    ih_plan_vary vl = { sizeof vl, "body.mass_kg", lv, 1 }, vs = { sizeof vs, "body.mass_kg", semi, 1 };
     d2 = d;
     d2.vary = &vl;
     CHECK(ih_plan_create(&d2, &p2) == IH_ERR_INPUT && strstr(ih_last_error(), "NAME_MAX"));
     d2.vary = &vs;
     CHECK(ih_plan_create(&d2, &p2) == IH_ERR_INPUT && strstr(ih_last_error(), "';'"));
     CHECK(ih_plan_create_sized(&d, sizeof d - 8, &p2) == IH_ERR_INPUT && !p2);
+    ih_plan_vary vz = vary;
+    vz.size = 8;
+    d2 = d;
+    d2.vary = &vz;
+    CHECK(ih_plan_create(&d2, &p2) == IH_ERR_INPUT && !p2 && strstr(ih_last_error(), "size"));
     d2 = d;
     d2.nscenarios = 0;
     CHECK(ih_plan_create(&d2, &p2) == IH_ERR_INPUT && !p2);

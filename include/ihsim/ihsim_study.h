@@ -226,6 +226,7 @@ IH_API ih_status ih_wiring_of_suspension(const ih_suspension_def *s, char *out, 
 #define IH_PLAN_MAX_RUNS 8192
 
 typedef struct ih_plan_vary {
+    size_t size;                     /* sizeof(ih_plan_vary), checked */
     const char *key;                 /* section.key */
     const char *const *values;       /* nvalues >= 1 values, as --set takes them */
     int nvalues;
@@ -266,6 +267,7 @@ typedef struct ih_plan_run {
 
 /* A run of a base plan with more --sets and a name suffix (a critical-speed round's speed). */
 typedef struct ih_plan_variant {
+    size_t size;                     /* sizeof(ih_plan_variant), checked */
     int run;                         /* the base plan's run */
     const char *const *sets;         /* appended to its --set list ("" entries skipped) */
     int nsets;
@@ -284,10 +286,9 @@ IH_API long ih_plan_size_sized(const ih_plan_def *def, size_t def_size);
  * are no error: that run's fingerprint is "" (running it says why). */
 IH_API ih_status ih_plan_create_sized(const ih_plan_def *def, size_t def_size, ih_plan **out);
 #define ih_plan_create(def, out) ih_plan_create_sized((def), sizeof *(def), (out))
-/* The plan of n variants of base's runs (n runs, in that order) into *out; errors as ih_plan_create. */
-IH_API ih_status ih_plan_variant_sized(const ih_plan *base, const ih_plan_variant *variants, int n, size_t variant_size,
-                                       ih_plan **out);
-#define ih_plan_variant(base, v, n, out) ih_plan_variant_sized((base), (v), (n), sizeof *(v), (out))
+/* The plan of n variants of base's runs (n runs, in that order; base only read) into *out (free
+ * with ih_plan_free); errors as ih_plan_create, and IH_ERR_INPUT for a run out of base's range. */
+IH_API ih_status ih_plan_variants(const ih_plan *base, const ih_plan_variant *variants, int n, ih_plan **out);
 /* The runs of a plan (0 for NULL). */
 IH_API int ih_plan_count(const ih_plan *p);
 /* Run i into *out (out_size = sizeof *out: the macro passes it); IH_ERR_INPUT for i out of range. */

@@ -134,7 +134,7 @@ _C_ONLY = {"ih_run_scenario": "the C one-call shortcut of ih_run without options
                                          "ih_file_set_abort", "ih_dir_recover", "ih_manifest_older")},
            **{n: _READERS for n in ("ih_read_text", "ih_csv_read_sized", "ih_csv_col", "ih_csv_free", "ih_parse_double",
                                     "ih_parse_long", "ih_echo", "ih_fnv", "ih_fnv_file")},
-           "ih_plan_variant_sized": "a plan's runs with more --sets (a bisection round's speeds on the CLI's pool, batch "
+           "ih_plan_variants": "a plan's runs with more --sets (a bisection round's speeds on the CLI's pool, batch "
                                     "--critical-speed); Python's critical speed runs in-process: Model.critical_speed",
            **{n: "definitions are dicts here, copied with copy.deepcopy"
               for n in ("ih_suspension_def_copy", "ih_vehicle_def_copy", "ih_scenario_def_copy")}}
@@ -497,7 +497,8 @@ class Plan(_Handle):
                       _cstrings(_assignments(set), "a set value"), [_cstrings(v, "a vary value") for v in values],
                       [_text(k, "a vary key") for k in keys]]
         vary_arr = (_abi.ih_plan_vary * max(1, len(keys)))(
-            *[_abi.ih_plan_vary(self._keep[4][i], self._keep[3][i], len(values[i])) for i in range(len(keys))])
+            *[_abi.ih_plan_vary(ctypes.sizeof(_abi.ih_plan_vary), self._keep[4][i], self._keep[3][i], len(values[i]))
+              for i in range(len(keys))])
         d = _lib.ih_plan_default_def()
         d.outdir = _text(outdir, "outdir")
         d.scenarios, d.nscenarios = self._keep[0], len(scenarios)

@@ -707,6 +707,7 @@ class ih_synth_row(Structure):
 
 class ih_plan_vary(Structure):
     _fields_ = [
+        ('size', c_size_t),
         ('key', c_char_p),
         ('values', POINTER(c_char_p)),
         ('nvalues', c_int),
@@ -750,6 +751,7 @@ class ih_plan_run(Structure):
 
 class ih_plan_variant(Structure):
     _fields_ = [
+        ('size', c_size_t),
         ('run', c_int),
         ('sets', POINTER(c_char_p)),
         ('nsets', c_int),
@@ -882,7 +884,7 @@ FUNCTIONS = {
     'ih_plan_default_def': (ih_plan_def, []),
     'ih_plan_size_sized': (c_long, [POINTER(ih_plan_def), c_size_t]),
     'ih_plan_create_sized': (c_int, [POINTER(ih_plan_def), c_size_t, POINTER(c_void_p)]),
-    'ih_plan_variant_sized': (c_int, [c_void_p, POINTER(ih_plan_variant), c_int, c_size_t, POINTER(c_void_p)]),
+    'ih_plan_variants': (c_int, [c_void_p, POINTER(ih_plan_variant), c_int, POINTER(c_void_p)]),
     'ih_plan_count': (c_int, [c_void_p]),
     'ih_plan_get_sized': (c_int, [c_void_p, c_int, POINTER(ih_plan_run), c_size_t]),
     'ih_plan_scenario_name': (c_char_p, [c_void_p, c_int]),

@@ -133,7 +133,7 @@ static ih_plan_def plan_def(const batch *b, plan_lists *l) {
     ih_plan_def d = ih_plan_default_def();
     for (int k = 0; k < b->nvary; k++) {
         for (int j = 0; j < b->vary[k].nvalues; j++) l->vals[k][j] = b->vary[k].values[j];
-        l->v[k] = (ih_plan_vary){ b->vary[k].key, l->vals[k], b->vary[k].nvalues };
+        l->v[k] = (ih_plan_vary){ sizeof(ih_plan_vary), b->vary[k].key, l->vals[k], b->vary[k].nvalues };
     }
     d.outdir = b->outdir;
     d.scenarios = (const char *const *)b->scen, d.nscenarios = b->nscen; /* each list with its count */
@@ -543,9 +543,9 @@ static int crit_round(void *ctx, crit_run *cr, int n, int run) {
     for (int i = 0; i < n && rc == 0; i++) {
         sets[i][0] = cr[i].speed_set;
         sets[i][1] = cr[i].amp_set;
-        v[i] = (ih_plan_variant){ cr[i].item, sets[i], 2, cr[i].suffix };
+        v[i] = (ih_plan_variant){ sizeof(ih_plan_variant), cr[i].item, sets[i], 2, cr[i].suffix };
     }
-    if (rc == 0 && ih_plan_variant(whole, v, n, &round) != IH_OK) rc = cli_error("batch", "%s", ih_last_error());
+    if (rc == 0 && ih_plan_variants(whole, v, n, &round) != IH_OK) rc = cli_error("batch", "%s", ih_last_error());
     b->runs = NULL;
     b->plan = round;
     if (rc == 0) rc = take_runs(b, round);

@@ -292,6 +292,7 @@ static ih_status check_def(const ih_plan_def *def, size_t def_size) {
         if (!def->sets[i]) { ih_set_error("ih_plan_create: sets[%d] is NULL", i); return IH_ERR_INPUT; }
     for (int k = 0; k < def->nvary; k++) {
         const ih_plan_vary *v = &def->vary[k];
+        if (ih_check_size("ih_plan_create", "vary[k].size", v->size, sizeof *v) != IH_OK) return IH_ERR_INPUT;
         int ok = v->key && v->nvalues >= 1 && v->values;
         for (int j = 0; ok && j < v->nvalues; j++) ok = v->values[j] != NULL;
         if (!ok) { ih_set_error("ih_plan_create: vary[%d] (valid: a key and at least one value, none NULL)", k); return IH_ERR_INPUT; }
@@ -335,27 +336,28 @@ ih_status ih_plan_create_sized(const ih_plan_def *def, size_t def_size, ih_plan 
     return IH_OK;
 }
 
-ih_status ih_plan_variant_sized(const ih_plan *base, const ih_plan_variant *v, int n, size_t v_size, ih_plan **out) {
-    if (!out) { ih_set_error("ih_plan_variant: out is NULL"); return IH_ERR_INPUT; }
+ih_status ih_plan_variants(const ih_plan *base, const ih_plan_variant *v, int n, ih_plan **out) {
+    if (!out) { ih_set_error("ih_plan_variants: out is NULL"); return IH_ERR_INPUT; }
     *out = NULL;
-    if (!base || (n > 0 && !v) || n < 0) { ih_set_error("ih_plan_variant: %s", !base ? "base is NULL" : "variants NULL or n < 0"); return IH_ERR_INPUT; }
-    if (ih_check_size("ih_plan_variant", "sizeof *variants", v_size, sizeof *v) != IH_OK) return IH_ERR_INPUT;
+    if (!base || (n > 0 && !v) || n < 0) { ih_set_error("ih_plan_variants: %s", !base ? "base is NULL" : "variants NULL or n < 0"); return IH_ERR_INPUT; }
+    for (int i = 0; i < n; i++)
+        if (ih_check_size("ih_plan_variants", "variants[i].size", v[i].size, sizeof *v) != IH_OK) return IH_ERR_INPUT;
     for (int i = 0; i < n; i++)
         if (v[i].run < 0 || v[i].run >= base->nruns || v[i].nsets < 0 || (v[i].nsets && !v[i].sets)) {
-            ih_set_error("ih_plan_variant: variants[%d]: run %d, nsets %d (valid: a run of the base plan, 0 <= %d)", i, v[i].run,
+            ih_set_error("ih_plan_variants: variants[%d]: run %d, nsets %d (valid: a run of the base plan, 0 <= %d)", i, v[i].run,
                          v[i].nsets, base->nruns - 1);
             return IH_ERR_INPUT;
         }
     ih_plan *p = calloc(1, sizeof *p);
     if (!p || copy_inputs(p, NULL, base) != 0 || !(p->runs = calloc((size_t)(n > 0 ? n : 1), sizeof *p->runs))) {
         ih_plan_free(p);
-        ih_set_error("ih_plan_variant: out of memory");
+        ih_set_error("ih_plan_variants: out of memory");
         return IH_ERR_IO;
     }
     for (int i = 0; i < n; i++) {
         const plan_run *o = &base->runs[v[i].run];
         plan_run *r = &p->runs[p->nruns++];
-        if (!(r->value = calloc((size_t)p->nvary + 1, sizeof *r->value))) { ih_plan_free(p); ih_set_error("ih_plan_variant: out of memory"); return IH_ERR_IO; }
+        if (!(r->value = calloc((size_t)p->nvary + 1, sizeof *r->value))) { ih_plan_free(p); ih_set_error("ih_plan_variants: out of memory"); return IH_ERR_IO; }
         r->scen = o->scen;
         r->susp = o->susp;
         memcpy(r->value, o->value, sizeof *r->value * (size_t)p->nvary);
