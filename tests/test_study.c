@@ -481,7 +481,7 @@ void test_study_plan(void) {
     ih_plan_free(p2);
     /* bounds: more than IH_PLAN_MAX_RUNS, a name past NAME_MAX, a ';' in a tag, a size mismatch */
     static const char *many[32];
-    static char manyv[32][8];
+    static char manyv[32][16];
     for (int i = 0; i < 32; i++) { snprintf(manyv[i], sizeof manyv[i], "%d", i); many[i] = manyv[i]; }
     ih_plan_vary big[3] = { { sizeof big[0], "body.mass_kg", many, 32 }, { sizeof big[0], "body.ixx", many, 32 },
                              { sizeof big[0], "body.iyy", many, 32 } };
