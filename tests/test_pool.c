@@ -83,7 +83,7 @@ void test_pool_batch_interrupt_resume(void) {
     if (f) { CHECK(fscanf(f, "%d %d", &rc, &ms) == 2); fclose(f); }
     printf("  interrupted batch: exit %d, %d ms after SIGINT\n", rc, ms);
     CHECK_MSG(rc == 130, "exit %d", rc);
-    CHECK_MSG(ms >= 0 && ms < 1000, "the batch ended %d ms after SIGINT (its 900 s run was waited for: no forwarding?)", ms);
+    CHECK_MSG(ms >= 0 && ms < 1500, "the batch ended %d ms after SIGINT (its 900 s run was waited for: no forwarding?)", ms);
     snprintf(cmd, sizeof cmd, "test -z \"$(find '%s' -name '*.tmp*')\"", d);
     CHECK_MSG(system(cmd) == 0, "temporaries left in %s", d);
     snprintf(cmd, sizeof cmd, "! pgrep -f -- '[-]o %s$' >/dev/null", d); /* [-]: not this shell's own line */

@@ -21,19 +21,17 @@ static volatile sig_atomic_t interrupted = 0;
 static pid_t *volatile g_pids; /* the running workers (0: a free slot), for the handler */
 static volatile int g_npids;
 
-/* Stop: no new tasks, and every running worker is told to end (kill is async-signal-safe). */
+/* Every running worker told to end (kill is async-signal-safe). */
+static void forward(pid_t *pids, int n) {
+    for (int i = 0; pids && i < n; i++)
+        if (pids[i] > 0) kill(pids[i], SIGTERM);
+}
+
+/* Stop: no new tasks, and the workers told. */
 static void on_signal(int sig) {
     (void)sig;
     interrupted = 1;
-    for (int i = 0; i < g_npids; i++)
-        if (g_pids && g_pids[i] > 0) kill(g_pids[i], SIGTERM);
-}
-
-int cli_pool_interrupted(void) { return interrupted != 0; }
-
-static void forward(pid_t *pids, int n) {
-    for (int i = 0; i < n; i++)
-        if (pids[i] > 0) kill(pids[i], SIGTERM);
+    forward(g_pids, g_npids);
 }
 
 static void worker(const cli_pool *p, long i, void *slot, const sigset_t *old) {

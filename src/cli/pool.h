@@ -39,9 +39,8 @@ typedef struct cli_pool {
                                   the process's own signal handling (sweep's default, as it always ran) */
 } cli_pool;
 
-/* Run the pool's tasks in index order of dispatch; CLI_POOL_OK or one of the codes above. */
+/* Run the pool's tasks, dispatched in index order; CLI_POOL_OK or one of the codes above (once
+ * interrupted, every later pool of the process returns CLI_POOL_INTERRUPTED at once). */
 int cli_pool_run(const cli_pool *p);
-/* 1 once SIGINT or SIGTERM reached a pool's handler in this process. */
-int cli_pool_interrupted(void);
 
 #endif
