@@ -55,7 +55,17 @@ typedef struct run_item {
     const ih_model *model;      /* the inputs, loaded once by the plan for the fingerprint; the forked run
                                    takes them from there (NULL: they did not load) */
     int exit_status;            /* the worker's (3: it could not write its folder) */
+    int sis;                    /* its shared SIS pre-run (index into batch's sis; -1: none, it runs its own) */
 } run_item;
+
+/* An SIS pre-run that two or more of a round's runs make (fishhooks of one vehicle and suspension
+ * at several speeds): run once, on the pool, before them. */
+typedef struct shared_sis {
+    const ih_model *model;      /* the first run's model that needs it: its result is keyed by its inputs */
+    unsigned long long key;     /* ih_model_sis_key: the runs that share it */
+    int users, ok;
+    double delta_deg;           /* its 0.3 g handwheel angle (ok), handed to each worker that needs it */
+} shared_sis;
 
 typedef struct batch {
     const char *self, *outdir, *baseline;
@@ -71,6 +81,8 @@ typedef struct batch {
     int nruns;
     int reused, ran, io_failed;
     crit_opts crit;             /* --critical-speed (critical.c) */
+    shared_sis *sis;            /* the round's shared pre-runs (execute) */
+    int nsis;
 } batch;
 
 /* ---------------------------------------------------------------- options */
@@ -160,7 +172,7 @@ static int take_runs(batch *b, const ih_plan *p) {
     for (int i = 0; i < n; i++) {
         ih_plan_run r;
         if (ih_plan_get(p, i, &r) != IH_OK) return cli_error("batch", "%s", ih_last_error());
-        b->runs[i] = (run_item){ r.scenario, r.suspension, r.value, r.name, r.dir, r.tags, r.sets, r.nsets, r.fingerprint, r.model, 0 };
+        b->runs[i] = (run_item){ r.scenario, r.suspension, r.value, r.name, r.dir, r.tags, r.sets, r.nsets, r.fingerprint, r.model, 0, -1 };
     }
     b->nruns = n;
     return 0;
@@ -222,6 +234,9 @@ static int child(void *ctx, long i, void *result) {
         o.outdir = r->dir;
         o.tags = r->tags;
         o.keep_sis_trace = b->keep_sis;
+        /* the shared pre-run's result into this worker's cache, keyed by the model it was run for:
+         * the run takes it only if its own SIS inputs are exactly those (else it runs its own) */
+        if (r->sis >= 0 && b->sis[r->sis].ok) ih_model_sis_put(b->sis[r->sis].model, b->sis[r->sis].delta_deg);
         st = ih_model_run(r->model, &o, &m);
     } else { /* the inputs do not load: ih_run says why */
         ih_run_def d = cli_run_def();
@@ -265,10 +280,77 @@ static void reap(void *ctx, long i, int status, const void *result, int stopping
     ih_dir_recover(b->runs[i].dir); /* under the folder's lock, when free: a killed run's temporaries (its pid is gone) */
 }
 
+/* The worker of shared pre-run i: its angle into the shared slot (ok 0: it failed; each run that
+ * needs it then runs its own and reports why, as without the sharing). */
+static int sis_child(void *ctx, long i, void *result) {
+    const batch *b = ctx;
+    shared_sis *r = result;
+    ih_run_options o = cli_run_options();
+    r->ok = ih_model_sis(b->sis[i].model, &o, &r->delta_deg) == IH_OK;
+    return 0;
+}
+
+static void sis_reap(void *ctx, long i, int status, const void *result, int stopping) {
+    (void)status, (void)stopping;
+    batch *b = ctx;
+    const shared_sis *r = result;
+    b->sis[i].ok = r->ok && isfinite(r->delta_deg);
+    b->sis[i].delta_deg = r->delta_deg;
+}
+
+/* The SIS pre-runs that two or more runs to run make (ih_model_sis_key), each once on the pool,
+ * before the runs: each worker of a run that needs one is handed its result (child), so a batch of a
+ * fishhook at N speeds runs its SIS once, not N times, with the same bytes. None with --keep-sis (a
+ * kept trace is every run's own). 0, or the pool's code when it was stopped. */
+static int share_sis(batch *b) {
+    free(b->sis);
+    b->sis = NULL;
+    b->nsis = 0;
+    for (int i = 0; i < b->nruns; i++) b->runs[i].sis = -1;
+    if (b->keep_sis) return CLI_POOL_OK;
+    shared_sis *all = calloc((size_t)(b->nruns > 0 ? b->nruns : 1), sizeof *all);
+    int *group = calloc((size_t)(b->nruns > 0 ? b->nruns : 1), sizeof *group);
+    int n = 0;
+    for (int i = 0; all && group && i < b->nruns; i++) {
+        const run_item *r = &b->runs[i];
+        unsigned long long k;
+        group[i] = -1;
+        if (!r->model || (b->resume && ih_plan_run_done(b->plan, i)) || !ih_model_sis_key(r->model, &k)) continue;
+        int g = 0;
+        while (g < n && all[g].key != k) g++;
+        if (g == n) all[n++] = (shared_sis){ r->model, k, 0, 0, NAN };
+        all[g].users++;
+        group[i] = g;
+    }
+    int *task = calloc((size_t)(n > 0 ? n : 1), sizeof *task);
+    if (!all || !group || !task) { free(all); free(group); free(task); return CLI_POOL_OK; } /* each run its own */
+    int nshared = 0, users = 0;
+    for (int g = 0; g < n; g++) {
+        task[g] = all[g].users >= 2 ? nshared : -1;
+        if (all[g].users >= 2) all[nshared++] = all[g], users += all[g].users;
+    }
+    for (int i = 0; i < b->nruns; i++) b->runs[i].sis = group[i] >= 0 ? task[group[i]] : -1;
+    free(group);
+    free(task);
+    b->sis = all;
+    b->nsis = nshared;
+    if (nshared == 0) return CLI_POOL_OK;
+    fprintf(stderr, "batch: %d SIS pre-runs first, shared by %d fishhook runs\n", nshared, users);
+    const cli_pool p = { b->jobs, nshared, b, NULL, sis_child, sis_reap, sizeof(shared_sis), NULL, NULL, 0, 0 };
+    int rc = cli_pool_run(&p);
+    return rc == CLI_POOL_FORK ? CLI_POOL_OK : rc; /* not forked: the runs make their own */
+}
+
 /* The plan's runs on the pool: 0, -1 interrupted, -2 the wall-clock limit (a caller's: synth --evaluate). */
 static int execute(batch *b) {
-    const cli_pool p = { b->jobs, b->nruns, b, prepare, child, reap, 0, "batch", "runs", b->nruns, 0 };
-    int rc = cli_pool_run(&p);
+    int rc = share_sis(b);
+    if (rc == CLI_POOL_OK) {
+        const cli_pool p = { b->jobs, b->nruns, b, prepare, child, reap, 0, "batch", "runs", b->nruns, 0 };
+        rc = cli_pool_run(&p);
+    }
+    free(b->sis);
+    b->sis = NULL;
+    b->nsis = 0;
     return rc == CLI_POOL_INTERRUPTED ? -1 : rc == CLI_POOL_WALL ? -2 : 0;
 }
 

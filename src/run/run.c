@@ -13,6 +13,7 @@
 #include "io/defs_public.h"
 #include "io/model_files.h"
 #include "core/text.h"
+#include "core/xxh64.h"
 #include "run/run_internal.h"
 #include "core/sun_compat.h"
 
@@ -409,7 +410,7 @@ static int trace_too_large(run_ctx *R) {
 
 /* Trim, integrate and finish one model's definitions. */
 static ih_status run_defs(const ih_model *m, const ih_run_options *opt, ih_summary *out, int stop_on_0p3g,
-                          double fishhook_amp, double sis_deg, double t0, double load_s) {
+                          double fishhook_amp, double sis_deg, double sis_s, double t0, double load_s) {
     run_ctx *R = calloc(1, sizeof *R);
     if (!R) { ih_set_error("out of memory"); return IH_ERR_IO; }
     R->opt = opt;
@@ -420,6 +421,7 @@ static ih_status run_defs(const ih_model *m, const ih_run_options *opt, ih_summa
     R->stop_on_0p3g = stop_on_0p3g;
     R->rows_off = stop_on_0p3g && !(opt && (opt->outdir || opt->on_columns || opt->on_row || opt->on_event));
     R->sis_delta_deg = sis_deg;
+    R->sis_s = sis_s;
     R->phase_s[0] = load_s;
     ih_status st = sim_init(&R->S, &m->veh, &m->susp, &m->scn) == 0 ? IH_OK : IH_ERR_INPUT;
     if (st == IH_OK && !isnan(fishhook_amp)) R->S.dr.amplitude_deg = R->fishhook_amplitude_deg = fishhook_amp;
@@ -454,17 +456,39 @@ static ih_status run_defs(const ih_model *m, const ih_run_options *opt, ih_summa
     return st;
 }
 
+/* 1 if a run of m first runs an SIS pre-run (a handling fishhook without an amplitude). */
+static int has_sis(const ih_model *m) {
+    return m->scn.model == IH_MODEL_HANDLING && m->scn.steer.kind == IH_STEER_FISHHOOK && !(m->scn.steer.amplitude_deg > 0);
+}
+
+/* The SIS pre-run of fishhook m: the same vehicle in a slowly increasing steer at 50 mph (13.5 deg/s). */
+static void sis_model(const ih_model *m, ih_model *sis) {
+    *sis = *m;
+    sis->scn.steer.kind = IH_STEER_SIS;
+    sis->scn.steer.rate_dps = 13.5;
+    sis->scn.steer.start_s = 1.0;
+    sis->scn.speed_mps = m->scn.steer.sis_speed_mps;
+    sis->scn.speed.kind = IH_SPEED_HOLD;
+    sis->scn.brake.kind = IH_BRAKE_NONE;
+    sis->scn.duration_s = 1.0 + 360.0 / 13.5;
+}
+
+/* The cache's key of m's SIS pre-run (malloc'd; NULL: none, or not cacheable). */
+static char *sis_key_of(const ih_model *m) {
+    if (!has_sis(m)) return NULL;
+    ih_model sis;
+    sis_model(m, &sis);
+    return run_sis_key(&sis.scn, &sis.veh, &sis.susp);
+}
+
 /* NHTSA fishhook amplitude: 6.5 x the handwheel angle at 0.3 g in a slowly increasing steer at
- * 50 mph (13.5 deg/s), found by an SIS run of the same vehicle (into OUTDIR/sis/ on request). */
-static ih_status fishhook_amplitude(const ih_model *m, const ih_run_options *opt, double *amp, double *sis_deg) {
-    ih_model sis = *m;
-    sis.scn.steer.kind = IH_STEER_SIS;
-    sis.scn.steer.rate_dps = 13.5;
-    sis.scn.steer.start_s = 1.0;
-    sis.scn.speed_mps = m->scn.steer.sis_speed_mps;
-    sis.scn.speed.kind = IH_SPEED_HOLD;
-    sis.scn.brake.kind = IH_BRAKE_NONE;
-    sis.scn.duration_s = 1.0 + 360.0 / 13.5;
+ * 50 mph (13.5 deg/s), found by an SIS run of the same vehicle (into OUTDIR/sis/ on request), or
+ * taken from the process's cache (sis_cache.c: the same inputs' earlier result, or one handed in by
+ * ih_model_sis_put). *sis_s: the pre-run's wall time in this call (0: taken from the cache). */
+static ih_status fishhook_amplitude(const ih_model *m, const ih_run_options *opt, double *amp, double *sis_deg,
+                                    double *sis_s) {
+    ih_model sis;
+    sis_model(m, &sis);
     ih_run_options so = ih_run_default_options();
     if (opt) so.on_temp = opt->on_temp, so.user = opt->user, so.fsync = opt->fsync;
     char dir[IO_PATH];
@@ -474,6 +498,7 @@ static ih_status fishhook_amplitude(const ih_model *m, const ih_run_options *opt
     }
     char *key = so.outdir ? NULL : run_sis_key(&sis.scn, &sis.veh, &sis.susp); /* a kept trace is run */
     double delta;
+    *sis_s = 0.0;
     if (run_sis_cache_get(key, &delta)) {
         free(key);
         *sis_deg = delta;
@@ -482,7 +507,10 @@ static ih_status fishhook_amplitude(const ih_model *m, const ih_run_options *opt
     }
     ih_summary s;
     memset(&s, 0, sizeof s);
-    ih_status st = run_defs(&sis, &so, &s, 1, NAN, NAN, run_now_s(), 0.0);
+    double t0 = run_now_s();
+    ih_status st = run_defs(&sis, &so, &s, 1, NAN, NAN, NAN, run_now_s(), 0.0);
+    *sis_s = run_now_s() - t0;
+    run_sis_count_run();
     if (st == IH_OK && !isnan(s.delta_sw_0p3g_deg)) run_sis_cache_put(key, s.delta_sw_0p3g_deg);
     free(key);
     if (st != IH_OK) {
@@ -501,21 +529,62 @@ static ih_status fishhook_amplitude(const ih_model *m, const ih_run_options *opt
     return IH_OK;
 }
 
+int ih_model_sis_key(const ih_model *m, unsigned long long *key) {
+    if (key) *key = 0;
+    char *k = m ? sis_key_of(m) : NULL;
+    if (!k) return 0;
+    core_xxh64 x;
+    core_xxh64_init(&x, 0);
+    core_xxh64_add(&x, k, strlen(k));
+    if (key) *key = core_xxh64_end(&x);
+    free(k);
+    return 1;
+}
+
+ih_status ih_model_sis(const ih_model *m, const ih_run_options *opt, double *delta_deg) {
+    if (delta_deg) *delta_deg = NAN;
+    if (opt && ih_check_size("ih_model_sis", "options->size", opt->size, sizeof *opt) != IH_OK) return IH_ERR_INPUT;
+    if (!m || !delta_deg) { ih_set_error("ih_model_sis: the %s is NULL", m ? "result" : "model"); return IH_ERR_INPUT; }
+    if (!has_sis(m)) {
+        ih_set_error("ih_model_sis: the model runs no SIS pre-run (valid: a handling fishhook without [steer] amplitude_deg)");
+        return IH_ERR_INPUT;
+    }
+    ih_run_options o = ih_run_default_options(); /* no files: the result is the cache's */
+    if (opt) o.on_temp = opt->on_temp, o.user = opt->user, o.fsync = opt->fsync;
+    ih_sun_clear_message();
+    double amp, s;
+    return fishhook_amplitude(m, &o, &amp, delta_deg, &s);
+}
+
+ih_status ih_model_sis_put(const ih_model *m, double delta_deg) {
+    if (!m) { ih_set_error("ih_model_sis_put: the model is NULL"); return IH_ERR_INPUT; }
+    if (!isfinite(delta_deg)) { ih_set_error("ih_model_sis_put: the angle is %g (valid: a finite number, deg)", delta_deg); return IH_ERR_INPUT; }
+    if (!has_sis(m)) {
+        ih_set_error("ih_model_sis_put: the model runs no SIS pre-run (valid: a handling fishhook without [steer] amplitude_deg)");
+        return IH_ERR_INPUT;
+    }
+    char *k = sis_key_of(m);
+    if (!k) { ih_set_error("ih_model_sis_put: the model's SIS inputs cannot be keyed (out of memory, or a field no INI text holds)"); return IH_ERR_INPUT; }
+    run_sis_cache_put(k, delta_deg);
+    free(k);
+    return IH_OK;
+}
+
 /* A model run whose loading took load_s (reported as the load phase). */
 static ih_status model_run(const ih_model *m, const ih_run_options *opt, ih_summary *out, double t0, double load_s) {
     if (opt && opt->outdir && !opt->outdir[0]) { /* "" would name the current folder's parent's entry: never meant */
         ih_set_error("run: outdir is empty (valid: NULL for no files, or a folder name)");
         return IH_ERR_INPUT;
     }
-    double amp = NAN, sis = NAN;
+    double amp = NAN, sis = NAN, sis_s = NAN;
     ih_sun_clear_message();
     if (out) memset(out, 0, sizeof *out), out->size = sizeof *out;
     if (opt && opt->summary_json) *opt->summary_json = NULL;
-    if (m->scn.model == IH_MODEL_HANDLING && m->scn.steer.kind == IH_STEER_FISHHOOK && !(m->scn.steer.amplitude_deg > 0)) {
-        ih_status st = fishhook_amplitude(m, opt, &amp, &sis);
+    if (has_sis(m)) {
+        ih_status st = fishhook_amplitude(m, opt, &amp, &sis, &sis_s);
         if (st != IH_OK) return st;
     }
-    return run_defs(m, opt, out, 0, amp, sis, t0, load_s);
+    return run_defs(m, opt, out, 0, amp, sis, sis_s, t0, load_s);
 }
 
 ih_status ih_model_run(const ih_model *m, const ih_run_options *opt, ih_summary *out) {

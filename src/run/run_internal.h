@@ -100,6 +100,7 @@ typedef struct run_ctx {
     double brake_x0, brake_v0, x_at_08, x_at_01;
     double fishhook_amplitude_deg;
     double sis_delta_deg;       /* fishhook: the SIS pre-run's 0.3 g handwheel angle (NaN: none) */
+    double sis_s;               /* its wall time in this run (0: taken from the process's cache; NaN: none) */
     unsigned long long fingerprint; /* of the inputs (run.c) */
 } run_ctx;
 
@@ -159,6 +160,9 @@ char *run_sis_key(const def_scenario *c, const def_vehicle *v, const def_suspens
 int run_sis_cache_get(const char *key, double *delta_deg);
 void run_sis_cache_put(const char *key, double delta_deg);
 long run_sis_cache_hits(void);
+/* For the tests: SIS pre-runs integrated by this process (counted by run.c, each one run). */
+void run_sis_count_run(void);
+long run_sis_cache_runs(void);
 
 /* run.c, for the studies (src/study/): an independent copy of m into *out (release with
  * ih_model_free); the model's entrance speed set to speed_kmh (any earlier speed set, in either

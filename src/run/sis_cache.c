@@ -6,7 +6,10 @@
  * content hashes of the files they name (tyres, road profile), so any change of anything the SIS
  * depends on, an edited file included, misses; a found value is the one the same run computed, so
  * the outputs are the same bytes with or without the cache. Guarded by a mutex for runs in threads.
- * Only successful pre-runs are kept (a failure is computed again, and says so again). */
+ * Only successful pre-runs are kept (a failure is computed again, and says so again). A result can
+ * also be handed in (ih_model_sis_put, run.c: keyed here by the model's own inputs, so it serves
+ * only models with the same SIS; a study's parent computes one in a worker and hands it to the
+ * workers of the runs that need it). */
 #include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
@@ -19,6 +22,7 @@
 static struct { char *key; double delta_deg; } sis_cache[SIS_CACHE];
 static int sis_next;
 static long sis_hits; /* for the tests: pre-runs taken from the cache */
+static long sis_runs; /* for the tests: pre-runs integrated */
 static pthread_mutex_t sis_lock = PTHREAD_MUTEX_INITIALIZER;
 
 /* "texts + file hashes" of an SIS model, malloc'd, or NULL: not cached (a field no INI text can
@@ -62,6 +66,19 @@ void run_sis_cache_put(const char *key, double delta_deg) {
 long run_sis_cache_hits(void) {
     pthread_mutex_lock(&sis_lock);
     long n = sis_hits;
+    pthread_mutex_unlock(&sis_lock);
+    return n;
+}
+
+void run_sis_count_run(void) {
+    pthread_mutex_lock(&sis_lock);
+    sis_runs++;
+    pthread_mutex_unlock(&sis_lock);
+}
+
+long run_sis_cache_runs(void) {
+    pthread_mutex_lock(&sis_lock);
+    long n = sis_runs;
     pthread_mutex_unlock(&sis_lock);
     return n;
 }

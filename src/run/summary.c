@@ -196,6 +196,7 @@ static json_t *timing_json(const run_ctx *R) {
     put(o, "wall_s", num(m->wall_s));
     put(o, "realtime_factor", num(m->realtime_factor));
     put(o, "realtime_factor_total", num(m->realtime_factor_total));
+    if (!isnan(R->sis_s)) put(o, "sis_pre_run_s", num(R->sis_s)); /* fishhook: 0 when taken from the cache */
     return o;
 }
 
