@@ -133,6 +133,8 @@ _C_ONLY = {"ih_run_scenario": "the C one-call shortcut of ih_run without options
                                          "ih_file_set_abort", "ih_dir_recover", "ih_manifest_older")},
            **{n: _READERS for n in ("ih_read_text", "ih_csv_read_sized", "ih_csv_col", "ih_csv_free", "ih_parse_double",
                                     "ih_parse_long", "ih_echo", "ih_fnv", "ih_fnv_file")},
+           "ih_model_sis_put": "seeds the SIS cache of another process (a study's forked workers); Python's runs "
+                                "share one process's cache: Model.sis and every later run take it",
            "ih_plan_variants": "a plan's runs with more --sets (a bisection round's speeds on the CLI's pool, batch "
                                     "--critical-speed); Python's critical speed runs in-process: Model.critical_speed",
            **{n: "definitions are dicts here, copied with copy.deepcopy"
@@ -663,6 +665,17 @@ class Model(_Handle):
     def fingerprint(self):
         """64-bit fingerprint of everything the model's results depend on."""
         return _lib.ih_model_fingerprint(self._handle())
+
+    def sis(self):
+        """A fishhook's SIS pre-run (ih_model_sis): the 0.3 g handwheel angle (deg) that sets its
+        amplitude (6.5 x), from the process's cache or run and kept there; None if the model has none
+        (not a handling fishhook, or [steer] amplitude_deg given)."""
+        h = self._handle()
+        if not _lib.ih_model_sis_key(h, None):
+            return None
+        v = ctypes.c_double()
+        _check(_lib.ih_model_sis(h, None, ctypes.byref(v)))
+        return v.value
 
     def run(self, outdir=None, stop=None, fsync=False):
         """Trim and integrate: a Result (as ihsim.run)."""

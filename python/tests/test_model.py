@@ -154,6 +154,18 @@ class ModelErrorTest(unittest.TestCase):
         self.assertTrue(m.linearize().handling)
 
 
+class SisTest(unittest.TestCase):
+    def test_sis_is_the_fishhooks_amplitude(self):
+        m = ihsim.Model("scenarios/fishhook.ini", set={"scenario.duration_s": 4})
+        delta = m.sis()
+        self.assertGreater(delta, 10.0)
+        r = m.run()  # takes the pre-run Model.sis kept in the process's cache
+        self.assertEqual(r.metric("fishhook_sis_delta_sw_0p3g_deg"), delta)
+        self.assertEqual(r.metric("fishhook_amplitude_deg"), 6.5 * delta)
+        self.assertIsNone(ihsim.Model("scenarios/fishhook.ini", set={"steer.amplitude_deg": 200}).sis())
+        self.assertIsNone(ihsim.Model("scenarios/bump.ini").sis())
+
+
 class ExampleTest(unittest.TestCase):
     def test_critical_and_frf_example_runs(self):
         here = os.path.dirname(os.path.abspath(__file__))
