@@ -194,6 +194,9 @@ int th_failures;
     X(test_defs_text_round_trip)              \
     X(test_defs_boundaries)                   \
     X(test_sis_cache)                         \
+    X(test_sis_share_api)                     \
+    X(test_sis_share_batch)                   \
+    X(test_sis_share_critical)                \
     X(test_mf_weighting_reference)            \
     X(test_comfort_poly_vs_dky)               \
     X(test_root_lateral_accel)                \

@@ -55,9 +55,13 @@ void run_sis_cache_put(const char *key, double delta_deg) {
     char *k = key ? strdup(key) : NULL;
     if (!k) return;
     pthread_mutex_lock(&sis_lock);
-    int i = sis_next;
-    sis_next = (sis_next + 1) % SIS_CACHE;
-    free(sis_cache[i].key);
+    int i = 0;
+    while (i < SIS_CACHE && !(sis_cache[i].key && !strcmp(sis_cache[i].key, k))) i++;
+    if (i == SIS_CACHE) { /* a new key: the oldest entry's place */
+        i = sis_next;
+        sis_next = (sis_next + 1) % SIS_CACHE;
+    }
+    free(sis_cache[i].key); /* one entry a key: a value handed in replaces the earlier one */
     sis_cache[i].key = k;
     sis_cache[i].delta_deg = delta_deg;
     pthread_mutex_unlock(&sis_lock);
