@@ -523,10 +523,10 @@ IH_API ih_status ih_model_run(const ih_model *m, const ih_run_options *options, 
  * process keeps the last 8 results by their exact inputs (texts and referenced files' content,
  * under a mutex); a run whose pre-run is there takes it (the same bytes), unless keep_sis_trace. */
 /* 1 if a run of m makes an SIS pre-run the cache can hold, *key (may be NULL) a 64-bit hash of its
- * inputs (equal pre-runs give equal keys: a study groups its runs by it); else 0, *key 0. Read only. */
+ * inputs (equal pre-runs give equal keys: a study groups its runs by it); else 0, *key 0. Thread-safe. */
 IH_API int ih_model_sis_key(const ih_model *m, unsigned long long *key);
 /* m's SIS pre-run (the cache's, else run and kept): its 0.3 g handwheel angle (deg) into *delta_deg.
- * IH_OK, IH_ERR_INPUT (no pre-run, never 0.3 g), IH_ERR_SOLVER; options (may be NULL): on_temp, fsync. */
+ * IH_OK, IH_ERR_INPUT (no pre-run, never 0.3 g), IH_ERR_SOLVER; options (may be NULL): on_temp, fsync. Thread-safe. */
 IH_API ih_status ih_model_sis(const ih_model *m, const ih_run_options *options, double *delta_deg);
 /* Into the process's cache as m's pre-run (keyed by m's own inputs): delta_deg, which must be
  * ih_model_sis's for a model with m's key (e.g. a study's worker's). IH_OK or IH_ERR_INPUT. Thread-safe. */
