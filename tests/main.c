@@ -208,6 +208,7 @@ int th_failures;
     X(test_io_api_files)                      \
     X(test_io_api_fixed_body)                 \
     X(test_io_api_synth)                      \
+    X(test_io_api_names)                      \
     X(test_threads_reentrant)                 \
     X(test_embed_example)                     \
     X(test_python_package)                    \

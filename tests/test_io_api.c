@@ -170,3 +170,29 @@ void test_io_api_synth(void) {
     CHECK(ih_synth_create(&def, &y) == IH_ERR_INPUT && strstr(ih_last_error(), "def->vehicle"));
     ih_suspension_def_release(&d);
 }
+
+/* Names the public I/O functions are handed: an empty folder, a lock or file name that leaves
+ * its folder, a path naming a folder, and a NULL stream are refused with a message (an empty
+ * folder name once wrote past a 1-byte copy), nothing created outside the folder. */
+void test_io_api_names(void) {
+    char dir[512], out[600];
+    snprintf(dir, sizeof dir, "%s", th_tmp("io_api_names"));
+    CHECK(ih_mkdirs(dir) == IH_OK);
+    CHECK(ih_mkdirs("") == IH_ERR_INPUT && strstr(ih_last_error(), "empty folder name"));
+    CHECK(ih_dir_lock("") < 0 && strstr(ih_last_error(), "empty folder name"));
+    CHECK(ih_dir_lock_named(dir, "../x.lock") < 0 && strstr(ih_last_error(), "without '/'"));
+    snprintf(out, sizeof out, "%s/../x.lock", dir);
+    CHECK(access(out, F_OK) != 0);
+    ih_file *f = NULL;
+    CHECK(ih_file_open(dir, "../escape.txt", NULL, &f) == IH_ERR_INPUT && f == NULL && strstr(ih_last_error(), "no '..'"));
+    CHECK(ih_file_open(dir, "/abs.txt", NULL, &f) == IH_ERR_INPUT && ih_file_open(dir, "", NULL, &f) == IH_ERR_INPUT);
+    snprintf(out, sizeof out, "%s/", dir);
+    CHECK(ih_file_open_path(out, NULL, &f) == IH_ERR_INPUT && strstr(ih_last_error(), "not a folder's"));
+    CHECK(ih_file_open(dir, "a..b.txt", NULL, &f) == IH_OK && f); /* '..' inside a name is a name */
+    ih_file_abort(f);
+    ih_write_key_reference(NULL);
+    CHECK(strstr(ih_last_error(), "ih_write_key_reference: out is NULL") != NULL);
+    ih_plan_def d = ih_plan_default_def();
+    d.nscenarios = -3;
+    CHECK(ih_plan_size(&d) == -1);
+}

@@ -502,7 +502,10 @@ class Plan(_Handle):
         d.sets, d.nsets = self._keep[2], len(_assignments(set))
         d.vary, d.nvary = vary_arr, len(keys)
         if shard is not None:
-            d.shard_k, d.shard_n = int(shard[0]), int(shard[1])
+            k, n = int(shard[0]), int(shard[1])
+            if not (-2**31 <= k < 2**31 and -2**31 <= n < 2**31):  # a C int: the library checks the range
+                raise ValueError(f"shard={shard!r} (valid: 1 <= k <= n, n at most {2**31 - 1})")
+            d.shard_k, d.shard_n = k, n
         self.total = _lib.ih_plan_size_sized(ctypes.byref(d), ctypes.sizeof(d))  # runs before sharding
         h = ctypes.c_void_p()
         _check(_lib.ih_plan_create_sized(ctypes.byref(d), ctypes.sizeof(d), ctypes.byref(h)))
@@ -523,6 +526,8 @@ class Plan(_Handle):
         """True when run i's folder holds this plan's result (what `ihsim batch --resume` reuses)."""
         if not 0 <= i < len(self.runs):
             raise IndexError(i)
+        if not self._h:
+            raise ValueError("the plan is closed")
         return bool(_lib.ih_plan_run_done(self._h, i))
 
     def __len__(self):

@@ -18,10 +18,22 @@ static ih_status hooks_ok(const char *fn, const ih_io_hooks *hooks) {
     return hooks ? ih_check_size(fn, "hooks->size", hooks->size, sizeof *hooks) : IH_OK;
 }
 
+/* A file name inside its folder (dir given): not empty, not absolute, no ".." component; a path
+ * (dir NULL): not empty and not ending in '/' (a folder). IH_OK or IH_ERR_INPUT. */
+static ih_status name_ok(const char *fn, const char *dir, const char *name) {
+    size_t n = strlen(name);
+    int bad = n == 0 || name[n - 1] == '/';
+    for (const char *p = name; dir && !bad && *p; p += strcspn(p, "/"), p += *p == '/')
+        bad = (p == name && *p == '/') || (!strncmp(p, "..", 2) && (p[2] == '/' || p[2] == '\0'));
+    if (bad) ih_set_error("%s: '%.80s' (valid: %s)", fn, name, dir ? "a file name inside the folder: not empty, not absolute, no '..'" : "a file's path, not a folder's");
+    return bad ? IH_ERR_INPUT : IH_OK;
+}
+
 static ih_status file_open(const char *fn, const char *dir, const char *name, const ih_io_hooks *hooks, ih_file **out) {
     if (!out) { ih_set_error("%s: out is NULL", fn); return IH_ERR_INPUT; }
     *out = NULL;
     if (!name) { ih_set_error("%s: %s is NULL", fn, dir ? "name" : "path"); return IH_ERR_INPUT; }
+    if (name_ok(fn, dir, name) != IH_OK) return IH_ERR_INPUT;
     if (hooks_ok(fn, hooks) != IH_OK) return IH_ERR_INPUT;
     ih_file *f = calloc(1, sizeof *f);
     if (!f) { ih_set_error("%s: out of memory", fn); return IH_ERR_IO; }
@@ -56,6 +68,7 @@ void ih_file_abort(ih_file *f) {
 
 ih_status ih_mkdirs(const char *dir) {
     if (!dir) { ih_set_error("ih_mkdirs: dir is NULL"); return IH_ERR_INPUT; }
+    if (!dir[0]) { ih_set_error("ih_mkdirs: an empty folder name (valid: a path)"); return IH_ERR_INPUT; }
     return io_mkdirs(dir) == 0 ? IH_OK : IH_ERR_IO;
 }
 
@@ -71,6 +84,10 @@ int ih_dir_lock(const char *dir) {
 
 int ih_dir_lock_named(const char *dir, const char *name) {
     if (!dir || !name) { ih_set_error("ih_dir_lock_named: dir or name is NULL"); return -1; }
+    if (!name[0] || strchr(name, '/') || !strcmp(name, "..") || !strcmp(name, ".")) {
+        ih_set_error("ih_dir_lock_named: name '%.80s' (valid: a file name in the folder, without '/')", name);
+        return -1;
+    }
     return io_dir_lock_named(dir, name);
 }
 
@@ -98,6 +115,7 @@ ih_status ih_file_set_new(const char *dir, const ih_io_hooks *hooks, ih_file_set
 
 FILE *ih_file_set_open(ih_file_set *s, const char *name) {
     if (!s || !name) { ih_set_error("ih_file_set_open: a NULL argument"); return NULL; }
+    if (name_ok("ih_file_set_open", ".", name) != IH_OK) return NULL;
     return io_set_open(&s->s, name);
 }
 

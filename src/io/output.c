@@ -16,6 +16,7 @@
 #include "core/core.h"
 
 int io_mkdirs(const char *dir) {
+    if (!dir[0]) { ih_set_error("an empty folder name (valid: a path)"); return -1; }
     char *buf = strdup(dir);
     if (!buf) { ih_set_error("%s: out of memory", dir); return -1; }
     for (char *p = buf + 1; ; p++) {

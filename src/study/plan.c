@@ -211,6 +211,11 @@ static int make_sets(const ih_plan *p, plan_run *r, const char *const *extra, in
  * message when a name would exceed the file system's NAME_MAX or the folder PATH_MAX. */
 static int make_run(const ih_plan *p, plan_run *r, const char *const *extra, int nextra, const char *suffix) {
     char name[600];
+    if (!p->scen_name[r->scen][0] || (r->susp >= 0 && !p->susp_name[r->susp][0])) { /* e.g. a file named ".ini" */
+        ih_set_error("ih_plan: '%s' gives an empty folder name (valid: a file name with a stem before .ini)",
+                     !p->scen_name[r->scen][0] ? p->scen[r->scen] : p->susp[r->susp]);
+        return -1;
+    }
     size_t n = (size_t)snprintf(name, sizeof name, "%s", r->susp >= 0 ? p->susp_name[r->susp] : "default");
     if (tag_bad(p->scen[r->scen], "scenario") || (r->susp >= 0 && tag_bad(p->susp[r->susp], "suspension"))) return -1;
     for (int k = 0; k < p->nvary; k++)
@@ -230,6 +235,10 @@ static int make_run(const ih_plan *p, plan_run *r, const char *const *extra, int
         if (asprintf(&t2, "%s;%s=%s", r->tags, p->vary_key[k], val) < 0) { ih_set_error("ih_plan: out of memory"); return -1; }
         free(r->tags);
         r->tags = t2;
+    }
+    if (suffix && (strchr(suffix, '/') || strstr(suffix, ".."))) { /* the folder stays inside OUTDIR */
+        ih_set_error("ih_plan_variants: suffix '%.60s' (valid: no '/' and no '..')", suffix);
+        return -1;
     }
     if (suffix) n += (size_t)snprintf(name + n, n < sizeof name ? sizeof name - n : 0, "%s", suffix);
     n = n < sizeof name ? n : sizeof name;
@@ -258,9 +267,14 @@ static int make_run(const ih_plan *p, plan_run *r, const char *const *extra, int
 }
 
 long ih_plan_size_sized(const ih_plan_def *def, size_t def_size) {
-    if (!def || def_size != sizeof *def || def->size != sizeof *def) return -1;
+    if (!def || def_size != sizeof *def || def->size != sizeof *def || def->nscenarios < 0 || def->nsuspensions < 0 ||
+        def->nvary < 0 || (def->nvary > 0 && !def->vary))
+        return -1;
     long total = (long)def->nscenarios * (def->nsuspensions ? def->nsuspensions : 1);
-    for (int k = 0; k < def->nvary && total <= IH_PLAN_MAX_RUNS; k++) total *= def->vary[k].nvalues;
+    for (int k = 0; k < def->nvary && total <= IH_PLAN_MAX_RUNS; k++) {
+        if (def->vary[k].nvalues < 0) return -1;
+        total *= def->vary[k].nvalues;
+    }
     return total;
 }
 
