@@ -174,3 +174,36 @@ void test_pool_evaluate_is_batch(void) {
     printf("  --evaluate: %d runs, %d traces differ from the logged batch's\n", n, differ);
     CHECK(n == 27 && differ == 0);
 }
+
+/* The number of summary.json files under dir that record a crash (grep's count of files). */
+static int crash_records(const char *dir) {
+    char cmd[4096], out[1400];
+    snprintf(out, sizeof out, "%s.crashes", dir);
+    snprintf(cmd, sizeof cmd, "grep -rl --include=summary.json '\"crash\"' '%s' 2>/dev/null | wc -l > '%s'", dir, out);
+    if (system(cmd) != 0) return -1;
+    char *s = th_slurp(out);
+    int n = s ? atoi(s) : -1;
+    free(s);
+    return n;
+}
+
+/* synth --evaluate under --max-wall-s with -j 2: the limit stops the running workers (SIGTERM
+ * forwarded by the pool), and a worker the pool itself stopped is no crash: exit 1, "stopped,
+ * nothing written", no summary.json saying "crash", no temporary. */
+void test_pool_evaluate_wall_no_crash(void) {
+    char d[600], cmd[4096], err[16384], ev[700];
+    snprintf(d, sizeof d, "%s", th_tmp("pool_eval_wall"));
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", d);
+    CHECK(system(cmd) == 0);
+    snprintf(cmd, sizeof cmd, "synth --types BBBB --max-pipes 2 --top 1 -j 2 -o '%s'", d);
+    CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+    snprintf(cmd, sizeof cmd, "synth --evaluate scenarios/random_road.ini --top 1 -j 2 --max-wall-s 1.0 -o '%s'", d);
+    int rc = th_run(cmd, err, sizeof err);
+    CHECK_MSG(rc == 1 && strstr(err, "stopped, nothing written"), "exit %d, %s", rc, err);
+    snprintf(ev, sizeof ev, "%s/evaluate", d);
+    int n = crash_records(ev);
+    printf("  --evaluate stopped by --max-wall-s: %d runs recorded as crashes\n", n);
+    CHECK_MSG(n == 0, "%d runs the wall-clock limit stopped are recorded as crashes", n);
+    snprintf(cmd, sizeof cmd, "test -z \"$(find '%s' -name '*.tmp*')\"", d);
+    CHECK_MSG(system(cmd) == 0, "temporaries left in %s", d);
+}

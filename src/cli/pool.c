@@ -128,7 +128,9 @@ int cli_pool_run(const cli_pool *p) {
         pids[slot] = 0;
         running--;
         long i = task[slot];
-        if (p->done) p->done(p->ctx, i, status, shared ? (char *)shared + p->result_size * (size_t)i : NULL, interrupted != 0);
+        /* stopping: the pool itself told its workers to end (a signal forwarded or the wall-clock
+         * limit), so a worker dead of SIGTERM is no crash */
+        if (p->done) p->done(p->ctx, i, status, shared ? (char *)shared + p->result_size * (size_t)i : NULL, interrupted || told);
         if (p->what) cli_progress_step(&prog, ++done);
     }
     if (p->what) cli_progress_end(&prog);

@@ -29,8 +29,8 @@ typedef struct cli_pool {
      * shared with the parent (NULL when result_size is 0). */
     int (*work)(void *ctx, long i, void *result);
     /* In the parent, after task i's worker ended: status as waitpid gives it, the worker's result
-     * slot, stopping 1 when the pool was interrupted (a worker killed by the forwarded signal is
-     * no crash). NULL: nothing to do. */
+     * slot, stopping 1 when the pool told its workers to end (interrupted, or the wall-clock limit):
+     * a worker killed by the forwarded signal is no crash. NULL: nothing to do. */
     void (*done)(void *ctx, long i, int status, const void *result, int stopping);
     size_t result_size;
     const char *what, *unit;   /* progress on stderr (cli_progress): NULL none */
