@@ -231,6 +231,7 @@ int th_failures;
     X(test_pool_sweep_jobs)                   \
     X(test_pool_evaluate_is_batch)            \
     X(test_pool_evaluate_wall_no_crash)       \
+    X(test_pool_fork_failure_exit_3)          \
     X(test_docs_numbers)                      \
     X(test_report_odd_traces)                 \
     X(test_plot_paths_with_equals)            \

@@ -207,3 +207,41 @@ void test_pool_evaluate_wall_no_crash(void) {
     snprintf(cmd, sizeof cmd, "test -z \"$(find '%s' -name '*.tmp*')\"", d);
     CHECK_MSG(system(cmd) == 0, "temporaries left in %s", d);
 }
+
+/* fork failing with no worker left (one process allowed: setpriv to an unprivileged user, then
+ * ulimit -u 1): sweep, batch and batch --critical-speed exit 3, the I/O-and-resources code synth
+ * gives its chunks not started (not 130, which says interrupted, nor 1, which says runs failed);
+ * batch's tables list the runs as missing. Needs root and setpriv, else skipped. */
+void test_pool_fork_failure_exit_3(void) {
+    if (geteuid() != 0 || system("command -v setpriv >/dev/null 2>&1 && command -v bash >/dev/null 2>&1") != 0) {
+        printf("  skipped: needs root, setpriv and bash (to run as nobody with ulimit -u 1)\n");
+        return;
+    }
+    char d[] = "/tmp/ihsim_pool_fork_XXXXXX", cmd[4096], p[700];
+    if (!mkdtemp(d)) { CHECK(0); return; }
+    snprintf(cmd, sizeof cmd, "chmod 777 '%s'", d);
+    CHECK(system(cmd) == 0);
+    static const char *const what[] = { "sweep", "batch", "critical" };
+    static const char *const args[] = {
+        "sweep scenarios/fishhook.ini -j 2 -o %s/sweep",
+        "batch --scenarios scenarios/bump.ini --suspensions models/suspensions/U1.ini,models/suspensions/U2.ini -j 2 -o %s/batch",
+        "batch --scenarios scenarios/fishhook.ini --suspensions models/suspensions/U1.ini --critical-speed 30:70 -j 2 -o %s/critical" };
+    for (int k = 0; k < 3; k++) {
+        char a[1024];
+        snprintf(a, sizeof a, args[k], d);
+        snprintf(cmd, sizeof cmd, "setpriv --reuid=65534 --regid=65534 --clear-groups bash -c 'ulimit -u 1 || exit 99; exec %s %s' >'%s/%s.out' 2>'%s/%s.err'",
+                 bin(), a, d, what[k], d, what[k]);
+        int st = system(cmd), rc = st == -1 ? -1 : (st >> 8) & 0xff;
+        snprintf(p, sizeof p, "%s/%s.err", d, what[k]);
+        char *err = th_slurp(p);
+        printf("  %s with fork failing: exit %d\n", what[k], rc);
+        CHECK_MSG(rc == 3 && err && strstr(err, "fork failed"), "%s: exit %d, %s", what[k], rc, err ? err : "");
+        free(err);
+    }
+    snprintf(p, sizeof p, "%s/batch/summary.csv", d);
+    char *csv = th_slurp(p);
+    CHECK_MSG(csv && strstr(csv, "missing"), "batch's summary.csv: %s", csv ? csv : "(none)");
+    free(csv);
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", d);
+    CHECK(system(cmd) == 0);
+}

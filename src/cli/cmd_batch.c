@@ -341,7 +341,8 @@ static int share_sis(batch *b) {
     return rc == CLI_POOL_FORK ? CLI_POOL_OK : rc; /* not forked: the runs make their own */
 }
 
-/* The plan's runs on the pool: 0, -1 interrupted, -2 the wall-clock limit (a caller's: synth --evaluate). */
+/* The plan's runs on the pool: 0, -1 interrupted, -2 the wall-clock limit (a caller's: synth --evaluate),
+ * -3 fork failed with no worker left (its message printed; the runs not started are missing). */
 static int execute(batch *b) {
     int rc = share_sis(b);
     if (rc == CLI_POOL_OK) {
@@ -351,7 +352,7 @@ static int execute(batch *b) {
     free(b->sis);
     b->sis = NULL;
     b->nsis = 0;
-    return rc == CLI_POOL_INTERRUPTED ? -1 : rc == CLI_POOL_WALL ? -2 : 0;
+    return rc == CLI_POOL_INTERRUPTED ? -1 : rc == CLI_POOL_WALL ? -2 : rc == CLI_POOL_FORK ? -3 : 0;
 }
 
 /* ---------------------------------------------------------------- tables */
@@ -613,7 +614,7 @@ static int lock_outdir(const batch *b) {
 /* ---------------------------------------------------------------- --critical-speed (critical.c) */
 
 /* One round of the bisections: the plan's runs at the speeds critical.c chose, on the worker pool
- * (run 0, --merge: only their folders and fingerprints). 0, or -1 when stopped. */
+ * (run 0, --merge: only their folders and fingerprints). 0, -1 when stopped, -3 when fork failed. */
 static int crit_round(void *ctx, crit_run *cr, int n, int run) {
     batch *b = ctx;
     run_item *base = b->runs;
@@ -631,7 +632,7 @@ static int crit_round(void *ctx, crit_run *cr, int n, int run) {
     b->runs = NULL;
     b->plan = round;
     if (rc == 0) rc = take_runs(b, round);
-    if (rc == 0 && run) rc = execute(b);
+    if (rc == 0 && run) rc = execute(b); /* -1, -2 stopped; -3 fork failed */
     for (int i = 0; rc == 0 && i < n; i++) {
         cr[i].dir = strdup(b->runs[i].dir);
         snprintf(cr[i].fingerprint, sizeof cr[i].fingerprint, "%s", b->runs[i].fingerprint);
@@ -699,7 +700,8 @@ static const char usage_batch[] =
     "                   (lift: both tyres of a side unloaded, default; height: lifted lift_height_m;\n"
     "                   rollover) to --resolution KMH (default 0.5); OUTDIR/critical.csv and critical.md\n"
     "  -h, --help       this text\n"
-    "exit: 0 every run ok, 1 some not ok, 2 bad input, 3 I/O error (also OUTDIR in use), 130 interrupted\n";
+    "exit: 0 every run ok, 1 some not ok, 2 bad input, 3 I/O error (also OUTDIR in use, or no worker could be\n"
+    "      started: the runs not started are missing), 130 interrupted\n";
 
 enum { OPT_SCEN = 1000, OPT_SUSP, OPT_SET, OPT_VARY, OPT_BASE, OPT_RESUME, OPT_LIST, OPT_MERGE, OPT_SHARD, OPT_KEEP, OPT_CRIT, OPT_CRITERION, OPT_RES };
 
@@ -809,6 +811,11 @@ static int batch_main(batch *b) {
         fprintf(stderr, "%s), %d workers, into %s/\n", b->shard_n ? ", this shard" : "", b->jobs, b->outdir);
         int ex = execute(b);
         if (ex == -2) return 1; /* the wall-clock limit: its message is out; no table claims the plan */
+        if (ex == -3) { /* fork failed: the tables of what finished (the rest "missing"), exit 3 as synth's chunks */
+            summarise(b);
+            fprintf(stderr, "ihsim: batch: the runs not started are missing; rerun with --resume to continue\n");
+            return 3;
+        }
         if (ex != 0) {
             summarise(b);
             fprintf(stderr, "ihsim: batch interrupted: finished runs are kept; rerun with --resume to continue\n");

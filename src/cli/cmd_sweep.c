@@ -178,14 +178,16 @@ static void drop_ahead(sweep *w) {
 
 /* The search to its end, a round of up to -j points at a time on the pool (the first alone: its
  * fishhook amplitude is every later run's; -j 1 in this process, as sweep always ran); 0, 2 after
- * a failed run's message, 130 interrupted. */
+ * a failed run's message, 3 when fork failed (nothing written), 130 interrupted. */
 static int search(sweep *w, ih_bracket *b) {
     for (int first = 1; b->state == IH_BRACKET_RUNNING; first = 0) {
         int n = choose(w, b, first ? 1 : w->jobs);
         if (note_ahead(w, n) != 0) return 2;
         const cli_pool p = { w->jobs, n, w, NULL, run_point, point_done, sizeof(sweep_point), NULL, NULL, 0, 1 };
         memset(w->res, 0, sizeof w->res[0] * (size_t)n);
-        if (cli_pool_run(&p) != CLI_POOL_OK) return 130; /* interrupted (sweep has no wall-clock limit) */
+        int rc = cli_pool_run(&p);
+        if (rc == CLI_POOL_FORK) { fprintf(stderr, "ihsim sweep: the search could not go on (no worker started): sweep.csv not written; rerun\n"); return 3; }
+        if (rc != CLI_POOL_OK) return 130; /* interrupted (sweep has no wall-clock limit) */
         char amp[64];
         snprintf(amp, sizeof amp, "%s", w->amp);
         for (double v; ih_bracket_next(b, &v) && !strcmp(amp, w->amp);) { /* a new amplitude: the rest ran without it */
@@ -212,7 +214,8 @@ static const char usage_sweep[] =
     "                       ahead of its answers; the same runs, folders and sweep.csv as -j 1\n"
     "  -h, --help           this text\n"
     "  Bounds: at most 10000 runs on the grid; STEP and --resolution at least 1e-9 of MAX - MIN and 1e-6 km/h.\n"
-    "exit: 0 ok, 2 bad input (also a ride scenario), 3 I/O error (also OUTDIR in use by another ihsim)\n";
+    "exit: 0 ok, 2 bad input (also a ride scenario), 3 I/O error (also OUTDIR in use by another ihsim, or no\n"
+    "      worker could be started), 130 interrupted\n";
 
 enum { OPT_SPEED = 1000, OPT_RESOLUTION, OPT_CRITERION, OPT_SET };
 

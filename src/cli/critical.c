@@ -191,7 +191,7 @@ static void fill_run(const bisection *s, int item, crit_run *r) {
     snprintf(r->suffix, sizeof r->suffix, "__scenario.speed_kmh=%.4f", v);
 }
 
-/* Rounds until every bisection has ended; 0, or -1 when a round was stopped. */
+/* Rounds until every bisection has ended; 0, -1 when a round was stopped, -3 when its fork failed. */
 static int bisect_all(const crit_opts *o, const crit_plan *p, bisection *s, crit_run *runs) {
     for (;;) {
         int n = 0;
@@ -201,7 +201,7 @@ static int bisect_all(const crit_opts *o, const crit_plan *p, bisection *s, crit
         int rc = p->round(p->ctx, runs, n, p->execute);
         for (int k = 0; k < n && rc == 0; k++) step(o, &s[runs[k].item], next_speed(&s[runs[k].item]), &runs[k]);
         for (int k = 0; k < n; k++) { free(runs[k].dir); runs[k].dir = NULL; }
-        if (rc != 0) return -1;
+        if (rc != 0) return rc == -3 ? -3 : -1;
     }
 }
 
@@ -352,7 +352,7 @@ int crit_execute(const crit_opts *o, const crit_plan *p) {
         snprintf(s[i].status, sizeof s[i].status, "incomplete");
         if (ih_bracket_init(&s[i].br, o->lo_kmh, o->hi_kmh, 0, o->res_kmh) != IH_OK) s[i].failed = 1; /* crit_check refused it */
     }
-    int stopped = bisect_all(o, p, s, runs) != 0, bad = 0;
+    int ended = bisect_all(o, p, s, runs), stopped = ended == -1, forkfail = ended == -3, bad = 0;
     for (int i = 0; i < p->nitems; i++) bad += strcmp(s[i].status, "ok") != 0;
     int io = p->write_tables && write_tables(o, p, s) != 0;
     if (io) fprintf(stderr, "ihsim: %s\n", ih_last_error());
@@ -362,5 +362,6 @@ int crit_execute(const crit_opts *o, const crit_plan *p) {
     for (int i = 0; i < p->nitems; i++) { free(s[i].below.dir); free(s[i].above.dir); }
     free(s);
     free(runs);
-    return stopped ? 130 : io ? 3 : bad ? 1 : 0;
+    if (forkfail) fprintf(stderr, "ihsim: batch: the bisections not finished are incomplete; rerun to continue\n");
+    return stopped ? 130 : io || forkfail ? 3 : bad ? 1 : 0;
 }

@@ -32,7 +32,8 @@ typedef struct crit_run {
     int exit_status;
 } crit_run;
 
-/* Run (execute 1) or only name (0: --merge) the n runs; 0, or -1 when interrupted or out of memory. */
+/* Run (execute 1) or only name (0: --merge) the n runs; 0, -1 when interrupted or out of memory, -3
+ * when fork failed (its message printed). */
 typedef int (*crit_round_fn)(void *ctx, crit_run *runs, int n, int execute);
 
 typedef struct crit_plan {
