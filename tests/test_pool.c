@@ -245,3 +245,41 @@ void test_pool_fork_failure_exit_3(void) {
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", d);
     CHECK(system(cmd) == 0);
 }
+
+/* SIGINT/SIGTERM after the pool (the command writing its tables, or its last line): the pool's
+ * handler is still installed and only sets its flag, so the command must look at it: exit 130, its
+ * committed outputs complete, no temporary. Deterministic: stdout is a pipe filled beforehand, so
+ * the command blocks in its final write (after every table) until the signal comes. */
+static void signal_after_pool(const char *name, const char *sig, const char *args, const char *output) {
+    char d[600], cmd[8192], p[700];
+    snprintf(d, sizeof d, "%s", th_tmp(name));
+    snprintf(cmd, sizeof cmd,
+             "rm -rf '%s' '%s.fifo' && mkfifo '%s.fifo' && exec 3<>'%s.fifo' && head -c 65536 /dev/zero >&3; "
+             "%s %s -o '%s' >&3 2>'%s.err' & pid=$!; i=0; "
+             "while [ $i -lt 600 ]; do case \"$(cat /proc/$pid/wchan 2>/dev/null)\" in *pipe_write) break;; esac; sleep 0.05; i=$((i+1)); done; "
+             "kill -%s $pid; sleep 0.2; head -c 1000000 <&3 >/dev/null & h=$!; wait $pid; rc=$?; kill $h 2>/dev/null; "
+             "echo $rc $i > '%s.rc'",
+             d, d, d, d, bin(), args, d, d, sig, d);
+    CHECK(system(cmd) == 0);
+    snprintf(p, sizeof p, "%s.rc", d);
+    FILE *f = fopen(p, "r");
+    int rc = -1, waited = -1;
+    if (f) { CHECK(fscanf(f, "%d %d", &rc, &waited) == 2); fclose(f); }
+    snprintf(p, sizeof p, "%s.err", d);
+    char *err = th_slurp(p);
+    printf("  %s: SIG%s while it writes its last line: exit %d\n", name, sig, rc);
+    CHECK_MSG(waited >= 0 && waited < 600, "%s never blocked in its final write to stdout", name);
+    CHECK_MSG(rc == 130 && err && strstr(err, "interrupted"), "%s: exit %d, %s", name, rc, err ? err : "");
+    free(err);
+    snprintf(p, sizeof p, "%s/%s", d, output);
+    CHECK_MSG(access(p, F_OK) == 0, "%s: %s missing (written before the signal)", name, output);
+    snprintf(cmd, sizeof cmd, "test -z \"$(find '%s' -name '*.tmp*')\"", d);
+    CHECK_MSG(system(cmd) == 0, "temporaries left in %s", d);
+}
+
+void test_pool_signal_after_pool(void) {
+    signal_after_pool("pool_late_batch", "INT",
+                      "batch --scenarios scenarios/bump.ini --suspensions models/suspensions/U1.ini,models/suspensions/U2.ini -j 2",
+                      "summary.md");
+    signal_after_pool("pool_late_synth", "TERM", "synth --types BBBB --max-pipes 2 -j 2", "MANIFEST");
+}

@@ -7,6 +7,7 @@
 
 #include "args.h"
 #include "commands.h"
+#include "pool.h"
 #include "table.h"
 #include "ihsim/ihsim.h"
 
@@ -55,12 +56,13 @@ int main(int argc, char **argv) {
     if (!strcmp(argv[1], "run")) return cmd_run(argc - 1, argv + 1);
     if (!strcmp(argv[1], "analyze")) return cmd_analyze(argc - 1, argv + 1);
     if (!strcmp(argv[1], "props")) return cmd_props(argc - 1, argv + 1);
-    if (!strcmp(argv[1], "batch")) return cmd_batch(argc - 1, argv + 1, argv[0]);
-    if (!strcmp(argv[1], "sweep")) return cmd_sweep(argc - 1, argv + 1);
+    /* the commands on the worker pool: a signal after their pools still gives 130 (cli_pool_exit) */
+    if (!strcmp(argv[1], "batch")) return cli_pool_exit("batch", cmd_batch(argc - 1, argv + 1, argv[0]));
+    if (!strcmp(argv[1], "sweep")) return cli_pool_exit("sweep", cmd_sweep(argc - 1, argv + 1));
     if (!strcmp(argv[1], "size")) return cmd_size(argc - 1, argv + 1);
     if (!strcmp(argv[1], "linearize")) return cmd_linearize(argc - 1, argv + 1);
     if (!strcmp(argv[1], "frf")) return cmd_frf(argc - 1, argv + 1);
-    if (!strcmp(argv[1], "synth")) return cmd_synth(argc - 1, argv + 1, argv[0]);
+    if (!strcmp(argv[1], "synth")) return cli_pool_exit("synth", cmd_synth(argc - 1, argv + 1, argv[0]));
     if (!strcmp(argv[1], "report")) return cmd_report(argc - 1, argv + 1);
     if (!strcmp(argv[1], "keys")) {
         if (argc > 2 && (!strcmp(argv[2], "-h") || !strcmp(argv[2], "--help"))) {

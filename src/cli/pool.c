@@ -65,6 +65,13 @@ static int run_inline(const cli_pool *p) {
     return CLI_POOL_OK;
 }
 
+int cli_pool_exit(const char *cmd, int rc) {
+    fflush(stdout); /* a signal while this blocks (a full pipe) counts as well */
+    if (!interrupted || (rc != 0 && rc != 1)) return rc;
+    fprintf(stderr, "ihsim %s: interrupted after its runs: what it wrote is complete and kept\n", cmd);
+    return 130;
+}
+
 int cli_pool_run(const cli_pool *p) {
     int jobs = p->jobs > 0 ? p->jobs : 1;
     if (jobs == 1 && p->inline_single) return run_inline(p);

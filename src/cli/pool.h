@@ -43,4 +43,10 @@ typedef struct cli_pool {
  * interrupted, every later pool of the process returns CLI_POOL_INTERRUPTED at once). */
 int cli_pool_run(const cli_pool *p);
 
+/* A command that ran a pool, at its end: stdout flushed, then its exit status, or 130 when
+ * SIGINT/SIGTERM came after the pool (the handler stays installed: the signal only set a flag while
+ * the command wrote its tables or ranking; what it committed is kept, its temporaries are gone) and
+ * the status was 0 or 1. cmd names the command in the message. */
+int cli_pool_exit(const char *cmd, int rc);
+
 #endif
