@@ -233,6 +233,7 @@ int th_failures;
     X(test_pool_evaluate_wall_no_crash)       \
     X(test_pool_fork_failure_exit_3)          \
     X(test_pool_signal_after_pool)            \
+    X(test_pool_synth_killed_chunk_temporary) \
     X(test_docs_numbers)                      \
     X(test_report_odd_traces)                 \
     X(test_plot_paths_with_equals)            \

@@ -283,3 +283,28 @@ void test_pool_signal_after_pool(void) {
                       "summary.md");
     signal_after_pool("pool_late_synth", "TERM", "synth --types BBBB --max-pipes 2 -j 2", "MANIFEST");
 }
+
+/* A synth chunk worker killed with SIGKILL (no handler runs: its temporary stays): the parent
+ * removes the temporaries of the workers it reaped (as batch's reap does), so none is left under
+ * parts/ when synth ends (exit 3: the chunk could not be written; the others are kept). */
+void test_pool_synth_killed_chunk_temporary(void) {
+    char d[600], cmd[4096], p[700];
+    snprintf(d, sizeof d, "%s", th_tmp("pool_synth_kill"));
+    snprintf(cmd, sizeof cmd,
+             "rm -rf '%s'; %s synth --types AABB --max-pipes 4 -j 2 -o '%s' >/dev/null 2>'%s.err' & pid=$!; i=0; "
+             "while [ $i -lt 200 ] && [ -z \"$(find '%s/parts' -name '.chunk_*.tmp*' 2>/dev/null)\" ]; do sleep 0.02; i=$((i+1)); done; "
+             "sleep 0.05; w=$(pgrep -P $pid | head -1); [ -n \"$w\" ] && kill -KILL $w; wait $pid; echo $? > '%s.rc'",
+             d, bin(), d, d, d, d);
+    CHECK(system(cmd) == 0);
+    snprintf(p, sizeof p, "%s.rc", d);
+    char *s = th_slurp(p);
+    int rc = s ? atoi(s) : -1;
+    free(s);
+    snprintf(p, sizeof p, "%s.err", d);
+    char *err = th_slurp(p);
+    printf("  synth with a chunk worker killed: exit %d\n", rc);
+    CHECK_MSG(rc == 3 && err && strstr(err, "1 chunks could not be written"), "exit %d, %s", rc, err ? err : "");
+    free(err);
+    snprintf(cmd, sizeof cmd, "test -z \"$(find '%s' -name '*.tmp*')\"", d);
+    CHECK_MSG(system(cmd) == 0, "the killed worker's temporary is left in %s/parts", d);
+}

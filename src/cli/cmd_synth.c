@@ -139,9 +139,20 @@ static int chunk_prepare(void *ctx, long k) {
     return mine(y, k) && chunk_in_plan(y, k) && !chunk_done(y, k) ? 0 : -1;
 }
 
+/* After chunk k's worker: a failure counted; one that did not end cleanly may have left its
+ * temporary (SIGKILL, or a signal between its open() and its registration): the temporaries of
+ * processes that are gone removed, as batch's reap does (this worker's pid is gone, having been
+ * reaped; the running workers' are kept). */
 static void chunk_reaped(void *ctx, long k, int status, const void *result, int stopping) {
     (void)k, (void)result, (void)stopping;
-    ((chunk_tally *)ctx)->failed += !WIFEXITED(status) || WEXITSTATUS(status) != 0;
+    chunk_tally *t = ctx;
+    int failed = !WIFEXITED(status) || WEXITSTATUS(status) != 0;
+    t->failed += failed;
+    if (failed) {
+        char dir[PATH_MAX];
+        snprintf(dir, sizeof dir, "%s/parts/%s", t->y->outdir, t->y->plan_id);
+        ih_dir_recover(dir);
+    }
 }
 
 /* Evaluate every missing chunk of this shard with -j workers on the pool; progress with ETA on stderr. */
