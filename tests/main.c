@@ -234,6 +234,7 @@ int th_failures;
     X(test_pool_fork_failure_exit_3)          \
     X(test_pool_signal_after_pool)            \
     X(test_pool_synth_killed_chunk_temporary) \
+    X(test_pool_batch_worker_killed)          \
     X(test_docs_numbers)                      \
     X(test_report_odd_traces)                 \
     X(test_plot_paths_with_equals)            \

@@ -308,3 +308,49 @@ void test_pool_synth_killed_chunk_temporary(void) {
     snprintf(cmd, sizeof cmd, "test -z \"$(find '%s' -name '*.tmp*')\"", d);
     CHECK_MSG(system(cmd) == 0, "the killed worker's temporary is left in %s/parts", d);
 }
+
+/* A batch worker killed with SIGKILL in the middle of its run: the run is recorded as "crash" (its
+ * summary.json says the signal; not "missing"), the batch exits 1 with the other runs ok and no
+ * temporary, and --resume runs it again (a crash record holds the plan's fingerprint but no
+ * trace.csv in a MANIFEST: not done) to the tables of an uninterrupted batch. */
+void test_pool_batch_worker_killed(void) {
+    char d[600], cmd[4096], err[8192], p[700];
+    snprintf(d, sizeof d, "%s", th_tmp("pool_kill"));
+    const char *plan = "batch --scenarios scenarios/random_road.ini --vary scenario.duration_s=900,1,2,3 "
+                       "--set output.step_s=0.1 -j 2";
+    /* the 900 s run is task 0: its worker is the batch's oldest child */
+    snprintf(cmd, sizeof cmd,
+             "rm -rf '%s'; %s %s -o '%s' >/dev/null 2>'%s.err' & pid=$!; i=0; "
+             "while [ ! -d '%s/random_road/default__scenario.duration_s=900' ] && [ $i -lt 200 ]; do sleep 0.05; i=$((i+1)); done; "
+             "sleep 1; w=$(pgrep -o -P $pid); [ -n \"$w\" ] && kill -KILL $w; wait $pid; echo $? > '%s.rc'",
+             d, bin(), plan, d, d, d, d);
+    CHECK(system(cmd) == 0);
+    snprintf(p, sizeof p, "%s.rc", d);
+    char *s = th_slurp(p);
+    int rc = s ? atoi(s) : -1;
+    free(s);
+    printf("  batch with its 900 s run's worker killed: exit %d\n", rc);
+    CHECK_MSG(rc == 1, "exit %d", rc);
+    snprintf(p, sizeof p, "%s/random_road/default__scenario.duration_s=900/summary.json", d);
+    char *sum = th_slurp(p);
+    CHECK_MSG(sum && strstr(sum, "\"crash\"") && strstr(sum, "signal 9"), "the killed run's summary.json: %s", sum ? sum : "(none)");
+    free(sum);
+    snprintf(p, sizeof p, "%s/summary.csv", d);
+    char *csv = th_slurp(p);
+    int crash = 0, ok = 0;
+    for (const char *c = csv; c && (c = strstr(c, ",crash,")); c++) crash++;
+    for (const char *c = csv; c && (c = strstr(c, ",ok,")); c++) ok++;
+    CHECK_MSG(crash == 1 && ok == 3 && !strstr(csv, "missing"), "summary.csv: %d crash, %d ok: %s", crash, ok, csv ? csv : "");
+    free(csv);
+    snprintf(cmd, sizeof cmd, "test -z \"$(find '%s' -name '*.tmp*')\"", d);
+    CHECK_MSG(system(cmd) == 0, "temporaries left in %s", d);
+    snprintf(cmd, sizeof cmd, "%s -o '%s' --resume", plan, d);
+    rc = th_run(cmd, err, sizeof err);
+    CHECK_MSG(rc == 0 && strstr(err, "3 runs reused (same inputs), 1 run"), "resume: exit %d, %s", rc, err);
+    snprintf(p, sizeof p, "%s/summary.csv", d);
+    csv = th_slurp(p);
+    ok = 0;
+    for (const char *c = csv; c && (c = strstr(c, ",ok,")); c++) ok++;
+    CHECK_MSG(ok == 4 && !strstr(csv, ",crash,"), "after --resume, summary.csv: %s", csv ? csv : "");
+    free(csv);
+}
