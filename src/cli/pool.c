@@ -65,6 +65,13 @@ static int run_inline(const cli_pool *p) {
     return CLI_POOL_OK;
 }
 
+int cli_pool_exit(const char *cmd, int rc) {
+    fflush(stdout); /* a signal while this blocks (a full pipe) counts as well */
+    if (!interrupted || (rc != 0 && rc != 1)) return rc;
+    fprintf(stderr, "ihsim %s: interrupted after its runs: what it wrote is complete and kept\n", cmd);
+    return 130;
+}
+
 int cli_pool_run(const cli_pool *p) {
     int jobs = p->jobs > 0 ? p->jobs : 1;
     if (jobs == 1 && p->inline_single) return run_inline(p);
@@ -128,7 +135,9 @@ int cli_pool_run(const cli_pool *p) {
         pids[slot] = 0;
         running--;
         long i = task[slot];
-        if (p->done) p->done(p->ctx, i, status, shared ? (char *)shared + p->result_size * (size_t)i : NULL, interrupted != 0);
+        /* stopping: the pool itself told its workers to end (a signal forwarded or the wall-clock
+         * limit), so a worker dead of SIGTERM is no crash */
+        if (p->done) p->done(p->ctx, i, status, shared ? (char *)shared + p->result_size * (size_t)i : NULL, interrupted || told);
         if (p->what) cli_progress_step(&prog, ++done);
     }
     if (p->what) cli_progress_end(&prog);

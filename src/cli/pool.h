@@ -29,8 +29,8 @@ typedef struct cli_pool {
      * shared with the parent (NULL when result_size is 0). */
     int (*work)(void *ctx, long i, void *result);
     /* In the parent, after task i's worker ended: status as waitpid gives it, the worker's result
-     * slot, stopping 1 when the pool was interrupted (a worker killed by the forwarded signal is
-     * no crash). NULL: nothing to do. */
+     * slot, stopping 1 when the pool told its workers to end (interrupted, or the wall-clock limit):
+     * a worker killed by the forwarded signal is no crash. NULL: nothing to do. */
     void (*done)(void *ctx, long i, int status, const void *result, int stopping);
     size_t result_size;
     const char *what, *unit;   /* progress on stderr (cli_progress): NULL none */
@@ -42,5 +42,11 @@ typedef struct cli_pool {
 /* Run the pool's tasks, dispatched in index order; CLI_POOL_OK or one of the codes above (once
  * interrupted, every later pool of the process returns CLI_POOL_INTERRUPTED at once). */
 int cli_pool_run(const cli_pool *p);
+
+/* A command that ran a pool, at its end: stdout flushed, then its exit status, or 130 when
+ * SIGINT/SIGTERM came after the pool (the handler stays installed: the signal only set a flag while
+ * the command wrote its tables or ranking; what it committed is kept, its temporaries are gone) and
+ * the status was 0 or 1. cmd names the command in the message. */
+int cli_pool_exit(const char *cmd, int rc);
 
 #endif
