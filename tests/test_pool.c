@@ -229,7 +229,10 @@ void test_pool_fork_failure_exit_3(void) {
     for (int k = 0; k < 3; k++) {
         char a[1024];
         snprintf(a, sizeof a, args[k], d);
-        snprintf(cmd, sizeof cmd, "setpriv --reuid=65534 --regid=65534 --clear-groups bash -c 'ulimit -u 1 || exit 99; exec %s %s' >'%s/%s.out' 2>'%s/%s.err'",
+        /* LeakSanitizer's exit check needs a thread of its own, which ulimit -u 1 refuses (make asan):
+         * the leak check is off for this one process, the rest of the sanitizers stay */
+        snprintf(cmd, sizeof cmd, "setpriv --reuid=65534 --regid=65534 --clear-groups bash -c 'ulimit -u 1 || exit 99; "
+                 "ASAN_OPTIONS=detect_leaks=0 exec %s %s' >'%s/%s.out' 2>'%s/%s.err'",
                  bin(), a, d, what[k], d, what[k]);
         int st = system(cmd), rc = st == -1 ? -1 : (st >> 8) & 0xff;
         snprintf(p, sizeof p, "%s/%s.err", d, what[k]);
