@@ -548,15 +548,21 @@ static int load_src(ihini_ctx *ctx, const ihini_schema *schema, void *def, const
     return text ? ihini_load_text(ctx, schema, def, name, text, strlen(text)) : ihini_load(ctx, schema, def, name);
 }
 
-/* The public loaders: the engine's definition on the heap (kilobytes), then its public copy. */
+/* The public loaders' common part: with their arguments checked (st), the engine's definition d
+ * on the heap (kilobytes) filled by call, then its public copy into *out (io/defs_public.c). */
+#define PUBLIC_LOAD(kind, st, call)                                                      \
+    do {                                                                                 \
+        def_##kind *d = (st) == IH_OK ? malloc(sizeof *d) : NULL;                        \
+        if ((st) == IH_OK && !d) { ih_set_error("out of memory"); (st) = IH_ERR_IO; }    \
+        if ((st) == IH_OK) (st) = (call);                                                \
+        if ((st) == IH_OK) (st) = defs_##kind##_out(d, out);                             \
+        free(d);                                                                         \
+        return (st);                                                                     \
+    } while (0)
+
 ih_status ih_vehicle_load_sized(const char *path, const char *const *ov, int nov, ih_vehicle_def *out, size_t out_size) {
     ih_status st = check_args("ih_vehicle_load", path, ov, nov, out, out_size, sizeof *out);
-    def_vehicle *d = st == IH_OK ? malloc(sizeof *d) : NULL;
-    if (st == IH_OK && !d) { ih_set_error("out of memory"); st = IH_ERR_IO; }
-    if (st == IH_OK) st = ih_vehicle_load_src(path, NULL, ov, nov, d);
-    if (st == IH_OK) st = defs_vehicle_out(d, out);
-    free(d);
-    return st;
+    PUBLIC_LOAD(vehicle, st, ih_vehicle_load_src(path, NULL, ov, nov, d));
 }
 
 ih_status ih_vehicle_load_src(const char *path, const char *text, const char *const *ov, int nov, def_vehicle *out) {
@@ -775,12 +781,7 @@ static int check_pipes(ihini_ctx *ctx, susp_stage *st, int port3_piped[]) {
 
 ih_status ih_suspension_load_design_sized(const char *path, ih_suspension_def *out, size_t out_size) {
     ih_status st = check_args("ih_suspension_load_design", path, NULL, 0, out, out_size, sizeof *out);
-    def_suspension *d = st == IH_OK ? malloc(sizeof *d) : NULL;
-    if (st == IH_OK && !d) { ih_set_error("out of memory"); st = IH_ERR_IO; }
-    if (st == IH_OK) st = ih_suspension_load_design_src(path, NULL, d);
-    if (st == IH_OK) st = defs_suspension_out(d, out);
-    free(d);
-    return st;
+    PUBLIC_LOAD(suspension, st, ih_suspension_load_design_src(path, NULL, d));
 }
 
 ih_status ih_suspension_load_design_src(const char *path, const char *text, def_suspension *out) {
@@ -814,23 +815,13 @@ ih_status ih_suspension_load_design_src(const char *path, const char *text, def_
 ih_status ih_suspension_load_sized(const char *path, const char *const *ov, int nov, ih_suspension_def *out,
                                    size_t out_size) {
     ih_status st = check_args("ih_suspension_load", path, ov, nov, out, out_size, sizeof *out);
-    def_suspension *d = st == IH_OK ? malloc(sizeof *d) : NULL;
-    if (st == IH_OK && !d) { ih_set_error("out of memory"); st = IH_ERR_IO; }
-    if (st == IH_OK) st = ih_suspension_load_src(path, NULL, ov, nov, d);
-    if (st == IH_OK) st = defs_suspension_out(d, out);
-    free(d);
-    return st;
+    PUBLIC_LOAD(suspension, st, ih_suspension_load_src(path, NULL, ov, nov, d));
 }
 
 ih_status ih_suspension_load_text_sized(const char *name, const char *text, ih_suspension_def *out, size_t out_size) {
     ih_status st = check_args("ih_suspension_load_text", name, NULL, 0, out, out_size, sizeof *out);
     if (st == IH_OK && !text) { ih_set_error("ih_suspension_load_text: text is NULL"); st = IH_ERR_INPUT; }
-    def_suspension *d = st == IH_OK ? malloc(sizeof *d) : NULL;
-    if (st == IH_OK && !d) { ih_set_error("out of memory"); st = IH_ERR_IO; }
-    if (st == IH_OK) st = ih_suspension_load_src(name, text, NULL, 0, d);
-    if (st == IH_OK) st = defs_suspension_out(d, out);
-    free(d);
-    return st;
+    PUBLIC_LOAD(suspension, st, ih_suspension_load_src(name, text, NULL, 0, d));
 }
 
 ih_status ih_suspension_load_src(const char *path, const char *text, const char *const *ov, int nov,
@@ -976,12 +967,7 @@ static int check_scenario(ihini_ctx *ctx, scen_stage *st) {
 
 ih_status ih_scenario_load_sized(const char *path, const char *const *ov, int nov, ih_scenario_def *out, size_t out_size) {
     ih_status st = check_args("ih_scenario_load", path, ov, nov, out, out_size, sizeof *out);
-    def_scenario *d = st == IH_OK ? malloc(sizeof *d) : NULL;
-    if (st == IH_OK && !d) { ih_set_error("out of memory"); st = IH_ERR_IO; }
-    if (st == IH_OK) st = ih_scenario_load_src(path, NULL, 0, ov, nov, d);
-    if (st == IH_OK) st = defs_scenario_out(d, out);
-    free(d);
-    return st;
+    PUBLIC_LOAD(scenario, st, ih_scenario_load_src(path, NULL, 0, ov, nov, d));
 }
 
 ih_status ih_scenario_load_src(const char *path, const char *text, int models_given, const char *const *ov, int nov,
