@@ -93,8 +93,11 @@ ifeq ($(MAKELEVEL),0)
   endif
 endif
 
-LIB_SRC  := $(sort $(filter-out src/cli/%,$(wildcard src/*/*.c)))
-CLI_SRC  := $(sort $(wildcard src/cli/*.c))
+# src/cli/table.c (the comparison tables' one writer, over the public API only) is the library's
+# too: batch's summary.md and critical.md are written by the library (src/study/batch.c,
+# crit_study.c), the CLI's report and ranking by the CLI, with the same code, linked once.
+LIB_SRC  := $(sort $(filter-out src/cli/%,$(wildcard src/*/*.c)) src/cli/table.c)
+CLI_SRC  := $(sort $(filter-out src/cli/table.c,$(wildcard src/cli/*.c)))
 TEST_SRC := $(sort $(wildcard tests/*.c))
 LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/obj/%.o)
 CLI_OBJ  := $(CLI_SRC:%.c=$(BUILD)/obj/%.o)
@@ -139,7 +142,7 @@ $(BUILD)/ihsim: $(CLI_OBJ) $(BUILD)/libihsim.a $(FLAGS) $(SUN_ARCHIVES)
 $(BUILD)/bench: $(BUILD)/obj/bench/bench.o $(BUILD)/libihsim.a $(FLAGS) $(SUN_ARCHIVES)
 	$(CC) $(ALL_LDFLAGS) $(filter %.o %.a,$^) $(LDLIBS) -o $@
 
-$(BUILD)/test_ihsim: $(TEST_OBJ) $(BUILD)/obj/src/cli/table.o $(BUILD)/obj/src/cli/report_svg.o $(BUILD)/libihsim.a $(FLAGS) $(SUN_ARCHIVES)
+$(BUILD)/test_ihsim: $(TEST_OBJ) $(BUILD)/obj/src/cli/report_svg.o $(BUILD)/libihsim.a $(FLAGS) $(SUN_ARCHIVES)
 	$(CC) $(ALL_LDFLAGS) $(filter %.o %.a,$^) $(LDLIBS) -o $@
 
 $(BUILD)/embed: $(BUILD)/obj/examples/embed.o $(BUILD)/libihsim.a $(FLAGS) $(SUN_ARCHIVES)

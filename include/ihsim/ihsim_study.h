@@ -17,6 +17,7 @@
 #include <stddef.h>
 
 #include "ihsim/ihsim.h"
+#include "ihsim/ihsim_io.h"
 
 /* ------------------------------------------------------------------ threshold search */
 
@@ -302,5 +303,85 @@ IH_API const char *ih_plan_suspension_name(const ih_plan *p, int i);
 IH_API int ih_plan_run_done(const ih_plan *p, int i);
 /* Release a plan and its models (NULL: nothing). */
 IH_API void ih_plan_free(ih_plan *p);
+
+/* ---- Batch execution: a plan's runs into their folders, its tables, its critical speeds ----
+ * What `ihsim batch` does with a plan, as functions: the client executes (the CLI on its fork
+ * pool, Python on threads), the library runs each run into its folder, reads the folders back and
+ * writes OUTDIR's tables (the same bytes whoever ran the runs, in whatever order). The library
+ * neither forks nor touches signals; its outputs go through the caller's ih_io_hooks (NULL: none). */
+
+/* Run i of plan p into its folder (made if missing), as a batch worker does: its loaded model with
+ * options (NULL: the defaults; outdir and tags replaced by the run's), or for inputs that do not
+ * load ih_run's own message; a run that ends without a summary of its own (bad input, a failed
+ * pre-run, an I/O error) gets the failure summary.json (status, message, fingerprint). sis_deg:
+ * a shared SIS pre-run's 0.3 g angle for this run's model (deg, ih_model_sis's; NAN: none).
+ * The run's status (IH_OK, IH_ERR_SOLVER, IH_ERR_INPUT, IH_ERR_IO; its message in ih_last_error).
+ * Thread-safe for distinct i of one plan. */
+IH_API ih_status ih_batch_run(const ih_plan *p, int i, const ih_run_options *options, double sis_deg);
+/* Record in run i's folder that it produced no summary: summary.json with status (e.g. "crash")
+ * and message, under the folder's lock (a no-op while another process holds it). IH_OK,
+ * IH_ERR_INPUT for bad arguments, IH_ERR_IO when it cannot be written. */
+IH_API ih_status ih_batch_run_failed(const ih_plan *p, int i, const char *status, const char *message,
+                                     const ih_io_hooks *hooks);
+
+/* The table of a plan's folders (opaque): one row per run, read back from its summary.json. */
+typedef struct ih_batch_table ih_batch_table;
+/* Read every run folder of p into *out (free with ih_batch_table_free; p must outlive it): a row
+ * takes a run's numbers only when its summary carries the run's fingerprint, else its status is
+ * "missing", "stale" or (exit_status[i] == 3: it could not write its folder) "io_error".
+ * exit_status: NULL or ih_plan_count(p) ints. IH_ERR_INPUT NULL arguments, IH_ERR_IO out of memory. */
+IH_API ih_status ih_batch_table_read(const ih_plan *p, const int *exit_status, ih_batch_table **out);
+/* The rows (the plan's runs), and row i's status ("ok", "solver_failure", "missing", ...) and
+ * message ("" without): the table's strings, NULL out of range. */
+IH_API int ih_batch_table_count(const ih_batch_table *t);
+IH_API const char *ih_batch_table_status(const ih_batch_table *t, int i);
+IH_API const char *ih_batch_table_message(const ih_batch_table *t, int i);
+/* The runs whose status is not "ok" (-1 for NULL). */
+IH_API int ih_batch_table_not_ok(const ih_batch_table *t);
+/* OUTDIR/summary.csv, summary.md and timing.csv of the table, committed as one set (MANIFEST
+ * last): the same bytes for the same folders. baseline: the suspension folder name ("C1",
+ * "default") percentages refer to (NULL: each scenario's first run). IH_ERR_INPUT for a baseline
+ * that names no run (the names listed), IH_ERR_IO when a file cannot be written. */
+IH_API ih_status ih_batch_table_write(const ih_batch_table *t, const char *baseline, const ih_io_hooks *hooks);
+/* summary.csv's text into *text (malloc'd: release with ih_free). IH_ERR_IO out of memory. */
+IH_API ih_status ih_batch_table_csv(const ih_batch_table *t, char **text);
+/* Release (NULL is ignored). */
+IH_API void ih_batch_table_free(ih_batch_table *t);
+
+/* A critical-speed study over a plan (`ihsim batch --critical-speed`): per run of the plan, a
+ * bisection of scenario.speed_kmh (ih_bracket, step 0) for the lowest speed meeting criterion,
+ * all bisections advancing together, one round of runs at a time. The client runs each round's
+ * plan (ih_critical_study_next) by ih_batch_run, skipping what ih_plan_run_done says is there,
+ * then hands the round back (ih_critical_study_take); the study reads the folders. Opaque; one
+ * thread's at a time. */
+typedef struct ih_critical_study ih_critical_study;
+typedef struct ih_critical_study_def {
+    size_t size;                 /* sizeof(ih_critical_study_def): ih_critical_study_default_def sets it */
+    double lo_kmh, hi_kmh;       /* the speed range, km/h (0 <= lo < hi <= 360) */
+    double resolution_kmh;       /* the bracket's end width, km/h (default 0.5; at least 1e-3 and 1e-9 of the range) */
+    ih_criterion criterion;      /* default IH_CRITERION_LIFT */
+    const char *baseline;        /* the run name critical.md's differences refer to (NULL: each scenario's first) */
+} ih_critical_study_def;
+/* The defaults (no range), size set. */
+IH_API ih_critical_study_def ih_critical_study_default_def(void);
+/* The study of plan p (p must outlive it; the def's strings are copied) into *out (free with
+ * ih_critical_study_free). IH_ERR_INPUT for a bad range or resolution, a ride scenario, more
+ * than IH_PLAN_MAX_RUNS runs at most (message names the field and range); IH_ERR_IO out of memory. */
+IH_API ih_status ih_critical_study_create(const ih_plan *p, const ih_critical_study_def *def, ih_critical_study **out);
+/* The next round's runs into *round (the study's plan, valid until the next call on s; the
+ * folders OUTDIR/SCENARIO/RUN__scenario.speed_kmh=V), or NULL once every bisection has ended.
+ * IH_ERR_INPUT for NULL arguments, IH_ERR_IO out of memory. */
+IH_API ih_status ih_critical_study_next(ih_critical_study *s, const ih_plan **round);
+/* The round made (or only its folders read: --merge): each bisection advanced by its run's
+ * folder. exit_status: NULL or one int per round run (3: it could not write its folder). */
+IH_API ih_status ih_critical_study_take(ih_critical_study *s, const int *exit_status);
+/* The bisections that ended without a critical speed (or have not ended), -1 for NULL. */
+IH_API int ih_critical_study_not_found(const ih_critical_study *s);
+/* OUTDIR/critical.csv and critical.md, committed as one set; IH_ERR_IO when they cannot be written. */
+IH_API ih_status ih_critical_study_write(const ih_critical_study *s, const ih_io_hooks *hooks);
+/* critical.csv's text (csv 1) or the console's aligned tables (0) into *text (ih_free). */
+IH_API ih_status ih_critical_study_text(const ih_critical_study *s, int csv, char **text);
+/* Release (NULL is ignored). */
+IH_API void ih_critical_study_free(ih_critical_study *s);
 
 #endif

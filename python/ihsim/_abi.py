@@ -74,6 +74,8 @@ IH_TYRE_LIMITS_CLAMP = 0
 IH_TYRE_LIMITS_EXTRAPOLATE = 1
 IH_WIRING_LEN = 160
 
+ih_batch_table = c_void_p  # opaque: handled by pointer only
+ih_critical_study = c_void_p  # opaque: handled by pointer only
 ih_file = c_void_p  # opaque: handled by pointer only
 ih_file_set = c_void_p  # opaque: handled by pointer only
 ih_fixed_body = c_void_p  # opaque: handled by pointer only
@@ -758,6 +760,17 @@ class ih_plan_variant(Structure):
     ]
 
 
+class ih_critical_study_def(Structure):
+    _fields_ = [
+        ('size', c_size_t),
+        ('lo_kmh', c_double),
+        ('hi_kmh', c_double),
+        ('resolution_kmh', c_double),
+        ('criterion', c_int),
+        ('baseline', c_char_p),
+    ]
+
+
 OBJECTS = {
 }
 
@@ -894,9 +907,27 @@ FUNCTIONS = {
     'ih_plan_suspension_name': (c_char_p, [c_void_p, c_int]),
     'ih_plan_run_done': (c_int, [c_void_p, c_int]),
     'ih_plan_free': (None, [c_void_p]),
+    'ih_batch_run': (c_int, [c_void_p, c_int, POINTER(ih_run_options), c_double]),
+    'ih_batch_run_failed': (c_int, [c_void_p, c_int, c_char_p, c_char_p, POINTER(ih_io_hooks)]),
+    'ih_batch_table_read': (c_int, [c_void_p, POINTER(c_int), POINTER(c_void_p)]),
+    'ih_batch_table_count': (c_int, [c_void_p]),
+    'ih_batch_table_status': (c_char_p, [c_void_p, c_int]),
+    'ih_batch_table_message': (c_char_p, [c_void_p, c_int]),
+    'ih_batch_table_not_ok': (c_int, [c_void_p]),
+    'ih_batch_table_write': (c_int, [c_void_p, c_char_p, POINTER(ih_io_hooks)]),
+    'ih_batch_table_csv': (c_int, [c_void_p, POINTER(c_char_p)]),
+    'ih_batch_table_free': (None, [c_void_p]),
+    'ih_critical_study_default_def': (ih_critical_study_def, []),
+    'ih_critical_study_create': (c_int, [c_void_p, POINTER(ih_critical_study_def), POINTER(c_void_p)]),
+    'ih_critical_study_next': (c_int, [c_void_p, POINTER(c_void_p)]),
+    'ih_critical_study_take': (c_int, [c_void_p, POINTER(c_int)]),
+    'ih_critical_study_not_found': (c_int, [c_void_p]),
+    'ih_critical_study_write': (c_int, [c_void_p, POINTER(ih_io_hooks)]),
+    'ih_critical_study_text': (c_int, [c_void_p, c_int, POINTER(c_char_p)]),
+    'ih_critical_study_free': (None, [c_void_p]),
 }
 
-STRUCTS = [ih_valve_def, ih_strut_def, ih_pipe_def, ih_fluid_def, ih_design_def, ih_vpi_def, ih_suspension_def, ih_axle_def, ih_vehicle_def, ih_bump_def, ih_road_def, ih_solver_def, ih_steer_def, ih_brake_def, ih_speed_def, ih_scenario_def, ih_summary, ih_metric, ih_event, ih_run_options, ih_run_def, ih_trim_result, ih_linear, ih_mode, ih_props, ih_body_stiffness, ih_io_hooks, ih_csv, ih_bracket, ih_critical_run, ih_critical_def, ih_critical_result, ih_synth_def, ih_synth_row, ih_plan_vary, ih_plan_def, ih_plan_run, ih_plan_variant]
+STRUCTS = [ih_valve_def, ih_strut_def, ih_pipe_def, ih_fluid_def, ih_design_def, ih_vpi_def, ih_suspension_def, ih_axle_def, ih_vehicle_def, ih_bump_def, ih_road_def, ih_solver_def, ih_steer_def, ih_brake_def, ih_speed_def, ih_scenario_def, ih_summary, ih_metric, ih_event, ih_run_options, ih_run_def, ih_trim_result, ih_linear, ih_mode, ih_props, ih_body_stiffness, ih_io_hooks, ih_csv, ih_bracket, ih_critical_run, ih_critical_def, ih_critical_result, ih_synth_def, ih_synth_row, ih_plan_vary, ih_plan_def, ih_plan_run, ih_plan_variant, ih_critical_study_def]
 
 
 def bind(lib):

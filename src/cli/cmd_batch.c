@@ -38,7 +38,6 @@
 #define MAX_VALUES 32
 #define MAX_SETS 64
 #define MAX_RUNS IH_PLAN_MAX_RUNS
-#define MAX_KEYS 96
 
 typedef struct vary_def { char key[128]; char values[MAX_VALUES][64]; int nvalues; } vary_def;
 
@@ -186,73 +185,21 @@ static int plan(batch *b) {
     return take_runs(b, b->plan);
 }
 
-static const char *scen_name(const batch *b, int i) { return ih_plan_scenario_name(b->plan, i); }
-
 /* ---------------------------------------------------------------- run folders */
 
-/* The summary of a run folder whose MANIFEST is complete and lists it, or NULL. */
-static json_t *load_summary(const char *dir) {
-    char path[PATH_MAX];
-    if (!ih_manifest_ok(dir, "summary.json") || ih_path_join(path, sizeof path, dir, "summary.json") != 0) return NULL;
-    json_error_t e;
-    return json_load_file(path, 0, &e);
-}
-
-static const char *jstr(json_t *o, const char *key) {
-    json_t *v = json_object_get(o, key);
-    return json_is_string(v) ? json_string_value(v) : "";
-}
-
-/* A run that produced no summary (bad input, a failed pre-run, a crash): record why, as JSON. */
-static void write_failure(const run_item *r, const char *status, const char *msg) {
-    int lock = ih_dir_lock(r->dir);
-    if (lock < 0) return;
-    ih_file_set *set = NULL;
-    FILE *f = ih_file_set_new(r->dir, &cli_io, &set) == IH_OK ? ih_file_set_open(set, "summary.json") : NULL;
-    if (!f) { ih_file_set_abort(set); ih_dir_unlock(lock); return; }
-    json_t *j = json_object();
-    json_object_set_new(j, "status", json_string(status));
-    json_object_set_new(j, "end_reason", json_string("not started"));
-    json_object_set_new(j, "message", json_string(msg));
-    json_object_set_new(j, "inputs_fingerprint", json_string(r->fingerprint));
-    if (json_dumpf(j, f, JSON_INDENT(2) | JSON_PRESERVE_ORDER | JSON_ENSURE_ASCII) == 0) fputc('\n', f);
-    json_decref(j);
-    if (ih_file_set_commit(set, NULL) != IH_OK) fprintf(stderr, "ihsim: %s\n", ih_last_error());
-    ih_dir_unlock(lock);
-}
-
-/* The worker of run i (pool.c has set its signals): the run into its folder, its exit status. */
+/* The worker of run i (pool.c has set its signals): the run into its folder (ih_batch_run, with
+ * the shared pre-run's angle when it has one), its exit status. */
 static int child(void *ctx, long i, void *result) {
     (void)result;
     const batch *b = ctx;
     const run_item *r = &b->runs[i];
-    ih_summary m;
-    memset(&m, 0, sizeof m);
-    ih_status st;
-    if (r->model) { /* loaded before the fork: no file is read again */
-        ih_run_options o = cli_run_options();
-        o.outdir = r->dir;
-        o.tags = r->tags;
-        o.keep_sis_trace = b->keep_sis;
-        /* the shared pre-run's result into this worker's cache, keyed by the model it was run for:
-         * the run takes it only if its own SIS inputs are exactly those (else it runs its own) */
-        if (r->sis >= 0 && b->sis[r->sis].ok) ih_model_sis_put(b->sis[r->sis].model, b->sis[r->sis].delta_deg);
-        st = ih_model_run(r->model, &o, &m);
-    } else { /* the inputs do not load: ih_run says why */
-        ih_run_def d = cli_run_def();
-        d.scenario_path = b->scen[r->scen];
-        d.overrides = r->sets;
-        d.noverride = r->nsets;
-        d.outdir = r->dir;
-        d.tags = r->tags;
-        d.keep_sis_trace = b->keep_sis;
-        st = ih_run(&d, &m);
-    }
+    ih_run_options o = cli_run_options();
+    o.keep_sis_trace = b->keep_sis;
+    double sis = r->sis >= 0 && b->sis[r->sis].ok ? b->sis[r->sis].delta_deg : NAN;
+    ih_status st = ih_batch_run(b->plan, (int)i, &o, sis);
     if (st == IH_ERR_IO) /* the reason, as it happened, naming the folder once */
         fprintf(stderr, "ihsim: %s%s%s\n", strncmp(ih_last_error(), r->dir, strlen(r->dir)) ? r->dir : "",
                 strncmp(ih_last_error(), r->dir, strlen(r->dir)) ? ": " : "", ih_last_error());
-    if (st != IH_OK && (!m.end_reason[0] || st == IH_ERR_IO)) /* no summary of its own */
-        write_failure(r, st == IH_ERR_INPUT ? "bad_input" : st == IH_ERR_IO ? "io_error" : "solver_failure", ih_last_error());
     return (int)st;
 }
 
@@ -275,7 +222,7 @@ static void reap(void *ctx, long i, int status, const void *result, int stopping
     if (WIFSIGNALED(status) && !stopping) {
         char msg[128];
         snprintf(msg, sizeof msg, "the run crashed with signal %d", WTERMSIG(status));
-        write_failure(&b->runs[i], "crash", msg);
+        ih_batch_run_failed(b->plan, (int)i, "crash", msg, &cli_io);
     }
     ih_dir_recover(b->runs[i].dir); /* under the folder's lock, when free: a killed run's temporaries (its pid is gone) */
 }
@@ -357,210 +304,28 @@ static int execute(batch *b) {
 
 /* ---------------------------------------------------------------- tables */
 
-typedef struct row {
-    char status[32], end_reason[64], model[16], message[1024], fingerprint[20];
-    double v[MAX_KEYS];
-    int has[MAX_KEYS], is_bool[MAX_KEYS];
-    double wall_s, rtf;
-} row;
-typedef struct table { char key[MAX_KEYS][64]; int nkey; row *rows; } table;
-
-static int key_index(table *t, const char *k, int add) {
-    for (int i = 0; i < t->nkey; i++)
-        if (!strcmp(t->key[i], k)) return i;
-    if (!add || t->nkey == MAX_KEYS) return -1;
-    snprintf(t->key[t->nkey], sizeof t->key[0], "%.63s", k);
-    return t->nkey++;
-}
-
-/* The numbers and booleans at the top level of the run's summary.json (by key, with jansson);
- * "stale" when the folder holds another plan's result, "missing" when it holds none. */
-static void read_summary(table *t, row *w, const run_item *r) {
-    snprintf(w->status, sizeof w->status, "missing");
-    w->wall_s = w->rtf = NAN;
-    json_t *s = load_summary(r->dir);
-    if (!s && r->exit_status == 3) {
-        snprintf(w->status, sizeof w->status, "io_error");
-        snprintf(w->message, sizeof w->message, "the run could not write its folder (the reason was printed when it happened)");
-    } else if (!s && ih_manifest_older(r->dir)) {
-        snprintf(w->status, sizeof w->status, "stale");
-        snprintf(w->message, sizeof w->message, "written by an older ihsim (MANIFEST format 1): rerun it (--resume runs it again)");
-    }
-    if (!s) return;
-    snprintf(w->fingerprint, sizeof w->fingerprint, "%s", jstr(s, "inputs_fingerprint"));
-    snprintf(w->status, sizeof w->status, "%s", jstr(s, "status"));
-    snprintf(w->end_reason, sizeof w->end_reason, "%s", jstr(s, "end_reason"));
-    snprintf(w->model, sizeof w->model, "%s", jstr(s, "model")[0] ? jstr(s, "model") : "ride");
-    snprintf(w->message, sizeof w->message, "%s", jstr(s, "message"));
-    if (strcmp(w->fingerprint, r->fingerprint) != 0 || !r->fingerprint[0]) {
-        if (r->fingerprint[0] || strcmp(w->status, "bad_input") != 0) {
-            snprintf(w->status, sizeof w->status, "stale");
-            snprintf(w->message, sizeof w->message, "the folder holds results of other inputs (rerun without --merge)");
-        }
-        json_decref(s);
-        return;
-    }
-    const char *k;
-    json_t *v;
-    json_object_foreach(s, k, v) {
-        if (json_is_null(v)) key_index(t, k, 1); /* a figure the run has not got (no failure time): an empty cell */
-        if (!json_is_number(v) && !json_is_boolean(v)) continue;
-        int i = key_index(t, k, 1);
-        if (i < 0) continue;
-        w->has[i] = 1;
-        w->is_bool[i] = json_is_boolean(v);
-        w->v[i] = json_is_boolean(v) ? (json_is_true(v) ? 1.0 : 0.0) : json_number_value(v);
-    }
-    json_t *tm = json_object_get(s, "timing");
-    if (json_is_number(json_object_get(tm, "wall_s"))) w->wall_s = json_number_value(json_object_get(tm, "wall_s"));
-    if (json_is_number(json_object_get(tm, "realtime_factor"))) w->rtf = json_number_value(json_object_get(tm, "realtime_factor"));
-    json_decref(s);
-}
-
-/* A text cell: RFC 4180 quotes, formula injection neutralised (cli_csv_cell). */
-static void csv_field(FILE *f, const char *s) { cli_csv_cell(f, s); }
-
-static const char *susp_label(const batch *b, const run_item *it) { return ih_plan_suspension_name(b->plan, it->susp); }
-
-typedef struct { FILE *f; } file_view;
-static int write_csv(const batch *b, const table *t, ih_file_set *set) {
-    file_view o = { ih_file_set_open(set, "summary.csv") };
-    if (!o.f) return -1;
-    fprintf(o.f, "scenario,suspension,run");
-    for (int k = 0; k < b->nvary; k++) { fputc(',', o.f); csv_field(o.f, b->vary[k].key); }
-    fprintf(o.f, ",status,end_reason,message,inputs_fingerprint");
-    for (int i = 0; i < t->nkey; i++) fprintf(o.f, ",%s", t->key[i]);
-    fprintf(o.f, "\n");
-    for (int r = 0; r < b->nruns; r++) {
-        const run_item *it = &b->runs[r];
-        const row *w = &t->rows[r];
-        csv_field(o.f, scen_name(b, it->scen));
-        fputc(',', o.f);
-        csv_field(o.f, susp_label(b, it));
-        fputc(',', o.f);
-        csv_field(o.f, it->name);
-        for (int k = 0; k < b->nvary; k++) { fputc(',', o.f); csv_field(o.f, b->vary[k].values[it->value[k]]); }
-        fprintf(o.f, ",%s,", w->status);
-        csv_field(o.f, w->end_reason);
-        fputc(',', o.f);
-        csv_field(o.f, w->message);
-        fprintf(o.f, ",%s", w->fingerprint);
-        for (int i = 0; i < t->nkey; i++)
-            if (w->has[i]) fprintf(o.f, ",%.9g", w->v[i]);
-            else fprintf(o.f, ",");
-        fprintf(o.f, "\n");
-    }
-    return 0;
-}
-
-/* Wall-clock figures, which differ from run to run: beside the tables, not in them. */
-static int write_timing(const batch *b, const table *t, ih_file_set *set) {
-    file_view o = { ih_file_set_open(set, "timing.csv") };
-    if (!o.f) return -1;
-    fprintf(o.f, "scenario,run,wall_s,realtime_factor\n");
-    for (int r = 0; r < b->nruns; r++) {
-        csv_field(o.f, scen_name(b, b->runs[r].scen));
-        fputc(',', o.f);
-        csv_field(o.f, b->runs[r].name);
-        fprintf(o.f, ",%.6g,%.6g\n", t->rows[r].wall_s, t->rows[r].rtf);
-    }
-    return 0;
-}
-
-static int find_baseline(const batch *b, const table *t, int sc) {
-    for (int r = 0; r < b->nruns; r++) {
-        if (b->runs[r].scen != sc) continue;
-        if (!b->baseline || !strcmp(susp_label(b, &b->runs[r]), b->baseline)) return r;
-    }
-    (void)t;
-    return -1;
-}
-
-/* A scenario's table (table.c: the deciding metrics with units, directions and noise floors): the
- * runs of the scenario in plan order, bold and "=" from the floors, percentages of the baseline. */
-static void md_scenario(FILE *f, const batch *b, table *t, int sc) {
-    int handling = 0, n = 0, nc = 0, base = find_baseline(b, t, sc);
-    for (int r = 0; r < b->nruns; r++) handling |= b->runs[r].scen == sc && !strcmp(t->rows[r].model, "handling");
-    const char *const *list = tab_deciding(handling);
-    tab_metric cols[32];
-    int idx[32];
-    for (int m = 0; list[m] && nc < 32; m++) {
-        int i = key_index(t, list[m], 0), any = 0;
-        for (int r = 0; r < b->nruns && i >= 0; r++) any |= b->runs[r].scen == sc && t->rows[r].has[i] && !isnan(t->rows[r].v[i]);
-        if (any) { idx[nc] = i; cols[nc++] = *tab_metric_find(list[m]); }
-    }
-    double *v = calloc((size_t)b->nruns * (size_t)(nc ? nc : 1), sizeof *v);
-    const char **labels = calloc((size_t)b->nruns * 3, sizeof *labels);
-    int *ok = calloc((size_t)b->nruns, sizeof *ok), bpos = -1;
-    if (!v || !labels || !ok) { free(v); free(labels); free(ok); return; }
-    for (int r = 0; r < b->nruns; r++) {
-        if (b->runs[r].scen != sc) continue;
-        const row *w = &t->rows[r];
-        for (int c = 0; c < nc; c++) v[(size_t)n * (size_t)nc + (size_t)c] = w->has[idx[c]] ? w->v[idx[c]] : NAN;
-        labels[3 * n] = b->runs[r].name;
-        labels[3 * n + 1] = w->status;
-        labels[3 * n + 2] = w->end_reason[0] ? w->end_reason : "-";
-        ok[n] = !strcmp(w->status, "ok");
-        if (r == base && ok[n]) bpos = n;
-        n++;
-    }
-    fprintf(f, "## ");
-    cli_md_text(f, scen_name(b, sc));
-    fprintf(f, " (");
-    cli_md_text(f, b->scen[sc]);
-    fprintf(f, ")\n\n");
-    if (base >= 0) { /* the run's name and path as the user wrote them: neutralised (cli_md_text) */
-        fprintf(f, "Percentages relative to run ");
-        cli_md_text(f, b->runs[base].name);
-        fprintf(f, " (");
-        cli_md_text(f, b->runs[base].susp >= 0 ? b->susp[b->runs[base].susp] : "the scenario's own suspension");
-        fprintf(f, "); \"(=)\": within the metric's noise floor of it.");
-    }
-    fprintf(f, " In **bold**: the best value of a column among the ok runs, where it stands out of the noise floor.\n\n");
-    static const char *const heads[] = { "run", "status", "end" };
-    tab_spec ts = { cols, nc, n, v, labels, 3, heads, 1, bpos, ok, NULL };
-    tab_write(f, &ts);
-    free(v);
-    free(labels);
-    free(ok);
-}
-
-static int write_md(const batch *b, table *t, ih_file_set *set) {
-    FILE *f = ih_file_set_open(set, "summary.md");
-    if (!f) return -1;
-    fprintf(f, "# ihsim batch: %d runs\n\n", b->nruns);
-    for (int sc = 0; sc < b->nscen; sc++) md_scenario(f, b, t, sc);
-    return 0;
-}
-
-/* The three tables, committed as one set (OUTDIR/MANIFEST written last). 0 or -1. */
-static int write_tables(const batch *b, table *t) {
-    ih_file_set *set = NULL;
-    if (ih_file_set_new(b->outdir, &cli_io, &set) != IH_OK) return -1;
-    if (write_csv(b, t, set) != 0 || write_md(b, t, set) != 0 || write_timing(b, t, set) != 0) { ih_file_set_abort(set); return -1; }
-    return ih_file_set_commit(set, NULL) == IH_OK ? 0 : -1;
-}
-
-/* Rebuild the tables from the run folders (a shard only reads them: the tables are --merge's);
- * the number of runs that did not end "ok", or -1 when the tables could not be written. */
+/* Rebuild the tables from the run folders (the library's ih_batch_table; a shard only reads them:
+ * the tables are --merge's), the runs not ok named on stderr; the number of runs that did not end
+ * "ok", or -1 when the tables could not be written. */
 static int summarise(const batch *b) {
-    table *t = calloc(1, sizeof *t);
-    if (!t || !(t->rows = calloc((size_t)b->nruns, sizeof *t->rows))) { free(t); return -1; }
-    for (int r = 0; r < b->nruns; r++) read_summary(t, &t->rows[r], &b->runs[r]);
-    int bad = 0, missing = 0, stale = 0;
-    for (int r = 0; r < b->nruns; r++) bad += strcmp(t->rows[r].status, "ok") != 0;
-    int rc = b->shard_n && !b->merge ? 0 : write_tables(b, t) != 0;
+    int *exit_status = calloc((size_t)(b->nruns > 0 ? b->nruns : 1), sizeof *exit_status);
+    ih_batch_table *t = NULL;
+    for (int r = 0; exit_status && r < b->nruns; r++) exit_status[r] = b->runs[r].exit_status;
+    ih_status st = exit_status ? ih_batch_table_read(b->plan, exit_status, &t) : IH_ERR_IO;
+    free(exit_status);
+    if (st != IH_OK) return -1;
+    int bad = ih_batch_table_not_ok(t), missing = 0, stale = 0;
+    int rc = b->shard_n && !b->merge ? 0 : ih_batch_table_write(t, b->baseline, &cli_io) != IH_OK;
     if (rc) fprintf(stderr, "ihsim: %s\n", ih_last_error());
     for (int r = 0; r < b->nruns && !rc; r++) {
-        const row *w = &t->rows[r];
-        if (!strcmp(w->status, "missing")) missing++;
-        else if (!strcmp(w->status, "stale")) stale++;
-        else if (strcmp(w->status, "ok") != 0) fprintf(stderr, "  %s: %s %s\n", b->runs[r].dir, w->status, w->message);
+        const char *status = ih_batch_table_status(t, r);
+        if (!strcmp(status, "missing")) missing++;
+        else if (!strcmp(status, "stale")) stale++;
+        else if (strcmp(status, "ok") != 0) fprintf(stderr, "  %s: %s %s\n", b->runs[r].dir, status, ih_batch_table_message(t, r));
     }
     if (missing) fprintf(stderr, "  %d runs have no results yet (missing)\n", missing);
     if (stale) fprintf(stderr, "  %d runs hold results of other inputs or of an older ihsim (stale: rerun them)\n", stale);
-    free(t->rows);
-    free(t);
+    ih_batch_table_free(t);
     return rc ? -1 : bad;
 }
 
@@ -613,39 +378,39 @@ static int lock_outdir(const batch *b) {
 
 /* ---------------------------------------------------------------- --critical-speed (critical.c) */
 
-/* One round of the bisections: the plan's runs at the speeds critical.c chose, on the worker pool
- * (run 0, --merge: only their folders and fingerprints). 0, -1 when stopped, -3 when fork failed. */
-static int crit_round(void *ctx, crit_run *cr, int n, int run) {
-    batch *b = ctx;
+/* One round of the bisections: the study's runs (round) on the worker pool, in place of the
+ * plan's for the pool's callbacks (--merge: only named); each run's exit status into exit_status
+ * (round's count). 0, -1 when stopped, -3 when fork failed (its message printed). */
+static int crit_round(batch *b, const ih_plan *round, int *exit_status) {
     run_item *base = b->runs;
-    ih_plan *whole = b->plan, *round = NULL;
-    int nbase = b->nruns, rc = 0;
-    ih_plan_variant *v = calloc((size_t)(n > 0 ? n : 1), sizeof *v);
-    const char *(*sets)[2] = calloc((size_t)(n > 0 ? n : 1), sizeof *sets);
-    if (!v || !sets) rc = cli_error("batch", "out of memory");
-    for (int i = 0; i < n && rc == 0; i++) {
-        sets[i][0] = cr[i].speed_set;
-        sets[i][1] = cr[i].amp_set;
-        v[i] = (ih_plan_variant){ sizeof(ih_plan_variant), cr[i].item, sets[i], 2, cr[i].suffix };
-    }
-    if (rc == 0 && ih_plan_variants(whole, v, n, &round) != IH_OK) rc = cli_error("batch", "%s", ih_last_error());
+    ih_plan *whole = b->plan;
+    int nbase = b->nruns;
     b->runs = NULL;
-    b->plan = round;
-    if (rc == 0) rc = take_runs(b, round);
-    if (rc == 0 && run) rc = execute(b); /* -1, -2 stopped; -3 fork failed */
-    for (int i = 0; rc == 0 && i < n; i++) {
-        cr[i].dir = strdup(b->runs[i].dir);
-        snprintf(cr[i].fingerprint, sizeof cr[i].fingerprint, "%s", b->runs[i].fingerprint);
-        cr[i].exit_status = b->runs[i].exit_status;
-        if (!cr[i].dir) rc = cli_error("batch", "out of memory");
-    }
+    b->plan = (ih_plan *)round; /* only read: ih_plan_get, ih_plan_run_done, ih_batch_run */
+    int rc = take_runs(b, round);
+    if (rc == 0 && !b->merge) rc = execute(b); /* -1, -2 stopped; -3 fork failed */
+    for (int i = 0; rc == 0 && i < b->nruns; i++) exit_status[i] = b->runs[i].exit_status;
     free(b->runs);
-    ih_plan_free(round);
     b->runs = base;
     b->nruns = nbase;
     b->plan = whole;
-    free(v);
-    free(sets);
+    return rc == 0 ? 0 : rc == -3 ? -3 : -1;
+}
+
+/* Rounds until every bisection has ended (the library's bookkeeping, ih_critical_study): 0, -1
+ * when a round was stopped, -3 when its fork failed. */
+static int bisect_all(batch *b, ih_critical_study *s) {
+    int *exit_status = calloc((size_t)(b->nruns > 0 ? b->nruns : 1), sizeof *exit_status);
+    if (!exit_status) return cli_error("batch", "out of memory");
+    int rc = 0;
+    for (;;) {
+        const ih_plan *round = NULL;
+        if (ih_critical_study_next(s, &round) != IH_OK) { rc = cli_error("batch", "%s", ih_last_error()); break; }
+        if (!round) break;
+        if ((rc = crit_round(b, round, exit_status)) != 0) break;
+        ih_critical_study_take(s, exit_status);
+    }
+    free(exit_status);
     return rc;
 }
 
@@ -660,25 +425,37 @@ static int critical_check(batch *b) {
     return 0;
 }
 
+/* The study's tables: OUTDIR's (not a shard's), the console's; the exit status after ended. */
+static int crit_report(const batch *b, const ih_critical_study *s, int ended) {
+    int bad = ih_critical_study_not_found(s), write = !b->shard_n || b->merge;
+    int io = write && ih_critical_study_write(s, &cli_io) != IH_OK;
+    if (io) fprintf(stderr, "ihsim: %s\n", ih_last_error());
+    char *text = NULL;
+    if (ih_critical_study_text(s, 0, &text) == IH_OK) fputs(text, stdout);
+    ih_free(text);
+    if (write) printf("%s/critical.csv, %s/critical.md: %d bisections, %d without a critical speed\n", b->outdir, b->outdir,
+                      b->nruns, bad);
+    if (ended == -3) fprintf(stderr, "ihsim: batch: the bisections not finished are incomplete; rerun to continue\n");
+    return ended == -1 ? 130 : io || ended == -3 ? 3 : bad ? 1 : 0;
+}
+
 /* Every run of the plan bisected; the exit status. */
 static int critical(batch *b) {
-    const char **scen = calloc((size_t)b->nruns + 1, sizeof *scen), **run = calloc((size_t)b->nruns + 1, sizeof *run),
-               **file = calloc((size_t)b->nruns + 1, sizeof *file);
-    if (!scen || !run || !file) { free(scen); free(run); free(file); return cli_error("batch", "out of memory") ? 3 : 3; }
-    for (int i = 0; i < b->nruns; i++) {
-        scen[i] = scen_name(b, b->runs[i].scen);
-        run[i] = b->runs[i].name;
-        file[i] = b->scen[b->runs[i].scen];
-    }
-    crit_plan p = { b, crit_round, b->nruns, scen, run, file, b->outdir, !b->merge, !b->shard_n || b->merge };
+    ih_critical_study_def d = ih_critical_study_default_def();
+    d.lo_kmh = b->crit.lo_kmh;
+    d.hi_kmh = b->crit.hi_kmh;
+    d.resolution_kmh = b->crit.res_kmh;
+    d.criterion = (ih_criterion)b->crit.criterion; /* lift, height, rollover: the same order */
+    d.baseline = b->crit.baseline;
+    ih_critical_study *s = NULL;
+    ih_status st = ih_critical_study_create(b->plan, &d, &s);
+    if (st != IH_OK) { cli_error("batch", "%s", ih_last_error()); return st == IH_ERR_IO ? 3 : 2; }
     fprintf(stderr, "batch: %d critical-speed bisections of up to %d runs, %d workers, into %s/\n", b->nruns,
             crit_runs_per_item(&b->crit), b->jobs, b->outdir);
-    int rc = crit_execute(&b->crit, &p);
+    int rc = crit_report(b, s, bisect_all(b, s));
+    ih_critical_study_free(s);
     if (b->resume) fprintf(stderr, "batch: %d runs reused (same inputs), %d run\n", b->reused, b->ran);
     if (rc == 130) fprintf(stderr, "ihsim: batch interrupted: finished runs are kept; rerun with --resume to continue\n");
-    free(scen);
-    free(run);
-    free(file);
     return rc;
 }
 
@@ -782,7 +559,7 @@ static int validate(batch *b) {
 static int check_baseline(const batch *b) {
     if (!b->baseline) return 0;
     for (int r = 0; r < b->nruns; r++)
-        if (!strcmp(susp_label(b, &b->runs[r]), b->baseline)) return 0;
+        if (!strcmp(ih_plan_suspension_name(b->plan, b->runs[r].susp), b->baseline)) return 0;
     char eb[IH_ECHO_LEN];
     fprintf(stderr, "ihsim batch: --baseline '%s' names no run; the runs are:", ih_echo(b->baseline, eb, sizeof eb));
     for (int i = 0; i < b->nsusp; i++) fprintf(stderr, " %s", ih_plan_suspension_name(b->plan, i));

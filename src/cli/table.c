@@ -280,3 +280,21 @@ int cli_natcmp(const char *a, const char *b) {
     int c = nat_names(sa ? sa + 1 : a, sb ? sb + 1 : b);
     return c ? c : strcmp(a, b);
 }
+
+/* ---------------------------------------------------------------- critical.md's columns */
+
+int crit_columns(tab_metric *out, int max, double res_kmh) {
+    static const tab_metric cols[] = {
+        { "critical_speed_kmh", "critical speed", "km/h", +1, 0.0 }, { "below_kmh", "not met at", "km/h", 0, 0.0 },
+        { "ltr_below", "LTR below", "-", 0, 1e-3 }, { "ltr_above", "LTR above", "-", 0, 1e-3 },
+        { "roll_max_below_deg", "peak roll below", "deg", 0, 0.01 }, { "roll_max_above_deg", "peak roll above", "deg", 0, 0.01 } };
+    int n = 0;
+    for (; n < max && n < (int)(sizeof cols / sizeof cols[0]); n++) out[n] = cols[n];
+    for (int i = 0; i < n; i++) /* the speeds are resolved to the bisection's resolution: their floor */
+        if (!strcmp(out[i].unit, "km/h")) out[i].floor_abs = res_kmh;
+    return n;
+}
+
+const char *crit_note(const char *status) {
+    return !strcmp(status, "met_at_lo") ? "below LO" : !strcmp(status, "not_met_up_to_hi") ? "above HI" : NULL;
+}

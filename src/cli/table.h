@@ -59,6 +59,13 @@ int tab_is_best(const tab_spec *t, int r, int c);
 void tab_cell(const tab_spec *t, int r, int c, tab_fmt f, char *buf, size_t len);
 void tab_write(FILE *f, const tab_spec *t);
 
+/* The columns of critical.md (keys of critical.csv; ihsim report shows the same), the speeds'
+ * noise floor the resolution; their number (at most max). */
+int crit_columns(tab_metric *out, int max, double res_kmh);
+/* The critical speed's cell of a bisection that ended with status: "below LO" (met at LO), "above
+ * HI" (not met up to HI), else NULL (the number, or "-" without one). */
+const char *crit_note(const char *status);
+
 /* The reference of every metric of the library's table (Markdown, `ihsim keys`'s last section,
  * so docs/FILES.md): key, unit, meaning, which runs have it, how the comparison tables treat it. */
 void tab_write_metric_reference(FILE *f);

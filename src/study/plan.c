@@ -21,25 +21,7 @@
 #include "ihsim/ihsim_io.h"
 #include "ihsim/ihsim_study.h"
 
-#define NAME_LEN 160
-#define SET_LEN (PATH_MAX + 32)
-
-typedef struct plan_run {
-    int scen, susp, *value;
-    char *name, *dir, *tags, **sets;
-    int nsets;
-    char fingerprint[20];
-    ih_model *model;
-} plan_run;
-
-struct ih_plan {
-    char *outdir;
-    char **scen, **susp, **sets, **vary_key, ***vary_val;
-    char (*scen_name)[NAME_LEN], (*susp_name)[NAME_LEN];
-    int nscen, nsusp, nsets, nvary, *nval;
-    plan_run *runs;
-    int nruns;
-};
+#include "study/plan.h"
 
 /* ---------------------------------------------------------------- names */
 
@@ -413,8 +395,7 @@ ih_status ih_plan_get_sized(const ih_plan *p, int i, ih_plan_run *out, size_t ou
     return IH_OK;
 }
 
-/* The summary of a run folder whose MANIFEST is complete and lists it, or NULL. */
-static json_t *load_summary(const char *dir) {
+json_t *st_load_summary(const char *dir) {
     char path[PATH_MAX];
     if (!ih_manifest_ok(dir, "summary.json") || ih_path_join(path, sizeof path, dir, "summary.json") != 0) return NULL;
     json_error_t e;
@@ -424,7 +405,7 @@ static json_t *load_summary(const char *dir) {
 int ih_plan_run_done(const ih_plan *p, int i) {
     if (!p || i < 0 || i >= p->nruns || !p->runs[i].fingerprint[0]) return 0;
     const plan_run *r = &p->runs[i];
-    json_t *s = load_summary(r->dir), *fp = s ? json_object_get(s, "inputs_fingerprint") : NULL;
+    json_t *s = st_load_summary(r->dir), *fp = s ? json_object_get(s, "inputs_fingerprint") : NULL;
     int ok = json_is_string(fp) && !strcmp(json_string_value(fp), r->fingerprint);
     json_decref(s);
     return ok && ih_manifest_ok(r->dir, "trace.csv");
