@@ -20,9 +20,11 @@ library path. Runs release the GIL, so ihsim.batch runs them in
 threads; every run has its own state in the library.
 """
 import ctypes
+import csv
 import ctypes.util
-import itertools
+import io
 import json
+import math
 import os
 from concurrent.futures import ThreadPoolExecutor
 
@@ -128,15 +130,19 @@ _READERS = "an input reader of C clients (ihsim_io.h): Python reads with open(),
 _C_ONLY = {"ih_run_scenario": "the C one-call shortcut of ih_run without options: run_scenario wraps ih_run",
            "ih_set_error_text": "a C client's own failure into ih_last_error; Python raises its exceptions",
            **{n: _OUTPUT_FILES for n in ("ih_file_open", "ih_file_open_path", "ih_file_stream", "ih_file_commit",
-                                         "ih_file_abort", "ih_mkdirs", "ih_path_join", "ih_dir_lock", "ih_dir_lock_named",
-                                         "ih_dir_unlock", "ih_file_set_new", "ih_file_set_open", "ih_file_set_commit",
+                                         "ih_file_abort", "ih_mkdirs", "ih_path_join", "ih_file_set_new", "ih_file_set_open", "ih_file_set_commit",
                                          "ih_file_set_abort", "ih_dir_recover", "ih_manifest_older")},
            **{n: _READERS for n in ("ih_read_text", "ih_csv_read_sized", "ih_csv_col", "ih_csv_free", "ih_parse_double",
                                     "ih_parse_long", "ih_echo", "ih_fnv", "ih_fnv_file")},
            "ih_model_sis_put": "seeds the SIS cache of another process (a study's forked workers); Python's runs "
                                 "share one process's cache: Model.sis and every later run take it",
-           "ih_plan_variants": "a plan's runs with more --sets (a bisection round's speeds on the CLI's pool, batch "
-                                    "--critical-speed); Python's critical speed runs in-process: Model.critical_speed",
+           "ih_plan_variants": "a plan's runs with more --sets: the library's critical-speed study makes its rounds "
+                               "with it (ih_critical_study_next), which batch(critical_speed=...) runs",
+           "ih_batch_run_failed": "records a crashed worker process's run (the CLI's fork pool); Python's runs are "
+                                  "threads of one process, each ending in ih_batch_run",
+           **{n: "a row's status for a C client's messages; Python takes every column from ih_batch_table_csv"
+              for n in ("ih_batch_table_count", "ih_batch_table_status", "ih_batch_table_message", "ih_batch_table_not_ok")},
+           "ih_critical_study_not_found": "the CLI's exit status; Python returns critical.csv's rows (status per run)",
            **{n: "definitions are dicts here, copied with copy.deepcopy"
               for n in ("ih_suspension_def_copy", "ih_vehicle_def_copy", "ih_scenario_def_copy")}}
 
@@ -349,57 +355,176 @@ def run(scenario, set=None, outdir=None, stop=None, fsync=False):
         _lib.ih_model_free(model)
 
 
-def batch(scenarios, suspensions=None, set=None, vary=None, jobs=2):
-    """Every scenario x suspension x combination of vary={"section.key": [values]}, jobs at once.
+def _library_text(call):
+    """The text a library call returns through a char ** (malloc'd: released with ih_free)."""
+    buf = ctypes.c_char_p()
+    _check(call(ctypes.byref(buf)))
+    try:
+        return buf.value.decode()
+    finally:
+        _lib.ih_free(ctypes.cast(buf, ctypes.c_void_p))
 
-    suspensions: paths (relative to the working directory) or None for each scenario's own.
-    Returns a list of dicts {scenario, suspension, settings, result | error} in plan order (the
-    order does not depend on jobs); ihsim.table(...) makes a summary table of them.
-    """
-    if isinstance(scenarios, (str, os.PathLike)):
-        scenarios = [scenarios]
-    suspensions = list(suspensions) if suspensions else [None]
-    keys = list((vary or {}).keys())
-    combos = list(itertools.product(*[(vary or {})[k] for k in keys])) or [()]
-    plan = []
-    for sc in scenarios:
-        for su in suspensions:
-            for combo in combos:
-                settings = dict(set or {})
-                if su is not None:
-                    settings["scenario.suspension"] = os.path.relpath(os.path.abspath(su),
-                                                                      os.path.dirname(os.path.abspath(sc)))
-                settings.update(zip(keys, combo))
-                plan.append((sc, su, settings))
 
-    def one(item):
-        sc, su, settings = item
-        entry = {"scenario": os.fspath(sc), "suspension": su, "settings": settings}
+def _csv_columns(text, numeric_after):
+    """A CSV table of the library (summary.csv, critical.csv) as a DataFrame when pandas is
+    installed, else a dict of lists: each column after numeric_after whose cells are numbers as
+    floats (an empty cell NaN), every other column as the text of its cells (as cli_csv_uncell)."""
+    def number(c):
         try:
-            entry["result"] = run(sc, set=settings)
-        except Error as e:
-            entry["error"] = str(e)
-        return entry
+            return float(c) if c != "" else math.nan
+        except ValueError:
+            return None
 
-    with ThreadPoolExecutor(max_workers=max(1, int(jobs))) as pool:
-        return list(pool.map(one, plan))
-
-
-def table(entries, metrics=("status", "pitch_max_deg", "roll_max_deg", "az_wk_rms_mps2")):
-    """A summary table of batch entries: a pandas DataFrame when pandas is installed, else a
-    dict of lists."""
-    cols = {"scenario": [], "suspension": [], **{m: [] for m in metrics}}
-    for e in entries:
-        s = e["result"].summary if "result" in e else {"status": "error"}
-        cols["scenario"].append(e["scenario"])
-        cols["suspension"].append(e["suspension"])
-        for m in metrics:
-            cols[m].append(s.get(m))
+    rows = list(csv.reader(io.StringIO(text)))
+    head, body = rows[0], rows[1:]
+    first = head.index(numeric_after) + 1
+    cols = {}
+    for j, name in enumerate(head):
+        cells = [r[j] for r in body]
+        nums = [number(c) for c in cells] if j >= first else [None]
+        # a text cell as written: the library's guard against formula injection (a leading quote
+        # before = + - @ tab CR or a quote, cli_csv_cell) taken off again
+        text_cells = [c[1:] if len(c) > 1 and c[0] == "'" and c[1] in "=+-@\t\r'" else c for c in cells]
+        cols[name] = text_cells if None in nums else nums
     try:
         import pandas as pd
         return pd.DataFrame(cols)
     except ImportError:
         return cols
+
+
+def _lock_outdir(outdir, shard, merge):
+    """The CLI's lock on OUTDIR (a shard takes only its own): its descriptor, ihsim.Error (the
+    library's message naming the holder) when another batch writes there."""
+    os.makedirs(outdir, exist_ok=True)
+    out = _text(outdir, "outdir")
+    if shard is not None and not merge:
+        fd = _lib.ih_dir_lock_named(out, b".ihsim.shard%d-%d.lock" % (int(shard[0]), int(shard[1])))
+    else:
+        fd = _lib.ih_dir_lock(out)
+    if fd < 0:
+        raise Error(_abi.IH_ERR_IO, "batch: " + _lib.ih_last_error().decode(errors="replace"))
+    return fd
+
+
+def _run_plan(h, jobs, resume, keep_sis):
+    """Every run of plan handle h into its folder (ih_batch_run) on jobs threads (the library's
+    runs release the GIL), a run whose folder holds this plan's result kept when resume; the exit
+    statuses as the CLI's workers give them (0 ok, 1 solver, 2 input, 3 I/O)."""
+    n = _lib.ih_plan_count(h)
+    status = (ctypes.c_int * max(1, n))()
+    opt = _lib.ih_run_default_options()
+    opt.keep_sis_trace = 1 if keep_sis else 0
+
+    def one(i):
+        if resume and _lib.ih_plan_run_done(h, i):
+            return
+        status[i] = _lib.ih_batch_run(h, i, ctypes.byref(opt), math.nan)
+
+    with ThreadPoolExecutor(max_workers=max(1, int(jobs))) as pool:
+        list(pool.map(one, range(n)))
+    return status
+
+
+def _check_baseline(plan, baseline):
+    """A baseline that names no run: ihsim.Error with the library's message, before any run."""
+    names = plan.suspension_names or ["default"]
+    if baseline is None or baseline in names:
+        return
+    t = ctypes.c_void_p()
+    _check(_lib.ih_batch_table_read(plan._h, None, ctypes.byref(t)))
+    try:
+        _check(_lib.ih_batch_table_write(t, _text(baseline, "baseline"), None))  # refused before anything is written
+    finally:
+        _lib.ih_batch_table_free(t)
+
+
+def _tables(plan, status, baseline, write):
+    """The plan's folders read back (ih_batch_table), OUTDIR's tables written (write), summary.csv's rows."""
+    t = ctypes.c_void_p()
+    _check(_lib.ih_batch_table_read(plan._h, status, ctypes.byref(t)))
+    try:
+        if write:
+            _check(_lib.ih_batch_table_write(t, _text(baseline, "baseline") if baseline is not None else None, None))
+        text = _library_text(lambda buf: _lib.ih_batch_table_csv(t, buf))
+    finally:
+        _lib.ih_batch_table_free(t)
+    return _csv_columns(text, "inputs_fingerprint")
+
+
+def _critical_def(critical_speed, criterion, resolution, baseline):
+    if criterion not in _CRITERIA and criterion != "load":
+        raise ValueError(f"criterion {criterion!r} (valid: lift, height, rollover)")
+    d = _lib.ih_critical_study_default_def()
+    d.lo_kmh, d.hi_kmh = float(critical_speed[0]), float(critical_speed[1])
+    d.resolution_kmh = float(resolution)
+    d.criterion = _CRITERIA.get(criterion, _abi.IH_CRITERION_LIFT)
+    keep = _text(baseline, "baseline") if baseline is not None else None
+    d.baseline = keep
+    return d, keep
+
+
+def _critical(plan, d, jobs, resume, merge, keep_sis, write):
+    """batch --critical-speed: the library's rounds (ih_critical_study), each run on threads;
+    OUTDIR/critical.csv and critical.md (write); critical.csv's rows."""
+    s = ctypes.c_void_p()
+    _check(_lib.ih_critical_study_create(plan._h, ctypes.byref(d), ctypes.byref(s)))
+    try:
+        while True:
+            r = ctypes.c_void_p()
+            _check(_lib.ih_critical_study_next(s, ctypes.byref(r)))
+            if not r.value:
+                break
+            status = None if merge else _run_plan(r, jobs, resume, keep_sis)
+            _check(_lib.ih_critical_study_take(s, status))
+        if write:
+            _check(_lib.ih_critical_study_write(s, None))
+        text = _library_text(lambda buf: _lib.ih_critical_study_text(s, 1, buf))
+    finally:
+        _lib.ih_critical_study_free(s)
+    return _csv_columns(text, "status")
+
+
+def batch(scenarios, suspensions=None, set=None, vary=None, jobs=2, outdir="out/batch", baseline=None, resume=False,
+          merge=False, shard=None, keep_sis=False, critical_speed=None, criterion="lift", resolution=0.5):
+    """`ihsim batch` from Python: every scenario x suspension x combination of
+    vary={"section.key": [values]} into the CLI's folders (OUTDIR/SCENARIO/SUSPENSION[__key=value...],
+    the same fingerprints), jobs runs at a time on threads calling the library, then OUTDIR's
+    summary.csv, summary.md and timing.csv (the CLI's bytes; baseline: a suspension's name).
+    resume keeps the runs whose folder holds this plan's result (the CLI's --resume, either way
+    round), merge only rebuilds the tables, shard=(k, n) runs every n-th (no tables: merge them).
+    critical_speed=(lo_kmh, hi_kmh): each run becomes a bisection of the entrance speed to
+    resolution km/h for criterion (lift, height, rollover): OUTDIR/critical.csv and critical.md.
+    Suspensions are taken in the order given (the CLI sorts --suspensions naturally: U1..U4bar, C1..C18).
+    Returns summary.csv's (or critical.csv's) rows as a pandas DataFrame when pandas is installed,
+    else a dict of lists (numbers as floats, NaN for an empty cell). Errors: ihsim.Error with the
+    library's message (a bad plan, baseline, range; OUTDIR in use); a run that fails is a row with
+    its status and message, as in the CLI.
+    """
+    if merge and shard is not None:
+        raise ValueError("shard with merge: a shard runs its part, merge builds the tables of all")
+    with Plan(scenarios, suspensions, set=set, vary=vary, outdir=outdir, shard=shard) as plan:
+        _check_baseline(plan, baseline)
+        crit = _critical_def(critical_speed, criterion, resolution, baseline) if critical_speed is not None else None
+        fd = _lock_outdir(outdir, shard, merge)
+        try:
+            write = shard is None or merge
+            if crit is not None:
+                return _critical(plan, crit[0], jobs, resume, merge, keep_sis, write)
+            status = None if merge else _run_plan(plan._h, jobs, resume, keep_sis)
+            return _tables(plan, status, baseline, write)
+        finally:
+            _lib.ih_dir_unlock(fd)
+
+
+def table(rows, metrics=("status", "pitch_max_deg", "roll_max_deg", "az_wk_rms_mps2")):
+    """Some columns of batch's rows (scenario, suspension and metrics), in the form batch gave them
+    (a DataFrame or a dict of lists); a metric no run has is a column of NaN."""
+    keys = ["scenario", "suspension", *metrics]
+    if hasattr(rows, "reindex"):
+        return rows.reindex(columns=keys)
+    n = len(rows["scenario"])
+    return {k: rows.get(k, [math.nan] * n) for k in keys}
 
 
 # ---------------------------------------------------------------- models and analyses

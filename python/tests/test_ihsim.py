@@ -137,20 +137,32 @@ class AbiTest(unittest.TestCase):
 
 
 class BatchTest(unittest.TestCase):
+    """ihsim.batch writes the CLI's folders and tables (python/tests/test_batch.py compares them
+    with `ihsim batch`); here: its rows are the runs' own summaries, whatever jobs."""
+
     def test_threads_give_what_one_after_the_other_gives(self):
-        entries = ihsim.batch([BUMP], suspensions=["models/suspensions/U1.ini", "models/suspensions/C1.ini"], jobs=2)
-        self.assertEqual([os.path.basename(e["suspension"]) for e in entries], ["U1.ini", "C1.ini"])
-        for e in entries:
-            one = ihsim.run(BUMP, set={"scenario.suspension": "../" + e["suspension"]})
-            a, b = e["result"].trace, one.trace
-            for col in ("z_m", "pitch_deg", "fz_fl_N"):
-                self.assertTrue(np.array_equal(a[col], b[col]), col)
+        import tempfile
+        with tempfile.TemporaryDirectory() as d:
+            susp = ["models/suspensions/U1.ini", "models/suspensions/C1.ini"]
+            rows = ihsim.batch([BUMP], suspensions=susp, jobs=2, outdir=os.path.join(d, "two"))
+            ihsim.batch([BUMP], suspensions=susp, jobs=1, outdir=os.path.join(d, "one"))
+            with open(os.path.join(d, "two", "summary.csv"), "rb") as a, open(os.path.join(d, "one", "summary.csv"), "rb") as b:
+                self.assertEqual(a.read(), b.read())
+            self.assertEqual(list(rows["suspension"]), ["U1", "C1"])
+            for i, s in enumerate(susp):
+                one = ihsim.run(BUMP, set={"scenario.suspension": "../" + s})
+                for col in ("pitch_max_deg", "roll_max_deg", "az_wk_rms_mps2"):
+                    self.assertEqual(float(rows[col][i]), float("%.9g" % one.summary[col]), col)
 
     def test_vary_and_table(self):
-        entries = ihsim.batch(BUMP, vary={"scenario.speed_kmh": [20, 40]}, jobs=2)
-        self.assertEqual(len(entries), 2)
-        tab = ihsim.table(entries)
-        self.assertEqual(len(tab["scenario"]), 2)
+        import tempfile
+        with tempfile.TemporaryDirectory() as d:
+            rows = ihsim.batch(BUMP, vary={"scenario.speed_kmh": [20, 40]}, jobs=2, outdir=d)
+            self.assertEqual(list(rows["scenario.speed_kmh"]), ["20", "40"])  # as --vary gave them: text
+            tab = ihsim.table(rows)
+            self.assertEqual(list(tab.keys() if isinstance(tab, dict) else tab.columns),
+                             ["scenario", "suspension", "status", "pitch_max_deg", "roll_max_deg", "az_wk_rms_mps2"])
+            self.assertEqual(len(tab["scenario"]), 2)
 
 
 if __name__ == "__main__":
