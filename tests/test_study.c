@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "harness.h"
 #include "ihsim/ihsim_io.h"
@@ -507,4 +508,96 @@ void test_study_plan(void) {
     d2 = d;
     d2.nscenarios = 0;
     CHECK(ih_plan_create(&d2, &p2) == IH_ERR_INPUT && !p2);
+}
+
+/* The batch-execution functions' argument checks (ihsim_study.h, "Batch execution"), each
+ * refusal IH_ERR_INPUT with a message naming what was wrong, and one real run through them: a
+ * run that cannot load its inputs gets its failure summary, and the table reads it back. */
+static ih_plan *small_plan(const char *out, const char *scenario, const char *const *sets, int nsets) {
+    const char *scen[] = { scenario };
+    ih_plan_def d = ih_plan_default_def();
+    d.outdir = out;
+    d.scenarios = scen, d.nscenarios = 1;
+    d.sets = sets, d.nsets = nsets;
+    ih_plan *p = NULL;
+    CHECK(ih_plan_create(&d, &p) == IH_OK && ih_plan_count(p) == 1);
+    return p;
+}
+
+static void batch_run_checks(ih_plan *p) {
+    CHECK(ih_batch_run(NULL, 0, NULL, NAN) == IH_ERR_INPUT && strstr(ih_last_error(), "plan is NULL"));
+    CHECK(ih_batch_run(p, 1, NULL, NAN) == IH_ERR_INPUT && strstr(ih_last_error(), "out of range"));
+    CHECK(ih_batch_run(p, -1, NULL, NAN) == IH_ERR_INPUT);
+    ih_run_options o = ih_run_default_options();
+    o.size = 8;
+    CHECK(ih_batch_run(p, 0, &o, NAN) == IH_ERR_INPUT && strstr(ih_last_error(), "size"));
+    CHECK(ih_batch_run_failed(p, 0, NULL, "x", NULL) == IH_ERR_INPUT && ih_batch_run_failed(p, 2, "crash", "x", NULL) == IH_ERR_INPUT);
+    ih_batch_table *t = NULL;
+    CHECK(ih_batch_table_read(NULL, NULL, &t) == IH_ERR_INPUT && !t && ih_batch_table_read(p, NULL, NULL) == IH_ERR_INPUT);
+    CHECK(ih_batch_table_write(NULL, NULL, NULL) == IH_ERR_INPUT && ih_batch_table_csv(NULL, NULL) == IH_ERR_INPUT);
+    CHECK(ih_batch_table_count(NULL) == 0 && ih_batch_table_not_ok(NULL) == -1 && !ih_batch_table_status(NULL, 0));
+}
+
+static void critical_study_checks(ih_plan *ride, ih_plan *handling) {
+    ih_critical_study *s = NULL;
+    ih_critical_study_def d = ih_critical_study_default_def();
+    CHECK(d.size == sizeof d && d.resolution_kmh == 0.5 && d.criterion == IH_CRITERION_LIFT);
+    CHECK(ih_critical_study_create(handling, &d, &s) == IH_ERR_INPUT && !s && strstr(ih_last_error(), "0 <= lo < hi <= 360"));
+    d.lo_kmh = 30, d.hi_kmh = 70;
+    CHECK(ih_critical_study_create(ride, &d, &s) == IH_ERR_INPUT && !s && strstr(ih_last_error(), "is a ride scenario"));
+    d.resolution_kmh = 40; /* not below HI - LO: no bisection */
+    CHECK(ih_critical_study_create(handling, &d, &s) == IH_ERR_INPUT && strstr(ih_last_error(), "resolution_kmh 40 (valid:"));
+    d.resolution_kmh = 1e-4;
+    CHECK(ih_critical_study_create(handling, &d, &s) == IH_ERR_INPUT && strstr(ih_last_error(), "resolution_kmh"));
+    d.resolution_kmh = 10, d.criterion = (ih_criterion)7;
+    CHECK(ih_critical_study_create(handling, &d, &s) == IH_ERR_INPUT && strstr(ih_last_error(), "criterion 7"));
+    d.criterion = IH_CRITERION_LIFT, d.size = 8;
+    CHECK(ih_critical_study_create(handling, &d, &s) == IH_ERR_INPUT && strstr(ih_last_error(), "size"));
+    d.size = sizeof d;
+    CHECK(ih_critical_study_create(NULL, &d, &s) == IH_ERR_INPUT && ih_critical_study_create(handling, NULL, &s) == IH_ERR_INPUT);
+    CHECK(ih_critical_study_create(handling, &d, &s) == IH_OK && s);
+    CHECK(ih_critical_study_take(s, NULL) == IH_ERR_INPUT && strstr(ih_last_error(), "no round"));
+    const ih_plan *round = NULL;
+    CHECK(ih_critical_study_next(s, NULL) == IH_ERR_INPUT && ih_critical_study_next(NULL, &round) == IH_ERR_INPUT);
+    CHECK(ih_critical_study_next(s, &round) == IH_OK && ih_plan_count(round) == 1);
+    ih_plan_run r;
+    CHECK(round && ih_plan_get(round, 0, &r) == IH_OK && strstr(r.name, "__scenario.speed_kmh=30.0000"));
+    CHECK(ih_critical_study_take(s, NULL) == IH_OK); /* nothing run: the folder is missing, the bisection ends */
+    CHECK(ih_critical_study_next(s, &round) == IH_OK && !round && ih_critical_study_not_found(s) == 1);
+    char *text = NULL;
+    CHECK(ih_critical_study_text(s, 1, &text) == IH_OK && text && strstr(text, ",lift,missing,"));
+    ih_free(text);
+    CHECK(ih_critical_study_text(s, 0, NULL) == IH_ERR_INPUT && ih_critical_study_not_found(NULL) == -1);
+    ih_critical_study_free(s);
+    ih_critical_study_free(NULL);
+}
+
+void test_study_batch_checks(void) {
+    char out[600];
+    snprintf(out, sizeof out, "%s", th_tmp("batch_checks"));
+    char cmd[700];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", out);
+    CHECK(system(cmd) == 0);
+    const char *bad[] = { "body.mass_kg=-1" };
+    ih_plan *p = small_plan(out, "scenarios/bump.ini", bad, 1), *h = small_plan(out, "scenarios/fishhook.ini", NULL, 0);
+    ih_plan *ride = small_plan(out, "scenarios/bump.ini", NULL, 0);
+    if (!p || !h || !ride) { ih_plan_free(p); ih_plan_free(h); ih_plan_free(ride); return; }
+    batch_run_checks(p);
+    critical_study_checks(ride, h);
+    /* the run whose inputs do not load: IH_ERR_INPUT, the failure summary in its folder, a bad_input row */
+    CHECK(ih_batch_run(p, 0, NULL, NAN) == IH_ERR_INPUT && strstr(ih_last_error(), "mass_kg"));
+    ih_batch_table *t = NULL;
+    CHECK(ih_batch_table_read(p, NULL, &t) == IH_OK && ih_batch_table_count(t) == 1 && ih_batch_table_not_ok(t) == 1);
+    CHECK(t && !strcmp(ih_batch_table_status(t, 0), "bad_input") && strstr(ih_batch_table_message(t, 0), "mass_kg"));
+    CHECK(ih_batch_table_status(t, 1) == NULL && ih_batch_table_message(t, -1) == NULL);
+    CHECK(ih_batch_table_write(t, "C9", NULL) == IH_ERR_INPUT && strstr(ih_last_error(), "baseline 'C9' names no run"));
+    CHECK(ih_batch_table_write(t, "default", NULL) == IH_OK);
+    char path[700];
+    snprintf(path, sizeof path, "%s/summary.md", out);
+    CHECK(access(path, R_OK) == 0);
+    ih_batch_table_free(t);
+    ih_batch_table_free(NULL);
+    ih_plan_free(p);
+    ih_plan_free(h);
+    ih_plan_free(ride);
 }
