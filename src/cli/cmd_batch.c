@@ -1,5 +1,7 @@
 #define _GNU_SOURCE
-/* `ihsim batch`: every scenario x suspension x parameter combination, in worker processes.
+/* `ihsim batch`: every scenario x suspension x parameter combination, in worker processes: the
+ * options, the pool's dispatch and the messages over the library's batch execution
+ * (ihsim_study.h: ih_plan, ih_batch_run, ih_batch_table_*, ih_critical_study_*).
  * Invariants: each run has its own folder OUTDIR/SCENARIO/SUSPENSION[__key=value...], unique per
  * input file (colliding stems get a stable suffix) and inside OUTDIR whatever the values say; its
  * files are committed as a pair (the library's run folders), so an interrupted batch leaves every
@@ -12,7 +14,6 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <glob.h>
-#include <jansson.h>
 #include <limits.h>
 #include <math.h>
 #include <signal.h>

@@ -55,7 +55,8 @@ ih_status ih_batch_run_failed(const ih_plan *p, int i, const char *status, const
     return write_failure(&p->runs[i], status, message, hooks);
 }
 
-/* The run from its loaded model, or (inputs that do not load) through ih_run, which says why. */
+/* The run from its loaded model, or (inputs that did not load for the plan) loaded again, which
+ * says why (or runs it, if its files have been mended since). */
 static ih_status run_one(const ih_plan *p, const plan_run *r, const ih_run_options *o, double sis_deg, ih_summary *m) {
     if (r->model) { /* loaded by the plan: no file is read again */
         /* a shared pre-run's result into the cache, keyed by this run's model: taken only if its
@@ -63,17 +64,11 @@ static ih_status run_one(const ih_plan *p, const plan_run *r, const ih_run_optio
         if (isfinite(sis_deg)) ih_model_sis_put(r->model, sis_deg);
         return ih_model_run(r->model, o, m);
     }
-    ih_run_def d = ih_run_default_def();
-    d.scenario_path = p->scen[r->scen];
-    d.overrides = (const char *const *)r->sets;
-    d.noverride = r->nsets;
-    d.outdir = r->dir;
-    d.tags = r->tags;
-    d.keep_sis_trace = o->keep_sis_trace;
-    d.on_temp = o->on_temp;
-    d.user = o->user;
-    d.fsync = o->fsync;
-    return ih_run(&d, m);
+    ih_model *model = NULL;
+    ih_status st = ih_model_load(p->scen[r->scen], (const char *const *)r->sets, r->nsets, &model);
+    if (st == IH_OK) st = ih_model_run(model, o, m);
+    ih_model_free(model);
+    return st;
 }
 
 ih_status ih_batch_run(const ih_plan *p, int i, const ih_run_options *options, double sis_deg) {
