@@ -220,8 +220,8 @@ IH_API ih_status ih_wiring_of_suspension(const ih_suspension_def *s, char *out, 
 
 /* ---- Batch plans: scenarios x suspensions x varied values, as `ihsim batch` expands them ----
  * A plan names every run's folder, tags, --set list and inputs fingerprint (loading its model)
- * and says which folders already hold its result; it runs nothing (the CLI runs the plan on its
- * pool, Python's ihsim.plan gives the same runs). Folders: OUTDIR/SCENARIO/SUSPENSION[__key=value
+ * and says which folders already hold its result; it runs nothing (Batch execution, below, runs
+ * and tabulates it: the CLI on its pool, Python's ihsim.batch on threads). Folders: OUTDIR/SCENARIO/SUSPENSION[__key=value
  * ...], SCENARIO and SUSPENSION the files' stems (a stable ~suffix where two collide); runs in the
  * order scenario, suspension, then each vary, the last fastest. */
 #define IH_PLAN_MAX_RUNS 8192
@@ -310,13 +310,10 @@ IH_API void ih_plan_free(ih_plan *p);
  * writes OUTDIR's tables (the same bytes whoever ran the runs, in whatever order). The library
  * neither forks nor touches signals; its outputs go through the caller's ih_io_hooks (NULL: none). */
 
-/* Run i of plan p into its folder (made if missing), as a batch worker does: its loaded model with
- * options (NULL: the defaults; outdir and tags replaced by the run's), or for inputs that do not
- * load ih_run's own message; a run that ends without a summary of its own (bad input, a failed
- * pre-run, an I/O error) gets the failure summary.json (status, message, fingerprint). sis_deg:
- * a shared SIS pre-run's 0.3 g angle for this run's model (deg, ih_model_sis's; NAN: none).
- * The run's status (IH_OK, IH_ERR_SOLVER, IH_ERR_INPUT, IH_ERR_IO; its message in ih_last_error).
- * Thread-safe for distinct i of one plan. */
+/* Run i of plan p into its folder (made if missing) with options (NULL: defaults; outdir, tags
+ * the run's); one ending without a summary of its own gets a failure summary.json (status, message).
+ * sis_deg: a shared SIS pre-run's angle for its model (deg; NAN: none). The run's status, its
+ * message in ih_last_error. Thread-safe for distinct i of one plan. */
 IH_API ih_status ih_batch_run(const ih_plan *p, int i, const ih_run_options *options, double sis_deg);
 /* Record in run i's folder that it produced no summary: summary.json with status (e.g. "crash")
  * and message, under the folder's lock (a no-op while another process holds it). IH_OK,

@@ -108,10 +108,16 @@ struct ih_batch_table {
     row *rows;
 };
 
-static int key_index(ih_batch_table *t, const char *k, int add) {
+static int key_find(const ih_batch_table *t, const char *k) {
     for (int i = 0; i < t->nkey; i++)
         if (!strcmp(t->key[i], k)) return i;
-    if (!add || t->nkey == MAX_KEYS) return -1;
+    return -1;
+}
+
+/* The column of key k, added when new (-1 past MAX_KEYS). */
+static int key_index(ih_batch_table *t, const char *k) {
+    int i = key_find(t, k);
+    if (i >= 0 || t->nkey == MAX_KEYS) return i;
     snprintf(t->key[t->nkey], sizeof t->key[0], "%.63s", k);
     return t->nkey++;
 }
@@ -138,9 +144,9 @@ static void take_numbers(ih_batch_table *t, row *w, json_t *s) {
     const char *k;
     json_t *v;
     json_object_foreach(s, k, v) {
-        if (json_is_null(v)) key_index(t, k, 1); /* a figure the run has not got (no failure time): an empty cell */
+        if (json_is_null(v)) key_index(t, k); /* a figure the run has not got (no failure time): an empty cell */
         if (!json_is_number(v) && !json_is_boolean(v)) continue;
-        int i = key_index(t, k, 1);
+        int i = key_index(t, k);
         if (i < 0) continue;
         w->has[i] = 1;
         w->v[i] = json_is_boolean(v) ? (json_is_true(v) ? 1.0 : 0.0) : json_number_value(v);
@@ -264,13 +270,13 @@ static int find_baseline(const ih_plan *p, const char *baseline, int sc) {
 }
 
 /* The deciding metrics (table.c) that some run of scenario sc has: their columns and keys. */
-static int md_columns(ih_batch_table *t, int sc, tab_metric *cols, int *idx, int max) {
+static int md_columns(const ih_batch_table *t, int sc, tab_metric *cols, int *idx, int max) {
     const ih_plan *p = t->plan;
     int handling = 0, nc = 0;
     for (int r = 0; r < p->nruns; r++) handling |= p->runs[r].scen == sc && !strcmp(t->rows[r].model, "handling");
     const char *const *list = tab_deciding(handling);
     for (int m = 0; list[m] && nc < max; m++) {
-        int i = key_index(t, list[m], 0), any = 0;
+        int i = key_find(t, list[m]), any = 0;
         for (int r = 0; r < p->nruns && i >= 0; r++) any |= p->runs[r].scen == sc && t->rows[r].has[i] && !isnan(t->rows[r].v[i]);
         if (any) { idx[nc] = i; cols[nc++] = *tab_metric_find(list[m]); }
     }
@@ -295,7 +301,7 @@ static void md_heading(FILE *f, const ih_plan *p, int sc, int base) {
 
 /* A scenario's table (table.c: the deciding metrics with units, directions and noise floors): the
  * runs of the scenario in plan order, bold and "=" from the floors, percentages of the baseline. */
-static void md_scenario(FILE *f, ih_batch_table *t, const char *baseline, int sc) {
+static void md_scenario(FILE *f, const ih_batch_table *t, const char *baseline, int sc) {
     const ih_plan *p = t->plan;
     tab_metric cols[32];
     int idx[32], n = 0, bpos = -1, base = find_baseline(p, baseline, sc);
@@ -324,7 +330,7 @@ static void md_scenario(FILE *f, ih_batch_table *t, const char *baseline, int sc
     free(ok);
 }
 
-static void write_md(FILE *f, ih_batch_table *t, const char *baseline) {
+static void write_md(FILE *f, const ih_batch_table *t, const char *baseline) {
     fprintf(f, "# ihsim batch: %d runs\n\n", t->plan->nruns);
     for (int sc = 0; sc < t->plan->nscen; sc++) md_scenario(f, t, baseline, sc);
 }
@@ -352,7 +358,7 @@ ih_status ih_batch_table_write(const ih_batch_table *t, const char *baseline, co
          *tm = md ? ih_file_set_open(set, "timing.csv") : NULL;
     if (!tm) { ih_file_set_abort(set); return IH_ERR_IO; }
     write_csv(csv, t);
-    write_md(md, (ih_batch_table *)t, baseline); /* key_index only looks up (add 0) */
+    write_md(md, t, baseline);
     write_timing(tm, t);
     return ih_file_set_commit(set, NULL);
 }
