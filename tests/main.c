@@ -73,6 +73,7 @@ int th_failures;
     X(test_quotient_jacobian)                 \
     X(test_broyden_newton)                    \
     X(test_free_decay)                        \
+    X(test_bump_newton_bound)                 \
     X(test_counters_span_restarts)            \
     X(test_analytic_jacobian)                 \
     X(test_handling_jacobian)                 \

@@ -151,6 +151,23 @@ void test_free_decay(void) {
     }
 }
 
+/* Issue 19 item 2, the price of the orifice law's laminar core (a few pascals wide, so a flow
+ * reversal is nearly a kink for CVODE's Newton): bump C1 at the default solver settings takes at
+ * most 60 Jacobian evaluations and 40 Newton convergence failures, the issue's target (CVODE's
+ * chord Newton, 3 iterations, took 140 and 139). Counts, not times: for one build the run is
+ * deterministic, so the bound cannot flicker with the machine's load. */
+void test_bump_newton_bound(void) {
+    char cmd[1200], err[2048], path[1300];
+    snprintf(cmd, sizeof cmd, "run scenarios/bump.ini -o %s --set scenario.suspension=../models/suspensions/C1.ini",
+             th_tmp("newton_bound"));
+    CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+    snprintf(path, sizeof path, "%s/summary.json", th_tmp("newton_bound"));
+    double jac = th_json_number(path, "jac_evals"), fails = th_json_number(path, "nonlin_conv_fails");
+    printf("  bump C1: %.0f Jacobians, %.0f Newton convergence failures\n", jac, fails);
+    CHECK_MSG(jac <= 60, "bump C1: %.0f Jacobian evaluations (target <= 60)", jac);
+    CHECK_MSG(fails <= 40, "bump C1: %.0f Newton convergence failures (target <= 40)", fails);
+}
+
 /* CVODE with ihsim's Newton (solver/nls_broyden.h) on a stiff pair with a square-root law, the
  * valves' kind of nonlinearity: y0' = -k sqrt(y0) (closed form sqrt(y0) = sqrt(Y) - k t / 2, its
  * slope -k / (2 sqrt(y0)) unbounded as y0 empties) and y1' = -L (y1 - y0) + y0' with L = 1e6 per
