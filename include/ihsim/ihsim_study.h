@@ -17,6 +17,7 @@
 #include <stddef.h>
 
 #include "ihsim/ihsim.h"
+#include "ihsim/ihsim_io.h"
 
 /* ------------------------------------------------------------------ threshold search */
 
@@ -216,6 +217,159 @@ IH_API ih_status ih_wiring_canonical(const char *wiring, char *out, size_t len, 
 /* The canonical string of the wiring of a suspension or design definition (the paper's names of
  * the catalogue). IH_ERR_INPUT if a pipe joins what the space does not (two ports of one strut). */
 IH_API ih_status ih_wiring_of_suspension(const ih_suspension_def *s, char *out, size_t len);
+
+/* ---- Synthesis files: the chunks, shards and catalogue of `ihsim synth` over an ih_synth ----
+ * The plan's indices are cut into chunks of IH_SYNTH_CHUNK; chunk k is evaluated into
+ * OUTDIR/parts/PLAN/chunk_%06ld.csv (a temporary, then renamed), PLAN the plan id (16 hex digits
+ * hashing ihsim's version, the plan's filters and the bytes of the design and vehicle files), so
+ * an interrupted synthesis keeps every finished chunk and a rerun or another shard (every N-th
+ * chunk from the K-th) does only what is missing. The catalogue step reads the chunks in index
+ * order and writes OUTDIR/catalogue.csv, pareto.csv, summary.md and top/ with a MANIFEST: shards
+ * merged give the bytes of one run. The library runs nothing in parallel: the caller gives each
+ * chunk to a worker (the CLI's fork pool, Python's threads) and takes the folder's lock itself. */
+#define IH_SYNTH_CHUNK 512 /* wiring indices per chunk file */
+
+/* Fill with ih_synth_files_default_def(). */
+typedef struct ih_synth_files_def {
+    size_t size;                 /* sizeof(ih_synth_files_def), set by ih_synth_files_default_def(); checked */
+    const char *outdir;          /* the synthesis' folder (default "out/synth"), at most PATH_MAX - 200 bytes */
+    const char *design_path;     /* the design template's file (required): its bytes in the plan id; the paper's
+                                    configurations are the [UC]N.ini designs of its folder */
+    const char *vehicle_path;    /* the vehicle's file: its bytes in the plan id (NULL: none) */
+    const ih_io_hooks *io;       /* every output's hooks (NULL: none); must outlive the object */
+    double weight[4];            /* the score's weights on bounce, roll, pitch, warp (default the paper's
+                                    0.3 0.5 0.1 0.1): finite, 0 .. 1e6, not all 0 */
+    int top;                     /* sized suspension files top/topNN.ini of the best (0 .. 1000, default 10) */
+} ih_synth_files_def;
+
+/* A synthesis' folder (opaque; read only once made: many threads may write distinct chunks). */
+typedef struct ih_synth_files ih_synth_files;
+
+/* What the catalogue step wrote. */
+typedef struct ih_synth_catalogue_info {
+    size_t size;                 /* sizeof(ih_synth_catalogue_info), set by the library */
+    long configurations, feasible, pareto, top; /* rows of catalogue.csv, feasible ones, on the front, top files */
+} ih_synth_catalogue_info;
+
+/* The defaults, size set. */
+IH_API ih_synth_files_def ih_synth_files_default_def(void);
+/* The folder of synthesis y (only read; it must outlive *out) by def into *out (release with
+ * ih_synth_files_free): the plan id computed, nothing written. IH_ERR_INPUT for a bad def (the field
+ * named), IH_ERR_IO out of memory or an unreadable design file. */
+IH_API ih_status ih_synth_files_create(const ih_synth *y, const ih_synth_files_def *def, ih_synth_files **out);
+/* Release (NULL is ignored). */
+IH_API void ih_synth_files_free(ih_synth_files *f);
+/* The plan id (16 hex digits) and the chunks' folder OUTDIR/parts/PLAN: the object's strings. */
+IH_API const char *ih_synth_files_plan_id(const ih_synth_files *f);
+IH_API const char *ih_synth_files_parts_dir(const ih_synth_files *f);
+/* The chunks of the whole space (0 .. count - 1). */
+IH_API long ih_synth_chunk_count(const ih_synth_files *f);
+/* 1 if chunk k may hold a wiring of the plan (ih_synth_range_in_plan: a chunk outside every chosen
+ * type's indices is neither written nor read back), else 0 (also out of range). */
+IH_API int ih_synth_chunk_in_plan(const ih_synth_files *f, long k);
+/* 1 if chunk k's file is on disk (a committed chunk of this plan), else 0. */
+IH_API int ih_synth_chunk_done(const ih_synth_files *f, long k);
+/* 1 if chunk k is shard shard_k's of shard_n (1 <= shard_k <= shard_n; both 0: every chunk), else 0. */
+IH_API int ih_synth_chunk_in_shard(long k, int shard_k, int shard_n);
+/* Evaluate the plan's wirings of chunk k into its file (parts folder created; an internal error of a
+ * wiring is its row "internal error"): IH_OK, IH_ERR_INPUT for k out of range, IH_ERR_IO (the OS's
+ * reason). Thread safe for distinct k (each worker its own chunk). */
+IH_API ih_status ih_synth_chunk_write(const ih_synth_files *f, long k);
+/* The catalogue step: every chunk of the plan read back in index order, the ESIS classes, the paper's
+ * names, the Pareto front and the scores, then catalogue.csv, pareto.csv, summary.md and top/ written
+ * as one set (MANIFEST last; top files of an earlier plan removed). IH_ERR_INPUT when a chunk is
+ * missing (the message names it and the plan id), IH_ERR_IO when a file cannot be written or out of
+ * memory (the folder's previous set kept). *out (may be NULL; out_size = sizeof *out) says what was written. */
+IH_API ih_status ih_synth_catalogue_sized(const ih_synth_files *f, ih_synth_catalogue_info *out, size_t out_size);
+#define ih_synth_catalogue(f, out) ih_synth_catalogue_sized((f), (out), sizeof *(out))
+/* The header line of the chunk files' columns (units in the names), without a line break. */
+IH_API const char *ih_synth_row_columns(void);
+/* One row as a CSV line of those columns (the chunk files' bytes, a line break after it) to out.
+ * IH_ERR_INPUT for NULL arguments, IH_ERR_IO when the stream reports an error. */
+IH_API ih_status ih_synth_row_write(FILE *out, const ih_synth_row *row);
+
+/* ---- Sweep: the critical entrance speed search of `ihsim sweep`, driven by the caller ----
+ * The search of ih_bracket over entrance speeds (km/h) of a handling scenario, in rounds: each round
+ * gives the search's next point and, for several workers, the points it would ask for after each
+ * outcome (run ahead); the caller runs each point (ih_sweep_run, in any worker) and reports it; the
+ * round is then taken in the search's order. The first run finds the fishhook's amplitude (its SIS
+ * pre-run) and every later run keeps it. Each run has its folder OUTDIR/vNNN.NN (enough decimals
+ * that two speeds never share one); the folders run ahead that the search did not take are removed,
+ * so any number of workers leaves the folders and sweep.csv of one; sweep.csv is committed with
+ * OUTDIR/MANIFEST at the end. The object holds OUTDIR's lock from ih_sweep_create to ih_sweep_free. */
+#define IH_SWEEP_MAX_JOBS 256    /* points of a round at most */
+#define IH_SWEEP_MIN_KMH 1e-6    /* the finest step and resolution (km/h) */
+
+/* Fill with ih_sweep_default_def(). */
+typedef struct ih_sweep_def {
+    size_t size;                 /* sizeof(ih_sweep_def), set by ih_sweep_default_def(); checked */
+    const char *scenario;        /* a handling scenario's path (required) */
+    const char *const *sets;     /* section.key=value overrides of every run, nsets of them (at most 64) */
+    int nsets;
+    const char *outdir;          /* default "out/sweep" */
+    double lo_kmh, hi_kmh, step_kmh; /* the scan (default 30, 100, 5): 0 <= lo < hi <= 360, step > 0 */
+    double resolution_kmh;       /* the bracket's width at the end (default 0.5); step and resolution at least
+                                    IH_BRACKET_MIN_REL of hi - lo and IH_SWEEP_MIN_KMH, at most IH_BRACKET_MAX_GRID scan points */
+    ih_criterion criterion;      /* IH_CRITERION_LIFT (default) or IH_CRITERION_LIFT_HEIGHT */
+    int jobs;                    /* points of a round, 1 .. IH_SWEEP_MAX_JOBS (default 1) */
+    const ih_io_hooks *io;       /* every output's hooks (NULL: none); must outlive the object */
+} ih_sweep_def;
+
+/* A sweep (opaque; one thread drives it; ih_sweep_run may be called from many at once). */
+typedef struct ih_sweep ih_sweep;
+
+/* One point's run, as ih_sweep_run gives it and ih_sweep_report takes it. */
+typedef struct ih_sweep_point {
+    size_t size;                 /* sizeof(ih_sweep_point), set by ih_sweep_run */
+    double speed_kmh;
+    ih_status status;            /* the run's: IH_OK, IH_ERR_SOLVER (the run up to the failure counts), others fail the sweep */
+    ih_summary summary;
+    char error[1024];            /* the run's message when status is not IH_OK */
+} ih_sweep_point;
+
+/* The search's state. */
+typedef struct ih_sweep_result {
+    size_t size;                 /* sizeof(ih_sweep_result), set by the library */
+    ih_bracket_state state;      /* RUNNING until the search ends */
+    double below_kmh, above_kmh; /* the highest speed without the criterion, the lowest with it (NAN: none) */
+    int runs;                    /* points taken (the lines of sweep.csv) */
+    int decimals;                /* the folder names' decimals (2 .. 8) */
+} ih_sweep_result;
+
+/* The defaults, size set. */
+IH_API ih_sweep_def ih_sweep_default_def(void);
+/* A sweep of def into *out (release with ih_sweep_free): the bounds checked, the scenario loaded
+ * (IH_ERR_INPUT for a ride scenario, a bad def: the field and range named), OUTDIR locked and
+ * sweep.csv opened (IH_ERR_IO: "OUTDIR: in use by another ihsim ..." or the OS's reason). */
+IH_API ih_status ih_sweep_create(const ih_sweep_def *def, ih_sweep **out);
+/* The next round's points (the search's next first; the first round one point, its amplitude
+ * being every later run's): their count n (0: the search has ended); ih_sweep_speed gives point i. */
+IH_API int ih_sweep_round(ih_sweep *s);
+/* The speed (km/h) of the round's point i, NAN out of range. */
+IH_API double ih_sweep_speed(const ih_sweep *s, int i);
+/* The folder of the run at speed_kmh into out (len bytes): IH_ERR_INPUT when it does not fit. */
+IH_API ih_status ih_sweep_point_dir(const ih_sweep *s, double speed_kmh, char *out, size_t len);
+/* Run the round's point i into its folder (*out: the caller's, out_size = sizeof *out); only reads s,
+ * so the round's points may run in many threads at once. IH_OK when the run was made (out->status
+ * says how it ended), IH_ERR_INPUT for i out of range. */
+IH_API ih_status ih_sweep_run_sized(const ih_sweep *s, int i, ih_sweep_point *out, size_t out_size);
+#define ih_sweep_run(s, i, out) ih_sweep_run_sized((s), (i), (out), sizeof *(out))
+/* Hand point i's run to the sweep (p NULL: its worker ended without one). IH_ERR_INPUT for i out of
+ * range, a size or speed not the point's. */
+IH_API ih_status ih_sweep_report(ih_sweep *s, int i, const ih_sweep_point *p);
+/* Take the round's points in the search's order, each a line of sweep.csv and, when on_take is not
+ * NULL, a call (its lift 1 or 0) before the next; IH_OK, or IH_ERR_INPUT for a point without a run
+ * or whose run failed (the message: its speed, or the run's own). */
+IH_API ih_status ih_sweep_take(ih_sweep *s, void (*on_take)(void *user, const ih_sweep_point *p, int lift), void *user);
+/* The search's state into *out (out_size = sizeof *out). */
+IH_API ih_status ih_sweep_result_sized(const ih_sweep *s, ih_sweep_result *out, size_t out_size);
+#define ih_sweep_result_get(s, out) ih_sweep_result_sized((s), (out), sizeof *(out))
+/* The sweep's end: the folders run ahead and not taken removed, then (the search ended) sweep.csv and
+ * OUTDIR/MANIFEST committed. IH_ERR_INPUT for a search still running (nothing committed), IH_ERR_IO. */
+IH_API ih_status ih_sweep_finish(ih_sweep *s);
+/* Release: the folders run ahead and not taken removed, an uncommitted sweep.csv aborted, the lock
+ * released (NULL is ignored). */
+IH_API void ih_sweep_free(ih_sweep *s);
 
 /* ---- Batch plans: scenarios x suspensions x varied values, as `ihsim batch` expands them ----
  * A plan names every run's folder, tags, --set list and inputs fingerprint (loading its model)

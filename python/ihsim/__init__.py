@@ -23,6 +23,7 @@ import ctypes
 import ctypes.util
 import itertools
 import json
+import math
 import os
 from concurrent.futures import ThreadPoolExecutor
 
@@ -35,7 +36,7 @@ __all__ = ["run", "batch", "Plan", "table", "Result", "Error", "version", "Model
            "compliance_of", "modes_of", "run_scenario", "corner_names", "ride_coordinates", "to_ini", "metrics",
            "pareto_front", "rank_order", "competition_rank", "Bracket", "FixedBody", "suspension_vary", "vpi",
            "Synth", "wiring_canonical", "wiring_of_suspension", "load_suspension_text", "suspension_file_text",
-           "key_reference", "manifest_ok", "manifest_verify"]
+           "key_reference", "manifest_ok", "manifest_verify", "synth", "sweep"]
 
 IH_OK = 0
 IH_ERR_INPUT = 2
@@ -135,6 +136,9 @@ _C_ONLY = {"ih_run_scenario": "the C one-call shortcut of ih_run without options
                                     "ih_parse_long", "ih_echo", "ih_fnv", "ih_fnv_file")},
            "ih_model_sis_put": "seeds the SIS cache of another process (a study's forked workers); Python's runs "
                                 "share one process's cache: Model.sis and every later run take it",
+           "ih_synth_row_write": "a row as a chunk file's CSV line (the CLI's --show): Python has rows as dicts "
+                                 "(Synth.evaluate) and the catalogue ihsim.synth reads back",
+           "ih_sweep_speed": "a round's point's speed: Python's threads read it from the ih_sweep_point ih_sweep_run gives",
            "ih_plan_variants": "a plan's runs with more --sets (a bisection round's speeds on the CLI's pool, batch "
                                     "--critical-speed); Python's critical speed runs in-process: Model.critical_speed",
            **{n: "definitions are dicts here, copied with copy.deepcopy"
@@ -1297,6 +1301,9 @@ class Synth(_Handle):
         _check(_lib.ih_synth_create(ctypes.byref(sdef), ctypes.byref(h)))
         self._h = h
 
+    columns = property(lambda self: _lib.ih_synth_row_columns().decode().split(","),
+                       doc="The columns of a chunk file's rows (units in the names), as the catalogue begins.")
+
     @property
     def space_size(self):
         """The number of wirings of the whole space (indices 0 .. space_size - 1)."""
@@ -1338,3 +1345,170 @@ def wiring_of_suspension(suspension):
     out = ctypes.create_string_buffer(_abi.IH_WIRING_LEN)
     _check(_lib.ih_wiring_of_suspension(ctypes.byref(_def_struct("suspension", suspension)), out, len(out)))
     return out.value.decode()
+
+
+def _table(path):
+    """A CSV file of the library's as a pandas DataFrame when pandas is installed, else a dict of
+    lists of str (the file's own text of each cell)."""
+    import csv
+    try:
+        import pandas as pd
+        return pd.read_csv(path, keep_default_na=False, na_values=[""])
+    except ImportError:
+        with open(path, newline="") as f:
+            rows = list(csv.reader(f))
+        return {name: [r[i] for r in rows[1:]] for i, name in enumerate(rows[0])}
+
+
+def _type_key(t):
+    """A type string as the plan files it: upper case, the smaller of it and its mirror's (as --types)."""
+    u = str(t).upper()
+    if len(u) != 4 or u.strip("AB"):
+        raise Error(IH_ERR_INPUT, f"synth: types '{t}': four letters A or B (fl fr rl rr)")
+    return min(u, u[1] + u[0] + u[3] + u[2])
+
+
+def _map_threads(fn, items, jobs):
+    """fn over items in jobs threads (the library releases the GIL), in order; the first error raised."""
+    items = list(items)
+    if int(jobs) < 1:
+        raise ValueError(f"jobs={jobs!r} (valid: at least 1)")
+    with ThreadPoolExecutor(max_workers=int(jobs)) as pool:
+        return list(pool.map(fn, items))
+
+
+def _locked(outdir, name=None):
+    """Take outdir's lock as the CLI does (ih_dir_lock; name: a lock of its own): the descriptor."""
+    fd = _lib.ih_dir_lock_named(_text(outdir, "outdir"), name.encode()) if name else _lib.ih_dir_lock(_text(outdir, "outdir"))
+    if fd < 0:
+        raise Error(3, _lib.ih_last_error().decode(errors="replace"))
+    return fd
+
+
+def _synth_chunks(files, shard, jobs):
+    """The missing chunks of this shard written (ih_synth_chunk_write) in jobs threads: their count."""
+    k, n = shard if shard is not None else (0, 0)
+    todo = [c for c in range(_lib.ih_synth_chunk_count(files)) if _lib.ih_synth_chunk_in_shard(c, k, n)
+            and _lib.ih_synth_chunk_in_plan(files, c) and not _lib.ih_synth_chunk_done(files, c)]
+    if todo:  # the chunks' folder, and the temporaries of killed runs removed, as the CLI does
+        parts = _lib.ih_synth_files_parts_dir(files)
+        os.makedirs(parts, exist_ok=True)
+        _lib.ih_dir_recover(parts)
+    _map_threads(lambda c: _check(_lib.ih_synth_chunk_write(files, c)), todo, jobs)
+    return len(todo)
+
+
+def synth(types=None, max_pipes=-1, design="models/designs/C1.ini", vehicle="models/vehicles/truck_2axle.ini",
+          load_cases=True, shard=None, merge=False, top=10, weights=(0.3, 0.5, 0.1, 0.1), jobs=None, outdir="out/synth"):
+    """`ihsim synth` in this process (ih_synth_files): the plan's chunk files under
+    outdir/parts/PLAN/ (jobs threads; default the processor count), then catalogue.csv, pareto.csv,
+    summary.md and top/ as the CLI writes them, byte for byte. types: type strings such as "BBBB"
+    (each filed under the smaller of it and its mirror's); shard=(k, n) writes every n-th chunk
+    from the k-th and no catalogue; merge=True only builds the catalogue of chunks on disk (any
+    mix of CLI and Python shards of one plan). Finished chunks are kept, so a rerun resumes.
+
+    Returns a dict: outdir, plan_id, chunks (written now), and after the catalogue step
+    configurations, feasible, pareto, top and catalogue (catalogue.csv as a pandas DataFrame,
+    or a dict of lists without pandas). Bad input raises Error with the library's message."""
+    if shard is not None and merge:
+        raise Error(IH_ERR_INPUT, "synth: shard with merge: a shard computes its chunks, merge builds the outputs of all")
+    if shard is not None:
+        shard = (int(shard[0]), int(shard[1]))
+        if not 1 <= shard[0] <= shard[1] <= 100000:
+            raise Error(IH_ERR_INPUT, f"synth: shard {shard[0]}/{shard[1]} (valid: K/N with 1 <= K <= N <= 100000)")
+    types = sorted({_type_key(t) for t in (types or [])})
+    jobs = jobs or os.cpu_count() or 1
+    fd_ = _lib.ih_synth_files_default_def()
+    keep = [_text(outdir, "outdir"), _text(design, "design"), _text(vehicle, "vehicle")]
+    fd_.outdir, fd_.design_path, fd_.vehicle_path = keep
+    fd_.top = int(top)
+    if len(weights) != 4:
+        raise ValueError(f"weights: {len(weights)} values (valid: four, bounce roll pitch warp)")
+    for i, w in enumerate(weights):
+        fd_.weight[i] = float(w)
+    with Synth(design, vehicle=vehicle, load_cases=load_cases, types=types, max_pipes=max_pipes) as syn:
+        files = ctypes.c_void_p()
+        _check(_lib.ih_synth_files_create(syn._h, ctypes.byref(fd_), ctypes.byref(files)))
+        lock = -1
+        try:
+            lock = _locked(outdir, f".ihsim.shard{shard[0]}-{shard[1]}.lock" if shard else None)
+            out = {"outdir": os.fspath(outdir), "plan_id": _lib.ih_synth_files_plan_id(files).decode(),
+                   "chunks": 0 if merge else _synth_chunks(files, shard, jobs)}
+            if shard is None:
+                info = _abi.ih_synth_catalogue_info()
+                _check(_lib.ih_synth_catalogue_sized(files, ctypes.byref(info), ctypes.sizeof(info)))
+                out.update(configurations=info.configurations, feasible=info.feasible, pareto=info.pareto, top=info.top,
+                           catalogue=_table(os.path.join(outdir, "catalogue.csv")))
+            return out
+        finally:
+            _lib.ih_dir_unlock(lock)
+            _lib.ih_synth_files_free(files)
+
+
+_SWEEP_TAKE_FN = _abi.FUNCTIONS["ih_sweep_take"][1][1]
+_SWEEP_COLUMNS = ("dir", "speed_kmh", "two_wheel_lift", "two_wheel_lift_height", "ltr_max", "roll_max_deg", "ay_max_mps2",
+                  "rollover", "status")
+
+
+def _sweep_rounds(h, jobs, taken):
+    """Every round of sweep h: its points run in jobs threads (ih_sweep_run), reported, taken."""
+    def one(i):
+        p = _abi.ih_sweep_point()
+        _check(_lib.ih_sweep_run_sized(h, i, ctypes.byref(p), ctypes.sizeof(p)))
+        return p
+
+    def on_take(_user, p, lift):
+        m, folder = p.contents.summary, ctypes.create_string_buffer(4096)
+        _check(_lib.ih_sweep_point_dir(h, p.contents.speed_kmh, folder, len(folder)))
+        taken.append((folder.value.decode(), p.contents.speed_kmh, m.two_wheel_lift, m.two_wheel_lift_height, m.ltr_max, m.roll_max_deg,
+                      m.ay_max_mps2, m.rollover, "ok" if p.contents.status == IH_OK else "solver_failure"))
+
+    cb = _SWEEP_TAKE_FN(on_take)
+    while True:
+        n = _lib.ih_sweep_round(h)
+        if n == 0:
+            return
+        for i, p in enumerate(_map_threads(one, range(n), jobs)):
+            _check(_lib.ih_sweep_report(h, i, ctypes.byref(p)))
+        _check(_lib.ih_sweep_take(h, cb, None))
+
+
+def sweep(scenario, speed=(30, 100, 5), resolution=0.5, criterion="load", set=None, jobs=1, outdir="out/sweep"):
+    """`ihsim sweep` in this process (ih_sweep): the lowest entrance speed (km/h) of a handling
+    scenario that lifts both wheels of one side ("load") or by lift_height_m ("height"), a scan
+    speed=(MIN, MAX, STEP) then bisection to resolution; each round's points run in jobs threads.
+    Writes the CLI's folders: outdir/vNNN.NN per run and outdir/sweep.csv with its MANIFEST.
+
+    Returns a dict: state ("found", "met_at_lo", "not_met"), critical_kmh (None unless found),
+    below_kmh, above_kmh (None: none), and runs (each taken run's folder, then sweep.csv's columns,
+    as a pandas DataFrame, or a dict of lists without pandas). Bad input raises Error with the library's message."""
+    crit = {"load": _abi.IH_CRITERION_LIFT, "height": _abi.IH_CRITERION_LIFT_HEIGHT}
+    if criterion not in crit:
+        raise ValueError(f"criterion {criterion!r} (valid: load, height)")
+    sets = _assignments(set)
+    keep = [_text(scenario, "scenario"), _text(outdir, "outdir"), _cstrings(sets, "a set value")]
+    d = _lib.ih_sweep_default_def()
+    d.scenario, d.outdir, d.sets, d.nsets = keep[0], keep[1], keep[2], len(sets)
+    d.lo_kmh, d.hi_kmh, d.step_kmh = (float(x) for x in speed)
+    d.resolution_kmh, d.criterion, d.jobs = float(resolution), crit[criterion], int(jobs)
+    h = ctypes.c_void_p()
+    _check(_lib.ih_sweep_create(ctypes.byref(d), ctypes.byref(h)))
+    taken = []
+    try:
+        _sweep_rounds(h, jobs, taken)
+        r = _abi.ih_sweep_result()
+        _check(_lib.ih_sweep_result_sized(h, ctypes.byref(r), ctypes.sizeof(r)))
+        if r.state == _abi.IH_BRACKET_RUNNING:
+            raise Error(3, _lib.ih_last_error().decode(errors="replace"))
+        _check(_lib.ih_sweep_finish(h))
+    finally:
+        _lib.ih_sweep_free(h)
+    cols = {c: [t[i] for t in taken] for i, c in enumerate(_SWEEP_COLUMNS)}
+    try:
+        import pandas as pd
+        cols = pd.DataFrame(cols)
+    except ImportError:
+        pass
+    num = (lambda x: None if math.isnan(x) else x)
+    return {"state": _BRACKET_STATES[r.state], "critical_kmh": num(r.above_kmh) if r.state == _abi.IH_BRACKET_FOUND else None,
+            "below_kmh": num(r.below_kmh), "above_kmh": num(r.above_kmh), "runs": cols}

@@ -66,6 +66,9 @@ IH_STEER_STEP = 5
 IH_STEER_TABLE = 1
 IH_STRUT_A = 1
 IH_STRUT_B = 0
+IH_SWEEP_MAX_JOBS = 256
+IH_SWEEP_MIN_KMH = 1e-06
+IH_SYNTH_CHUNK = 512
 IH_TEXT_MAX = 67108864
 IH_TRACK_BOTH = 3
 IH_TRACK_LEFT = 1
@@ -79,7 +82,9 @@ ih_file_set = c_void_p  # opaque: handled by pointer only
 ih_fixed_body = c_void_p  # opaque: handled by pointer only
 ih_model = c_void_p  # opaque: handled by pointer only
 ih_plan = c_void_p  # opaque: handled by pointer only
+ih_sweep = c_void_p  # opaque: handled by pointer only
 ih_synth = c_void_p  # opaque: handled by pointer only
+ih_synth_files = c_void_p  # opaque: handled by pointer only
 ih_temp_fn = CFUNCTYPE(None, c_void_p, c_char_p, c_int)
 
 
@@ -704,6 +709,66 @@ class ih_synth_row(Structure):
     ]
 
 
+class ih_synth_files_def(Structure):
+    _fields_ = [
+        ('size', c_size_t),
+        ('outdir', c_char_p),
+        ('design_path', c_char_p),
+        ('vehicle_path', c_char_p),
+        ('io', POINTER(ih_io_hooks)),
+        ('weight', (c_double) * 4),
+        ('top', c_int),
+    ]
+
+
+class ih_synth_catalogue_info(Structure):
+    _fields_ = [
+        ('size', c_size_t),
+        ('configurations', c_long),
+        ('feasible', c_long),
+        ('pareto', c_long),
+        ('top', c_long),
+    ]
+
+
+class ih_sweep_def(Structure):
+    _fields_ = [
+        ('size', c_size_t),
+        ('scenario', c_char_p),
+        ('sets', POINTER(c_char_p)),
+        ('nsets', c_int),
+        ('outdir', c_char_p),
+        ('lo_kmh', c_double),
+        ('hi_kmh', c_double),
+        ('step_kmh', c_double),
+        ('resolution_kmh', c_double),
+        ('criterion', c_int),
+        ('jobs', c_int),
+        ('io', POINTER(ih_io_hooks)),
+    ]
+
+
+class ih_sweep_point(Structure):
+    _fields_ = [
+        ('size', c_size_t),
+        ('speed_kmh', c_double),
+        ('status', c_int),
+        ('summary', ih_summary),
+        ('error', (c_char) * 1024),
+    ]
+
+
+class ih_sweep_result(Structure):
+    _fields_ = [
+        ('size', c_size_t),
+        ('state', c_int),
+        ('below_kmh', c_double),
+        ('above_kmh', c_double),
+        ('runs', c_int),
+        ('decimals', c_int),
+    ]
+
+
 class ih_plan_vary(Structure):
     _fields_ = [
         ('size', c_size_t),
@@ -884,6 +949,30 @@ FUNCTIONS = {
     'ih_synth_evaluate_wiring_sized': (c_int, [c_void_p, c_char_p, POINTER(ih_synth_row), c_size_t, POINTER(ih_suspension_def)]),
     'ih_wiring_canonical': (c_int, [c_char_p, c_char_p, c_size_t, POINTER(c_int)]),
     'ih_wiring_of_suspension': (c_int, [POINTER(ih_suspension_def), c_char_p, c_size_t]),
+    'ih_synth_files_default_def': (ih_synth_files_def, []),
+    'ih_synth_files_create': (c_int, [c_void_p, POINTER(ih_synth_files_def), POINTER(c_void_p)]),
+    'ih_synth_files_free': (None, [c_void_p]),
+    'ih_synth_files_plan_id': (c_char_p, [c_void_p]),
+    'ih_synth_files_parts_dir': (c_char_p, [c_void_p]),
+    'ih_synth_chunk_count': (c_long, [c_void_p]),
+    'ih_synth_chunk_in_plan': (c_int, [c_void_p, c_long]),
+    'ih_synth_chunk_done': (c_int, [c_void_p, c_long]),
+    'ih_synth_chunk_in_shard': (c_int, [c_long, c_int, c_int]),
+    'ih_synth_chunk_write': (c_int, [c_void_p, c_long]),
+    'ih_synth_catalogue_sized': (c_int, [c_void_p, POINTER(ih_synth_catalogue_info), c_size_t]),
+    'ih_synth_row_columns': (c_char_p, []),
+    'ih_synth_row_write': (c_int, [c_void_p, POINTER(ih_synth_row)]),
+    'ih_sweep_default_def': (ih_sweep_def, []),
+    'ih_sweep_create': (c_int, [POINTER(ih_sweep_def), POINTER(c_void_p)]),
+    'ih_sweep_round': (c_int, [c_void_p]),
+    'ih_sweep_speed': (c_double, [c_void_p, c_int]),
+    'ih_sweep_point_dir': (c_int, [c_void_p, c_double, c_char_p, c_size_t]),
+    'ih_sweep_run_sized': (c_int, [c_void_p, c_int, POINTER(ih_sweep_point), c_size_t]),
+    'ih_sweep_report': (c_int, [c_void_p, c_int, POINTER(ih_sweep_point)]),
+    'ih_sweep_take': (c_int, [c_void_p, CFUNCTYPE(None, c_void_p, POINTER(ih_sweep_point), c_int), c_void_p]),
+    'ih_sweep_result_sized': (c_int, [c_void_p, POINTER(ih_sweep_result), c_size_t]),
+    'ih_sweep_finish': (c_int, [c_void_p]),
+    'ih_sweep_free': (None, [c_void_p]),
     'ih_plan_default_def': (ih_plan_def, []),
     'ih_plan_size_sized': (c_long, [POINTER(ih_plan_def), c_size_t]),
     'ih_plan_create_sized': (c_int, [POINTER(ih_plan_def), c_size_t, POINTER(c_void_p)]),
@@ -896,7 +985,7 @@ FUNCTIONS = {
     'ih_plan_free': (None, [c_void_p]),
 }
 
-STRUCTS = [ih_valve_def, ih_strut_def, ih_pipe_def, ih_fluid_def, ih_design_def, ih_vpi_def, ih_suspension_def, ih_axle_def, ih_vehicle_def, ih_bump_def, ih_road_def, ih_solver_def, ih_steer_def, ih_brake_def, ih_speed_def, ih_scenario_def, ih_summary, ih_metric, ih_event, ih_run_options, ih_run_def, ih_trim_result, ih_linear, ih_mode, ih_props, ih_body_stiffness, ih_io_hooks, ih_csv, ih_bracket, ih_critical_run, ih_critical_def, ih_critical_result, ih_synth_def, ih_synth_row, ih_plan_vary, ih_plan_def, ih_plan_run, ih_plan_variant]
+STRUCTS = [ih_valve_def, ih_strut_def, ih_pipe_def, ih_fluid_def, ih_design_def, ih_vpi_def, ih_suspension_def, ih_axle_def, ih_vehicle_def, ih_bump_def, ih_road_def, ih_solver_def, ih_steer_def, ih_brake_def, ih_speed_def, ih_scenario_def, ih_summary, ih_metric, ih_event, ih_run_options, ih_run_def, ih_trim_result, ih_linear, ih_mode, ih_props, ih_body_stiffness, ih_io_hooks, ih_csv, ih_bracket, ih_critical_run, ih_critical_def, ih_critical_result, ih_synth_def, ih_synth_row, ih_synth_files_def, ih_synth_catalogue_info, ih_sweep_def, ih_sweep_point, ih_sweep_result, ih_plan_vary, ih_plan_def, ih_plan_run, ih_plan_variant]
 
 
 def bind(lib):

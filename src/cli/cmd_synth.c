@@ -27,7 +27,6 @@
 #include "ihsim/ihsim.h"
 #include "ihsim/ihsim_study.h"
 
-#define CHUNK 512
 #define MAX_TYPES 16
 
 typedef struct synth {
@@ -38,60 +37,13 @@ typedef struct synth {
     ih_suspension_def design;  /* the templates (ih_synth_def's) */
     ih_vehicle_def vehicle;
     ih_synth *syn;             /* the space, the plan's filters, the evaluation (ihsim_study.h) */
-    char plan_id[32];
+    ih_synth_files *files;     /* its folder: the chunks, shards and catalogue (ihsim_study.h) */
 } synth;
 
 /* ---------------------------------------------------------------- plan */
 
 /* 1 if chunk k holds a wiring of the plan's types (ih_synth_range_in_plan: a chunk outside every
  * chosen type's index range has nothing to evaluate; it is neither forked nor written, nor read back). */
-static int chunk_in_plan(const synth *y, long k) { return ih_synth_range_in_plan(y->syn, k * CHUNK, k * CHUNK + CHUNK); }
-
-/* The plan's id (the chunk files' folder): its filters, ihsim's version and the bytes of the design
- * and vehicle templates, so that changing any of them starts a new plan instead of mixing rows. */
-static void plan_id(synth *y) {
-    char buf[512];
-    int n = snprintf(buf, sizeof buf, "%s|%d|%d|", IH_VERSION, y->max_pipes, y->load_cases);
-    for (int i = 0; i < y->ntypes; i++) n += snprintf(buf + n, sizeof buf - (size_t)n, "%s,", y->types[i]);
-    unsigned long long h = ih_fnv(IH_FNV_START, buf, (size_t)n);
-    h = ih_fnv_file(ih_fnv_file(h, y->design_path), y->vehicle_path);
-    snprintf(y->plan_id, sizeof y->plan_id, "%016llx", h);
-}
-
-static long nchunks(const synth *y) { return (ih_synth_space_size(y->syn) + CHUNK - 1) / CHUNK; }
-
-static void chunk_path(const synth *y, long k, char *out, size_t len) {
-    snprintf(out, len, "%s/parts/%s/chunk_%06ld.csv", y->outdir, y->plan_id, k);
-}
-
-/* ---------------------------------------------------------------- rows as CSV */
-
-static const char *const row_cols =
-    "index,wiring,types,pipes,lines,dof,lesis_order,feasible,reason,k_bounce_front_N_per_m,k_bounce_rear_N_per_m,"
-    "f_bounce_front_Hz,f_bounce_rear_Hz,k_roll_Nm_per_rad,k_pitch_Nm_per_rad,k_warp_Nm_per_rad,rsdr,"
-    "k_roll_m004_Nm_per_rad,k_roll_p004_Nm_per_rad,k_pitch_m004_Nm_per_rad,k_pitch_p004_Nm_per_rad,"
-    "k_warp_m004_Nm_per_rad,k_warp_p004_Nm_per_rad,rsdr_m004,rsdr_p004,c_bounce_front_N,c_bounce_rear_N,"
-    "c_roll_front_Nm,c_roll_rear_Nm,vpi_scale_bounce,vpi_scale_roll,vpi_scale_pitch,vpi_scale_warp,vpi,"
-    "p_load_min_Pa,p_load_max_Pa,level_deg_max,esis";
-
-static void num(FILE *f, double x) {
-    if (isfinite(x)) fprintf(f, ",%.9g", x);
-    else fprintf(f, ",");
-}
-
-static void write_row(FILE *f, const ih_synth_row *r) {
-    fprintf(f, "%ld,\"%s\",%.4s,%d,%d,%d,%d,%d,\"%s\"", r->index, r->wiring, r->wiring, r->pipes, r->lines, r->dof, r->lesis_order,
-            r->feasible, r->reason);
-    int ok = r->feasible;
-    const double v[] = { r->k_bounce_front[0], r->k_bounce_rear[0], r->f_bounce_front_Hz, r->f_bounce_rear_Hz, r->k_roll[0],
-                         r->k_pitch[0], r->k_warp[0], r->rsdr[0], r->k_roll[1], r->k_roll[2], r->k_pitch[1], r->k_pitch[2],
-                         r->k_warp[1], r->k_warp[2], r->rsdr[1], r->rsdr[2], r->c_bounce_front, r->c_bounce_rear,
-                         r->c_roll_front, r->c_roll_rear, r->vpi_scale[0], r->vpi_scale[1], r->vpi_scale[2], r->vpi_scale[3],
-                         r->vpi, r->p_load_min_Pa, r->p_load_max_Pa, r->level_deg_max };
-    int has_props = r->k_bounce_front[0] > 0;
-    for (size_t i = 0; i < sizeof v / sizeof *v; i++) num(f, has_props || ok ? v[i] : NAN);
-    fprintf(f, ",%s\n", r->esis);
-}
 
 /* ---------------------------------------------------------------- workers */
 
@@ -102,30 +54,14 @@ typedef struct chunk_tally { const synth *y; long failed; } chunk_tally;
 static int run_chunk(void *ctx, long k, void *result) {
     (void)result;
     const synth *y = ((chunk_tally *)ctx)->y;
-    char dir[PATH_MAX];
-    snprintf(dir, sizeof dir, "%s/parts/%s", y->outdir, y->plan_id);
-    ih_file *f;
-    char name[64];
-    snprintf(name, sizeof name, "chunk_%06ld.csv", k);
-    if (ih_file_open(dir, name, &cli_io, &f) != IH_OK) { fprintf(stderr, "ihsim synth: %s\n", ih_last_error()); return 1; }
-    long size = ih_synth_space_size(y->syn), lo = k * CHUNK, hi = lo + CHUNK < size ? lo + CHUNK : size;
-    for (long i = lo; i < hi; i++) {
-        if (!ih_synth_in_plan(y->syn, i)) continue;
-        ih_synth_row r;
-        if (ih_synth_evaluate(y->syn, i, &r) == IH_ERR_SOLVER) { r.feasible = 0; snprintf(r.reason, sizeof r.reason, "internal error"); }
-        write_row(ih_file_stream(f), &r);
-    }
-    if (ih_file_commit(f) != IH_OK) { fprintf(stderr, "ihsim synth: %s\n", ih_last_error()); return 1; }
+    if (ih_synth_chunk_write(y->files, k) != IH_OK) { fprintf(stderr, "ihsim synth: %s\n", ih_last_error()); return 1; }
     return 0;
 }
 
-static int chunk_done(const synth *y, long k) {
-    char p[PATH_MAX];
-    chunk_path(y, k, p, sizeof p);
-    return access(p, R_OK) == 0;
+/* Chunk k is this shard's and of the plan: 1, else 0. */
+static int mine(const synth *y, long k) {
+    return ih_synth_chunk_in_shard(k, y->shard_k, y->shard_n) && ih_synth_chunk_in_plan(y->files, k);
 }
-
-static int mine(const synth *y, long k) { return y->shard_n == 0 || k % y->shard_n == y->shard_k - 1; }
 
 static double now_s(void) {
     struct timespec t;
@@ -136,7 +72,7 @@ static double now_s(void) {
 /* Chunk k is this shard's, of the plan and not on disk yet: 0 evaluate it, else -1 (not counted). */
 static int chunk_prepare(void *ctx, long k) {
     const synth *y = ((chunk_tally *)ctx)->y;
-    return mine(y, k) && chunk_in_plan(y, k) && !chunk_done(y, k) ? 0 : -1;
+    return mine(y, k) && !ih_synth_chunk_done(y->files, k) ? 0 : -1;
 }
 
 /* After chunk k's worker: a failure counted; one that did not end cleanly may have left its
@@ -148,26 +84,21 @@ static void chunk_reaped(void *ctx, long k, int status, const void *result, int 
     chunk_tally *t = ctx;
     int failed = !WIFEXITED(status) || WEXITSTATUS(status) != 0;
     t->failed += failed;
-    if (failed) {
-        char dir[PATH_MAX];
-        snprintf(dir, sizeof dir, "%s/parts/%s", t->y->outdir, t->y->plan_id);
-        ih_dir_recover(dir);
-    }
+    if (failed) ih_dir_recover(ih_synth_files_parts_dir(t->y->files));
 }
 
 /* Evaluate every missing chunk of this shard with -j workers on the pool; progress with ETA on stderr. */
 static int compute(synth *y) {
-    long n = nchunks(y), todo = 0, own = 0;
+    long n = ih_synth_chunk_count(y->files), todo = 0, own = 0;
     for (long k = 0; k < n; k++) {
-        int m = mine(y, k) && chunk_in_plan(y, k);
+        int m = mine(y, k);
         own += m;
-        todo += m && !chunk_done(y, k);
+        todo += m && !ih_synth_chunk_done(y->files, k);
     }
     if (todo == 0) return 0;
-    fprintf(stderr, "synth: %ld chunks of %d wirings to evaluate (%ld done before), %d workers, into %s/\n", todo, CHUNK,
+    fprintf(stderr, "synth: %ld chunks of %d wirings to evaluate (%ld done before), %d workers, into %s/\n", todo, IH_SYNTH_CHUNK,
             own - todo, y->jobs, y->outdir);
-    char dir[PATH_MAX];
-    snprintf(dir, sizeof dir, "%s/parts/%s", y->outdir, y->plan_id);
+    const char *dir = ih_synth_files_parts_dir(y->files);
     if (ih_mkdirs(dir) != 0) { fprintf(stderr, "ihsim synth: %s\n", ih_last_error()); return 3; }
     ih_dir_recover(dir); /* chunk temporaries of runs that were killed */
     double t0 = now_s();
@@ -187,16 +118,23 @@ static int compute(synth *y) {
 
 /* ---------------------------------------------------------------- outputs */
 
-typedef struct cat_row {
-    long index;
-    char wiring[160], esis[160], paper[24];
-    char *line;                /* the chunk file's CSV line, without its esis field */
-    int pipes, dof, feasible, esis_id, lesis, pareto;
-    double kb[2], kr, kp, kw, scale[4], vpi, score;
-} cat_row;
+/* The catalogue step (ih_synth_catalogue): the exit status after its message or line. */
+static int outputs(synth *y) {
+    if (cli_wall_expired) return 1; /* the limit's message is out: no output claims the plan */
+    ih_synth_catalogue_info c;
+    ih_status st = ih_synth_catalogue(y->files, &c);
+    if (st == IH_ERR_INPUT) { fprintf(stderr, "ihsim synth: %s\n", ih_last_error()); return 2; } /* a chunk missing */
+    if (st != IH_OK) { fprintf(stderr, "ihsim: %s\n", ih_last_error()); return 3; }
+    if (cli_wall_expired) return 1;
+    printf("%s/catalogue.csv: %ld configurations, %ld feasible; pareto.csv, summary.md, top/ (%ld)\n", y->outdir, c.configurations,
+           c.feasible, c.top);
+    return 0;
+}
 
-typedef struct catalogue { cat_row *r; long n, cap; } catalogue;
+/* Columns of the catalogue that --evaluate reads. */
+enum { C_WIRING = 1 };
 
+/* Field k of a CSV line (a quoted field without its quotes) into out: 0, or -1 past the last. */
 static int field(const char *line, int k, char *out, size_t len) {
     const char *p = line;
     for (int i = 0; i < k; i++) {
@@ -210,105 +148,6 @@ static int field(const char *line, int k, char *out, size_t len) {
     memcpy(out, *p == '"' ? p + 1 : p, n);
     out[n] = '\0';
     return 0;
-}
-
-/* The start of each field of line (quoted fields skipped whole), at most max: the count. Then
- * field(f[k], 0, ...) reads field k without scanning the line again. */
-static int split_fields(const char *line, const char **f, int max) {
-    const char *p = line;
-    int n = 0;
-    while (n < max) {
-        f[n++] = p;
-        if (*p == '"') { p = strchr(p + 1, '"'); if (!p) break; }
-        p = strchr(p, ',');
-        if (!p) break;
-        p++;
-    }
-    return n;
-}
-
-static double fnum(const char *line, int k) {
-    char b[64];
-    double v;
-    if (field(line, k, b, sizeof b) != 0 || ih_parse_double(b, &v) != 0) return NAN;
-    return v;
-}
-
-/* Columns of row_cols used here. */
-enum { C_INDEX = 0, C_WIRING = 1, C_PIPES = 3, C_DOF = 5, C_FEAS = 7, C_KBF = 9, C_KBR = 10, C_KR = 13, C_KP = 14, C_KW = 15,
-       C_SB = 29, C_VPI = 33, C_ESIS = 37 };
-
-static int read_chunks(const synth *y, catalogue *cat) {
-    long n = nchunks(y);
-    for (long k = 0; k < n; k++) {
-        char p[PATH_MAX];
-        if (!chunk_in_plan(y, k)) continue;
-        chunk_path(y, k, p, sizeof p);
-        FILE *f = fopen(p, "r");
-        if (!f) {
-            fprintf(stderr, "ihsim synth: %s is missing: run the shards that compute it first (the same --types, --max-pipes, "
-                    "--design, --vehicle and load cases: the plan id %s hashes them)\n", p, y->plan_id);
-            return -1;
-        }
-        char *line = NULL;
-        size_t cap = 0;
-        while (getline(&line, &cap, f) > 0) {
-            if (cat->n == cat->cap) {
-                cat->cap = cat->cap ? 2 * cat->cap : 4096;
-                cat->r = realloc(cat->r, sizeof *cat->r * (size_t)cat->cap);
-                if (!cat->r) { fclose(f); free(line); return -1; }
-            }
-            cat_row *r = &cat->r[cat->n++];
-            memset(r, 0, sizeof *r);
-            const char *fl[C_ESIS + 1];
-            int nf = split_fields(line, fl, C_ESIS + 1);
-#define F(k) ((k) < nf ? fl[k] : "")
-            r->index = (long)fnum(F(C_INDEX), 0);
-            field(F(C_WIRING), 0, r->wiring, sizeof r->wiring);
-            field(F(C_ESIS), 0, r->esis, sizeof r->esis);
-            r->pipes = (int)fnum(F(C_PIPES), 0);
-            r->dof = (int)fnum(F(C_DOF), 0);
-            r->feasible = (int)fnum(F(C_FEAS), 0);
-            r->kb[0] = fnum(F(C_KBF), 0);
-            r->kb[1] = fnum(F(C_KBR), 0);
-            r->kr = fnum(F(C_KR), 0);
-            r->kp = fnum(F(C_KP), 0);
-            r->kw = fnum(F(C_KW), 0);
-            for (int i = 0; i < 4; i++) r->scale[i] = fnum(F(C_SB + i), 0);
-            r->vpi = fnum(F(C_VPI), 0);
-#undef F
-            char *last = strrchr(line, ',');
-            if (last) *last = '\0';
-            r->line = strdup(line);
-        }
-        free(line);
-        fclose(f);
-    }
-    return 0;
-}
-
-static int cmp_esis(const void *a, const void *b) {
-    const cat_row *x = *(cat_row *const *)a, *y = *(cat_row *const *)b;
-    int c = strcmp(x->esis, y->esis);
-    return c ? c : (x->index > y->index) - (x->index < y->index);
-}
-
-/* ESIS class ids (in order of each class's first index) and LESIS flags (fewest pipes in the class). */
-static void classes(catalogue *cat) {
-    cat_row **p = malloc(sizeof *p * (size_t)cat->n);
-    if (!p) return;
-    for (long i = 0; i < cat->n; i++) p[i] = &cat->r[i];
-    qsort(p, (size_t)cat->n, sizeof *p, cmp_esis);
-    int id = 0;
-    for (long i = 0; i < cat->n;) {
-        long j = i;
-        int minp = 99;
-        while (j < cat->n && !strcmp(p[j]->esis, p[i]->esis)) { minp = p[j]->pipes < minp ? p[j]->pipes : minp; j++; }
-        for (long k = i; k < j; k++) { p[k]->esis_id = id; p[k]->lesis = p[k]->pipes == minp; }
-        id++;
-        i = j;
-    }
-    free(p);
 }
 
 /* s with every glob character (* ? [ ] \\) escaped, for a pattern or a batch list that globs:
@@ -336,237 +175,6 @@ static void models_dir(const synth *y, const char *sub, char *out, size_t len) {
     else snprintf(out, len, "%s", d);
 }
 
-/* The paper's configurations, found by the wirings of the design inputs beside the design template
- * (models/designs/: the same names wherever ihsim runs from). */
-static void paper_names(const synth *y, catalogue *cat) {
-    glob_t g;
-    char pat[2 * PATH_MAX + 32], dir[PATH_MAX], q[2 * PATH_MAX];
-    models_dir(y, NULL, dir, sizeof dir);
-    if (glob_quote(dir, q, sizeof q) != 0 || (size_t)snprintf(pat, sizeof pat, "%s/[UC][0-9]*.ini", q) >= sizeof pat) return;
-    if (glob(pat, 0, NULL, &g) != 0) return;
-    for (size_t i = 0; i < g.gl_pathc; i++) {
-        const char *b = strrchr(g.gl_pathv[i], '/');
-        b = b ? b + 1 : g.gl_pathv[i];
-        if (strstr(b, "bar")) continue; /* U1bar..U4bar: U1..U4 with bars, the same wiring */
-        ih_suspension_def d;
-        char s[IH_WIRING_LEN];
-        if (ih_suspension_load_design(g.gl_pathv[i], &d) != IH_OK) continue;
-        ih_status st = ih_wiring_of_suspension(&d, s, sizeof s);
-        ih_suspension_def_release(&d);
-        if (st != IH_OK) continue;
-        for (long k = 0; k < cat->n; k++) /* mirror images are one configuration: C3 and C4 share a row, "C3/C4" */
-            if (!strcmp(cat->r[k].wiring, s)) {
-                size_t l = strlen(cat->r[k].paper);
-                snprintf(cat->r[k].paper + l, sizeof cat->r[k].paper - l, "%s%.*s", l ? "/" : "", (int)strcspn(b, "."), b);
-            }
-    }
-    globfree(&g);
-}
-
-/* Bounce rate within 2 % of the target on both axles (the Pareto front's constraint). */
-static int bounce_on_target(const synth *y, const cat_row *r) {
-    const ih_design_def *d = &y->design.design;
-    for (int a = 0; a < 2; a++) {
-        double w = 2 * M_PI * d->f_bounce_Hz, k = 2 * d->m_corner_kg[a] * w * w;
-        if (!(fabs(r->kb[a] / k - 1) <= 0.02)) return 0;
-    }
-    return 1;
-}
-
-/* The Pareto front (ih_pareto_front): roll (up), pitch (up), warp (down), pipes (down), among the
- * feasible rows with the bounce rate on target. 0, or -1 (out of memory, message set). */
-static int pareto(const synth *y, catalogue *cat) {
-    static const int minimise[4] = { 0, 0, 1, 1 };
-    int n = (int)cat->n, rc = -1;
-    double *obj = malloc(sizeof *obj * 4 * (size_t)(n ? n : 1));
-    int *elig = malloc(sizeof *elig * (size_t)(n ? n : 1)), *front = malloc(sizeof *front * (size_t)(n ? n : 1));
-    if (obj && elig && front) {
-        for (int i = 0; i < n; i++) {
-            const cat_row *r = &cat->r[i];
-            double o[4] = { r->kr, r->kp, r->kw, r->pipes };
-            memcpy(obj + 4 * (size_t)i, o, sizeof o);
-            elig[i] = r->feasible && bounce_on_target(y, r);
-        }
-        rc = ih_pareto_front(obj, n, 4, minimise, elig, front) == IH_OK ? 0 : -1;
-        for (int i = 0; i < n && rc == 0; i++) cat->r[i].pareto = front[i];
-    } else cli_set_error("out of memory");
-    free(obj);
-    free(elig);
-    free(front);
-    return rc;
-}
-
-/* The weighted distance of the quantitative scales from the paper's targets 3 / 5 / 5 / 1 (Eq. 1). */
-static void scores(const synth *y, catalogue *cat) {
-    static const double target[4] = { 3, 5, 5, 1 };
-    for (long i = 0; i < cat->n; i++) {
-        cat_row *r = &cat->r[i];
-        r->score = 0;
-        for (int k = 0; k < 4; k++) r->score += y->weight[k] * fabs(r->scale[k] - target[k]);
-        if (!r->feasible || !isfinite(r->score)) r->score = INFINITY;
-    }
-}
-
-static int write_catalogue(const catalogue *cat, ih_file_set *set) {
-    struct { FILE *f; } f = { ih_file_set_open(set, "catalogue.csv") };
-    if (!f.f) return -1;
-    fprintf(f.f, "%s,esis_class,lesis,pareto,score,paper_name\n", row_cols);
-    for (long i = 0; i < cat->n; i++) {
-        const cat_row *r = &cat->r[i];
-        fprintf(f.f, "%s,%s,%d,%d,%d", r->line, r->esis, r->esis_id, r->lesis, r->pareto);
-        if (isfinite(r->score)) fprintf(f.f, ",%.6g", r->score);
-        else fprintf(f.f, ",");
-        fprintf(f.f, ",%s\n", r->paper);
-    }
-    if (!(f.f = ih_file_set_open(set, "pareto.csv"))) return -1;
-    fprintf(f.f, "%s,esis_class,lesis,pareto,score,paper_name\n", row_cols);
-    for (long i = 0; i < cat->n; i++) {
-        const cat_row *r = &cat->r[i];
-        if (!r->pareto) continue;
-        fprintf(f.f, "%s,%s,%d,%d,%d,%.6g,%s\n", r->line, r->esis, r->esis_id, r->lesis, r->pareto, r->score, r->paper);
-    }
-    return 0;
-}
-
-/* The catalogue by score, then fewer pipes, then index (ih_rank_order) into ranked (cat->n). 0, or -1. */
-static int rank_by_score(const catalogue *cat, cat_row **ranked) {
-    int n = (int)cat->n, rc = -1;
-    double *keys = malloc(sizeof *keys * 3 * (size_t)(n ? n : 1));
-    int *order = malloc(sizeof *order * (size_t)(n ? n : 1));
-    if (keys && order) {
-        for (int i = 0; i < n; i++) {
-            double k[3] = { cat->r[i].score, cat->r[i].pipes, (double)cat->r[i].index };
-            memcpy(keys + 3 * (size_t)i, k, sizeof k);
-        }
-        rc = ih_rank_order(keys, n, 3, order) == IH_OK ? 0 : -1;
-        for (int i = 0; i < n && rc == 0; i++) ranked[i] = &cat->r[order[i]];
-    } else cli_set_error("out of memory");
-    free(keys);
-    free(order);
-    return rc;
-}
-
-/* Sized suspension files of the best N feasible ones as top/topNN.ini of the set (the commit
- * removes an earlier plan's others); how many were written, or -1. */
-static long write_top(synth *y, cat_row **ranked, long n, ih_file_set *set) {
-    char dir[PATH_MAX];
-    if (ih_path_join(dir, sizeof dir, y->outdir, "top") != 0 || ih_mkdirs(dir) != 0) return -1;
-    long written = 0;
-    for (long i = 0; i < n && written < y->top; i++) {
-        if (!ranked[i]->feasible || !isfinite(ranked[i]->score)) break; /* ranked: the rest are worse */
-        ih_synth_row r;
-        ih_suspension_def s;
-        if (ih_synth_evaluate_wiring(y->syn, ranked[i]->wiring, &r, &s) != IH_OK || !r.feasible) {
-            cli_set_error("%s: cannot be sized again for top/", ranked[i]->wiring);
-            return -1;
-        }
-        char name[64], comment[600], top[24]; /* "top" and any long */
-        snprintf(name, sizeof name, "top/top%02ld.ini", written + 1);
-        snprintf(top, sizeof top, "top%02ld", written + 1);
-        s.name = top; /* the caller's string: the release below frees the library's block only */
-        snprintf(comment, sizeof comment, "; %s: rank %ld of ihsim synth (score %.4g, %d pipes, DOF %d%s%s)\n; wiring %s\n",
-                 s.name, written + 1, ranked[i]->score, ranked[i]->pipes, ranked[i]->dof, ranked[i]->paper[0] ? ", the paper's " : "",
-                 ranked[i]->paper, ranked[i]->wiring);
-        FILE *f = ih_file_set_open(set, name);
-        ih_status st = f ? ih_suspension_write(f, &s, comment) : IH_ERR_IO;
-        ih_suspension_def_release(&s);
-        if (st != IH_OK) return -1;
-        written++;
-    }
-    return written;
-}
-
-static int write_summary(const synth *y, const catalogue *cat, cat_row **ranked, ih_file_set *set) {
-    FILE *o = ih_file_set_open(set, "summary.md");
-    if (!o) return -1;
-    long nf = 0, np = 0, ncls = 0;
-    for (long i = 0; i < cat->n; i++) { nf += cat->r[i].feasible; np += cat->r[i].pareto; ncls = cat->r[i].esis_id + 1 > ncls ? cat->r[i].esis_id + 1 : ncls; }
-    fprintf(o, "# ihsim synth: %ld configurations, %ld feasible, %ld ESIS classes, %ld on the Pareto front\n\n", cat->n, nf, ncls, np);
-    fprintf(o, "Weights of the score (bounce, roll, pitch, warp): %g %g %g %g, targets 3 5 5 1 (the paper's Eq. 1 on the "
-               "quantitative scales; lower is better).\n\n", y->weight[0], y->weight[1], y->weight[2], y->weight[3]);
-    fprintf(o, "## Per DOF\n\n| DOF | configurations | feasible |\n|---|---|---|\n");
-    for (int d = 1; d <= 8; d++) {
-        long a = 0, b = 0;
-        for (long i = 0; i < cat->n; i++) if (cat->r[i].dof == d) { a++; b += cat->r[i].feasible; }
-        if (a) fprintf(o, "| %d | %ld | %ld |\n", d, a, b);
-    }
-    fprintf(o, "\n## Per type combination (fl fr rl rr)\n\nA configuration is listed under the smaller of its type string and "
-               "its mirror's (ABAA stands for BAAA too).\n\n| types | and its mirror | configurations | feasible |\n|---|---|---|---|\n");
-    for (int tc = 0; tc < 16; tc++) {
-        char t[5];
-        for (int c = 0; c < 4; c++) t[c] = (tc >> (3 - c)) & 1 ? 'B' : 'A';
-        t[4] = 0;
-        long a = 0, b = 0;
-        for (long i = 0; i < cat->n; i++) if (!strncmp(cat->r[i].wiring, t, 4)) { a++; b += cat->r[i].feasible; }
-        char m[5] = { t[1], t[0], t[3], t[2], 0 };
-        if (a) fprintf(o, "| %s | %s | %ld | %ld |\n", t, strcmp(m, t) ? m : "(itself)", a, b);
-    }
-    fprintf(o, "\n## The best %d by score\n\n| rank | wiring | pipes | DOF | roll N m/rad | pitch N m/rad | warp N m/rad | score | paper |\n"
-               "|---|---|---|---|---|---|---|---|---|\n", y->top);
-    for (long i = 0; i < cat->n && i < y->top && isfinite(ranked[i]->score); i++)
-        fprintf(o, "| %ld | `%s` | %d | %d | %.4g | %.4g | %.4g | %.3f | %s |\n", i + 1, ranked[i]->wiring, ranked[i]->pipes,
-                ranked[i]->dof, ranked[i]->kr, ranked[i]->kp, ranked[i]->kw, ranked[i]->score, ranked[i]->paper);
-    fprintf(o, "\n## The paper's configurations\n\n| paper | wiring | feasible | DOF | pipes | Pareto | rank by score |\n"
-               "|---|---|---|---|---|---|---|\n");
-    for (long i = 0; i < cat->n; i++) {
-        const cat_row *r = ranked[i];
-        if (!r->paper[0]) continue;
-        fprintf(o, "| %s | `%s` | %s | %d | %d | %s | %ld |\n", r->paper, r->wiring, r->feasible ? "yes" : "no", r->dof,
-                r->pipes, r->pareto ? "yes" : "no", isfinite(r->score) ? i + 1 : 0);
-    }
-    fprintf(o, "\n## The Pareto front (roll up, pitch up, warp down, pipes down; bounce rate within 2 %% of the target)\n\n"
-               "| wiring | pipes | DOF | roll N m/rad | pitch N m/rad | warp N m/rad | paper |\n|---|---|---|---|---|---|---|\n");
-    for (long i = 0; i < cat->n; i++) {
-        const cat_row *r = ranked[i];
-        if (r->pareto) fprintf(o, "| `%s` | %d | %d | %.4g | %.4g | %.4g | %s |\n", r->wiring, r->pipes, r->dof, r->kr, r->kp, r->kw, r->paper);
-    }
-    return 0;
-}
-
-/* catalogue.csv, pareto.csv, summary.md and top/ as one set: all of them, MANIFEST last, or the
- * folder's previous set untouched. How many top files, or -1. */
-static long write_outputs(synth *y, const catalogue *cat, cat_row **ranked) {
-    ih_file_set *set = NULL;
-    long ntop = -1;
-    if (ih_file_set_new(y->outdir, &cli_io, &set) != IH_OK) return -1;
-    if (write_catalogue(cat, set) != 0 || write_summary(y, cat, ranked, set) != 0 || (ntop = write_top(y, ranked, cat->n, set)) < 0) {
-        ih_file_set_abort(set);
-        return -1;
-    }
-    return ih_file_set_commit(set, "top/top[0-9][0-9]*.ini") == IH_OK ? ntop : -1;
-}
-
-static int outputs(synth *y) {
-    catalogue cat = { NULL, 0, 0 };
-    if (cli_wall_expired) return 1; /* the limit's message is out: no output claims the plan */
-    if (read_chunks(y, &cat) != 0) return 2;
-    classes(&cat);
-    paper_names(y, &cat);
-    scores(y, &cat);
-    cat_row **ranked = malloc(sizeof *ranked * (size_t)(cat.n ? cat.n : 1));
-    int rc = ranked ? 0 : 3;
-    if (rc == 0 && cat.n > INT_MAX) cli_set_error("synth: %ld configurations (valid: at most %d)", cat.n, INT_MAX);
-    if (rc == 0 && (cat.n > INT_MAX || pareto(y, &cat) != 0 || rank_by_score(&cat, ranked) != 0)) {
-        fprintf(stderr, "ihsim: %s\n", ih_last_error());
-        rc = 3;
-    }
-    long ntop = 0;
-    if (rc == 0 && cli_wall_expired) rc = 1;
-    if (rc == 0 && (ntop = write_outputs(y, &cat, ranked)) < 0) {
-        fprintf(stderr, "ihsim: %s\n", ih_last_error());
-        rc = 3;
-    }
-    if (rc == 0) {
-        long nf = 0;
-        for (long i = 0; i < cat.n; i++) nf += cat.r[i].feasible;
-        printf("%s/catalogue.csv: %ld configurations, %ld feasible; pareto.csv, summary.md, top/ (%ld)\n", y->outdir, cat.n, nf, ntop);
-    }
-    for (long i = 0; i < cat.n; i++) free(cat.r[i].line);
-    free(cat.r);
-    free(ranked);
-    return rc;
-}
-
 /* ---------------------------------------------------------------- one wiring, evaluation */
 
 static int show(synth *y, const char *out) {
@@ -578,8 +186,8 @@ static int show(synth *y, const char *out) {
     memset(&s, 0, sizeof s);
     if (ih_synth_evaluate_wiring(y->syn, y->show, &r, &s) != IH_OK) { fprintf(stderr, "ihsim synth: %s\n", ih_last_error()); return 2; }
     if (!is_canonical) fprintf(stderr, "note: the mirror image's string is the canonical one\n");
-    printf("%s\n", row_cols);
-    write_row(stdout, &r);
+    printf("%s\n", ih_synth_row_columns());
+    ih_synth_row_write(stdout, &r);
     if (out && !r.feasible) {
         fprintf(stderr, "ihsim synth: %s is not feasible (%s): %s not written\n", r.wiring, r.reason, out);
         return 2;
@@ -1114,9 +722,18 @@ static int run_plan(synth *y, const char *self) {
                          strlen(y->outdir), PATH_MAX - 200) ? 2 : 2;
     if (lock_outdir(y) != 0) return 3;
     if (y->evaluate) return evaluate(y, self);
-    plan_id(y);
+    ih_synth_files_def fd = ih_synth_files_default_def();
+    fd.outdir = y->outdir;
+    fd.design_path = y->design_path;
+    fd.vehicle_path = y->vehicle_path;
+    fd.io = &cli_io;
+    memcpy(fd.weight, y->weight, sizeof fd.weight);
+    fd.top = y->top;
+    if (ih_synth_files_create(y->syn, &fd, &y->files) != IH_OK) { fprintf(stderr, "ihsim synth: %s\n", ih_last_error()); return 3; }
     rc = y->merge ? 0 : compute(y);
     if (rc == 0 && (y->shard_n == 0 || y->merge)) rc = outputs(y);
     else if (rc == 0) printf("synth: shard %d/%d done; ihsim synth --merge (same plan, -o %s) builds the outputs\n", y->shard_k, y->shard_n, y->outdir);
+    ih_synth_files_free(y->files);
+    y->files = NULL;
     return rc;
 }

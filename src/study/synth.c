@@ -10,6 +10,7 @@
 #include "ihsim/ihsim_study.h"
 #include "synth/evaluate.h"
 #include "synth/wiring.h"
+#include "study/synth_plan.h"
 
 #define SYN_MAX_TYPES 16 /* the type strings of a plan: at most the 16 combinations */
 
@@ -179,4 +180,18 @@ ih_status ih_wiring_of_suspension(const ih_suspension_def *s, char *out, size_t 
     }
     free(e);
     return st == IH_OK ? canonical_out("ih_wiring_of_suspension", &w, out, len, NULL) : st;
+}
+
+static int cmp_type(const void *a, const void *b) { return strcmp(a, b); }
+
+int synth_plan_key(const ih_synth *y, char *out, size_t len) {
+    char t[SYN_MAX_TYPES][5];
+    int n = snprintf(out, len, "%d|%d|", y->max_pipes, y->ctx.load_cases);
+    memcpy(t, y->types, sizeof t);
+    qsort(t, (size_t)y->ntypes, sizeof t[0], cmp_type);
+    for (int i = 0; i < y->ntypes; i++) {
+        if (i > 0 && !strcmp(t[i], t[i - 1])) continue;
+        n += snprintf(out + n, len > (size_t)n ? len - (size_t)n : 0, "%s,", t[i]);
+    }
+    return n;
 }
