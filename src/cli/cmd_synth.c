@@ -1,9 +1,12 @@
-/* `ihsim synth`: every way to interconnect four struts, classified, sized and ranked.
- * Invariants: the plan is the wirings of the space (ihsim_study.h's ih_synth) that are mirror
+/* `ihsim synth`: every way to interconnect four struts, classified, sized and ranked: argument
+ * parsing, the chunks' dispatch on the pool and printing over the library's synthesis
+ * (ihsim_study.h: ih_synth for the plan, ih_synth_files for its chunk files and catalogue), plus
+ * --show and --evaluate's ranking. Invariants: the plan is the wirings of the space that are mirror
  * representatives and pass --types and --max-pipes; it is cut into chunks of fixed index ranges,
- * each evaluated by one worker into its own file (written atomically), so an interrupted run keeps
- * every finished chunk and a rerun (or another shard) does only what is missing; the outputs are
- * rebuilt from the chunk files in index order, so shards merged give the same bytes as one run. */
+ * each evaluated by one worker into its own file (ih_synth_chunk_write, written atomically), so an
+ * interrupted run keeps every finished chunk and a rerun (or another shard) does only what is
+ * missing; the outputs are rebuilt from the chunk files in index order (ih_synth_catalogue), so
+ * shards merged give the same bytes as one run. */
 #define _GNU_SOURCE
 #include <ctype.h>
 #include <errno.h>
@@ -131,23 +134,10 @@ static int outputs(synth *y) {
     return 0;
 }
 
-/* Columns of the catalogue that --evaluate reads. */
-enum { C_WIRING = 1 };
-
-/* Field k of a CSV line (a quoted field without its quotes) into out: 0, or -1 past the last. */
-static int field(const char *line, int k, char *out, size_t len) {
-    const char *p = line;
-    for (int i = 0; i < k; i++) {
-        if (*p == '"') { p = strchr(p + 1, '"'); if (!p) return -1; }
-        p = strchr(p, ',');
-        if (!p) return -1;
-        p++;
-    }
-    size_t n = *p == '"' ? strcspn(p + 1, "\"") : strcspn(p, ",\n");
-    if (n >= len) n = len - 1; /* cut as snprintf would (the catalogue's fields are far shorter) */
-    memcpy(out, *p == '"' ? p + 1 : p, n);
-    out[n] = '\0';
-    return 0;
+/* The wiring of a catalogue line (index,"WIRING",...: its first quoted field) into out. */
+static void line_wiring(const char *line, char *out, size_t len) {
+    const char *a = strchr(line, '"'), *b = a ? strchr(a + 1, '"') : NULL;
+    snprintf(out, len, "%.*s", b ? (int)(b - a - 1) : 0, b ? a + 1 : "");
 }
 
 /* s with every glob character (* ? [ ] \\) escaped, for a pattern or a batch list that globs:
@@ -281,7 +271,7 @@ static void static_ranks(const char *outdir, ev_run *ev, int nrun) {
         if (prev && prev[1]) ih_parse_double(prev + 1, &sc);
         if (n == cap2) { cap2 = cap2 ? 2 * cap2 : 4096; double *t = realloc(all, sizeof *all * (size_t)cap2); if (!t) break; all = t; }
         all[n++] = isfinite(sc) ? sc : INFINITY;
-        field(line, C_WIRING, w, sizeof w);
+        line_wiring(line, w, sizeof w);
         for (int r = 0; r < nrun; r++)
             if ((ev[r].wiring[0] && !strcmp(w, ev[r].wiring)) || (!ev[r].wiring[0] && name[0] && name_in(ev[r].name, name))) ev[r].score = sc;
     }
@@ -729,7 +719,8 @@ static int run_plan(synth *y, const char *self) {
     fd.io = &cli_io;
     memcpy(fd.weight, y->weight, sizeof fd.weight);
     fd.top = y->top;
-    if (ih_synth_files_create(y->syn, &fd, &y->files) != IH_OK) { fprintf(stderr, "ihsim synth: %s\n", ih_last_error()); return 3; }
+    ih_status st = ih_synth_files_create(y->syn, &fd, &y->files);
+    if (st != IH_OK) { fprintf(stderr, "ihsim synth: %s\n", ih_last_error()); return st == IH_ERR_IO ? 3 : 2; }
     rc = y->merge ? 0 : compute(y);
     if (rc == 0 && (y->shard_n == 0 || y->merge)) rc = outputs(y);
     else if (rc == 0) printf("synth: shard %d/%d done; ihsim synth --merge (same plan, -o %s) builds the outputs\n", y->shard_k, y->shard_n, y->outdir);

@@ -7,7 +7,8 @@
  * chunks' contents, never on how they were computed (shards, workers); the folder's previous set
  * is untouched unless every file of the new one was written. */
 #define _GNU_SOURCE
-#include <glob.h>
+#include <dirent.h>
+#include <fnmatch.h>
 #include <limits.h>
 #include <math.h>
 #include <stdio.h>
@@ -141,56 +142,54 @@ static void classes(catalogue *cat) {
     free(p);
 }
 
-/* s with every glob character (* ? [ ] \\) escaped, for a pattern or a batch list that globs:
- * a user's folder name matches only itself. 0, or -1 when it does not fit (out empty). */
-static int glob_quote(const char *s, char *out, size_t len) {
-    size_t k = 0;
-    for (; *s && k + 2 < len; s++) {
-        if (strchr("*?[]\\", *s)) out[k++] = '\\';
-        out[k++] = *s;
-    }
-    out[k] = '\0';
-    if (*s) out[0] = '\0';
-    return *s ? -1 : 0;
-}
+static int cmp_name(const void *a, const void *b) { return strcmp(*(char *const *)a, *(char *const *)b); }
 
-/* A folder beside the design template's (its designs/ folder's sibling `sub`, or the folder itself). */
-static void models_dir(const sc_opts *y, const char *sub, char *out, size_t len) {
-    char d[PATH_MAX];
-    const char *slash = strrchr(y->design_path, '/');
-    snprintf(d, sizeof d, "%.*s", slash ? (int)(slash - y->design_path) : 1, slash ? y->design_path : ".");
-    if (sub) {
-        int k = snprintf(out, len, "%s/../%s", d, sub);
-        if (k < 0 || (size_t)k >= len) out[0] = '\0'; /* no folder (the design path is at most IH_PATH_MAX) */
+/* The names [UC][0-9]*.ini of folder dir, sorted as glob(3) in the C locale (malloc'd, NULL when
+ * none or out of memory); their count into *n. */
+static char **design_names(const char *dir, size_t *n) {
+    DIR *d = opendir(dir);
+    char **v = NULL;
+    size_t cap = 0;
+    *n = 0;
+    for (struct dirent *e; d && (e = readdir(d));) {
+        if (fnmatch("[UC][0-9]*.ini", e->d_name, FNM_PERIOD) != 0) continue;
+        if (*n == cap) {
+            char **t = realloc(v, sizeof *v * (cap = cap ? 2 * cap : 64));
+            if (!t) break;
+            v = t;
+        }
+        if (!(v[*n] = strdup(e->d_name))) break;
+        (*n)++;
     }
-    else snprintf(out, len, "%s", d);
+    if (d) closedir(d);
+    if (v) qsort(v, *n, sizeof *v, cmp_name);
+    return v;
 }
 
 /* The paper's configurations, found by the wirings of the design inputs beside the design template
  * (models/designs/: the same names wherever ihsim runs from). */
 static void paper_names(const sc_opts *y, catalogue *cat) {
-    glob_t g;
-    char pat[2 * PATH_MAX + 32], dir[PATH_MAX], q[2 * PATH_MAX];
-    models_dir(y, NULL, dir, sizeof dir);
-    if (glob_quote(dir, q, sizeof q) != 0 || (size_t)snprintf(pat, sizeof pat, "%s/[UC][0-9]*.ini", q) >= sizeof pat) return;
-    if (glob(pat, 0, NULL, &g) != 0) return;
-    for (size_t i = 0; i < g.gl_pathc; i++) {
-        const char *b = strrchr(g.gl_pathv[i], '/');
-        b = b ? b + 1 : g.gl_pathv[i];
-        if (strstr(b, "bar")) continue; /* U1bar..U4bar: U1..U4 with bars, the same wiring */
+    char dir[PATH_MAX], path[2 * PATH_MAX];
+    const char *slash = strrchr(y->design_path, '/');
+    snprintf(dir, sizeof dir, "%.*s", slash ? (int)(slash - y->design_path) : 1, slash ? y->design_path : ".");
+    size_t n;
+    char **names = design_names(dir, &n);
+    for (size_t i = 0; i < n; i++) {
+        const char *b = names[i];
         ih_suspension_def d;
         char s[IH_WIRING_LEN];
-        if (ih_suspension_load_design(g.gl_pathv[i], &d) != IH_OK) continue;
+        snprintf(path, sizeof path, "%s/%s", dir, b);
+        if (strstr(b, "bar") || ih_suspension_load_design(path, &d) != IH_OK) continue; /* U1bar..U4bar: U1..U4's wirings */
         ih_status st = ih_wiring_of_suspension(&d, s, sizeof s);
         ih_suspension_def_release(&d);
-        if (st != IH_OK) continue;
-        for (long k = 0; k < cat->n; k++) /* mirror images are one configuration: C3 and C4 share a row, "C3/C4" */
+        for (long k = 0; k < cat->n && st == IH_OK; k++) /* mirror images are one configuration: C3 and C4 share a row, "C3/C4" */
             if (!strcmp(cat->r[k].wiring, s)) {
                 size_t l = strlen(cat->r[k].paper);
                 snprintf(cat->r[k].paper + l, sizeof cat->r[k].paper - l, "%s%.*s", l ? "/" : "", (int)strcspn(b, "."), b);
             }
     }
-    globfree(&g);
+    for (size_t i = 0; i < n; i++) free(names[i]);
+    free(names);
 }
 
 /* Bounce rate within 2 % of the target on both axles (the Pareto front's constraint). */

@@ -8,7 +8,6 @@
  * computed over the whole of it, so shards merged give the bytes of one run. An ih_synth_files
  * is not changed after ih_synth_files_create (distinct chunks may be written from many threads). */
 #define _GNU_SOURCE
-#include <glob.h>
 #include <limits.h>
 #include <math.h>
 #include <stdio.h>
