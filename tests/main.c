@@ -265,7 +265,9 @@ int th_failures;
     X(test_study_critical_reentrant)          \
     X(test_study_pareto)                      \
     X(test_study_ranks)                       \
-    X(test_study_plan)
+    X(test_study_plan)                        \
+    X(test_study_synth_files)                 \
+    X(test_study_sweep_args)
 
 #define DECLARE(name) void name(void);
 TESTS(DECLARE)
