@@ -1,8 +1,10 @@
 /* ihsim studies over models (ihsim.h): the threshold search behind the critical speed (a scan and
  * bisection of one parameter for the lowest value that meets a yes/no criterion), the critical
  * entrance speed of a handling scenario, the ranking and Pareto front of a set of candidates, and
- * the synthesis of interconnections (the space of wirings and the evaluation of one).
- * `ihsim sweep`, `ihsim batch --critical-speed` and `ihsim synth` are clients of these functions.
+ * the synthesis of interconnections (the space of wirings, the evaluation of one, the chunk files
+ * and catalogue of a plan), the sweep's search in rounds and batch plans. `ihsim sweep`, `ihsim
+ * batch --critical-speed`, `ihsim synth` and Python's ihsim.sweep / ihsim.synth are clients of these
+ * functions; none of them forks or touches signals: the caller runs the tasks (chunks, points).
  * SI units (speeds in m/s); the generic search ih_bracket works in the caller's unit.
  *
  * Thread safety: as ihsim.h. Nothing here keeps state between calls: an ih_bracket is the
@@ -255,7 +257,7 @@ typedef struct ih_synth_catalogue_info {
 IH_API ih_synth_files_def ih_synth_files_default_def(void);
 /* The folder of synthesis y (only read; it must outlive *out) by def into *out (release with
  * ih_synth_files_free): the plan id computed, nothing written. IH_ERR_INPUT for a bad def (the field
- * named), IH_ERR_IO out of memory or an unreadable design file. */
+ * named) or a design file that does not load (its message), IH_ERR_IO out of memory. */
 IH_API ih_status ih_synth_files_create(const ih_synth *y, const ih_synth_files_def *def, ih_synth_files **out);
 /* Release (NULL is ignored). */
 IH_API void ih_synth_files_free(ih_synth_files *f);
