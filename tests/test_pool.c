@@ -292,14 +292,19 @@ void test_pool_signal_after_pool(void) {
 
 /* A synth chunk worker killed with SIGKILL (no handler runs: its temporary stays): the parent
  * removes the temporaries of the workers it reaped (as batch's reap does), so none is left under
- * parts/ when synth ends (exit 3: the chunk could not be written; the others are kept). */
+ * parts/ when synth ends (exit 3: the chunk could not be written; the others are kept). The kill
+ * can miss on a loaded machine (the worker picked had just committed its chunk and exited, or
+ * ended between pgrep and kill: synth then exits 0, as it did at 5dc1a61 too): such an attempt
+ * is made again, at most 5 in all, and the last attempt's exit and messages are checked. */
 void test_pool_synth_killed_chunk_temporary(void) {
     char d[600], cmd[4096], p[700];
     snprintf(d, sizeof d, "%s", th_tmp("pool_synth_kill"));
     snprintf(cmd, sizeof cmd,
+             "for a in 1 2 3 4 5; do "
              "rm -rf '%s'; %s synth --types AABB --max-pipes 4 -j 2 -o '%s' >/dev/null 2>'%s.err' & pid=$!; i=0; "
              "while [ $i -lt 200 ] && [ -z \"$(find '%s/parts' -name '.chunk_*.tmp*' 2>/dev/null)\" ]; do sleep 0.02; i=$((i+1)); done; "
-             "sleep 0.05; w=$(pgrep -P $pid | head -1); [ -n \"$w\" ] && kill -KILL $w; wait $pid; echo $? > '%s.rc'",
+             "sleep 0.05; w=$(pgrep -P $pid | head -1); [ -n \"$w\" ] && kill -KILL $w 2>/dev/null; wait $pid; r=$?; echo $r > '%s.rc'; "
+             "[ $r -ne 0 ] && break; done",
              d, bin(), d, d, d, d);
     CHECK(system(cmd) == 0);
     snprintf(p, sizeof p, "%s.rc", d);
