@@ -8,6 +8,10 @@
 
 extern int th_failures; /* failed checks in the running test */
 
+/* The wheel stations and ride coordinates of the two-axle models the engine-level tests build. */
+#define T_NS 4
+#define T_NPOS (3 + T_NS)
+
 #define CHECK(cond)                                                                         \
     do {                                                                                    \
         if (!(cond)) { th_failures++; printf("  FAIL %s:%d: %s\n", __FILE__, __LINE__, #cond); } \

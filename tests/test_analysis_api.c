@@ -158,7 +158,7 @@ void test_analysis_api_trim(void) {
     if (t && L) {
         const ih_vehicle_def *v = ih_model_vehicle(m);
         double fz = 0, mass = v->mass_kg + 2 * (v->axle[0].unsprung_kg + v->axle[1].unsprung_kg);
-        for (int c = 0; c < IH_NCORNER; c++) {
+        for (int c = 0; c < T_NS; c++) {
             char name[32];
             snprintf(name, sizeof name, "fz_%s_N", ih_corner_name[c]);
             int i = name_index(t->output_names, t->ny, name);

@@ -164,7 +164,7 @@ void test_bump_settles_with_friction(void) {
 static int thermal_net(fl_network *net, double tau, int *n) {
     def_suspension d;
     if (ih_suspension_load_src("models/suspensions/U1.ini", NULL, NULL, 0, &d) != IH_OK) return -1;
-    for (int c = 0; c < IH_NCORNER; c++) {
+    for (int c = 0; c < T_NS; c++) {
         d.strut[c].gas4_model = IH_GAS_THERMAL;
         d.strut[c].gas4_tau_s = tau;
     }
@@ -178,7 +178,7 @@ static int thermal_net(fl_network *net, double tau, int *n) {
 /* The state array of the network (inventories | flows | T*) with node n's gas at volume Vg and
  * every other node at its design state. */
 static void set_state(const fl_network *net, int n, double Vg, double Ts, double *v) {
-    double zero[IH_NCORNER] = { 0 };
+    double zero[IH_MAX_STATION] = { 0 };
     for (int i = 0; i < net->nnode; i++) {
         v[i] = fl_node_inventory(net, &net->node[i], net->node[i].p_design_Pa, zero);
         if (net->node[i].thermal) v[net->nnode + net->nq + net->node[i].th] = net->fluid.gas_T_K;
@@ -196,7 +196,7 @@ void test_thermal_step_relaxation(void) {
     double tau = 2.0;
     if (thermal_net(&net, tau, &n) != 0) { CHECK_MSG(0, "%s", ih_last_error()); return; }
     double Pd = net.node[n].p_design_Pa + IH_PATM_PA, V0 = net.node[n].Vg0_m3, V1 = 0.7 * V0, g = 1.4;
-    double v[FL_MAX_NODES + FL_MAX_EDGES + FL_MAX_NODES], p[FL_MAX_NODES], dth[FL_MAX_NODES], zero[IH_NCORNER] = { 0 };
+    double v[FL_MAX_NODES + FL_MAX_EDGES + FL_MAX_NODES], p[FL_MAX_NODES], dth[FL_MAX_NODES], zero[IH_MAX_STATION] = { 0 };
     /* the adiabatic step keeps T* (the temperature referred back to V0) at its wall value */
     double Ts = net.fluid.gas_T_K;
     set_state(&net, n, V1, Ts, v);
@@ -228,7 +228,7 @@ void test_thermal_step_relaxation(void) {
 /* Work done on the gas per cycle of a sinusoidal stroke Vg = V0 (1 + eps sin w t), after the start
  * transient (RK4 in T*, trapezoid in p dV). */
 static double loop_work(const fl_network *net, int n, double w, double eps) {
-    double v[FL_MAX_NODES + FL_MAX_EDGES + FL_MAX_NODES], p[FL_MAX_NODES], dth[FL_MAX_NODES], zero[IH_NCORNER] = { 0 };
+    double v[FL_MAX_NODES + FL_MAX_EDGES + FL_MAX_NODES], p[FL_MAX_NODES], dth[FL_MAX_NODES], zero[IH_MAX_STATION] = { 0 };
     double V0 = net->node[n].Vg0_m3, tau = net->node[n].tau_s, Tp = 2 * M_PI / w;
     int it = net->nnode + net->nq + net->node[n].th, per = 2000;
     if (Tp / per > 0.02 * tau) per = (int)ceil(Tp / (0.02 * tau)); /* RK4 well inside its stability */

@@ -63,14 +63,14 @@ void test_u1_bounce_frequency(void) {
     CHECK(ih_suspension_load_src("models/suspensions/U1.ini", NULL, NULL, 0, &s) == IH_OK);
     CHECK(ih_vehicle_load_src("models/vehicles/truck_2axle.ini", NULL, NULL, 0, &v) == IH_OK);
     double k = 0.0;
-    for (int c = 0; c < IH_NCORNER; c++) {
+    for (int c = 0; c < T_NS; c++) {
         const ih_strut_def *t = &s.strut[c];
         double A2 = t->A1_m2 - t->A3_m2;
         k += s.fluid.gas_n * (t->p0_Pa + IH_PATM_PA) * A2 * A2 / t->V40_m3;
     }
     double f_closed = sqrt(k / v.mass_kg) / (2 * M_PI);
     char cmd[2048], err[2048], bleeds[512] = "";
-    for (int c = 0; c < IH_NCORNER; c++) /* valves opened 10x: their force at the step's speeds ~1 % of the springs' */
+    for (int c = 0; c < T_NS; c++) /* valves opened 10x: their force at the step's speeds ~1 % of the springs' */
         snprintf(bleeds + strlen(bleeds), sizeof bleeds - strlen(bleeds), " --set strut.%s.a12_bleed_m2=%.9g",
                  ih_corner_name[c], 10 * s.strut[c].a12.bleed_m2);
     snprintf(cmd, sizeof cmd,

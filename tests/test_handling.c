@@ -247,7 +247,7 @@ void test_bicycle_model(void) {
 typedef struct body_eq { pm_model m; double ms[2], hcg, hrc[2], hpc, ay, ax; double x[3]; } body_eq;
 
 static void eq_resid(body_eq *b, const double q[3], double r[3]) {
-    double defl[4], F[4], ys[4] = { 0.9, -0.9, 0.9, -0.9 }, xs[4] = { 3.265, 3.265, -1.735, -1.735 };
+    double defl[IH_MAX_STATION], F[IH_MAX_STATION], ys[4] = { 0.9, -0.9, 0.9, -0.9 }, xs[4] = { 3.265, 3.265, -1.735, -1.735 };
     for (int c = 0; c < 4; c++) defl[c] = -(q[0] + ys[c] * q[1] - xs[c] * q[2]);
     pm_forces(&b->m, defl, F);
     double ms = b->ms[0] + b->ms[1], hra = (b->hrc[0] * b->ms[0] + b->hrc[1] * b->ms[1]) / ms;
@@ -348,7 +348,7 @@ void test_steady_roll_and_load_transfer(void) {
         CHECK(settled(&c, "defl_fr_m") > settled(&c, "defl_fl_m"));
         CHECK_REL(roll[i], pred[i], 0.05);
         /* load transfer per axle: (Fz_r - Fz_l) t / 2 = strut moment + roll-centre couple + wheel inertia */
-        double ys[4] = { 0.9, -0.9, 0.9, -0.9 }, xs[4] = { 3.265, 3.265, -1.735, -1.735 }, defl[4], F[4];
+        double ys[4] = { 0.9, -0.9, 0.9, -0.9 }, xs[4] = { 3.265, 3.265, -1.735, -1.735 }, defl[IH_MAX_STATION], F[IH_MAX_STATION];
         for (int k = 0; k < 4; k++) defl[k] = -(b.x[0] + ys[k] * b.x[1] - xs[k] * b.x[2]);
         pm_forces(&b.m, defl, F);
         static const char *const fz[4] = { "fz_fl_N", "fz_fr_N", "fz_rl_N", "fz_rr_N" };

@@ -52,8 +52,8 @@ static void set_front_defl(const sim *S, double *y, const double d[2]) {
 
 /* The inventory of oil node i that gives liquid pressure p at the deflections of y. */
 static double inventory_at(const sim *S, const double *y, int i, double p) {
-    double defl[IH_NCORNER], dd;
-    for (int c = 0; c < IH_NCORNER; c++) vh_corner_kinematics(&S->vm, y + S->L.pos, y + S->L.vel, c, &defl[c], &dd);
+    double defl[IH_MAX_STATION], dd;
+    for (int c = 0; c < T_NS; c++) vh_corner_kinematics(&S->vm, y + S->L.pos, y + S->L.vel, c, &defl[c], &dd);
     return fl_node_inventory(&S->net, &S->net.node[i], p, defl);
 }
 
@@ -61,7 +61,7 @@ static double inventory_at(const sim *S, const double *y, int i, double p) {
  * front-left strut onto its bump stop and the rear-right oil bore near the cavitation pressure. */
 static void perturb(const sim *S, double *y, int variant) {
     const sim_layout *L = &S->L;
-    for (int i = 0; i < VH_NPOS; i++) {
+    for (int i = 0; i < T_NPOS; i++) {
         y[L->pos + i] += (i == VH_PHI || i == VH_THETA ? 0.01 : 0.02) * urand();
         y[L->vel + i] = 0.6 * urand();
     }
@@ -150,15 +150,15 @@ static void check_suspension_rev(const char *path, const char *label, int revers
             nrev += S->net.node[e->a].thermal;
         }
     }
-    CHECK_MSG(!reverse || nrev == IH_NCORNER, "%s: %d reversed a12 valves with a thermal gas node as a", label, nrev);
+    CHECK_MSG(!reverse || nrev == T_NS, "%s: %d reversed a12 valves with a thermal gas node as a", label, nrev);
     int n = S->L.n;
     double *y0 = calloc((size_t)n, sizeof(double)), *y = calloc((size_t)n, sizeof(double)), *yd = calloc((size_t)n, sizeof(double));
     double *J = calloc((size_t)(n * n), sizeof(double));
     unsigned char *mask = calloc((size_t)(n * n), 1);
     sim_jacobian_pattern(S, mask);
     CHECK_MSG(sim_trim(S, y0) == 0, "%s: %s", label, ih_last_error());
-    double defl0[IH_NCORNER], dd;
-    for (int c = 0; c < IH_NCORNER; c++) vh_corner_kinematics(&S->vm, y0 + S->L.pos, y0 + S->L.vel, c, &defl0[c], &dd);
+    double defl0[IH_MAX_STATION], dd;
+    for (int c = 0; c < T_NS; c++) vh_corner_kinematics(&S->vm, y0 + S->L.pos, y0 + S->L.vel, c, &defl0[c], &dd);
     fl_pressures(&S->net, y0 + S->L.p, defl0, trim_p, NULL);
     for (int i = 0; i < S->net.nnode; i++) trim_cap[i] = fl_node_capacitance(&S->net, i, y0 + S->L.p, defl0);
     for (int variant = 0; variant < 2; variant++) {
@@ -174,7 +174,7 @@ static void check_suspension_rev(const char *path, const char *label, int revers
             CHECK(vh_stop_stiffness(&S->vm, 0, d0) > 0 && vh_stop_stiffness(&S->vm, 1, d1) > 0 &&
                   vh_stop_stiffness(&S->vm, 0, d0) < S->vm.stop_k[0] && vh_stop_stiffness(&S->vm, 1, d1) == S->vm.stop_k[1]);
         }
-        for (int k = 0; k < VH_NPOS; k++) /* the kinematic rows x' = v exactly */
+        for (int k = 0; k < T_NPOS; k++) /* the kinematic rows x' = v exactly */
             for (int j = 0; j < n; j++) CHECK(J[S->L.pos + k + j * n] == (j == S->L.vel + k ? 1.0 : 0.0));
         for (int k = 0; k < n * n; k++) /* every nonzero inside the structure KLU is given */
             if (J[k] != 0.0 && !mask[k]) { CHECK_MSG(0, "%s: d f_%d / d y_%d outside sim_jacobian_pattern", label, k % n, k / n); break; }
@@ -268,10 +268,10 @@ static double hstate_scale(const sim *S, int i) {
     const sim_layout *L = &S->L;
     if (i < L->vel) return 0.01;
     if (i < L->vel + L->npos) return 0.1;
-    if (i < L->w + IH_NCORNER) return 1.0;
+    if (i < L->w + T_NS) return 1.0;
     if (i < L->brk + 2) return 100.0;
     if (i == L->pi) return 0.01;
-    if (L->rel >= 0 && i < L->rel + 2 * IH_NCORNER) return 1e-3;
+    if (L->rel >= 0 && i < L->rel + 2 * T_NS) return 1e-3;
     if (i < L->q) return 1e5 * trim_cap[i - L->p];
     return 1e-4;
 }
@@ -306,7 +306,7 @@ static double handling_error(sim *S, double t, const double *y, const char *labe
     for (int k = 0; k < n * n; k++)
         if (J[k] != 0.0 && !mask[k]) { CHECK_MSG(0, "%s: d f_%d / d y_%d outside sim_jacobian_pattern", label, k % n, k / n); break; }
     for (int j = 0; j < n; j++) {
-        double h = (j < S->L.pos + VH_NPOS ? 1e-8 : 1e-6) * hstate_scale(S, j); /* as jac_error's steps */
+        double h = (j < S->L.pos + T_NPOS ? 1e-8 : 1e-6) * hstate_scale(S, j); /* as jac_error's steps */
         memcpy(yp, y, sizeof(double) * (size_t)n);
         yp[j] = y[j] + h;
         sim_eval(S, t, yp, fp, NULL);
@@ -349,8 +349,8 @@ static void check_handling(const char *scenario, const char *const *sets, int ns
     int n = S->L.n;
     double *y0 = calloc((size_t)n, sizeof(double)), *y = calloc((size_t)n, sizeof(double));
     CHECK_MSG(sim_trim(S, y0) == 0, "%s: %s", label, ih_last_error());
-    double defl0[IH_NCORNER], dd;
-    for (int c = 0; c < IH_NCORNER; c++) vh_corner_kinematics(&S->vm, y0 + S->L.pos, y0 + S->L.vel, c, &defl0[c], &dd);
+    double defl0[IH_MAX_STATION], dd;
+    for (int c = 0; c < T_NS; c++) vh_corner_kinematics(&S->vm, y0 + S->L.pos, y0 + S->L.vel, c, &defl0[c], &dd);
     for (int i = 0; i < S->net.nnode; i++) trim_cap[i] = fl_node_capacitance(&S->net, i, y0 + S->L.p, defl0);
     sim_start_rolling(S, y0, S->speed_mps);
     if (mutate)
@@ -364,19 +364,19 @@ static void check_handling(const char *scenario, const char *const *sets, int ns
     char wworst[200] = "";
     for (int variant = 0; variant < 2; variant++) {
         memcpy(y, y0, sizeof(double) * (size_t)n);
-        y[L->vel + VH_Y] += 0.8 * urand();
-        y[L->vel + VH_PSI] += 0.15 * urand();
+        y[L->vel + L->iy] += 0.8 * urand();
+        y[L->vel + L->ipsi] += 0.15 * urand();
         y[L->vel + VH_PHI] += 0.05 * urand();
         y[L->pos + VH_PHI] += 0.01 * urand();
-        y[L->pos + VH_PSI] += 0.3 * urand();
-        for (int c = 0; c < IH_NCORNER; c++) {
+        y[L->pos + L->ipsi] += 0.3 * urand();
+        for (int c = 0; c < T_NS; c++) {
             y[L->w + c] *= 1.0 + (variant ? 0.15 : 0.03) * urand(); /* variant 1: past the slip peak */
             y[L->vel + VH_ZU + c] += 0.2 * urand();
         }
         for (int a = 0; a < 2; a++) y[L->brk + a] = 3000.0 * fabs(urand());
         y[L->pi] = 0.3 + 0.1 * urand(); /* a drive force, away from the anti-windup kink */
         if (L->rel >= 0)
-            for (int k = 0; k < 2 * IH_NCORNER; k++) y[L->rel + k] = 0.02 * urand();
+            for (int k = 0; k < 2 * T_NS; k++) y[L->rel + k] = 0.02 * urand();
         char where[200];
         double e = handling_error(S, t, y, label, where, sizeof where);
         CHECK_MSG(e < 1e-5, "%s variant %d: scaled error %.3g at %s", label, variant, e, where);

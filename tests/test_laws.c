@@ -56,7 +56,7 @@ void test_floor_law(void) {
     const fl_network *net = &S->net;
     int node = net->chamber[IH_FL][1]; /* the bore: oil only */
     CHECK(!(net->node[node].Vg0_m3 > 0.0));
-    double defl[IH_NCORNER] = { 0 }, v[FL_MAX_NODES], p[FL_MAX_NODES];
+    double defl[IH_MAX_STATION] = { 0 }, v[FL_MAX_NODES], p[FL_MAX_NODES];
     for (int i = 0; i < net->nnode; i++) v[i] = fl_node_inventory(net, &net->node[i], net->node[i].p_design_Pa, defl);
     double C = fl_node_volume(&net->node[node], defl), pd = net->node[node].p_design_Pa, beta = net->fluid.beta_Pa;
     double pcav = net->fluid.p_cav_Pa, w = 5e3;
@@ -100,7 +100,7 @@ void test_tyre_damping_at_trim(void) {
     CHECK(sim_trim(S, y) == 0);
     sim_sample smp;
     CHECK(sim_eval(S, 0.0, y, yd, &smp) == 0);
-    for (int c = 0; c < IH_NCORNER; c++) {
+    for (int c = 0; c < T_NS; c++) {
         const def_axle *ax = &S->veh.axle[c / 2];
         double ds = smp.corner[c].tyre_defl, v = 0.1;
         CHECK_REL(ds * ax->tyre_k_N_per_m, smp.corner[c].fz, 1e-9);
@@ -170,18 +170,18 @@ void test_relaxation_rates(void) {
     CHECK(sim_trim(S, y) == 0);
     for (int run = 0; run < 2; run++) { /* at speed, and at 0.5 m/s where VXLOW matters */
         sim_start_rolling(S, y, run ? 0.5 : S->speed_mps);
-        y[S->L.vel + VH_Y] = 0.3;
-        for (int c = 0; c < IH_NCORNER; c++) y[S->L.w + c] *= 1.02; /* driving slip */
-        for (int c = 0; c < 2 * IH_NCORNER; c++) y[S->L.rel + c] = 0.0;
+        y[S->L.vel + S->L.iy] = 0.3;
+        for (int c = 0; c < T_NS; c++) y[S->L.w + c] *= 1.02; /* driving slip */
+        for (int c = 0; c < 2 * T_NS; c++) y[S->L.rel + c] = 0.0;
         sim_sample smp;
         CHECK(sim_eval(S, 0.0, y, f, &smp) == 0);
-        for (int c = 0; c < IH_NCORNER; c++) {
+        for (int c = 0; c < T_NS; c++) {
             const mf_tyre *t = &S->hd.tyre[c / 2];
             double vt = sqrt(smp.wheel[c].vcx * smp.wheel[c].vcx + t->VXLOW * t->VXLOW);
             double sl = S->veh.axle[c / 2].relax_long_m, sa = S->veh.axle[c / 2].relax_lat_m;
             CHECK(fabs(smp.wheel[c].kappa_ss) > 1e-3);
             CHECK_REL(f[S->L.rel + c] / smp.wheel[c].kappa_ss, vt / sl, 1e-9);
-            CHECK_REL(f[S->L.rel + IH_NCORNER + c] / smp.wheel[c].alpha_ss, vt / sa, 1e-9);
+            CHECK_REL(f[S->L.rel + T_NS + c] / smp.wheel[c].alpha_ss, vt / sa, 1e-9);
         }
     }
     free(y);
@@ -237,20 +237,20 @@ static void compliance_case(const char *susp) {
     sim *S = load("scenarios/bump.ini", sets, 1);
     if (!S) return;
     int n = S->L.n;
-    double *y = calloc((size_t)n, sizeof *y), C[VH_NPOS][VH_NPOS];
+    double *y = calloc((size_t)n, sizeof *y), C[T_NPOS][T_NPOS];
     CHECK(sim_trim(S, y) == 0);
-    CHECK(sim_compliance(S, y, C) == 0);
-    double defl0[IH_NCORNER], dd, zero[VH_NPOS] = { 0 }, b[IH_NCORNER][VH_NPOS], ks[IH_NCORNER];
-    for (int c = 0; c < IH_NCORNER; c++) vh_corner_kinematics(&S->vm, y + S->L.pos, zero, c, &defl0[c], &dd);
-    for (int c = 0; c < IH_NCORNER; c++) {
-        for (int j = 0; j < VH_NPOS; j++) { /* the kinematics are linear in the coordinates */
-            double q[VH_NPOS], d1;
+    CHECK(sim_compliance(S, y, &C[0][0]) == 0); /* n x n row-major: C[i][j] */
+    double defl0[IH_MAX_STATION], dd, zero[T_NPOS] = { 0 }, b[IH_MAX_STATION][T_NPOS], ks[IH_MAX_STATION];
+    for (int c = 0; c < T_NS; c++) vh_corner_kinematics(&S->vm, y + S->L.pos, zero, c, &defl0[c], &dd);
+    for (int c = 0; c < T_NS; c++) {
+        for (int j = 0; j < T_NPOS; j++) { /* the kinematics are linear in the coordinates */
+            double q[T_NPOS], d1;
             memcpy(q, y + S->L.pos, sizeof q);
             q[j] += 1.0;
             vh_corner_kinematics(&S->vm, q, zero, c, &d1, &dd);
             b[c][j] = d1 - defl0[c];
         }
-        double dp[IH_NCORNER], dm[IH_NCORNER], Fp[IH_NCORNER], Fm[IH_NCORNER], h = 1e-5;
+        double dp[IH_MAX_STATION], dm[IH_MAX_STATION], Fp[IH_MAX_STATION], Fm[IH_MAX_STATION], h = 1e-5;
         memcpy(dp, defl0, sizeof dp);
         memcpy(dm, defl0, sizeof dm);
         dp[c] += h;
@@ -262,25 +262,25 @@ static void compliance_case(const char *susp) {
             if (S->net.node[i].group == g && !(S->net.node[i].Vg0_m3 > 0.0)) Voil += fl_node_volume(&S->net.node[i], defl0);
         ks[c] = 1.0 / (1.0 / kgas + Voil / (S->net.fluid.beta_Pa * A * A));
     }
-    double K[VH_NPOS * VH_NPOS] = { 0 };
-    for (int c = 0; c < IH_NCORNER; c++)
-        for (int i = 0; i < VH_NPOS; i++)
-            for (int j = 0; j < VH_NPOS; j++) K[i + j * VH_NPOS] += ks[c] * b[c][i] * b[c][j];
+    double K[T_NPOS * T_NPOS] = { 0 };
+    for (int c = 0; c < T_NS; c++)
+        for (int i = 0; i < T_NPOS; i++)
+            for (int j = 0; j < T_NPOS; j++) K[i + j * T_NPOS] += ks[c] * b[c][i] * b[c][j];
     for (int a = 0; a < 2; a++) {
         double kb = S->vm.bar[a] / (4 * S->vm.ts[a] * S->vm.ts[a]);
         int l = 2 * a, r = 2 * a + 1;
-        for (int i = 0; i < VH_NPOS; i++)
-            for (int j = 0; j < VH_NPOS; j++) K[i + j * VH_NPOS] += kb * (b[l][i] - b[r][i]) * (b[l][j] - b[r][j]);
+        for (int i = 0; i < T_NPOS; i++)
+            for (int j = 0; j < T_NPOS; j++) K[i + j * T_NPOS] += kb * (b[l][i] - b[r][i]) * (b[l][j] - b[r][j]);
     }
-    for (int c = 0; c < IH_NCORNER; c++) K[(VH_ZU + c) * (VH_NPOS + 1)] += S->veh.axle[c / 2].tyre_k_N_per_m;
-    double X[VH_NPOS * VH_NPOS] = { 0 };
-    for (int i = 0; i < VH_NPOS; i++) X[i * (VH_NPOS + 1)] = 1.0;
-    int nn = VH_NPOS, piv[VH_NPOS], info;
+    for (int c = 0; c < T_NS; c++) K[(VH_ZU + c) * (T_NPOS + 1)] += S->veh.axle[c / 2].tyre_k_N_per_m;
+    double X[T_NPOS * T_NPOS] = { 0 };
+    for (int i = 0; i < T_NPOS; i++) X[i * (T_NPOS + 1)] = 1.0;
+    int nn = T_NPOS, piv[T_NPOS], info;
     dgesv_(&nn, &nn, K, &nn, piv, X, &nn, &info);
     CHECK(info == 0);
-    for (int i = 0; i < VH_NPOS; i++)
-        for (int j = 0; j < VH_NPOS; j++) {
-            double ref = X[i + j * VH_NPOS], scale = sqrt(fabs(X[i * (VH_NPOS + 1)] * X[j * (VH_NPOS + 1)]));
+    for (int i = 0; i < T_NPOS; i++)
+        for (int j = 0; j < T_NPOS; j++) {
+            double ref = X[i + j * T_NPOS], scale = sqrt(fabs(X[i * (T_NPOS + 1)] * X[j * (T_NPOS + 1)]));
             CHECK_MSG(fabs(C[i][j] - ref) < 1e-4 * scale, "%s C[%d][%d] = %.6g, by hand %.6g", susp, i, j, C[i][j], ref);
         }
     free(y);
@@ -306,7 +306,7 @@ void test_trim_residual(void) {
         CHECK(sim_trim(S, y) == 0);
         CHECK(sim_eval(S, 0.0, y, f, NULL) == 0);
         double worst = 0;
-        for (int i = 0; i < VH_NPOS; i++) worst = fmax(worst, fabs(f[S->L.vel + i]));
+        for (int i = 0; i < T_NPOS; i++) worst = fmax(worst, fabs(f[S->L.vel + i]));
         CHECK_MSG(worst < 1e-9 * 9.80665, "%s: largest acceleration at trim %.3g", names[k], worst);
         free(y);
         free(f);
@@ -380,9 +380,9 @@ void test_network_volumes(void) {
     char err[256];
     int line = 0;
     CHECK(fl_network_build(&s, &net, err, sizeof err, &line) == 0);
-    double defl[IH_NCORNER] = { 0 }, total = 0.0, want = 0.0;
+    double defl[IH_MAX_STATION] = { 0 }, total = 0.0, want = 0.0;
     for (int i = 0; i < net.nnode; i++) total += fl_node_volume(&net.node[i], defl);
-    for (int c = 0; c < IH_NCORNER; c++) want += s.strut[c].V10_m3 + s.strut[c].V20_m3 + s.strut[c].V30_m3 + s.strut[c].V40_m3;
+    for (int c = 0; c < T_NS; c++) want += s.strut[c].V10_m3 + s.strut[c].V20_m3 + s.strut[c].V30_m3 + s.strut[c].V40_m3;
     for (int k = 0; k < s.npipe; k++) want += M_PI * s.pipe[k].diameter_m * s.pipe[k].diameter_m / 4 * s.pipe[k].length_m;
     CHECK_REL(total, want, 1e-12);
     for (int k = 0; k < net.nedge; k++) { /* an oil pipe's two ends hold the same oil beside their chambers */
@@ -418,7 +418,7 @@ void test_tyre_cannot_pull(void) {
     if (!S) return;
     double *y = calloc((size_t)S->L.n, sizeof *y);
     CHECK(sim_trim(S, y) == 0);
-    for (int c = 0; c < IH_NCORNER; c++) {
+    for (int c = 0; c < T_NS; c++) {
         double ds = S->vm.tyre_ds[c], v = -2.0 * S->vm.kt[c] * ds / S->vm.ct[c];
         CHECK(vh_tyre_force(&S->vm, c, ds, v) == 0.0);
         CHECK(vh_tyre_force(&S->vm, c, 0.5 * ds, 0.0) > 0.0);
@@ -440,7 +440,7 @@ void test_tyre_reference_with_asymmetric_loads(void) {
     CHECK(sim_eval(S, 0.0, y, yd, &smp) == 0);
     CHECK_MSG(fabs(smp.corner[IH_FL].fz - smp.corner[IH_FR].fz) > 100.0, "fl %g, fr %g N", smp.corner[IH_FL].fz,
               smp.corner[IH_FR].fz);
-    for (int c = 0; c < IH_NCORNER; c++) {
+    for (int c = 0; c < T_NS; c++) {
         double ds = smp.corner[c].tyre_defl, v = 0.1, ct = S->veh.axle[c / 2].tyre_c_Ns_per_m;
         CHECK_REL(vh_tyre_force(&S->vm, c, ds, v) - vh_tyre_force(&S->vm, c, ds, 0.0), ct * v, 1e-9);
     }

@@ -54,7 +54,7 @@ void test_quarter_car_closed_form(void) {
     def_suspension s;
     CHECK(ih_suspension_load_src("models/suspensions/U1.ini", NULL, NULL, 0, &s) == IH_OK);
     double mc = s.design.m_corner_kg[0];
-    for (int c = 1; c < IH_NCORNER; c++) s.strut[c] = s.strut[0];
+    for (int c = 1; c < T_NS; c++) s.strut[c] = s.strut[0];
     s.design.m_corner_kg[1] = mc;
     snprintf(spath, sizeof spath, "%s/U1_front_all.ini", vdir);
     FILE *f = fopen(spath, "w");
@@ -400,7 +400,7 @@ void test_frf_command(void) {
     /* the RMS JSON: class C (given as c), the equivalent model's spectral RMS field by field */
     snprintf(cmd, sizeof cmd, "frf scenarios/random_road.ini --road-class c -o %s", js);
     CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
-    int idx[1 + 2 * IH_NCORNER], n = 0;
+    int idx[1 + 2 * T_NS], n = 0;
     idx[n++] = ln_output(&M, "az_mps2");
     static const char *const corner_key[4] = { "fl", "fr", "rl", "rr" };
     char name[32];

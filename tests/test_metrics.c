@@ -48,7 +48,7 @@ static double tr_extreme(const trace *t, const char *fmt, int sign, int abs_) {
     double best = NAN;
     for (int c = 0; c < t->ncol; c++) {
         int match = !strcmp(t->name[c], fmt);
-        for (int k = 0; k < IH_NCORNER && !match; k++) {
+        for (int k = 0; k < T_NS && !match; k++) {
             char n[48];
             snprintf(n, sizeof n, fmt, ih_corner_name[k]);
             match = strchr(fmt, '%') && !strcmp(t->name[c], n);

@@ -91,7 +91,7 @@ void test_n2_fit_error(void) {
 static int n2_net(fl_network *net, const char *const *sets, int nset, int *n) {
     def_suspension d;
     if (ih_suspension_load_src("models/suspensions/U1.ini", NULL, sets, nset, &d) != IH_OK) return -1;
-    for (int c = 0; c < IH_NCORNER; c++) d.strut[c].gas4_eos = IH_EOS_NITROGEN;
+    for (int c = 0; c < T_NS; c++) d.strut[c].gas4_eos = IH_EOS_NITROGEN;
     char err[256];
     int line;
     if (fl_network_build(&d, net, err, sizeof err, &line) != 0) return -1;
@@ -119,7 +119,7 @@ void test_n2_gas_law(void) {
         int n;
         if (n2_net(&net, sets[cs], nsets[cs], &n) != 0) { CHECK_MSG(0, "%s", ih_last_error()); return; }
         const fl_node *nd = &net.node[n];
-        double Tw = net.fluid.gas_T_K, Pd = nd->p_design_Pa + IH_PATM_PA, V0 = nd->Vg0_m3, V1 = 0.7 * V0, zero[IH_NCORNER] = { 0 };
+        double Tw = net.fluid.gas_T_K, Pd = nd->p_design_Pa + IH_PATM_PA, V0 = nd->Vg0_m3, V1 = 0.7 * V0, zero[IH_MAX_STATION] = { 0 };
         double v[FL_MAX_NODES + FL_MAX_EDGES + FL_MAX_NODES] = { 0 }, p[FL_MAX_NODES];
         for (int i = 0; i < net.nnode; i++) v[i] = fl_node_inventory(&net, &net.node[i], net.node[i].p_design_Pa, zero);
         double Ts = 301.0; /* thermal: a T* off the wall's */
@@ -174,7 +174,7 @@ void test_n2_gas_law(void) {
         fl_network net;
         int n;
         if (n2_net(&net, NULL, 0, &n) != 0) { CHECK_MSG(0, "%s", ih_last_error()); return; }
-        double defl[IH_NCORNER] = { 0.02, 0, 0, 0 }, p[FL_MAX_NODES], Tw = net.fluid.gas_T_K;
+        double defl[IH_MAX_STATION] = { 0.02, 0, 0, 0 }, p[FL_MAX_NODES], Tw = net.fluid.gas_T_K;
         const fl_node *nd = &net.node[n];
         double Pd = nd->p_design_Pa + IH_PATM_PA, V0 = nd->Vg0_m3, Vg = V0 - (net.A1[IH_FL] - net.A3[IH_FL]) * 0.02;
         double rho = span_rho(Pd, Tw) * V0 / Vg, T = Tw * pow(V0 / Vg, 0.4), pref = rho * SPAN_R * T * span_Z(rho, T);
@@ -211,7 +211,7 @@ void test_n2_gas_law(void) {
         char err[256];
         int line;
         if (fl_network_build(&d, &net, err, sizeof err, &line) != 0) { CHECK_MSG(0, "%s", err); return; }
-        double zero[IH_NCORNER] = { 0 }, v[FL_MAX_NODES + FL_MAX_EDGES + FL_MAX_NODES] = { 0 }, p[FL_MAX_NODES];
+        double zero[IH_MAX_STATION] = { 0 }, v[FL_MAX_NODES + FL_MAX_EDGES + FL_MAX_NODES] = { 0 }, p[FL_MAX_NODES];
         for (int i = 0; i < net.nnode; i++) v[i] = fl_node_inventory(&net, &net.node[i], net.node[i].p_design_Pa, zero);
         double Tw = net.fluid.gas_T_K, g = net.fluid.gas_n;
         for (int ch = 2; ch <= 3; ch++) {
@@ -251,7 +251,7 @@ void test_n2_static_height(void) {
     def_suspension d;
     if (ih_suspension_load_src("models/suspensions/U1.ini", NULL, NULL, 0, &d) != IH_OK) { CHECK(0); return; }
     char sets[2048] = "--set fluid.gas_n=1 --set scenario.duration_s=0.02";
-    for (int c = 0; c < IH_NCORNER; c++) {
+    for (int c = 0; c < T_NS; c++) {
         const ih_strut_def *t = &d.strut[c];
         size_t len = strlen(sets);
         snprintf(sets + len, sizeof sets - len, " --set strut.%s.p0_Pa=12e6 --set strut.%s.A1_m2=%.12g --set strut.%s.A3_m2=%.12g "
@@ -315,7 +315,7 @@ void test_n2_size(void) {
     double Tdp = (SPAN_P(rho, T * (1 + h)) - SPAN_P(rho, T * (1 - h))) / (2 * h);
 #undef SPAN_P
     double ratio = (rdp + (n - 1) * Tdp) / (n * P);
-    for (int c = 0; c < IH_NCORNER; c++) {
+    for (int c = 0; c < T_NS; c++) {
         CHECK(b.strut[c].gas4_eos == IH_EOS_NITROGEN && a.strut[c].gas4_eos == IH_EOS_IDEAL); /* written back */
         CHECK_REL(b.strut[c].A1_m2, a.strut[c].A1_m2, 1e-12); /* the load fixes the areas */
         if (c == 0)
@@ -335,7 +335,7 @@ void test_n2_write_gas3(void) {
     CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
     def_suspension b;
     if (ih_suspension_load_src(out, NULL, NULL, 0, &b) != IH_OK) { CHECK_MSG(0, "%s", ih_last_error()); return; }
-    for (int c = 0; c < IH_NCORNER; c++) {
+    for (int c = 0; c < T_NS; c++) {
         CHECK(b.strut[c].type == IH_STRUT_A && b.strut[c].gas4_eos == IH_EOS_IDEAL);
         CHECK(b.strut[c].gas3_eos == (c == IH_FL ? IH_EOS_NITROGEN : IH_EOS_IDEAL));
     }

@@ -104,13 +104,13 @@ void test_compliance_symmetry(void) {
         char path[128];
         snprintf(path, sizeof path, "models/suspensions/%s.ini", names[k]);
         if (load_sim(&S, "scenarios/bump.ini", path) != 0) { CHECK_MSG(0, "%s: %s", names[k], ih_last_error()); continue; }
-        double *y0 = calloc((size_t)S.L.n, sizeof *y0), C[VH_NPOS][VH_NPOS];
+        double *y0 = calloc((size_t)S.L.n, sizeof *y0), C[T_NPOS][T_NPOS];
         CHECK(sim_trim(&S, y0) == 0);
-        CHECK_MSG(sim_compliance(&S, y0, C) == 0, "%s: %s", names[k], ih_last_error());
+        CHECK_MSG(sim_compliance(&S, y0, &C[0][0]) == 0, "%s: %s", names[k], ih_last_error());
         double worst = 0.0;
-        for (int i = 0; i < VH_NPOS; i++) {
+        for (int i = 0; i < T_NPOS; i++) {
             CHECK(C[i][i] > 0);
-            for (int j = 0; j < VH_NPOS; j++) worst = fmax(worst, fabs(C[i][j] - C[j][i]) / sqrt(fabs(C[i][i] * C[j][j])));
+            for (int j = 0; j < T_NPOS; j++) worst = fmax(worst, fabs(C[i][j] - C[j][i]) / sqrt(fabs(C[i][i] * C[j][j])));
         }
         CHECK_MSG(worst < 1e-7, "%s: compliance asymmetry %.3g", names[k], worst);
         /* a unit load on one wheel moves the other wheel of its axle (the beam), not a wheel of the
@@ -132,7 +132,7 @@ typedef struct { pm_model m; def_vehicle v; double ay, R0; int tyres; } roll_eq;
 /* Axle a's struts with the body rolled by th against the axle and raised by -b (deflections
  * b -+ th ts): the roll moment (F_r - F_l) ts and the vertical force F_l + F_r. */
 static void axle_forces(const roll_eq *e, int a, double th, double b, double *M, double *Fv) {
-    double d[4] = { 0 }, F[4], ts = e->v.axle[a].strut_half_m;
+    double d[IH_MAX_STATION] = { 0 }, F[IH_MAX_STATION], ts = e->v.axle[a].strut_half_m;
     d[2 * a] = b - th * ts;
     d[2 * a + 1] = b + th * ts;
     pm_forces(&e->m, d, F);
@@ -310,7 +310,7 @@ void test_asymmetric_valve(void) {
 static def_suspension pipe_def(int inertance, double L, double D) {
     def_suspension d = def_suspension_default();
     snprintf(d.name, sizeof d.name, "pipe test");
-    for (int c = 0; c < IH_NCORNER; c++) {
+    for (int c = 0; c < T_NS; c++) {
         ih_strut_def *s = &d.strut[c];
         s->A1_m2 = 5e-3;
         s->A3_m2 = 1e-3;
@@ -338,7 +338,7 @@ void test_pipe_inertance_frequency(void) {
     int line;
     CHECK_MSG(fl_network_build(&d, &net, err, sizeof err, &line) == 0, "%s", err);
     int n = net.nnode + net.nq;
-    double defl[4] = { 0 }, v[FL_MAX_NODES], p[FL_MAX_NODES], dr[FL_MAX_NODES + FL_MAX_EDGES][IH_NCORNER];
+    double defl[IH_MAX_STATION] = { 0 }, v[FL_MAX_NODES], p[FL_MAX_NODES], dr[FL_MAX_NODES + FL_MAX_EDGES][IH_MAX_STATION];
     for (int i = 0; i < net.nnode; i++) v[i] = fl_node_inventory(&net, &net.node[i], net.node[i].p_design_Pa, defl);
     fl_slopes sl;
     CHECK(fl_pressures(&net, v, defl, p, &sl) == 0);
@@ -373,7 +373,7 @@ void test_laminar_pipe_loss(void) {
     char err[256];
     int line;
     CHECK(fl_network_build(&d, &net, err, sizeof err, &line) == 0);
-    double vel[4] = { 0.2, -0.2, 0, 0 }, p[FL_MAX_NODES];
+    double vel[IH_MAX_STATION] = { 0.2, -0.2, 0, 0 }, p[FL_MAX_NODES];
     CHECK(fl_damping_pressures(&net, vel, p) == 0);
     int a = net.chamber[IH_FL][1], b = net.chamber[IH_FR][1];
     /* fr extends: its one oil space (bore and annulus) needs (A1 - A3) 0.2 of oil; fr's valve and
@@ -400,14 +400,14 @@ void test_relaxation_time_constant(void) {
     double *y = calloc((size_t)S.L.n, sizeof *y), *f = calloc((size_t)S.L.n, sizeof *f);
     CHECK(sim_trim(&S, y) == 0);
     sim_start_rolling(&S, y, S.speed_mps);
-    y[S.L.vel + VH_Y] = 0.5; /* a side slip: alpha = atan(0.5 / 22.2) at every wheel */
-    for (int c = 0; c < IH_NCORNER; c++) y[S.L.rel + IH_NCORNER + c] = 0.0;
+    y[S.L.vel + S.L.iy] = 0.5; /* a side slip: alpha = atan(0.5 / 22.2) at every wheel */
+    for (int c = 0; c < T_NS; c++) y[S.L.rel + T_NS + c] = 0.0;
     CHECK(sim_eval(&S, 0.0, y, f, NULL) == 0);
     sim_sample smp;
     sim_eval(&S, 0.0, y, NULL, &smp);
-    for (int c = 0; c < IH_NCORNER; c++) {
+    for (int c = 0; c < T_NS; c++) {
         double sigma = c < 2 ? 0.8 : 1.2, u = smp.wheel[c].vcx;
-        double rate = f[S.L.rel + IH_NCORNER + c] / smp.wheel[c].alpha_ss; /* 1 / time constant */
+        double rate = f[S.L.rel + T_NS + c] / smp.wheel[c].alpha_ss; /* 1 / time constant */
         CHECK_REL(rate, u / sigma, 2e-3);
     }
     free(y);
@@ -554,7 +554,7 @@ static double law_pipe(void *c, double x) { /* what 0: loss of flow x; 1: flow o
 typedef struct { const fl_network *net; int node; double defl; } node_ctx;
 static double law_node(void *c, double x) { /* pressure of one node against its inventory */
     node_ctx *k = c;
-    double v[FL_MAX_NODES] = { 0 }, p[FL_MAX_NODES], d[4] = { k->defl, 0, 0, 0 };
+    double v[FL_MAX_NODES] = { 0 }, p[FL_MAX_NODES], d[IH_MAX_STATION] = { k->defl, 0, 0, 0 };
     for (int i = 0; i < k->net->nnode; i++) v[i] = fl_node_inventory(k->net, &k->net->node[i], k->net->node[i].p_design_Pa, d);
     v[k->node] = x;
     if (fl_pressures(k->net, v, d, p, NULL) != 0) return NAN;
@@ -576,7 +576,7 @@ typedef struct { const fl_network *net; int node, what; } thermal_ctx;
 static double law_thermal(void *c, double x) {
     thermal_ctx *k = c;
     const fl_network *net = k->net;
-    double v[FL_MAX_NODES + FL_MAX_EDGES + FL_MAX_NODES] = { 0 }, p[FL_MAX_NODES], dth[FL_MAX_NODES], d[4] = { 0 };
+    double v[FL_MAX_NODES + FL_MAX_EDGES + FL_MAX_NODES] = { 0 }, p[FL_MAX_NODES], dth[FL_MAX_NODES], d[IH_MAX_STATION] = { 0 };
     for (int i = 0; i < net->nnode; i++) {
         v[i] = fl_node_inventory(net, &net->node[i], net->node[i].p_design_Pa, d);
         if (net->node[i].thermal) v[net->nnode + net->nq + net->node[i].th] = net->fluid.gas_T_K;
@@ -646,9 +646,9 @@ void test_laws_continuous(void) {
     int line;
     CHECK(fl_network_build(&pd, &net, err, sizeof err, &line) == 0);
     node_ctx oil = { &net, net.chamber[IH_FL][1], 0.02 }, gas = { &net, net.chamber[IH_FL][2], 0.02 };
-    double C = fl_node_volume(&net.node[oil.node], (double[4]){ 0.02, 0, 0, 0 });
+    double C = fl_node_volume(&net.node[oil.node], (double[IH_MAX_STATION]){ 0.02, 0, 0, 0 });
     CHECK(jump_free("oil node and cavitation floor", law_node, &oil, C * (1 - 2e-4), C * (1 + 2e-3), 20000, 0));
-    double Cg = fl_node_volume(&net.node[gas.node], (double[4]){ 0 });
+    double Cg = fl_node_volume(&net.node[gas.node], (double[IH_MAX_STATION]){ 0 });
     CHECK(jump_free("gas node", law_node, &gas, 0.0, 0.9 * Cg, 20000, 0));
     /* seal friction (issue 23) across zero velocity, the Stribeck range and sliding, its slope, and
      * its pressure-dependent load */
@@ -668,11 +668,11 @@ void test_laws_continuous(void) {
     CHECK(jump_free("seal friction by pressure", law_seal, &sp, 0.0, 3e7, 20000, 0));
     /* a thermal gas node: pressure by inventory and by temperature, the temperature's rate */
     def_suspension td = pipe_def(0, 5, 0.02);
-    for (int c = 0; c < IH_NCORNER; c++) td.strut[c].gas4_model = IH_GAS_THERMAL;
+    for (int c = 0; c < T_NS; c++) td.strut[c].gas4_model = IH_GAS_THERMAL;
     fl_network tnet;
     CHECK(fl_network_build(&td, &tnet, err, sizeof err, &line) == 0 && tnet.nth == 4);
     int tn = tnet.chamber[IH_FL][2];
-    double Ct = fl_node_volume(&tnet.node[tn], (double[4]){ 0 });
+    double Ct = fl_node_volume(&tnet.node[tn], (double[IH_MAX_STATION]){ 0 });
     for (int w = 0; w < 3; w++) {
         thermal_ctx tc = { &tnet, tn, w };
         if (w == 1) CHECK(jump_free("thermal gas node by T*", law_thermal, &tc, 150.0, 450.0, 20000, 0));
@@ -681,12 +681,12 @@ void test_laws_continuous(void) {
     /* real nitrogen (gas4_eos): a polytropic and a thermal gas node by inventory (to 10x compression,
      * past the fit's range: the series stays smooth) and by T* */
     def_suspension nd = pipe_def(0, 5, 0.02);
-    for (int c = 0; c < IH_NCORNER; c++) nd.strut[c].gas4_eos = IH_EOS_NITROGEN;
+    for (int c = 0; c < T_NS; c++) nd.strut[c].gas4_eos = IH_EOS_NITROGEN;
     fl_network nnet;
     CHECK(fl_network_build(&nd, &nnet, err, sizeof err, &line) == 0);
     node_ctx ngas = { &nnet, nnet.chamber[IH_FL][2], 0.02 };
     CHECK(jump_free("nitrogen gas node", law_node, &ngas, 0.0, 0.9 * Cg, 20000, 0));
-    for (int c = 0; c < IH_NCORNER; c++) td.strut[c].gas4_eos = IH_EOS_NITROGEN;
+    for (int c = 0; c < T_NS; c++) td.strut[c].gas4_eos = IH_EOS_NITROGEN;
     CHECK(fl_network_build(&td, &tnet, err, sizeof err, &line) == 0 && tnet.nth == 4);
     for (int w = 0; w < 3; w++) {
         thermal_ctx tc = { &tnet, tn, w };

@@ -197,7 +197,7 @@ void test_write_roundtrip_beyond(void) {
         fclose(m);
         if (ih_suspension_load_src("roundtrip.ini", text, NULL, 0, &b) != IH_OK) { CHECK_MSG(0, "%s", ih_last_error()); free(text); continue; }
         free(text);
-        for (int c = 0; c < IH_NCORNER; c++) {
+        for (int c = 0; c < T_NS; c++) {
             const ih_strut_def *x = &a.strut[c], *y = &b.strut[c];
             CHECK_REL(y->friction_coulomb_N, x->friction_coulomb_N, 1e-9);
             CHECK_REL(y->friction_pressure_m2, x->friction_pressure_m2, 1e-9);

@@ -56,8 +56,8 @@ void test_quotient_jacobian(void) {
     sim_trim(S, y);
     sim_start_rolling(S, y, S->speed_mps);
     y[S->L.vel + VH_PHI] += 0.05; /* a rolling, yawing body, off its trim */
-    y[S->L.vel + VH_PSI] += 0.1;
-    y[S->L.vel + VH_Y] += 0.5;
+    y[S->L.vel + S->L.ipsi] += 0.1;
+    y[S->L.vel + S->L.iy] += 0.5;
     y[S->L.pi] = 0.2; /* a drive force, away from the controller's anti-windup kink at zero force */
     for (int i = 0; i < S->net.nnode; i++) /* the struts' oil off balance by ~100 kPa: turbulent valves */
         y[S->L.p + i] *= 1.0 + 1e-4 * (double)(i % 3 - 1);

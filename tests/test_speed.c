@@ -150,23 +150,23 @@ void test_root_lateral_accel(void) {
         sim *S = calloc(1, sizeof *S);
         CHECK(sim_init(S, &v, &s, &sd) == 0);
         int n = S->L.n, same = 0, tried = 0;
-        double *y0 = calloc((size_t)n, sizeof(double)), *y = calloc((size_t)n, sizeof(double)), u[SIM_NU];
+        double *y0 = calloc((size_t)n, sizeof(double)), *y = calloc((size_t)n, sizeof(double)), u[SIM_NU_MAX];
         CHECK(sim_trim(S, y0) == 0);
         sim_start_rolling(S, y0, S->speed_mps);
         const sim_layout *L = &S->L;
         for (int variant = 0; variant < 12; variant++) {
             memcpy(y, y0, sizeof(double) * (size_t)n);
-            y[L->vel + VH_Y] += 0.8 * urand();
-            y[L->vel + VH_PSI] += 0.2 * urand();
+            y[L->vel + L->iy] += 0.8 * urand();
+            y[L->vel + L->ipsi] += 0.2 * urand();
             y[L->vel + VH_PHI] += 0.05 * urand();
             y[L->pos + VH_PHI] += 0.02 * urand();
-            y[L->pos + VH_PSI] += 0.3 * urand();
-            for (int c = 0; c < IH_NCORNER; c++) {
+            y[L->pos + L->ipsi] += 0.3 * urand();
+            for (int c = 0; c < T_NS; c++) {
                 y[L->w + c] *= 1.0 + 0.05 * urand();
                 y[L->pos + VH_ZU + c] += 0.01 * urand();
                 y[L->vel + VH_ZU + c] += 0.2 * urand();
             }
-            for (int i = 0; i < SIM_NU; i++) u[i] = variant % 3 == 2 ? 0.005 * urand() : 0.0;
+            for (int i = 0; i < SIM_NU(S->vm.ns); i++) u[i] = variant % 3 == 2 ? 0.005 * urand() : 0.0;
             S->lin_u = variant % 3 == 2 ? u : NULL;
             double t = sd.steer.start_s + 0.05 * variant;
             sim_sample smp;

@@ -343,13 +343,13 @@ void test_synth_mirror(void) {
         }
         pm_model pw, pmm;
         if (pm_model_init(&pw, &s, NULL) != 0 || pm_model_init(&pmm, &sm, NULL) != 0) { CHECK(0); continue; }
-        const double defl[4] = { 0.031, -0.012, 0.018, -0.027 }; /* roll, pitch and warp at once */
-        double dm[4], F[4], Fm[4], Fmm[4];
+        const double defl[IH_MAX_STATION] = { 0.031, -0.012, 0.018, -0.027 }; /* roll, pitch and warp at once */
+        double dm[IH_MAX_STATION], F[IH_MAX_STATION], Fm[IH_MAX_STATION], Fmm[IH_MAX_STATION];
         mirror4(defl, dm);
         CHECK(pm_forces(&pw, defl, F) == 0 && pm_forces(&pmm, dm, Fm) == 0);
         mirror4(Fm, Fmm);
         for (int c = 0; c < 4; c++) worst_f = fmax(worst_f, fabs(F[c] - Fmm[c]) / fabs(F[c]));
-        double K[4][4], zero[4] = { 0 };
+        double K[IH_MAX_STATION][IH_MAX_STATION], zero[IH_MAX_STATION] = { 0 };
         CHECK(pm_stiffness_matrix(&pw, zero, K) == 0);
         double kmax = 0;
         for (int p = 0; p < 4; p++) for (int q = 0; q < 4; q++) kmax = fmax(kmax, fabs(K[p][q]));

@@ -80,7 +80,7 @@ void test_orifice_regularisation(void) {
 
 static def_suspension twin_gas_def(void) {
     def_suspension d = def_suspension_default();
-    for (int c = 0; c < IH_NCORNER; c++) {
+    for (int c = 0; c < T_NS; c++) {
         ih_strut_def *s = &d.strut[c];
         s->type = IH_STRUT_A;
         s->A1_m2 = 6e-3; s->A3_m2 = 2e-3;
@@ -101,10 +101,10 @@ void test_polytropic_node(void) {
     int line;
     CHECK(fl_network_build(&d, &net, err, sizeof err, &line) == 0);
     int g = net.chamber[IH_FL][3];
-    double v[FL_MAX_NODES], p[FL_MAX_NODES], zero[4] = { 0 };
+    double v[FL_MAX_NODES], p[FL_MAX_NODES], zero[IH_MAX_STATION] = { 0 };
     for (int i = 0; i < net.nnode; i++) v[i] = fl_node_inventory(&net, &net.node[i], net.node[i].p_design_Pa, zero);
     for (double x = -0.08; x <= 0.08; x += 0.004) {
-        double defl[4] = { x, 0, 0, 0 };
+        double defl[IH_MAX_STATION] = { x, 0, 0, 0 };
         CHECK(fl_pressures(&net, v, defl, p, NULL) == 0);
         double V = 8e-4 + 2e-3 * x;
         CHECK_REL(p[g], (3e6 + IH_PATM_PA) * pow(8e-4 / V, 1.4) - IH_PATM_PA, 1e-12);
@@ -116,7 +116,7 @@ void test_polytropic_node(void) {
     for (int st = 0; st < 2000; st++) {
         for (int j = 0; j < 4; j++) {
             double tt = st * h + (j == 0 ? 0 : (j == 3 ? h : 0.5 * h));
-            double defl[4] = { amp * sin(w * tt), 0, 0, 0 };
+            double defl[IH_MAX_STATION] = { amp * sin(w * tt), 0, 0, 0 };
             for (int i = 0; i < net.nnode; i++) tmp[i] = v[i] + (j == 0 ? 0 : (j == 3 ? h : 0.5 * h)) * k[j > 0 ? j - 1 : 0][i];
             CHECK(fl_pressures(&net, tmp, defl, p, NULL) == 0);
             fl_network_rates(&net, p, q, k[j], dq, NULL);
@@ -143,7 +143,7 @@ void test_network_u1_c1(void) {
     CHECK(net.nedge == 4); /* a12 per strut */
     CHECK(net.ngroup == 4);
     CHECK(net.chamber[IH_FL][1] == net.chamber[IH_FL][3]);
-    for (int c = 0; c < IH_NCORNER; c++) {
+    for (int c = 0; c < T_NS; c++) {
         CHECK(same_group(&net, c, 1, c, 2) && same_group(&net, c, 1, c, 3));
         CHECK(!same_group(&net, c, 1, (c + 1) % 4, 1));
     }
@@ -160,7 +160,7 @@ void test_network_u1_c1(void) {
     CHECK(pipes == 4);
     /* gas X-coupling (C2 wiring) merges gas 4 with the opposite annulus: 8 nodes, 4 groups */
     d = twin_gas_def();
-    for (int c = 0; c < IH_NCORNER; c++) d.strut[c].p3_Pa = d.strut[c].p0_Pa;
+    for (int c = 0; c < T_NS; c++) d.strut[c].p3_Pa = d.strut[c].p0_Pa;
     int w[4][4] = { { IH_FL, 4, IH_RR, 3 }, { IH_FL, 3, IH_RR, 4 }, { IH_FR, 4, IH_RL, 3 }, { IH_FR, 3, IH_RL, 4 } };
     d.npipe = 4;
     for (int k = 0; k < 4; k++) {

@@ -20,18 +20,19 @@
 #include "ihsim/ihsim_analysis.h"
 #include "solver/sim.h"
 
-static const char *const ride_coord[VH_NPOS] = { "z_m", "roll_rad", "pitch_rad", "zu_fl_m", "zu_fr_m", "zu_rl_m", "zu_rr_m" };
+/* The ride coordinates (body heave, roll, pitch and a hop per wheel station) of a two-axle model,
+ * the only axle count the public definitions take yet (io/defs_public.c). */
+#define NRIDE2 (3 + 4)
+static const char *const ride_coord[NRIDE2] = { "z_m", "roll_rad", "pitch_rad", "zu_fl_m", "zu_fr_m", "zu_rl_m", "zu_rr_m" };
 
-_Static_assert(VH_NPOS == 3 + IH_NCORNER, "the ride coordinates: body heave, roll, pitch and a hop per wheel station");
+int ih_ride_coord_count(int naxle) { return naxle == 2 ? NRIDE2 : 0; }
 
-int ih_ride_coord_count(int naxle) { return naxle == 2 ? VH_NPOS : 0; }
+const char *ih_ride_coord(int naxle, int i) { return naxle == 2 && i >= 0 && i < NRIDE2 ? ride_coord[i] : NULL; }
 
-const char *ih_ride_coord(int naxle, int i) { return naxle == 2 && i >= 0 && i < VH_NPOS ? ride_coord[i] : NULL; }
-
-/* n, the caller's count of ride coordinates, is the model's (VH_NPOS): IH_OK or IH_ERR_INPUT. */
+/* n, the caller's count of ride coordinates, is the model's (NRIDE2): IH_OK or IH_ERR_INPUT. */
 static ih_status nride_ok(const char *fn, const char *what, int n) {
-    if (n == VH_NPOS) return IH_OK;
-    ih_set_error("%s: %s %d (valid: %d, ih_ride_coord_count of the model's axles)", fn, what, n, VH_NPOS);
+    if (n == NRIDE2) return IH_OK;
+    ih_set_error("%s: %s %d (valid: %d, ih_ride_coord_count of the model's axles)", fn, what, n, NRIDE2);
     return IH_ERR_INPUT;
 }
 
@@ -182,13 +183,9 @@ ih_status ih_compliance_of_defs(const ih_scenario_def *scenario, const ih_vehicl
 static ih_status compliance(trimmed *kp, ih_status st, double *C) {
     trimmed k = *kp;
     if (st != IH_OK) return st;
-    double c[VH_NPOS][VH_NPOS];
-    int rc = sim_compliance(k.S, k.y0, c);
+    int rc = sim_compliance(k.S, k.y0, C); /* n x n: nride_ok checked n against the model's count */
     trimmed_free(&k);
-    if (rc != 0) return IH_ERR_SOLVER;
-    for (int i = 0; i < VH_NPOS; i++)
-        for (int j = 0; j < VH_NPOS; j++) C[i * VH_NPOS + j] = c[i][j];
-    return IH_OK;
+    return rc != 0 ? IH_ERR_SOLVER : IH_OK;
 }
 
 /* ---------------------------------------------------------------- linear model */
@@ -385,8 +382,8 @@ static ih_status modes(trimmed *kp, ih_status st, int road_class, double fmax_Hz
         ih_mode *o = &out[i];
         memset(o, 0, sizeof *o);
         o->f_Hz = md[i].f_Hz, o->zeta = md[i].zeta, o->re = md[i].re, o->im = md[i].im, o->fluid = md[i].fluid;
-        o->share = share + (size_t)i * VH_NPOS;
-        for (int c = 0; c < VH_NPOS; c++) share[(size_t)i * VH_NPOS + c] = md[i].share[c];
+        o->share = share + (size_t)i * NRIDE2;
+        for (int c = 0; c < NRIDE2; c++) share[(size_t)i * NRIDE2 + c] = md[i].share[c];
         snprintf(o->name, sizeof o->name, "%s", md[i].dof);
     }
     free(md);
@@ -519,7 +516,7 @@ const char *ih_fixed_body_node(const ih_fixed_body *b, int i, int *group) {
 }
 
 int ih_fixed_body_port3_piped(const ih_fixed_body *b, int corner) {
-    return b && corner >= 0 && corner < IH_NCORNER ? b->m.net.port3_piped[corner] != 0 : -1;
+    return b && corner >= 0 && corner < b->m.net.nstrut ? b->m.net.port3_piped[corner] != 0 : -1;
 }
 
 /* b, a mode and an amplitude or speed (|x| <= 10) the calls take: IH_OK or IH_ERR_INPUT. */
@@ -562,7 +559,7 @@ ih_status ih_suspension_vary(ih_suspension_def *s, const char *spec) {
     if (!e) { ih_set_error("ih_suspension_vary: out of memory"); return IH_ERR_IO; }
     ih_status st = defs_suspension_in("ih_suspension_vary", s, e);
     if (st == IH_OK && pm_apply_vary(e, spec) != 0) st = IH_ERR_INPUT;
-    for (int c = 0; st == IH_OK && c < IH_NCORNER; c++) s->strut[c] = e->strut[c];
+    for (int c = 0; st == IH_OK && c < e->nstrut; c++) s->strut[c] = e->strut[c];
     free(e);
     return st;
 }

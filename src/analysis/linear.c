@@ -27,12 +27,13 @@ void dsteqr_(const char *compz, const int *n, double *d, double *e, double *z, c
 
 /* ---------------------------------------------------------------- names */
 
-static const char *const corner[IH_NCORNER] = { "fl", "fr", "rl", "rr" };
+/* Station c's name ("fl" .. "rr" for two axles). */
+static const char *corner(const sim *S, int c) { return ih_station_name(S->vm.na, c); }
 
 static void input_names(const sim *S, ln_model *M) {
     int k = 0;
-    for (int c = 0; c < IH_NCORNER; c++) snprintf(M->uname[k++], LN_NAME, "road_%s_m", corner[c]);
-    for (int c = 0; c < IH_NCORNER; c++) snprintf(M->uname[k++], LN_NAME, "road_rate_%s_mps", corner[c]);
+    for (int c = 0; c < S->vm.ns; c++) snprintf(M->uname[k++], LN_NAME, "road_%s_m", corner(S, c));
+    for (int c = 0; c < S->vm.ns; c++) snprintf(M->uname[k++], LN_NAME, "road_rate_%s_mps", corner(S, c));
     snprintf(M->uname[k++], LN_NAME, "force_z_N");
     snprintf(M->uname[k++], LN_NAME, "moment_roll_Nm");
     snprintf(M->uname[k++], LN_NAME, "moment_pitch_Nm");
@@ -43,16 +44,16 @@ static void input_names(const sim *S, ln_model *M) {
 /* Output kinds, in order: body position and acceleration, corners, node pressures, handling. */
 enum { OUT_Z, OUT_ROLL, OUT_PITCH, OUT_AZ, OUT_ROLL_ACC, OUT_PITCH_ACC, OUT_NBODY };
 
-static int output_count(const sim *S) { return OUT_NBODY + 3 * IH_NCORNER + S->net.nnode + (S->handling ? 3 : 0); }
+static int output_count(const sim *S) { return OUT_NBODY + 3 * S->vm.ns + S->net.nnode + (S->handling ? 3 : 0); }
 
 static void output_names(const sim *S, ln_model *M) {
     static const char *const body[OUT_NBODY] = { "z_m", "roll_rad", "pitch_rad", "az_mps2", "roll_acc_radps2",
                                                  "pitch_acc_radps2" };
     int k = 0;
     for (int i = 0; i < OUT_NBODY; i++) snprintf(M->yname[k++], LN_NAME, "%s", body[i]);
-    for (int c = 0; c < IH_NCORNER; c++) snprintf(M->yname[k++], LN_NAME, "defl_%s_m", corner[c]);
-    for (int c = 0; c < IH_NCORNER; c++) snprintf(M->yname[k++], LN_NAME, "zu_%s_m", corner[c]);
-    for (int c = 0; c < IH_NCORNER; c++) snprintf(M->yname[k++], LN_NAME, "fz_%s_N", corner[c]);
+    for (int c = 0; c < S->vm.ns; c++) snprintf(M->yname[k++], LN_NAME, "defl_%s_m", corner(S, c));
+    for (int c = 0; c < S->vm.ns; c++) snprintf(M->yname[k++], LN_NAME, "zu_%s_m", corner(S, c));
+    for (int c = 0; c < S->vm.ns; c++) snprintf(M->yname[k++], LN_NAME, "fz_%s_N", corner(S, c));
     for (int i = 0; i < S->net.nnode; i++) snprintf(M->yname[k++], LN_NAME, "p_%s_Pa", S->net.node[i].name);
     if (S->handling) {
         snprintf(M->yname[k++], LN_NAME, "ay_mps2");
@@ -78,14 +79,15 @@ static int outputs(sim *S, const double *y, const double *u, double *out) {
     out[k++] = smp.acc[VH_Z];
     out[k++] = smp.acc[VH_PHI];
     out[k++] = smp.acc[VH_THETA];
-    for (int c = 0; c < IH_NCORNER; c++) out[k++] = smp.corner[c].defl;
-    for (int c = 0; c < IH_NCORNER; c++) out[k++] = pos[VH_ZU + c];
-    for (int c = 0; c < IH_NCORNER; c++) out[k++] = smp.corner[c].fz;
+    for (int c = 0; c < S->vm.ns; c++) out[k++] = smp.corner[c].defl;
+    for (int c = 0; c < S->vm.ns; c++) out[k++] = pos[VH_ZU + c];
+    for (int c = 0; c < S->vm.ns; c++) out[k++] = smp.corner[c].fz;
     for (int i = 0; i < S->net.nnode; i++) out[k++] = smp.p[i];
     if (S->handling) {
-        out[k++] = f[S->L.vel + VH_Y] + y[S->L.vel + VH_X] * y[S->L.vel + VH_PSI]; /* ay = v' + u r */
-        out[k++] = y[S->L.vel + VH_PSI];
-        out[k++] = y[S->L.vel + VH_Y];
+        const sim_layout *L = &S->L;
+        out[k++] = f[L->vel + L->iy] + y[L->vel + L->ix] * y[L->vel + L->ipsi]; /* ay = v' + u r */
+        out[k++] = y[L->vel + L->ipsi];
+        out[k++] = y[L->vel + L->iy];
     }
     free(f);
     return rc;
@@ -105,13 +107,13 @@ static double state_step(const sim *S, const double *y0, int j) {
     if (j >= S->L.q) return 1e-12;
     if (j < S->L.vel) return 1e-11 * fmax(1.0, fabs(y0[j]));
     if (j < S->L.p) return 1e-7 * fmax(1.0, fabs(y0[j]));
-    double defl[IH_NCORNER], dd;
-    for (int c = 0; c < IH_NCORNER; c++) vh_corner_kinematics(&S->vm, y0 + S->L.pos, y0 + S->L.vel, c, &defl[c], &dd);
+    double defl[IH_MAX_STATION], dd;
+    for (int c = 0; c < S->vm.ns; c++) vh_corner_kinematics(&S->vm, y0 + S->L.pos, y0 + S->L.vel, c, &defl[c], &dd);
     return fl_node_capacitance(&S->net, j - S->L.p, y0 + S->L.p, defl) * 1e-2;
 }
 
-static double input_step(int k) {
-    if (k >= SIM_U_FZ && k <= SIM_U_MY) return 1.0;
+static double input_step(int ns, int k) {
+    if (k >= SIM_U_FZ(ns) && k <= SIM_U_MY(ns)) return 1.0;
     return 1e-6;
 }
 
@@ -140,11 +142,11 @@ static int state_matrix(sim *S, const double *y0, double *A) {
 /* B and D: central differences in each input. */
 static int input_matrices(sim *S, const double *y0, ln_model *M) {
     int n = M->nx, ny = M->ny;
-    double u[SIM_NU] = { 0 }, *fp = malloc((size_t)n * sizeof *fp), *fm = malloc((size_t)n * sizeof *fm);
+    double u[SIM_NU_MAX] = { 0 }, *fp = malloc((size_t)n * sizeof *fp), *fm = malloc((size_t)n * sizeof *fm);
     double *gp = malloc((size_t)ny * sizeof *gp), *gm = malloc((size_t)ny * sizeof *gm);
     int rc = fp && fm && gp && gm ? 0 : -1;
     for (int k = 0; rc == 0 && k < M->nu; k++) {
-        double h = input_step(k);
+        double h = input_step(S->vm.ns, k);
         u[k] = h;
         S->lin_u = u;
         rc |= sim_eval(S, 0.0, y0, fp, NULL);
@@ -214,14 +216,14 @@ void ln_free(ln_model *M) {
  * it locks the struts, so the tangent model describes motion below v_e only, not a road's (the
  * realistic C1 on class C: Wk 1.248 m/s^2 linear against 0.571 in the time domain). Said on stderr. */
 static void seal_warning(const sim *S) {
-    for (int c = 0; c < IH_NCORNER; c++) {
+    for (int c = 0; c < S->vm.ns; c++) {
         if (!S->seal[c]) continue;
         const ih_strut_def *t = &S->susp.strut[c];
         double p1 = S->susp.strut[c].p0_Pa + IH_PATM_PA, Fc = t->friction_coulomb_N + t->friction_pressure_m2 * p1;
         fprintf(stderr, "warning: the tangent linearisation includes strut %s's seal friction as its presliding damper "
                 "r F_C / v_e + c_v = %.4g N s/m (at the design bore pressure), which locks the strut: the linear model "
                 "holds for motion below friction_smoothing_mps = %g m/s only, not for a road's (the time domain, `ihsim "
-                "run`, is the reference)\n", ih_corner_name[c],
+                "run`, is the reference)\n", corner(S, c),
                 t->friction_static_ratio * Fc / t->friction_smoothing_mps + t->friction_viscous_Ns_per_m, t->friction_smoothing_mps);
         return; /* once: the first strut with friction */
     }
@@ -230,11 +232,13 @@ static void seal_warning(const sim *S) {
 int ln_linearize(sim *S, const double *y0, ln_model *M) {
     memset(M, 0, sizeof *M);
     int nx = S->L.n;
-    if (alloc_model(M, nx, SIM_NU, output_count(S)) != 0) { ln_free(M); ih_set_error("linearize: out of memory"); return -1; }
+    if (alloc_model(M, nx, SIM_NU(S->vm.ns), output_count(S)) != 0) { ln_free(M); ih_set_error("linearize: out of memory"); return -1; }
     M->nx = nx;
     M->handling = S->handling;
     M->speed_mps = S->speed_mps;
     M->wheelbase_m = S->veh.lf_m + S->veh.lr_m;
+    M->ns = S->vm.ns;
+    for (int c = 0; c < S->vm.ns; c++) M->lag_m[c] = -S->vm.s0[c]; /* s0: 0 at the front axle, behind it negative */
     M->same_tracks = S->scn.road.random_same_tracks;
     M->equivalent = S->net.lin_equivalent;
     snprintf(M->scenario, sizeof M->scenario, "%s", S->scn.name);
@@ -276,11 +280,11 @@ int ln_input_spec_parse(const ln_model *M, const char *name, ln_input_spec *in) 
     }
     if (!strcmp(name, "road_m")) { in->kind = LN_IN_ROAD; return 0; }
     int k = ln_input(M, name);
-    if (k < 0 || (k >= SIM_U_ROAD_RATE && k < SIM_U_FZ)) {
+    if (k < 0 || (k >= SIM_U_ROAD_RATE(M->ns) && k < SIM_U_FZ(M->ns))) {
         char list[600] = "";
         size_t n = 0;
         for (int i = 0; i < M->nu; i++)
-            if (i < SIM_U_ROAD_RATE || i >= SIM_U_FZ) n += (size_t)snprintf(list + n, sizeof list - n, "%s, ", M->uname[i]);
+            if (i < SIM_U_ROAD_RATE(M->ns) || i >= SIM_U_FZ(M->ns)) n += (size_t)snprintf(list + n, sizeof list - n, "%s, ", M->uname[i]);
         ih_set_error("frf: input '%s' (valid: %strack_left_m, track_right_m, both_m, road_m)", name, list);
         return -1;
     }
@@ -293,13 +297,14 @@ int ln_input_spec_parse(const ln_model *M, const char *name, ln_input_spec *in) 
 
 /* The complex input vector (nu) of one wheel's road height at angular frequency w, delayed by tau:
  * the height and its rate j w, times e^(-j w tau). */
-static void add_wheel(double complex *u, int c, double w, double tau, double weight) {
+static void add_wheel(const ln_model *M, double complex *u, int c, double w, double tau, double weight) {
     double complex e = weight * cexp(-I * w * tau);
     u[SIM_U_ROAD + c] += e;
-    u[SIM_U_ROAD_RATE + c] += I * w * e;
+    u[SIM_U_ROAD_RATE(M->ns) + c] += I * w * e;
 }
 
-static double rear_delay(const ln_model *M, int c) { return c >= 2 && M->speed_mps > 0 ? M->wheelbase_m / M->speed_mps : 0.0; }
+/* The time station c meets the road after the front axle (s). */
+static double rear_delay(const ln_model *M, int c) { return M->lag_m[c] > 0 && M->speed_mps > 0 ? M->lag_m[c] / M->speed_mps : 0.0; }
 
 /* H = C X + D u with (j w I - A) X = B u, for the outputs out[]. */
 static int respond(const ln_model *M, const double complex *u, double w, const int *out, int nout, double complex *H) {
@@ -328,24 +333,24 @@ static int respond(const ln_model *M, const double complex *u, double w, const i
 int ln_frf(const ln_model *M, const ln_input_spec *in, const int *out, int nout, double f_Hz, double complex *H,
            double complex *H2) {
     double w = 2 * M_PI * f_Hz;
-    double complex u[SIM_NU] = { 0 };
+    double complex u[SIM_NU_MAX] = { 0 };
     if (in->kind == LN_IN_SINGLE) {
         u[in->index] = 1.0;
-        if (in->index < SIM_U_ROAD_RATE) u[SIM_U_ROAD_RATE + in->index] = I * w;
+        if (in->index < SIM_U_ROAD_RATE(M->ns)) u[SIM_U_ROAD_RATE(M->ns) + in->index] = I * w;
         return respond(M, u, w, out, nout, H);
     }
     if (in->kind == LN_IN_WHEELS) {
-        for (int c = 0; c < IH_NCORNER; c++)
-            if (in->index & (c % 2 == 0 ? 1 : 2)) add_wheel(u, c, w, 0.0, 1.0);
+        for (int c = 0; c < M->ns; c++)
+            if (in->index & (c % 2 == 0 ? 1 : 2)) add_wheel(M, u, c, w, 0.0, 1.0);
         return respond(M, u, w, out, nout, H);
     }
     /* the road: rear wheels later; one profile for both tracks, or one per track */
-    for (int c = 0; c < IH_NCORNER; c++)
-        if (M->same_tracks || c % 2 == 0) add_wheel(u, c, w, rear_delay(M, c), 1.0);
+    for (int c = 0; c < M->ns; c++)
+        if (M->same_tracks || c % 2 == 0) add_wheel(M, u, c, w, rear_delay(M, c), 1.0);
     if (respond(M, u, w, out, nout, H) != 0) return -1;
     if (M->same_tracks || !H2) return 0;
     memset(u, 0, sizeof u);
-    for (int c = 1; c < IH_NCORNER; c += 2) add_wheel(u, c, w, rear_delay(M, c), 1.0);
+    for (int c = 1; c < M->ns; c += 2) add_wheel(M, u, c, w, rear_delay(M, c), 1.0);
     return respond(M, u, w, out, nout, H2);
 }
 
@@ -432,9 +437,9 @@ static void modal_respond(const modal *m, const double *d_rows, const double com
 /* The road inputs of one track (or both, same_tracks) at w: each wheel's height and rate, the
  * rear wheels delayed. track: 0 left (or both), 1 right. */
 static void road_vector(const ln_model *M, int track, double w, double complex *u) {
-    memset(u, 0, sizeof(double complex) * SIM_NU);
-    for (int c = 0; c < IH_NCORNER; c++)
-        if (M->same_tracks ? track == 0 : c % 2 == track) add_wheel(u, c, w, rear_delay(M, c), 1.0);
+    memset(u, 0, sizeof(double complex) * SIM_NU(M->ns));
+    for (int c = 0; c < M->ns; c++)
+        if (M->same_tracks ? track == 0 : c % 2 == track) add_wheel(M, u, c, w, rear_delay(M, c), 1.0);
 }
 
 /* Response variances of the rows (c_rows: k x nx row-major, d_rows: k x nu) to the road of the
@@ -450,7 +455,7 @@ static int road_variance(const ln_model *M, int cls, const double *c_rows, const
     for (int r = 0; r < k; r++) var[r] = 0.0;
     if (wk_var) *wk_var = 0.0;
     double f_lo = N_LO * u_, f_hi = N_HI * u_, prev_f = 0.0, prev_w = 0.0;
-    double complex u[SIM_NU];
+    double complex u[SIM_NU_MAX];
     for (int i = 0; i < nf; i++) {
         double f = f_lo * pow(f_hi / f_lo, (double)i / (nf - 1)), n = f / u_, w = 2 * M_PI * f;
         double G = gd0(cls) * pow(n / N_0, -2.0) / u_; /* m^2/Hz: Gd(n) dn = G(f) df with n = f / u */
@@ -527,7 +532,7 @@ static double gaussian_slope(const sim *S, int k, double s, const double *gx, co
 
 /* The rows whose RMS sets each edge's equivalent slope: p_a - p_b, or the flow state. */
 static void edge_rows(const sim *S, const ln_model *M, double *c, double *d) {
-    int np = OUT_NBODY + 3 * IH_NCORNER;
+    int np = OUT_NBODY + 3 * S->vm.ns;
     for (int k = 0; k < S->net.nedge; k++) {
         const fl_edge *e = &S->net.edge[k];
         double *cr = c + (size_t)k * M->nx, *dr = d + (size_t)k * M->nu;
@@ -541,13 +546,13 @@ static void edge_rows(const sim *S, const ln_model *M, double *c, double *d) {
 
 int ln_equivalent(sim *S, const double *y0, int cls, ln_model *M) {
     if (S->handling) { ih_set_error("equivalent linearisation: ride models only"); return -1; }
-    for (int k = 0; k < IH_NCORNER; k++)
+    for (int k = 0; k < S->vm.ns; k++)
         if (S->seal[k]) { /* its statistical slope is not modelled: the tangent would lock the strut */
             ih_set_error("equivalent linearisation: strut %s has seal friction, which it does not linearise (only the "
                          "valves and pipes); set friction_coulomb_N, friction_pressure_m2 and friction_viscous_Ns_per_m "
                          "to 0 on every strut, or take the tangent at rest: --road-class X --tangent (or no --road-class), "
                          "which holds the seals' presliding damper and so describes motion below friction_smoothing_mps "
-                         "only", ih_corner_name[k]);
+                         "only", corner(S, k));
             return -1;
         }
     int ne = S->net.nedge, rc = 0, it = 0;

@@ -19,6 +19,8 @@ typedef struct ln_model {
     double *x0, *y0;                /* the operating point: the trim state and the outputs there */
     int handling;
     double speed_mps, wheelbase_m;  /* for the road input: the rear wheels meet the road wheelbase / speed later */
+    int ns;                         /* wheel stations: the road inputs are SIM_U_ROAD + c, SIM_U_ROAD_RATE(ns) + c */
+    double lag_m[IH_MAX_STATION];   /* road distance of station c behind the front axle (0 front, the wheelbase rear) */
     int same_tracks;                /* the scenario's random_tracks: 1 both tracks one profile */
     int equivalent;                 /* 1: valves and pipes equivalent-linearised for a road (ln_equivalent) */
     int road_class;                 /* of the equivalent linearisation (1..8: A..H), 0 for the tangent */

@@ -23,14 +23,15 @@ static int cmp_mode(const void *a, const void *b) {
 }
 
 /* The mass of each mechanical DOF: body mass and inertias, the wheels' masses. */
-static void dof_masses(const sim *S, double m[VH_NPOS]) {
+static void dof_masses(const sim *S, double m[VH_NPOS_MAX]) {
     m[VH_Z] = S->vm.m;
     m[VH_PHI] = S->vm.Ixx;
     m[VH_THETA] = S->vm.Iyy;
-    for (int c = 0; c < IH_NCORNER; c++) m[VH_ZU + c] = S->vm.mu[c];
+    for (int c = 0; c < S->vm.ns; c++) m[VH_ZU + c] = S->vm.mu[c];
 }
 
-/* Label of a wheel-hop shape from the wheels' complex velocities v (fl fr rl rr) and their energy. */
+/* Label of a wheel-hop shape from the wheels' complex velocities v (fl fr rl rr) and their energy
+ * (two axles: the labels of more are issue 22's analyses stage). */
 static void hop_label(const double complex *v, const double *e, char *out, size_t len) {
     double front = e[0] + e[1], rear = e[2] + e[3];
     double complex rf = v[0] - v[1], rr = v[2] - v[3], bf = v[0] + v[1], br = v[2] + v[3];
@@ -47,19 +48,19 @@ static void hop_label(const double complex *v, const double *e, char *out, size_
 
 /* Shares and label of the mode whose eigenvector is vr + j vi (states). */
 static void shape(const sim *S, const ln_model *M, const double *y0, const double *vr, const double *vi, md_mode *md) {
-    double mass[VH_NPOS], e[VH_NPOS], ke = 0.0;
-    double complex v[VH_NPOS];
+    double mass[VH_NPOS_MAX], e[VH_NPOS_MAX], ke = 0.0;
+    double complex v[VH_NPOS_MAX];
     dof_masses(S, mass);
-    for (int i = 0; i < VH_NPOS; i++) {
+    for (int i = 0; i < S->vm.npos; i++) {
         v[i] = vr[S->L.vel + i] + I * vi[S->L.vel + i];
         e[i] = 0.5 * mass[i] * creal(v[i] * conj(v[i]));
         ke += e[i];
     }
-    for (int i = 0; i < VH_NPOS; i++) md->share[i] = ke > 0 ? e[i] / ke : 0.0;
+    for (int i = 0; i < S->vm.npos; i++) md->share[i] = ke > 0 ? e[i] / ke : 0.0;
     /* compression energies of the nodes: c |dp|^2 / 2, dp from the pressure outputs */
-    double defl[IH_NCORNER], dd, e_oil = 0.0, e_gas = 0.0;
-    for (int c = 0; c < IH_NCORNER; c++) vh_corner_kinematics(&S->vm, y0 + S->L.pos, y0 + S->L.vel, c, &defl[c], &dd);
-    int np = ln_output(M, "z_m") + 6 + 3 * IH_NCORNER;
+    double defl[IH_MAX_STATION], dd, e_oil = 0.0, e_gas = 0.0;
+    for (int c = 0; c < S->vm.ns; c++) vh_corner_kinematics(&S->vm, y0 + S->L.pos, y0 + S->L.vel, c, &defl[c], &dd);
+    int np = ln_output(M, "z_m") + 6 + 3 * S->vm.ns;
     for (int k = 0; k < S->net.nnode; k++) {
         double complex dp = 0.0;
         for (int j = 0; j < M->nx; j++) dp += M->C[np + k + (size_t)j * M->ny] * (vr[j] + I * vi[j]);

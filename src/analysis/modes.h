@@ -14,7 +14,7 @@ typedef struct md_mode {
     /* participation: the share of the mode's kinetic energy in bounce, roll, pitch and each
      * wheel's hop (sums to 1), and the fluid's: the oil's compression energy over the mode's whole
      * energy (kinetic, gas and oil) */
-    double share[VH_NPOS];
+    double share[VH_NPOS_MAX];
     double fluid;
     char dof[24];     /* the label from the shape: bounce, roll, pitch, hop_front_bounce, hop_rear_roll,
                          hop_warp, fluid ... */

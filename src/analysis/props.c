@@ -14,10 +14,10 @@
 const char *const pm_mode_name[4] = { "bounce", "roll", "pitch", "warp" };
 
 /* Paper section 5.1: bounce all equal; roll fl, rl one way; pitch front one way; warp fl, rr. */
-static const double shape[4][IH_NCORNER] = { { 1, 1, 1, 1 }, { 1, -1, 1, -1 }, { 1, 1, -1, -1 }, { 1, -1, -1, 1 } };
+static const double shape[4][PM_NSTRUT] = { { 1, 1, 1, 1 }, { 1, -1, 1, -1 }, { 1, 1, -1, -1 }, { 1, -1, -1, 1 } };
 
-void pm_mode_shape(pm_mode mode, double x, double defl[IH_NCORNER]) {
-    for (int c = 0; c < IH_NCORNER; c++) defl[c] = shape[mode][c] * x;
+void pm_mode_shape(pm_mode mode, double x, double defl[IH_MAX_STATION]) {
+    for (int c = 0; c < PM_NSTRUT; c++) defl[c] = shape[mode][c] * x;
 }
 
 int pm_model_init(pm_model *m, const def_suspension *s, const def_vehicle *veh) {
@@ -25,6 +25,11 @@ int pm_model_init(pm_model *m, const def_suspension *s, const def_vehicle *veh) 
     m->susp = *s;
     char err[512];
     int line;
+    if (s->nstrut != PM_NSTRUT || (veh && veh->naxle != PM_NSTRUT / 2)) {
+        ih_set_error("%s: the fixed-body properties have the paper's four-strut mode shapes; this suspension has %d "
+                     "struts (valid: 4)", s->path, s->nstrut);
+        return -1;
+    }
     if (fl_network_build(s, &m->net, err, sizeof err, &line) != 0) {
         ih_set_error("%s:%d: %s", s->path, line, err);
         return -1;
@@ -53,7 +58,7 @@ int pm_model_init(pm_model *m, const def_suspension *s, const def_vehicle *veh) 
 }
 
 /* Anti-roll bar forces as in the vehicle model (src/vehicle/vehicle.c). */
-int pm_forces(const pm_model *m, const double defl[IH_NCORNER], double F[IH_NCORNER]) {
+int pm_forces(const pm_model *m, const double defl[IH_MAX_STATION], double F[IH_MAX_STATION]) {
     if (fl_static_forces(&m->net, defl, F) != 0) return -1;
     for (int a = 0; a < 2; a++) {
         double ts = m->ts[a], f = m->susp.bar_Nm_per_rad[a] * (defl[2 * a] - defl[2 * a + 1]) / (4.0 * ts * ts);
@@ -63,26 +68,26 @@ int pm_forces(const pm_model *m, const double defl[IH_NCORNER], double F[IH_NCOR
     return 0;
 }
 
-int pm_corner_rates(const pm_model *m, pm_mode mode, double x, double d[IH_NCORNER]) {
+int pm_corner_rates(const pm_model *m, pm_mode mode, double x, double d[IH_MAX_STATION]) {
     const double h = 1e-6;
-    double dp[IH_NCORNER], dm[IH_NCORNER], Fp[IH_NCORNER], Fm[IH_NCORNER];
+    double dp[IH_MAX_STATION], dm[IH_MAX_STATION], Fp[IH_MAX_STATION], Fm[IH_MAX_STATION];
     pm_mode_shape(mode, x + h, dp);
     pm_mode_shape(mode, x - h, dm);
     if (pm_forces(m, dp, Fp) != 0 || pm_forces(m, dm, Fm) != 0) return -1;
-    for (int c = 0; c < IH_NCORNER; c++) d[c] = (Fp[c] - Fm[c]) / (2 * h);
+    for (int c = 0; c < PM_NSTRUT; c++) d[c] = (Fp[c] - Fm[c]) / (2 * h);
     return 0;
 }
 
-int pm_stiffness_matrix(const pm_model *m, const double defl[IH_NCORNER], double K[IH_NCORNER][IH_NCORNER]) {
+int pm_stiffness_matrix(const pm_model *m, const double defl[IH_MAX_STATION], double K[IH_MAX_STATION][IH_MAX_STATION]) {
     const double h = 1e-6;
-    for (int j = 0; j < IH_NCORNER; j++) {
-        double dp[IH_NCORNER], dm[IH_NCORNER], Fp[IH_NCORNER], Fm[IH_NCORNER];
+    for (int j = 0; j < PM_NSTRUT; j++) {
+        double dp[IH_MAX_STATION], dm[IH_MAX_STATION], Fp[IH_MAX_STATION], Fm[IH_MAX_STATION];
         memcpy(dp, defl, sizeof dp);
         memcpy(dm, defl, sizeof dm);
         dp[j] += h;
         dm[j] -= h;
         if (pm_forces(m, dp, Fp) != 0 || pm_forces(m, dm, Fm) != 0) return -1;
-        for (int i = 0; i < IH_NCORNER; i++) K[i][j] = (Fp[i] - Fm[i]) / (2 * h);
+        for (int i = 0; i < PM_NSTRUT; i++) K[i][j] = (Fp[i] - Fm[i]) / (2 * h);
     }
     return 0;
 }
@@ -96,12 +101,12 @@ int pm_stiffness_matrix(const pm_model *m, const double defl[IH_NCORNER], double
  * per-axle rates are not independent and their series formula can even be negative (C12), while
  * k_w stays >= 0 for any positive semi-definite K (a gas-spring network's K is a sum of rank-one
  * terms n p_abs / V a a'). */
-static int warp_condensed(const pm_model *m, const double K[IH_NCORNER][IH_NCORNER], double *kw) {
-    double sw[IH_NCORNER] = { 0.5 * m->ts[0], -0.5 * m->ts[0], -0.5 * m->ts[1], 0.5 * m->ts[1] };
-    double yv[IH_NCORNER] = { m->ts[0], -m->ts[0], m->ts[1], -m->ts[1] };
+static int warp_condensed(const pm_model *m, const double K[IH_MAX_STATION][IH_MAX_STATION], double *kw) {
+    double sw[IH_MAX_STATION] = { 0.5 * m->ts[0], -0.5 * m->ts[0], -0.5 * m->ts[1], 0.5 * m->ts[1] };
+    double yv[IH_MAX_STATION] = { m->ts[0], -m->ts[0], m->ts[1], -m->ts[1] };
     double sks = 0.0, sky = 0.0, yky = 0.0;
-    for (int i = 0; i < IH_NCORNER; i++)
-        for (int j = 0; j < IH_NCORNER; j++) {
+    for (int i = 0; i < PM_NSTRUT; i++)
+        for (int j = 0; j < PM_NSTRUT; j++) {
             sks += sw[i] * K[i][j] * sw[j];
             sky += sw[i] * K[i][j] * yv[j];
             yky += yv[i] * K[i][j] * yv[j];
@@ -112,7 +117,7 @@ static int warp_condensed(const pm_model *m, const double K[IH_NCORNER][IH_NCORN
 }
 
 int pm_stiffness_at(const pm_model *m, pm_mode mode, double x, pm_stiffness *o) {
-    double d[IH_NCORNER];
+    double d[IH_MAX_STATION];
     if (pm_corner_rates(m, mode, x, d) != 0) return -1;
     double tf2 = m->ts[0] * m->ts[0], tr2 = m->ts[1] * m->ts[1];
     o->rsdr = o->k_series = NAN;
@@ -138,7 +143,7 @@ int pm_stiffness_at(const pm_model *m, pm_mode mode, double x, pm_stiffness *o) 
         o->k_front = (d[IH_FL] - d[IH_FR]) * tf2;
         o->k_rear = (d[IH_RR] - d[IH_RL]) * tr2;
         o->k_series = o->k_front * o->k_rear / (o->k_front + o->k_rear);
-        double defl[IH_NCORNER], K[IH_NCORNER][IH_NCORNER];
+        double defl[IH_MAX_STATION], K[IH_MAX_STATION][IH_MAX_STATION];
         pm_mode_shape(PM_WARP, x, defl);
         if (pm_stiffness_matrix(m, defl, K) != 0 || warp_condensed(m, K, &o->k_total) != 0) return -1;
         break;
@@ -188,7 +193,7 @@ int pm_feasible(const pm_model *m, const pm_stiffness k[4], char *reason, size_t
 }
 
 int pm_damping_at(const pm_model *m, pm_mode mode, double v, double out[2]) {
-    double vel[IH_NCORNER], Fd[IH_NCORNER];
+    double vel[IH_MAX_STATION], Fd[IH_MAX_STATION];
     pm_mode_shape(mode, v, vel);
     if (fl_damping_forces(&m->net, vel, Fd) != 0) return -1;
     switch (mode) {
@@ -220,7 +225,7 @@ static int vary_one(def_suspension *s, const char *target, double factor) {
     char cn[8], what[8];
     if (sscanf(target, "%2[a-z].%3s", cn, what) != 2) goto bad;
     int c = -1;
-    for (int i = 0; i < IH_NCORNER; i++)
+    for (int i = 0; i < PM_NSTRUT; i++)
         if (!strcmp(cn, ih_corner_name[i])) c = i;
     if (c < 0) goto bad;
     ih_strut_def *t = &s->strut[c];

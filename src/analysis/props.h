@@ -10,6 +10,9 @@
 #include "core/defs.h"
 
 typedef enum { PM_BOUNCE = 0, PM_ROLL = 1, PM_PITCH = 2, PM_WARP = 3 } pm_mode;
+/* The paper's mode shapes are those of four struts (two axles): the fixed-body properties of more
+ * are issue 22's analyses stage, and pm_model_init refuses them. */
+#define PM_NSTRUT 4
 extern const char *const pm_mode_name[4];
 
 /* A suspension on its design geometry: the network plus masses and lever arms. */
@@ -35,19 +38,19 @@ typedef struct pm_stiffness {
  * Returns 0 or -1 with ih_last_error set. */
 int pm_model_init(pm_model *m, const def_suspension *s, const def_vehicle *veh);
 /* Quasi-static strut forces incl. anti-roll bars at deflections defl. 0 or -1 (gas vanished). */
-int pm_forces(const pm_model *m, const double defl[IH_NCORNER], double F[IH_NCORNER]);
+int pm_forces(const pm_model *m, const double defl[IH_MAX_STATION], double F[IH_MAX_STATION]);
 /* Stiffness of a mode at amplitude x (m at the struts, compression positive at fl). 0 or -1. */
 int pm_stiffness_at(const pm_model *m, pm_mode mode, double x, pm_stiffness *out);
 /* dF_c/dx of each strut force along the mode shape at amplitude x (N/m). 0 or -1. */
-int pm_corner_rates(const pm_model *m, pm_mode mode, double x, double d[IH_NCORNER]);
+int pm_corner_rates(const pm_model *m, pm_mode mode, double x, double d[IH_MAX_STATION]);
 /* Fixed-body strut stiffness matrix K[i][j] = dF_i / d defl_j at deflections defl (N/m), bars
  * included (central differences of pm_forces). 0 or -1. */
-int pm_stiffness_matrix(const pm_model *m, const double defl[IH_NCORNER], double K[IH_NCORNER][IH_NCORNER]);
+int pm_stiffness_matrix(const pm_model *m, const double defl[IH_MAX_STATION], double K[IH_MAX_STATION][IH_MAX_STATION]);
 /* Dissipative force/moment of a mode at strut speed v (m/s): out[0] front (or the pitch moment),
  * out[1] rear. Bounce in N per axle, roll/warp in N m per axle, pitch in N m. 0 or -1. */
 int pm_damping_at(const pm_model *m, pm_mode mode, double v, double out[2]);
 /* Strut deflections of a mode at amplitude x. */
-void pm_mode_shape(pm_mode mode, double x, double defl[IH_NCORNER]);
+void pm_mode_shape(pm_mode mode, double x, double defl[IH_MAX_STATION]);
 
 /* Vehicle property index, paper Eq. 1: weights bounce 0.3, roll 0.5, pitch 0.1, warp 0.1 and
  * targets 3, 5, 5, 1 on the 1-5 stiffness scale. */

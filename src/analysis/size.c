@@ -63,7 +63,7 @@ static int newton(res_fn f, void *user, int n, double *u) {
 typedef struct size_ctx {
     def_suspension s;
     double k_target[2], f_target[2][2]; /* bounce rate per axle; damping force per axle at v_crack, v_open */
-    double V40_base[IH_NCORNER];
+    double V40_base[IH_MAX_STATION];
     int stage;  /* 0 crack (bleed only), 1 full open */
     int nvar;   /* 4: one unknown per corner; 2: per axle; 1: one for all */
 } size_ctx;
@@ -73,9 +73,9 @@ static int axle_of(int c) { return c / 2; }
 static int var_of(const size_ctx *z, int c) { return z->nvar == 4 ? c : (z->nvar == 2 ? axle_of(c) : 0); }
 
 /* Residuals per corner (nvar 4), per axle (2) or of the total (1), from corner values v and targets t. */
-static void group_residuals(const size_ctx *z, const double v[IH_NCORNER], const double t[IH_NCORNER], double *r) {
+static void group_residuals(const size_ctx *z, const double v[IH_MAX_STATION], const double t[IH_MAX_STATION], double *r) {
     double num[4] = { 0 }, den[4] = { 0 };
-    for (int c = 0; c < IH_NCORNER; c++) {
+    for (int c = 0; c < PM_NSTRUT; c++) {
         num[var_of(z, c)] += v[c];
         den[var_of(z, c)] += t[c];
     }
@@ -83,7 +83,7 @@ static void group_residuals(const size_ctx *z, const double v[IH_NCORNER], const
 }
 
 static void set_gas(size_ctx *z, const double *u) {
-    for (int c = 0; c < IH_NCORNER; c++) z->s.strut[c].V40_m3 = z->V40_base[c] * exp(u[var_of(z, c)]);
+    for (int c = 0; c < PM_NSTRUT; c++) z->s.strut[c].V40_m3 = z->V40_base[c] * exp(u[var_of(z, c)]);
 }
 
 /* Fixed-body bounce rate dF_c/dx of each strut against m_c w^2. */
@@ -91,16 +91,16 @@ static int bounce_res(void *user, const double *u, double *r) {
     size_ctx *z = user;
     set_gas(z, u);
     pm_model m;
-    double d[IH_NCORNER], t[IH_NCORNER];
+    double d[IH_MAX_STATION], t[IH_MAX_STATION];
     if (pm_model_init(&m, &z->s, NULL) != 0 || pm_corner_rates(&m, PM_BOUNCE, 0.0, d) != 0) return -1;
-    for (int c = 0; c < IH_NCORNER; c++) t[c] = 0.5 * z->k_target[axle_of(c)];
+    for (int c = 0; c < PM_NSTRUT; c++) t[c] = 0.5 * z->k_target[axle_of(c)];
     group_residuals(z, d, t, r);
     return 0;
 }
 
 static void set_bleed(size_ctx *z, const double *u) {
     static const double base[2] = { 2e-5, 4e-5 };
-    for (int c = 0; c < IH_NCORNER; c++) z->s.strut[c].a12.bleed_m2 = base[axle_of(c)] * exp(u[var_of(z, c)]);
+    for (int c = 0; c < PM_NSTRUT; c++) z->s.strut[c].a12.bleed_m2 = base[axle_of(c)] * exp(u[var_of(z, c)]);
 }
 
 /* Steady bounce damping force of each strut against its share of the axle target. */
@@ -110,9 +110,9 @@ static int damp_res(void *user, const double *u, double *r) {
     pm_model m;
     if (pm_model_init(&m, &z->s, NULL) != 0) return -1;
     double v = z->stage == 0 ? z->s.design.v_crack_mps : z->s.design.v_open_mps;
-    double vel[IH_NCORNER] = { v, v, v, v }, Fd[IH_NCORNER], t[IH_NCORNER];
+    double vel[IH_MAX_STATION] = { v, v, v, v }, Fd[IH_MAX_STATION], t[IH_MAX_STATION];
     if (fl_damping_forces(&m.net, vel, Fd) != 0) return -1;
-    for (int c = 0; c < IH_NCORNER; c++) t[c] = 0.5 * z->f_target[z->stage][axle_of(c)];
+    for (int c = 0; c < PM_NSTRUT; c++) t[c] = 0.5 * z->f_target[z->stage][axle_of(c)];
     group_residuals(z, Fd, t, r);
     return 0;
 }
@@ -142,19 +142,19 @@ static int solve_grouped(size_ctx *z, res_fn f, double u[4], const double start[
 }
 
 /* |p1 - p2| across a12 of each strut in steady bounce at speed v. */
-static int valve_dp(size_ctx *z, double v, double dp[IH_NCORNER]) {
+static int valve_dp(size_ctx *z, double v, double dp[IH_MAX_STATION]) {
     pm_model m;
     if (pm_model_init(&m, &z->s, NULL) != 0) return -1;
-    double vel[IH_NCORNER] = { v, v, v, v }, p[FL_MAX_NODES];
+    double vel[IH_MAX_STATION] = { v, v, v, v }, p[FL_MAX_NODES];
     if (fl_damping_pressures(&m.net, vel, p) != 0) return -1;
-    for (int c = 0; c < IH_NCORNER; c++) dp[c] = fabs(p[m.net.chamber[c][1]] - p[m.net.chamber[c][2]]);
+    for (int c = 0; c < PM_NSTRUT; c++) dp[c] = fabs(p[m.net.chamber[c][1]] - p[m.net.chamber[c][2]]);
     return 0;
 }
 
 static void static_design(size_ctx *z) {
     const def_design *d = &z->s.design;
     double pabs = d->p0_Pa + IH_PATM_PA, w = 2.0 * M_PI * d->f_bounce_Hz;
-    for (int c = 0; c < IH_NCORNER; c++) {
+    for (int c = 0; c < PM_NSTRUT; c++) {
         ih_strut_def *t = &z->s.strut[c];
         int a = axle_of(c);
         double F0 = d->m_corner_kg[a] * IH_G_MPS2, r = d->area_ratio, L = d->dead_length_m;
@@ -188,12 +188,12 @@ static void static_design(size_ctx *z) {
 static const char *const grouping[5] = { "", "in total", "per axle", "", "per corner" };
 
 static int size_valves(size_ctx *z, char *report, size_t len) {
-    double u[4], zero[4] = { 0 }, start[4], ac[IH_NCORNER], dpc[IH_NCORNER], dpo[IH_NCORNER];
+    double u[4], zero[4] = { 0 }, start[4], ac[IH_MAX_STATION], dpc[IH_MAX_STATION], dpo[IH_MAX_STATION];
     z->stage = 0;
     if (solve_grouped(z, damp_res, u, zero) != 0) { ih_set_error("size: no bleed areas meet the crack damping"); return -1; }
     int n0 = z->nvar;
     if (valve_dp(z, z->s.design.v_crack_mps, dpc) != 0) return -1;
-    for (int c = 0; c < IH_NCORNER; c++) ac[c] = z->s.strut[c].a12.bleed_m2;
+    for (int c = 0; c < PM_NSTRUT; c++) ac[c] = z->s.strut[c].a12.bleed_m2;
     z->stage = 1;
     /* start from the area that keeps the orifice law's F ~ (v / a)^2 on target */
     const def_design *d = &z->s.design;
@@ -201,7 +201,7 @@ static int size_valves(size_ctx *z, char *report, size_t len) {
     for (int i = 0; i < 4; i++) start[i] = u[i < n0 ? i : 0] + log(grow);
     if (solve_grouped(z, damp_res, u, start) != 0) { ih_set_error("size: no valve areas meet the full-open damping"); return -1; }
     if (valve_dp(z, z->s.design.v_open_mps, dpo) != 0) return -1;
-    for (int c = 0; c < IH_NCORNER; c++) {
+    for (int c = 0; c < PM_NSTRUT; c++) {
         ih_valve_def *v = &z->s.strut[c].a12;
         double full = v->bleed_m2;
         if (!(full > ac[c] && dpo[c] > dpc[c])) {

@@ -2,8 +2,10 @@
  * filled by the loaders (io/model_files.c) and read by every part of the engine. The public
  * ih_*_def of ihsim.h (pointers and counts, allocated) are turned into these at the API's edge and
  * back (io/defs_public.c); only there do the two meet.
- * Invariants: two axles, four wheel stations in the order fl fr rl rr (issue 22 generalises);
- * counts (npipe, nbump, ntable) within their arrays; paths NUL-terminated. */
+ * Invariants: naxle axles (2..IH_MAX_AXLE; the loaders give 2 until issue 22's N-axle files),
+ * nstrut = 2 naxle wheel stations, station i on axle i / 2, side i % 2 (0 left, 1 right): for two
+ * axles fl fr rl rr; counts (naxle, nstrut, npipe, nbump, ntable) within their arrays; paths
+ * NUL-terminated. */
 #ifndef IH_CORE_DEFS_H
 #define IH_CORE_DEFS_H
 
@@ -15,9 +17,12 @@
 #define IH_PATH_MAX 1024 /* bytes of a path, with its NUL */
 #define IH_NAME_MAX 64   /* bytes of a definition's name, with its NUL */
 
-/* Corners (wheel stations), in the order used in every array and output column. */
-enum { IH_FL = 0, IH_FR = 1, IH_RL = 2, IH_RR = 3, IH_NCORNER = 4 };
-extern const char *const ih_corner_name[IH_NCORNER]; /* "fl" "fr" "rl" "rr" */
+#define IH_MAX_AXLE 6                    /* axles of a vehicle */
+#define IH_MAX_STATION (2 * IH_MAX_AXLE) /* wheel stations (struts) of a vehicle */
+
+/* Wheel stations of a two-axle vehicle, in the order used in every array and output column. */
+enum { IH_FL = 0, IH_FR = 1, IH_RL = 2, IH_RR = 3 };
+extern const char *const ih_corner_name[4]; /* "fl" "fr" "rl" "rr": the two-axle station names */
 
 typedef struct def_design {
     int present;
@@ -41,10 +46,11 @@ typedef struct def_suspension {
     char path[IH_PATH_MAX];
     def_design design;
     ih_vpi_def vpi;
-    ih_strut_def strut[IH_NCORNER];
+    int nstrut;               /* struts, one per wheel station (2 per axle) */
+    ih_strut_def strut[IH_MAX_STATION];
     ih_pipe_def pipe[IH_MAX_PIPES];
     int npipe;
-    double bar_Nm_per_rad[2]; /* anti-roll bar torsional rate, front and rear (0: none) */
+    double bar_Nm_per_rad[IH_MAX_AXLE]; /* anti-roll bar torsional rate per axle (0: none) */
     ih_fluid_def fluid;
 } def_suspension;
 
@@ -76,7 +82,8 @@ typedef struct def_vehicle {
     double steering_ratio;   /* handwheel angle / road-wheel angle */
     double brake_lag_s;      /* first-order lag of the (air) brake torque */
     int drive_axle;          /* 0 front, 1 rear */
-    def_axle axle[2];     /* 0 front, 1 rear */
+    int naxle;               /* axles, front to rear */
+    def_axle axle[IH_MAX_AXLE]; /* 0 front, 1 rear for two axles */
 } def_vehicle;
 
 typedef struct def_road {

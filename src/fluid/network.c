@@ -14,6 +14,9 @@
 #include "fluid/pipe.h"
 #include "fluid/valve.h"
 
+/* Station c's name ("fl" .. "rr" for two axles), for node and edge names and messages. */
+#define STATION_NAME(c) ih_station_name(net->nstrut / 2, (c))
+
 static int uf_find(int *parent, int i) {
     while (parent[i] != i) i = parent[i] = parent[parent[i]];
     return i;
@@ -50,7 +53,7 @@ static void set_thermal(fl_node *n, double Vg0, double tau) {
 /* Chambers of one strut: 1 (bore, oil), 2+4 (rod oil on the floating piston's gas), 3 (annulus). */
 static void add_strut_nodes(fl_network *net, const ih_strut_def *s, int c) {
     char name[48];
-    const char *cn = ih_corner_name[c];
+    const char *cn = STATION_NAME(c);
     snprintf(name, sizeof name, "%s_1", cn);
     int n1 = add_node(net, name, s->V10_m3, 0.0, s->p0_Pa);
     add_term(&net->node[n1], c, -s->A1_m2); /* V1 = V10 - A1 defl */
@@ -144,16 +147,16 @@ static int apply_merges(fl_network *net, const def_suspension *def, char *err, s
     int parent[FL_MAX_NODES];
     char what[64];
     for (int i = 0; i < net->nnode; i++) parent[i] = i;
-    for (int c = 0; c < IH_NCORNER; c++) {
+    for (int c = 0; c < net->nstrut; c++) {
         if (def->strut[c].type != IH_STRUT_B || net->port3_piped[c] || !a13_open(&def->strut[c])) continue;
-        snprintf(what, sizeof what, "the open a13 passage of strut %s", ih_corner_name[c]);
+        snprintf(what, sizeof what, "the open a13 passage of strut %s", STATION_NAME(c));
         if (join(net, parent, net->chamber[c][1], net->chamber[c][3], what, 0, err, errlen, line) < 0) return -1;
     }
     for (int k = 0; k < def->npipe; k++) {
         const ih_pipe_def *p = &def->pipe[k];
         if (!is_gas_port(&def->strut[p->corner_a], p->port_a)) continue;
-        snprintf(what, sizeof what, "pipe %s.%d-%s.%d", ih_corner_name[p->corner_a], p->port_a,
-                 ih_corner_name[p->corner_b], p->port_b);
+        snprintf(what, sizeof what, "pipe %s.%d-%s.%d", STATION_NAME(p->corner_a), p->port_a,
+                 STATION_NAME(p->corner_b), p->port_b);
         int r = join(net, parent, net->chamber[p->corner_a][p->port_a], net->chamber[p->corner_b][p->port_b], what,
                      p->line, err, errlen, line);
         if (r < 0) return -1;
@@ -166,7 +169,7 @@ static int apply_merges(fl_network *net, const def_suspension *def, char *err, s
     for (int i = 0; i < net->nnode; i++)
         if (uf_find(parent, i) == i) { net->node[m] = net->node[i]; remap[i] = m++; }
     for (int i = 0; i < net->nnode; i++) remap[i] = remap[uf_find(parent, i)];
-    for (int c = 0; c < IH_NCORNER; c++)
+    for (int c = 0; c < net->nstrut; c++)
         for (int k = 1; k <= 4; k++) net->chamber[c][k] = remap[net->chamber[c][k]];
     net->nnode = m;
     return 0;
@@ -185,7 +188,7 @@ static fl_edge *add_edge(fl_network *net, fl_edge_kind kind, int a, int b, const
 
 static void add_oil_pipe(fl_network *net, const ih_pipe_def *p) {
     char name[48];
-    snprintf(name, sizeof name, "%s_%d_%s_%d", ih_corner_name[p->corner_a], p->port_a, ih_corner_name[p->corner_b],
+    snprintf(name, sizeof name, "%s_%d_%s_%d", STATION_NAME(p->corner_a), p->port_a, STATION_NAME(p->corner_b),
              p->port_b);
     fl_edge *e = add_edge(net, FL_EDGE_PIPE, net->chamber[p->corner_a][p->port_a],
                           net->chamber[p->corner_b][p->port_b], name);
@@ -209,12 +212,12 @@ static void add_oil_pipe(fl_network *net, const ih_pipe_def *p) {
 
 static void add_edges(fl_network *net, const def_suspension *def) {
     char name[48];
-    for (int c = 0; c < IH_NCORNER; c++) {
+    for (int c = 0; c < net->nstrut; c++) {
         const ih_strut_def *s = &def->strut[c];
-        snprintf(name, sizeof name, "%s_a12", ih_corner_name[c]);
+        snprintf(name, sizeof name, "%s_a12", STATION_NAME(c));
         add_edge(net, FL_EDGE_VALVE, net->chamber[c][1], net->chamber[c][2], name)->valve = s->a12;
         if (s->type == IH_STRUT_B && !net->port3_piped[c] && !a13_open(s)) {
-            snprintf(name, sizeof name, "%s_a13", ih_corner_name[c]);
+            snprintf(name, sizeof name, "%s_a13", STATION_NAME(c));
             add_edge(net, FL_EDGE_VALVE, net->chamber[c][1], net->chamber[c][3], name)->valve = s->a13;
         }
     }
@@ -253,13 +256,14 @@ static int find_groups(fl_network *net, char *err, size_t errlen, int *line) {
 int fl_network_build(const def_suspension *def, fl_network *net, char *err, size_t errlen, int *line) {
     memset(net, 0, sizeof *net);
     net->fluid = def->fluid;
+    net->nstrut = def->nstrut;
     *line = 0;
     for (int k = 0; k < def->npipe; k++) {
         const ih_pipe_def *p = &def->pipe[k];
         if (p->port_a == 3) net->port3_piped[p->corner_a] = 1;
         if (p->port_b == 3) net->port3_piped[p->corner_b] = 1;
     }
-    for (int c = 0; c < IH_NCORNER; c++) add_strut_nodes(net, &def->strut[c], c);
+    for (int c = 0; c < net->nstrut; c++) add_strut_nodes(net, &def->strut[c], c);
     if (apply_merges(net, def, err, errlen, line) != 0) return -1;
     add_edges(net, def);
     for (int i = 0; i < net->nnode; i++) { /* real gas: the amount from the design state */
@@ -278,7 +282,7 @@ int fl_network_build(const def_suspension *def, fl_network *net, char *err, size
     return find_groups(net, err, errlen, line);
 }
 
-double fl_node_volume(const fl_node *n, const double defl[IH_NCORNER]) {
+double fl_node_volume(const fl_node *n, const double defl[IH_MAX_STATION]) {
     double v = n->C0_m3;
     for (int k = 0; k < n->nterm; k++) v += n->term[k].a_m2 * defl[n->term[k].corner];
     return v;
@@ -426,7 +430,7 @@ static double node_Ts(const fl_network *net, const fl_node *n, const double *v) 
     return n->thermal ? v[net->nnode + net->nq + n->th] : 0.0;
 }
 
-int fl_pressures(const fl_network *net, const double *v, const double defl[IH_NCORNER], double *p, fl_slopes *s) {
+int fl_pressures(const fl_network *net, const double *v, const double defl[IH_MAX_STATION], double *p, fl_slopes *s) {
     for (int i = 0; i < net->nnode; i++) {
         const fl_node *n = &net->node[i];
         node_law o;
@@ -438,7 +442,7 @@ int fl_pressures(const fl_network *net, const double *v, const double defl[IH_NC
 }
 
 /* fl_pressures and fl_node_capacitance in one pass (one power law per gas node instead of two). */
-int fl_pressures_caps(const fl_network *net, const double *v, const double defl[IH_NCORNER], double *p, double *cap) {
+int fl_pressures_caps(const fl_network *net, const double *v, const double defl[IH_MAX_STATION], double *p, double *cap) {
     for (int i = 0; i < net->nnode; i++) {
         const fl_node *n = &net->node[i];
         node_law o;
@@ -449,7 +453,7 @@ int fl_pressures_caps(const fl_network *net, const double *v, const double defl[
     return 0;
 }
 
-double fl_node_capacitance(const fl_network *net, int i, const double *v, const double defl[IH_NCORNER]) {
+double fl_node_capacitance(const fl_network *net, int i, const double *v, const double defl[IH_MAX_STATION]) {
     const fl_node *n = &net->node[i];
     const ih_fluid_def *f = &net->fluid;
     double C = fl_node_volume(n, defl);
@@ -546,7 +550,7 @@ static double dp_ddefl(const fl_network *net, const fl_slopes *s, int i, int c) 
 /* Edge k between nodes a and b: the flow Q(p_a - p_b) leaves a and enters b. A flow state adds
  * its own row dq/dt = (p_a - p_b - R q) / I. */
 static void edge_terms(const fl_network *net, int k, const double *p, const double *q, const fl_slopes *s,
-                       const fl_jac_map *m, double *J, double dr[][IH_NCORNER]) {
+                       const fl_jac_map *m, double *J, double dr[][IH_MAX_STATION]) {
     const fl_edge *e = &net->edge[k];
     int ra = m->rv + e->a, rb = m->rv + e->b;
     if (e->q >= 0) {
@@ -562,7 +566,7 @@ static void edge_terms(const fl_network *net, int k, const double *p, const doub
         fl_pipe_loss(&net->fluid, e->length_m, e->diameter_m, q[e->q], &sl);
         if (net->lin_equivalent) sl = net->lin_G[k];
         J[cq + cq * m->ld] -= sl / I;
-        for (int c = 0; c < IH_NCORNER; c++) dr[lq][c] += (dp_ddefl(net, s, e->a, c) - dp_ddefl(net, s, e->b, c)) / I;
+        for (int c = 0; c < net->nstrut; c++) dr[lq][c] += (dp_ddefl(net, s, e->a, c) - dp_ddefl(net, s, e->b, c)) / I;
         return;
     }
     double G = net->lin_equivalent ? net->lin_G[k] : edge_conductance(net, e, p);
@@ -580,7 +584,7 @@ static void edge_terms(const fl_network *net, int k, const double *p, const doub
         J[ra + ct * m->ld] += G * s->dT[e->b];
         J[rb + ct * m->ld] -= G * s->dT[e->b];
     }
-    for (int c = 0; c < IH_NCORNER; c++) {
+    for (int c = 0; c < net->nstrut; c++) {
         double d = G * (dp_ddefl(net, s, e->a, c) - dp_ddefl(net, s, e->b, c));
         dr[e->a][c] -= d;
         dr[e->b][c] += d;
@@ -588,22 +592,22 @@ static void edge_terms(const fl_network *net, int k, const double *p, const doub
 }
 
 void fl_network_jacobian(const fl_network *net, const double *p, const double *q, const fl_slopes *s,
-                         const fl_jac_map *m, double *J, double dr_ddefl[][IH_NCORNER]) {
+                         const fl_jac_map *m, double *J, double dr_ddefl[][IH_MAX_STATION]) {
     for (int i = 0; i < net->nnode + net->nq + net->nth; i++)
-        for (int c = 0; c < IH_NCORNER; c++) dr_ddefl[i][c] = 0.0;
+        for (int c = 0; c < net->nstrut; c++) dr_ddefl[i][c] = 0.0;
     for (int k = 0; k < net->nedge; k++) edge_terms(net, k, p, q, s, m, J, dr_ddefl);
 }
 
-void fl_strut_force_slopes(const fl_network *net, const fl_slopes *s, int c, double *dF_dv, double dF_ddefl[IH_NCORNER]) {
+void fl_strut_force_slopes(const fl_network *net, const fl_slopes *s, int c, double *dF_dv, double dF_ddefl[IH_MAX_STATION]) {
     int n1 = net->chamber[c][1], n3 = net->chamber[c][3];
     for (int i = 0; i < net->nnode; i++) dF_dv[i] = 0.0;
     dF_dv[n1] += net->A1[c] * s->dv[n1];
     dF_dv[n3] -= net->A3[c] * s->dv[n3];
-    for (int j = 0; j < IH_NCORNER; j++)
+    for (int j = 0; j < net->nstrut; j++)
         dF_ddefl[j] = net->A1[c] * dp_ddefl(net, s, n1, j) - net->A3[c] * dp_ddefl(net, s, n3, j);
 }
 
-double fl_node_inventory(const fl_network *net, const fl_node *n, double p, const double defl[IH_NCORNER]) {
+double fl_node_inventory(const fl_network *net, const fl_node *n, double p, const double defl[IH_MAX_STATION]) {
     double C = fl_node_volume(n, defl);
     if (n->thermal && n->eos == IH_EOS_NITROGEN) return C - real_gas_volume(n, p + IH_PATM_PA, 1.0, net->fluid.gas_T_K);
     if (n->thermal) return C - n->Vg0_m3 * (n->p_design_Pa + IH_PATM_PA) / (p + IH_PATM_PA); /* isothermal, T = T_w */
@@ -611,7 +615,7 @@ double fl_node_inventory(const fl_network *net, const fl_node *n, double p, cons
     return C * (1.0 + (p - n->p_design_Pa) / net->fluid.beta_Pa);
 }
 
-double fl_node_thermal_rest(const fl_network *net, const fl_node *n, double p, const double defl[IH_NCORNER]) {
+double fl_node_thermal_rest(const fl_network *net, const fl_node *n, double p, const double defl[IH_MAX_STATION]) {
     /* isothermal from the design state: Vg = Vg0 P_d / p_abs; T* = T_w (Vg / Vg0)^(gamma - 1) */
     double ratio = (n->p_design_Pa + IH_PATM_PA) / (p + IH_PATM_PA);
     (void)defl;
@@ -625,7 +629,7 @@ double fl_node_thermal_rest(const fl_network *net, const fl_node *n, double p, c
  * -p dVg/dt + h A (T_w - T), tau = m c_v / (h A). With T = T* (Vg0 / Vg)^(gamma - 1) and R / c_v =
  * gamma - 1 the compression work cancels: d(T*)/dt = (Vg / Vg0)^(gamma - 1) (T_w - T) / tau
  * = (T_w (Vg / Vg0)^(gamma - 1) - T*) / tau. */
-void fl_thermal_rates(const fl_network *net, const double *v, const double defl[IH_NCORNER], double *dth, double *T) {
+void fl_thermal_rates(const fl_network *net, const double *v, const double defl[IH_MAX_STATION], double *dth, double *T) {
     double Tw = net->fluid.gas_T_K;
     for (int i = 0; i < net->nnode; i++) {
         const fl_node *n = &net->node[i];
@@ -642,8 +646,8 @@ void fl_thermal_rates(const fl_network *net, const double *v, const double defl[
 /* The thermal rows of the Jacobian: d(d(T*)/dt)/dT* = -1/tau; by the gas volume Vg = C - v,
  * (gamma - 1) T_w (Vg / Vg0)^(gamma - 2) / (Vg0 tau): minus that by the inventory, plus it by the
  * container (through the deflections). */
-void fl_thermal_jacobian(const fl_network *net, const double *v, const double defl[IH_NCORNER], const fl_jac_map *m,
-                         double *J, double dr_ddefl[][IH_NCORNER]) {
+void fl_thermal_jacobian(const fl_network *net, const double *v, const double defl[IH_MAX_STATION], const fl_jac_map *m,
+                         double *J, double dr_ddefl[][IH_MAX_STATION]) {
     double Tw = net->fluid.gas_T_K;
     for (int i = 0; i < net->nnode; i++) {
         const fl_node *n = &net->node[i];
@@ -653,6 +657,6 @@ void fl_thermal_jacobian(const fl_network *net, const double *v, const double de
         double dV = (FL_GAMMA_N2 - 1.0) * Tw * pow(Vg / n->Vg0_m3, FL_GAMMA_N2 - 2.0) / (n->Vg0_m3 * n->tau_s);
         J[r + r * m->ld] -= 1.0 / n->tau_s;
         J[r + (m->rv + i) * m->ld] -= dV;
-        for (int c = 0; c < IH_NCORNER; c++) dr_ddefl[lr][c] += dV * fl_node_dC(n, c);
+        for (int c = 0; c < net->nstrut; c++) dr_ddefl[lr][c] += dV * fl_node_dC(n, c);
     }
 }

@@ -8,8 +8,8 @@
 #include "ihsim/ihsim.h"
 #include "core/defs.h"
 
-#define FL_MAX_NODES 24
-#define FL_MAX_EDGES 40
+#define FL_MAX_NODES (3 * IH_MAX_STATION)            /* chambers 1, 2+4 and 3 of every strut */
+#define FL_MAX_EDGES (2 * IH_MAX_STATION + IH_MAX_PIPES) /* a12 and a13 of every strut, the pipes */
 #define FL_MAX_TERMS 6
 
 /* Container volume C = C0 + sum(a * defl[corner]): a = -A1 for a bore, +A3 for an annulus. */
@@ -62,9 +62,10 @@ typedef struct fl_network {
     int nth;                        /* thermal gas states (after the flow states) */
     int n2;                         /* gas spaces with gas*_eos = nitrogen */
     int ngroup;                     /* DOF: number of independent static pressures */
-    int chamber[IH_NCORNER][5];     /* node of chamber 1..4 of each strut (index 2 and 4 equal) */
-    int port3_piped[IH_NCORNER];
-    double A1[IH_NCORNER], A3[IH_NCORNER];
+    int nstrut;                     /* struts (wheel stations) of the suspension */
+    int chamber[IH_MAX_STATION][5];     /* node of chamber 1..4 of each strut (index 2 and 4 equal) */
+    int port3_piped[IH_MAX_STATION];
+    double A1[IH_MAX_STATION], A3[IH_MAX_STATION];
     ih_fluid_def fluid;
     /* equivalent linearisation (analysis/linear.c): with lin_equivalent set, fl_network_jacobian
      * takes lin_G[k] as edge k's conductance (m^3/(s Pa)), or for a pipe with a flow state as its
@@ -97,7 +98,7 @@ typedef struct fl_slopes { double dv[FL_MAX_NODES], dC[FL_MAX_NODES], dT[FL_MAX_
 /* Build the network. On error returns -1 with a message and the suspension-file line. */
 int fl_network_build(const def_suspension *def, fl_network *net, char *err, size_t errlen, int *line);
 /* Container volume of node n (m^3) at strut deflections defl (m). */
-double fl_node_volume(const fl_node *n, const double defl[IH_NCORNER]);
+double fl_node_volume(const fl_node *n, const double defl[IH_MAX_STATION]);
 /* d(container volume of n)/d(defl of corner c) (m^2). */
 double fl_node_dC(const fl_node *n, int c);
 /* Gas volume of node n (m^3) at gauge pressure p (polytropic from its design state); -1 if p_abs <= 0. */
@@ -112,10 +113,10 @@ double fl_gas_volume_slope(const fl_network *net, const fl_node *n, double p, do
  * container minus its oil (p_abs V^n = const); an oil-only node's liquid pressure is
  * p_design + beta (v / C - 1), floored smoothly at the cavitation pressure. slopes may be NULL.
  * 0, or 1 if a gas volume is not positive (the caller's step is too large). */
-int fl_pressures(const fl_network *net, const double *v, const double defl[IH_NCORNER], double *p, fl_slopes *slopes);
+int fl_pressures(const fl_network *net, const double *v, const double defl[IH_MAX_STATION], double *p, fl_slopes *slopes);
 /* fl_pressures (without slopes) and each node's fl_node_capacitance into cap, in one pass. 0 or 1 as
  * fl_pressures. */
-int fl_pressures_caps(const fl_network *net, const double *v, const double defl[IH_NCORNER], double *p, double *cap);
+int fl_pressures_caps(const fl_network *net, const double *v, const double defl[IH_MAX_STATION], double *p, double *cap);
 /* Strut force p1 A1 - p3 A3 (N, pushes the body up) of corner c from the chamber pressures p. */
 double fl_strut_force(const fl_network *net, const double *p, int c);
 /* Rates of the inventories, dv (per node, m^3/s: the sum of the edge flows into it), and of the
@@ -129,29 +130,29 @@ typedef struct fl_jac_map { int ld, rv, rq, rt; } fl_jac_map; /* rt: thermal sta
  * caller zeroed) and gives, per network row (nodes, flow states, thermal states), its derivative by each corner's deflection
  * (m^3/(s m) for nodes, m^3/(s^2 m) for flows). */
 void fl_network_jacobian(const fl_network *net, const double *p, const double *q, const fl_slopes *s,
-                         const fl_jac_map *m, double *J, double dr_ddefl[][IH_NCORNER]);
+                         const fl_jac_map *m, double *J, double dr_ddefl[][IH_MAX_STATION]);
 /* d(strut force of corner c)/d(inventory of each node) (N/m^3, into dF_dv[nnode]) and
  * /d(deflection of each corner) (N/m, into dF_ddefl), through the pressure slopes s. */
-void fl_strut_force_slopes(const fl_network *net, const fl_slopes *s, int c, double *dF_dv, double dF_ddefl[IH_NCORNER]);
+void fl_strut_force_slopes(const fl_network *net, const fl_slopes *s, int c, double *dF_dv, double dF_ddefl[IH_MAX_STATION]);
 /* Oil inventory of node n at gauge pressure p and deflections defl (m^3 at the reference density):
  * the state that fl_pressures maps to p; a thermal node's in equilibrium with its wall (isothermal
  * from the design state, T = T_w). */
-double fl_node_inventory(const fl_network *net, const fl_node *n, double p, const double defl[IH_NCORNER]);
+double fl_node_inventory(const fl_network *net, const fl_node *n, double p, const double defl[IH_MAX_STATION]);
 /* Pressure-equivalent scale of node i's state at (v, defl): d v / d p (m^3/Pa) of its law (the
  * liquid's C / beta, or the gas's V / (n p_abs)), for error weights and difference steps. */
-double fl_node_capacitance(const fl_network *net, int i, const double *v, const double defl[IH_NCORNER]);
+double fl_node_capacitance(const fl_network *net, int i, const double *v, const double defl[IH_MAX_STATION]);
 
 /* T* (K) of thermal node n at rest with its wall at gauge pressure p and deflections defl (the state
  * that goes with fl_node_inventory's). */
-double fl_node_thermal_rest(const fl_network *net, const fl_node *n, double p, const double defl[IH_NCORNER]);
+double fl_node_thermal_rest(const fl_network *net, const fl_node *n, double p, const double defl[IH_MAX_STATION]);
 /* Rates of the thermal states (K/s) into dth[nth], from v (with its T*, as fl_pressures): the
  * energy equation with wall heat transfer through the time constant (Pourmovahed and Otis 1990),
  * d(T*)/dt = (T_w (Vg / Vg0)^(gamma - 1) - T*) / tau. The gas temperature T (K) of each thermal node
  * into T (may be NULL; other nodes get T_w). */
-void fl_thermal_rates(const fl_network *net, const double *v, const double defl[IH_NCORNER], double *dth, double *T);
+void fl_thermal_rates(const fl_network *net, const double *v, const double defl[IH_MAX_STATION], double *dth, double *T);
 /* The thermal rows of the Jacobian (after fl_network_jacobian, which zeroed dr_ddefl): adds
  * d(d(T*)/dt)/d(T*, inventory) into J and the rows' derivatives by the deflections into dr_ddefl. */
-void fl_thermal_jacobian(const fl_network *net, const double *v, const double defl[IH_NCORNER], const fl_jac_map *m,
-                         double *J, double dr_ddefl[][IH_NCORNER]);
+void fl_thermal_jacobian(const fl_network *net, const double *v, const double defl[IH_MAX_STATION], const fl_jac_map *m,
+                         double *J, double dr_ddefl[][IH_MAX_STATION]);
 
 #endif

@@ -13,7 +13,7 @@
 #include "fluid/valve.h"
 #include "core/nlsolve.h"
 
-int fl_static_pressures(const fl_network *net, const double defl[IH_NCORNER], double *p) {
+int fl_static_pressures(const fl_network *net, const double defl[IH_MAX_STATION], double *p) {
     double cont[FL_MAX_NODES] = { 0 }, oil0[FL_MAX_NODES] = { 0 }, gas0[FL_MAX_NODES] = { 0 };
     double pd[FL_MAX_NODES] = { 0 };
     int real[FL_MAX_NODES] = { 0 };
@@ -58,17 +58,17 @@ int fl_static_pressures(const fl_network *net, const double defl[IH_NCORNER], do
     return 0;
 }
 
-int fl_static_forces(const fl_network *net, const double defl[IH_NCORNER], double F[IH_NCORNER]) {
+int fl_static_forces(const fl_network *net, const double defl[IH_MAX_STATION], double F[IH_MAX_STATION]) {
     double p[FL_MAX_NODES];
     if (fl_static_pressures(net, defl, p) != 0) return -1;
-    for (int c = 0; c < IH_NCORNER; c++) F[c] = fl_strut_force(net, p, c);
+    for (int c = 0; c < net->nstrut; c++) F[c] = fl_strut_force(net, p, c);
     return 0;
 }
 
 /* Net inflow minus volume rate of each oil-only node (the steady-flow residual), and with J
  * (m x m over the oil nodes idx, column-major; may be NULL) its derivatives by their pressures
  * through the edges' conductances. */
-static void flow_residual(const fl_network *net, const double *p, const double vel[IH_NCORNER], const int *idx, int m,
+static void flow_residual(const fl_network *net, const double *p, const double vel[IH_MAX_STATION], const int *idx, int m,
                           double *r, double *J) {
     double Qin[FL_MAX_NODES] = { 0 };
     int pos[FL_MAX_NODES];
@@ -121,7 +121,7 @@ static int steady_jac(void *user, const double *u, double *J) {
 /* Solve the oil-only node pressures of the steady flow by KINSOL (core_nlsolve: Newton with line
  * search, the conductances as the analytic Jacobian). The residual is scaled by the largest
  * volume rate. */
-static int solve_steady(const fl_network *net, const double vel[IH_NCORNER], const int *oil, double *p) {
+static int solve_steady(const fl_network *net, const double vel[IH_MAX_STATION], const int *oil, double *p) {
     int idx[FL_MAX_NODES], m = 0;
     for (int i = 0; i < net->nnode; i++)
         if (oil[i]) idx[m++] = i;
@@ -140,17 +140,17 @@ static int solve_steady(const fl_network *net, const double vel[IH_NCORNER], con
     return 0;
 }
 
-int fl_damping_pressures(const fl_network *net, const double vel[IH_NCORNER], double *p) {
-    double zero[IH_NCORNER] = { 0 };
+int fl_damping_pressures(const fl_network *net, const double vel[IH_MAX_STATION], double *p) {
+    double zero[IH_MAX_STATION] = { 0 };
     int oil[FL_MAX_NODES];
     if (fl_static_pressures(net, zero, p) != 0) return -1;
     for (int i = 0; i < net->nnode; i++) oil[i] = !(net->node[i].Vg0_m3 > 0.0);
     return solve_steady(net, vel, oil, p);
 }
 
-int fl_damping_forces(const fl_network *net, const double vel[IH_NCORNER], double Fd[IH_NCORNER]) {
-    double zero[IH_NCORNER] = { 0 }, p[FL_MAX_NODES], ps[FL_MAX_NODES];
+int fl_damping_forces(const fl_network *net, const double vel[IH_MAX_STATION], double Fd[IH_MAX_STATION]) {
+    double zero[IH_MAX_STATION] = { 0 }, p[FL_MAX_NODES], ps[FL_MAX_NODES];
     if (fl_static_pressures(net, zero, ps) != 0 || fl_damping_pressures(net, vel, p) != 0) return -1;
-    for (int c = 0; c < IH_NCORNER; c++) Fd[c] = fl_strut_force(net, p, c) - fl_strut_force(net, ps, c);
+    for (int c = 0; c < net->nstrut; c++) Fd[c] = fl_strut_force(net, p, c) - fl_strut_force(net, ps, c);
     return 0;
 }

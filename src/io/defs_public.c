@@ -81,12 +81,13 @@ ih_status defs_suspension_in(const char *fn, const ih_suspension_def *p, def_sus
     ih_status st = str_in(fn, "suspension.name", p->name, o->name, sizeof o->name);
     if (st == IH_OK) st = str_in(fn, "suspension.path", p->path, o->path, sizeof o->path);
     if (st == IH_OK) st = design_in(fn, &p->design, &o->design);
-    if (st == IH_OK) st = count_in(fn, "suspension.nstrut", p->nstrut, "suspension.strut", p->strut, IH_NCORNER, IH_NCORNER, 0);
+    if (st == IH_OK) st = count_in(fn, "suspension.nstrut", p->nstrut, "suspension.strut", p->strut, 4, 4, 0);
     if (st == IH_OK) st = count_in(fn, "suspension.npipe", p->npipe, "suspension.pipe", p->pipe, 0, IH_MAX_PIPES, 0);
     if (st == IH_OK) st = count_in(fn, "suspension.naxle", p->naxle, "suspension.bar_Nm_per_rad", p->bar_Nm_per_rad, 2, 2, 1);
     if (st != IH_OK) return st;
     o->vpi = p->vpi;
-    for (int c = 0; c < IH_NCORNER; c++) o->strut[c] = p->strut[c];
+    o->nstrut = p->nstrut;
+    for (int c = 0; c < p->nstrut; c++) o->strut[c] = p->strut[c];
     o->npipe = p->npipe;
     for (int k = 0; k < p->npipe; k++) o->pipe[k] = p->pipe[k];
     for (int a = 0; a < p->naxle; a++) o->bar_Nm_per_rad[a] = p->bar_Nm_per_rad[a];
@@ -119,8 +120,9 @@ ih_status defs_vehicle_in(const char *fn, const ih_vehicle_def *p, def_vehicle *
     ih_status st = str_in(fn, "vehicle.name", p->name, o->name, sizeof o->name);
     if (st == IH_OK) st = str_in(fn, "vehicle.path", p->path, o->path, sizeof o->path);
     if (st == IH_OK) st = count_in(fn, "vehicle.naxle", p->naxle, "vehicle.axle", p->axle, 2, 2, 0);
-    for (int a = 0; st == IH_OK && a < 2; a++) st = axle_in(fn, a, &p->axle[a], &o->axle[a]);
+    for (int a = 0; st == IH_OK && a < p->naxle; a++) st = axle_in(fn, a, &p->axle[a], &o->axle[a]);
     if (st != IH_OK) return st;
+    o->naxle = p->naxle;
     o->mass_kg = p->mass_kg;
     o->Ixx_kg_m2 = p->Ixx_kg_m2;
     o->Iyy_kg_m2 = p->Iyy_kg_m2;
@@ -271,12 +273,12 @@ static void suspension_fill(const void *in, void *out, blk *b) {
     o->path = str_out(b, d->path);
     design_out(&d->design, &o->design, b);
     o->vpi = d->vpi;
-    o->nstrut = IH_NCORNER;
-    o->strut = arr_out(b, d->strut, sizeof d->strut);
+    o->nstrut = d->nstrut;
+    o->strut = arr_out(b, d->strut, sizeof *d->strut * (size_t)d->nstrut);
     o->npipe = d->npipe;
     o->pipe = arr_out(b, d->pipe, sizeof *d->pipe * (size_t)d->npipe);
-    o->naxle = 2;
-    o->bar_Nm_per_rad = arr_out(b, d->bar_Nm_per_rad, sizeof d->bar_Nm_per_rad);
+    o->naxle = d->nstrut / 2;
+    o->bar_Nm_per_rad = arr_out(b, d->bar_Nm_per_rad, sizeof *d->bar_Nm_per_rad * (size_t)(d->nstrut / 2));
     o->fluid = d->fluid;
 }
 
@@ -320,11 +322,11 @@ static void vehicle_fill(const void *in, void *out, blk *b) {
     o->steering_ratio = d->steering_ratio;
     o->brake_lag_s = d->brake_lag_s;
     o->drive_axle = d->drive_axle;
-    o->naxle = 2;
-    ih_axle_def *ax = take(b, 2 * sizeof *ax);
+    o->naxle = d->naxle;
+    ih_axle_def *ax = take(b, (size_t)d->naxle * sizeof *ax);
     o->axle = ax;
     ih_axle_def scratch;
-    for (int a = 0; a < 2; a++) axle_out(&d->axle[a], ax ? &ax[a] : &scratch, b);
+    for (int a = 0; a < d->naxle; a++) axle_out(&d->axle[a], ax ? &ax[a] : &scratch, b);
 }
 
 ih_status defs_vehicle_out(const def_vehicle *d, ih_vehicle_def *o) {
@@ -399,7 +401,7 @@ ih_status defs_scenario_out(const def_scenario *d, ih_scenario_def *o) {
 /* ---------------------------------------------------------------- defaults */
 
 const char *ih_station_name(int naxle, int i) {
-    return naxle == 2 && i >= 0 && i < IH_NCORNER ? ih_corner_name[i] : NULL;
+    return naxle == 2 && i >= 0 && i < 2 * naxle ? ih_corner_name[i] : NULL;
 }
 
 /* The public defaults are the engine's scalars with no parts: the fills' measuring pass writes

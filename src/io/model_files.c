@@ -28,7 +28,7 @@
 #define POS (IHINI_LO_OPEN)
 #define REQ (IHINI_REQUIRED)
 
-const char *const ih_corner_name[IH_NCORNER] = { "fl", "fr", "rl", "rr" };
+const char *const ih_corner_name[4] = { "fl", "fr", "rl", "rr" };
 
 
 /* ---------------------------------------------------------------- defaults */
@@ -51,7 +51,8 @@ ih_strut_def ih_strut_default_def(void) {
 def_suspension def_suspension_default(void) {
     def_suspension d;
     memset(&d, 0, sizeof d);
-    for (int i = 0; i < IH_NCORNER; i++) d.strut[i] = ih_strut_default_def();
+    d.nstrut = 4;
+    for (int i = 0; i < d.nstrut; i++) d.strut[i] = ih_strut_default_def();
     d.fluid.rho_kg_per_m3 = 870.0;
     d.fluid.mu_Pa_s = 0.03;
     d.fluid.beta_Pa = 1.0e9;
@@ -74,7 +75,8 @@ def_suspension def_suspension_default(void) {
 def_vehicle def_vehicle_default(void) {
     def_vehicle v;
     memset(&v, 0, sizeof v);
-    for (int a = 0; a < 2; a++) {
+    v.naxle = 2;
+    for (int a = 0; a < v.naxle; a++) {
         v.axle[a].tyre_radius_m = 0.53;
         v.axle[a].tyres_per_wheel = 1;
         v.axle[a].wheel_inertia_kg_m2 = 12.0;
@@ -190,7 +192,7 @@ const ihini_schema ih_vehicle_schema = { "vehicle", vehicle_sections, NULL };
 static void *bind_susp(ihini_ctx *ctx, void *def, const char *name) { return def; }
 static void *bind_fluid(ihini_ctx *ctx, void *def, const char *name) { return &((susp_stage *)def)->def.fluid; }
 static int corner_index(const char *s) {
-    for (int i = 0; i < IH_NCORNER; i++)
+    for (int i = 0; i < 4; i++) /* the two-axle station names */
         if (!strcmp(s, ih_corner_name[i])) return i;
     return -1;
 }
@@ -576,7 +578,7 @@ ih_status ih_vehicle_load_src(const char *path, const char *text, const char *co
     for (int i = 0; rc == 0 && i < 3; i++)
         if (ihini_line_of(&ctx, need[i], NULL) == 0)
             rc = ihini_fail(&ctx, ctx.line, "missing section [%s]", need[i]);
-    for (int a = 0; rc == 0 && a < 2; a++) {
+    for (int a = 0; rc == 0 && a < out->naxle; a++) {
         const def_axle *ax = &out->axle[a];
         const char *sec = a ? "axle.rear" : "axle.front";
         if (ax->strut_half_m > ax->track_m)
@@ -584,7 +586,7 @@ ih_status ih_vehicle_load_src(const char *path, const char *text, const char *co
                           "[%s] strut_half_spacing_m = %g is more than the track %g m (valid: <= track_m)", sec,
                           ax->strut_half_m, ax->track_m);
     }
-    for (int a = 0; rc == 0 && a < 2; a++) {
+    for (int a = 0; rc == 0 && a < out->naxle; a++) {
         def_axle *ax = &out->axle[a];
         if (!ax->tyre_file[0]) continue;
         char rel[IH_PATH_MAX];
@@ -793,14 +795,14 @@ ih_status ih_suspension_load_design_src(const char *path, const char *text, def_
     ihini_ctx ctx;
     int rc = load_src(&ctx, &ih_suspension_schema, &st, path, text);
     if (rc == 0 && !st.def.design.present) rc = ihini_fail(&ctx, ctx.line, "a design input needs a [design] section");
-    int port3_piped[IH_NCORNER] = { 0 };
+    int port3_piped[IH_MAX_STATION] = { 0 };
     for (int i = 0; rc == 0 && i < st.def.npipe; i++) {
         if (isnan(st.pipe[i].diameter_m)) st.pipe[i].diameter_m = 0.0; /* chosen by the sizing */
         if (isnan(st.pipe[i].length_m))
             rc = ihini_fail(&ctx, where(&ctx, st.pipe_name[i], NULL), "[%s] missing required key 'length_m'", st.pipe_name[i]);
     }
     if (rc == 0) rc = check_pipes(&ctx, &st, port3_piped);
-    for (int c = 0; rc == 0 && c < IH_NCORNER; c++) {
+    for (int c = 0; rc == 0 && c < st.def.nstrut; c++) {
         char sec[32];
         snprintf(sec, sizeof sec, "strut.%s", ih_corner_name[c]);
         if (ihini_line_of(&ctx, sec, NULL) == 0) rc = ihini_fail(&ctx, ctx.line, "missing section [%s]", sec);
@@ -835,9 +837,9 @@ ih_status ih_suspension_load_src(const char *path, const char *text, const char 
     int rc = load_src(&ctx, &ih_suspension_schema, &st, path, text);
     if (rc == 0) rc = apply_overrides(&ctx, ov, nov);
     if (rc == 0) rc = ihini_check_required(&ctx);
-    int port3_piped[IH_NCORNER] = { 0 };
+    int port3_piped[IH_MAX_STATION] = { 0 };
     if (rc == 0) rc = check_pipes(&ctx, &st, port3_piped);
-    for (int c = 0; rc == 0 && c < IH_NCORNER; c++) rc = check_strut(&ctx, &st.def, c, port3_piped);
+    for (int c = 0; rc == 0 && c < st.def.nstrut; c++) rc = check_strut(&ctx, &st.def, c, port3_piped);
     *out = st.def;
     if (rc == 0 && out->name[0] == '\0') snprintf(out->name, sizeof out->name, "suspension");
     snprintf(out->path, sizeof out->path, "%s", path);

@@ -129,7 +129,7 @@ ih_status ih_vehicle_text_of(const def_vehicle *v, char **text) {
     static const char *const axle[2] = { "axle.front", "axle.rear" };
     section(&t, "vehicle", &w, &d0);
     section(&t, "body", &w, &d0);
-    for (int a = 0; a < 2; a++)
+    for (int a = 0; a < w.naxle; a++)
         if (absolute(&t, axle[a], "tyre_file", w.axle[a].tyre_file, sizeof w.axle[a].tyre_file) == 0)
             section(&t, axle[a], &w.axle[a], &d0.axle[a]);
     return finish(&t, &buf, text);
@@ -140,7 +140,7 @@ static void pipes_to_stage(susp_stage *st) {
     for (int k = 0; k < st->def.npipe; k++) {
         const ih_pipe_def *p = &st->def.pipe[k];
         pipe_stage *q = &st->pipe[k];
-        int ok = p->corner_a >= 0 && p->corner_a < IH_NCORNER && p->corner_b >= 0 && p->corner_b < IH_NCORNER;
+        int ok = p->corner_a >= 0 && p->corner_a < st->def.nstrut && p->corner_b >= 0 && p->corner_b < st->def.nstrut;
         snprintf(q->from, sizeof q->from, "%s.%d", ok ? ih_corner_name[p->corner_a] : "?", p->port_a);
         snprintf(q->to, sizeof q->to, "%s.%d", ok ? ih_corner_name[p->corner_b] : "?", p->port_b);
         q->length_m = p->length_m;
@@ -155,7 +155,7 @@ static void suspension_sections(tx *t, susp_stage *st, const susp_stage *s0) {
     section(t, "fluid", &st->def.fluid, &s0->def.fluid);
     if (st->def.design.present) section(t, "design", &st->def.design, &s0->def.design);
     if (st->def.vpi.present) section(t, "vpi", &st->def.vpi, &s0->def.vpi);
-    for (int c = 0; c < IH_NCORNER; c++) {
+    for (int c = 0; c < st->def.nstrut; c++) {
         char name[32];
         snprintf(name, sizeof name, "strut.%s", ih_corner_name[c]);
         section(t, name, &st->def.strut[c], &s0->def.strut[c]);
@@ -166,7 +166,7 @@ static void suspension_sections(tx *t, susp_stage *st, const susp_stage *s0) {
         snprintf(name, sizeof name, "pipe.%d", k + 1);
         section(t, name, &st->pipe[k], t->design ? &none : NULL);
     }
-    for (int a = 0; a < 2; a++) { /* +0 is no bar; anything else (NaN, negative, -0) goes to the loader's check */
+    for (int a = 0; a < st->def.nstrut / 2; a++) { /* +0 is no bar; anything else (NaN, negative, -0) goes to the loader's check */
         double k = st->def.bar_Nm_per_rad[a], zero = 0.0;
         if (memcmp(&k, &zero, sizeof k) != 0) section(t, bar[a], &st->def.bar_Nm_per_rad[a], NULL);
     }
@@ -257,12 +257,12 @@ static ih_status check_one(int kind, const void *def) {
     ih_status st = kind == 0 ? ih_scenario_text_of(def, &text) : kind == 1 ? ih_vehicle_text_of(def, &text)
                  : kind == 2 ? ih_suspension_text_of(def, &text) : design_text_of(def, &text);
     if (st != IH_OK) return st;
-    void *out = calloc(1, sizeof(def_scenario) > sizeof(def_suspension) ? sizeof(def_scenario) : sizeof(def_suspension));
+    union { def_scenario c; def_vehicle v; def_suspension s; } *out = calloc(1, sizeof *out); /* whichever kind */
     if (!out) { free(text); ih_set_error("out of memory checking a definition"); return IH_ERR_IO; }
-    if (kind == 0) st = ih_scenario_load_src(name[0], text, 1, NULL, 0, out);
-    else if (kind == 1) st = ih_vehicle_load_src(name[1], text, NULL, 0, out);
-    else if (kind == 2) st = ih_suspension_load_src(name[2], text, NULL, 0, out);
-    else st = ih_suspension_load_design_src(name[3], text, out);
+    if (kind == 0) st = ih_scenario_load_src(name[0], text, 1, NULL, 0, &out->c);
+    else if (kind == 1) st = ih_vehicle_load_src(name[1], text, NULL, 0, &out->v);
+    else if (kind == 2) st = ih_suspension_load_src(name[2], text, NULL, 0, &out->s);
+    else st = ih_suspension_load_design_src(name[3], text, &out->s);
     free(out);
     free(text);
     return st;

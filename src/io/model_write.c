@@ -48,7 +48,7 @@ void io_suspension_write(FILE *f, const def_suspension *s, const char *comment) 
     if (s->vpi.present)
         fprintf(f, "[vpi]\nbounce = %g\nroll = %g\npitch = %g\nwarp = %g\n\n", s->vpi.bounce, s->vpi.roll, s->vpi.pitch,
                 s->vpi.warp);
-    for (int c = 0; c < IH_NCORNER; c++) {
+    for (int c = 0; c < s->nstrut; c++) {
         const ih_strut_def *t = &s->strut[c];
         fprintf(f, "[strut.%s]\ntype = %s\n", ih_corner_name[c], t->type == IH_STRUT_A ? "A" : "B");
         fprintf(f, "A1_m2 = %.9g\nA3_m2 = %.9g\nV10_m3 = %.9g\nV20_m3 = %.9g\nV30_m3 = %.9g\nV40_m3 = %.9g\n", t->A1_m2,
@@ -79,7 +79,7 @@ void io_suspension_write(FILE *f, const def_suspension *s, const char *comment) 
         fprintf(f, "\n");
     }
     static const char *const axle[2] = { "front", "rear" };
-    for (int a = 0; a < 2; a++)
+    for (int a = 0; a < s->nstrut / 2; a++)
         if (s->bar_Nm_per_rad[a] > 0) fprintf(f, "[bar.%s]\nk_Nm_per_rad = %.9g\n\n", axle[a], s->bar_Nm_per_rad[a]);
 }
 

@@ -67,7 +67,7 @@ void run_find_breaks(run_ctx *R) {
     R->nbreak = 0;
     if (u <= 0.0) return;
     for (int i = 0; i < ns; i++)
-        for (int a = 0; a < 2; a++) {
+        for (int a = 0; a < R->S.vm.na; a++) {
             double t = (s[i] - R->S.vm.s0[2 * a]) / u;
             if (t > 0.0 && t < T && R->nbreak < RUN_MAX_BREAKS) R->breaks[R->nbreak++] = t;
         }
@@ -88,21 +88,21 @@ static void set_tolerances(run_ctx *R) {
     const sim_layout *L = &R->S.L;
     double *a = N_VGetArrayPointer(R->atol);
     for (int i = 0; i < L->npos; i++) {
-        int ang = i == VH_PHI || i == VH_THETA || i == VH_PSI;
+        int ang = i == VH_PHI || i == VH_THETA || i == L->ipsi;
         a[L->pos + i] = ang ? sv->atol_ang_rad : sv->atol_pos_m;
         a[L->vel + i] = ang ? sv->atol_rate_radps : sv->atol_vel_mps;
     }
     if (R->S.handling) {
-        for (int c = 0; c < IH_NCORNER; c++) a[L->w + c] = sv->atol_vel_mps; /* rad/s */
-        a[L->brk] = a[L->brk + 1] = 1e-3;                                    /* N m */
+        for (int c = 0; c < R->S.vm.ns; c++) a[L->w + c] = sv->atol_vel_mps; /* rad/s */
+        for (int b = 0; b < R->S.vm.na; b++) a[L->brk + b] = 1e-3;          /* N m */
         a[L->pi] = sv->atol_pos_m;                                           /* m */
         if (L->rel >= 0)
-            for (int i = 0; i < 2 * IH_NCORNER; i++) a[L->rel + i] = 1e-7;
+            for (int i = 0; i < 2 * R->S.vm.ns; i++) a[L->rel + i] = 1e-7;
     }
     for (int i = L->p; i < L->q; i++) a[i] = sv->atol_p_Pa; /* Pa: applied through each node's capacitance */
     /* the trim's chamber pressures: the reference of the pressures' relative tolerance (ewt_fn) */
-    double defl[IH_NCORNER], dd;
-    for (int c = 0; c < IH_NCORNER; c++) vh_corner_kinematics(&R->S.vm, R->y0 + L->pos, R->y0 + L->vel, c, &defl[c], &dd);
+    double defl[IH_MAX_STATION], dd;
+    for (int c = 0; c < R->S.vm.ns; c++) vh_corner_kinematics(&R->S.vm, R->y0 + L->pos, R->y0 + L->vel, c, &defl[c], &dd);
     if (fl_pressures(&R->S.net, R->y0 + L->p, defl, R->p_trim, NULL) != 0)
         for (int i = 0; i < R->S.net.nnode; i++) R->p_trim[i] = R->S.net.node[i].p_design_Pa;
     for (int i = L->q; i < L->th; i++) a[i] = sv->atol_q_m3ps;
@@ -126,8 +126,8 @@ static int ewt_fn(N_Vector yv, N_Vector wv, void *user) {
     const double *y = N_VGetArrayPointer(yv), *a = N_VGetArrayPointer(R->atol);
     double *w = N_VGetArrayPointer(wv), rtol = S->scn.solver.rtol;
     for (int i = 0; i < L->n; i++) w[i] = 1.0 / (rtol * fabs(y[i]) + a[i]);
-    double defl[IH_NCORNER], dd, p[FL_MAX_NODES], cap[FL_MAX_NODES];
-    for (int c = 0; c < IH_NCORNER; c++) vh_corner_kinematics(&S->vm, y + L->pos, y + L->vel, c, &defl[c], &dd);
+    double defl[IH_MAX_STATION], dd, p[FL_MAX_NODES], cap[FL_MAX_NODES];
+    for (int c = 0; c < S->vm.ns; c++) vh_corner_kinematics(&S->vm, y + L->pos, y + L->vel, c, &defl[c], &dd);
     int bad = fl_pressures_caps(&S->net, y + L->p, defl, p, cap);
     for (int i = 0; i < S->net.nnode; i++) {
         double dp = bad ? 0.0 : p[i] - R->p_trim[i];
@@ -206,7 +206,11 @@ void run_free_cvode(run_ctx *R) {
  * instead of sums over the whole state of the Nordsieck array (y' and, for handling, y). Worth it
  * when the step holds more samples than the q + 2 sums it costs (a handling sample is two sums);
  * otherwise (cp_ok = 2) the samples call CVodeGetDky. 0, or -1 when CVODE refuses. */
-static const int comfort_vel[6] = { VH_Z, VH_PHI, VH_THETA, VH_X, VH_Y, VH_PSI }; /* observe.c's comfort_add reads these */
+/* observe.c's comfort_add reads these velocities: z, roll, pitch, and for handling u, v, r */
+static int comfort_vel(const sim_layout *L, int i) {
+    const int k[6] = { VH_Z, VH_PHI, VH_THETA, L->ix, L->iy, L->ipsi };
+    return k[i];
+}
 static int comfort_poly_off; /* the tests' reference: every sample from CVodeGetDky (run_comfort_poly_enable) */
 
 void run_comfort_poly_enable(int on) { comfort_poly_off = !on; }
@@ -227,7 +231,7 @@ static int comfort_poly(run_ctx *R, double t) {
         fact *= j > 0 ? j : 1;
         if (CVodeGetDky(R->cv, tn, j, R->ydout) < 0) return -1;
         const double *d = N_VGetArrayPointer(R->ydout);
-        for (int i = 0; i < 6; i++) R->cp[j][i] = i < nv ? d[vel + comfort_vel[i]] / fact : 0.0;
+        for (int i = 0; i < 6; i++) R->cp[j][i] = i < nv ? d[vel + comfort_vel(&R->S.L, i)] / fact : 0.0;
     }
     R->cp_q = q;
     R->cp_tn = tn;
@@ -252,8 +256,8 @@ static int comfort_at(run_ctx *R, double t, N_Vector v, N_Vector a) {
             y[i] = y[i] * x + R->cp[j][i];
         }
     for (int i = 0; i < nv; i++) {
-        pv[vel + comfort_vel[i]] = y[i];
-        pa[vel + comfort_vel[i]] = d[i];
+        pv[vel + comfort_vel(&R->S.L, i)] = y[i];
+        pa[vel + comfort_vel(&R->S.L, i)] = d[i];
     }
     return 0;
 }
@@ -297,7 +301,7 @@ enum { ROOT_GO_ON = 0, ROOT_RESTART = 1, ROOT_STOP = 2 };
 /* The contact events of a root return (stops and tyres), to the events list and the callback. */
 static void record_contacts(run_ctx *R, double t, const int *info) {
     sim *S = &R->S;
-    for (int i = 0; i < SIM_NROOT; i++) {
+    for (int i = 0; i < S->hroot; i++) {
         if (!info[i]) continue;
         S->nevents_total++;
         sim_event e = { t, i / 3, (sim_event_kind)(i % 3), 0 };
@@ -322,6 +326,7 @@ static int handling_events(run_ctx *R, double t, const double *y, const int *inf
     ih_summary *m = &R->sum;
     int act = ROOT_GO_ON;
     run_track(R, t, y);
+    info += S->hroot; /* the handling roots follow the contact roots */
     if (info[SIM_ROOT_0P3G] < 0 && S->root_0p3g) {
         S->root_0p3g = 0;
         m->delta_sw_0p3g_deg = fabs(dr_handwheel_deg(&S->dr, t));
@@ -349,7 +354,7 @@ static int handling_events(run_ctx *R, double t, const double *y, const int *inf
  * rows up to t (the path is tracked in time order). ROOT_GO_ON, ROOT_RESTART (the fishhook's
  * countersteer starts at t) or ROOT_STOP (the run ends at t). */
 static int record_roots(run_ctx *R, double t, double dt, long *k, long kmax) {
-    int info[SIM_NROOT_ALL] = { 0 };
+    int info[SIM_NROOT_MAX] = { 0 };
     sim *S = &R->S;
     if (CVodeGetRootInfo(R->cv, info) < 0) return ROOT_GO_ON;
     record_contacts(R, t, info);

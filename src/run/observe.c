@@ -21,9 +21,12 @@ static void col(run_ctx *R, const char *fmt, const char *a) {
     R->ncol++;
 }
 
+/* Station c's name in column names and messages ("fl" .. "rr" for two axles). */
+static const char *station(const sim *S, int c) { return ih_station_name(S->vm.na, c); }
+
 static void corner_cols(run_ctx *R, const char *const *fmts, size_t n) {
     for (size_t k = 0; k < n; k++)
-        for (int c = 0; c < IH_NCORNER; c++) col(R, fmts[k], ih_corner_name[c]);
+        for (int c = 0; c < R->S.vm.ns; c++) col(R, fmts[k], station(&R->S, c));
 }
 
 /* The trace's columns (README, Outputs): ride core, handling, node pressures, pipe flows. */
@@ -48,8 +51,8 @@ void run_name_columns(run_ctx *R) {
     for (int i = 0; i < S->net.nnode; i++) col(R, "p_%s_Pa", S->net.node[i].name);
     for (int k = 0; k < S->net.nedge; k++)
         if (S->net.edge[k].q >= 0) col(R, "q_%s_m3ps", S->net.edge[k].name);
-    for (int c = 0; c < IH_NCORNER; c++) /* only with the optional laws on, so the paper's traces are unchanged */
-        if (S->seal[c]) col(R, "ffric_%s_N", ih_corner_name[c]);
+    for (int c = 0; c < S->vm.ns; c++) /* only with the optional laws on, so the paper's traces are unchanged */
+        if (S->seal[c]) col(R, "ffric_%s_N", station(S, c));
     for (int i = 0; i < S->net.nnode; i++)
         if (S->net.node[i].thermal) col(R, "T_%s_K", S->net.node[i].name);
     col(R, "%s", "seat_ax_mps2");
@@ -86,7 +89,8 @@ void run_init_metrics(run_ctx *R) {
  * the first such row for the warning. */
 static void tyre_ranges(run_ctx *R, double t, const sim_sample *s) {
     static const char *const what[4] = { "kappa", "alpha", "Fz > FZMAX", "Fz < FZMIN" };
-    for (int c = 0; c < IH_NCORNER; c++) {
+    const sim *S = &R->S;
+    for (int c = 0; c < S->vm.ns; c++) {
         int f = s->wheel[c].out_of_range;
         if (!f) continue;
         if (R->nrows > 0) R->sum.tyre_out_of_range_s += t - R->prev_t;
@@ -94,7 +98,7 @@ static void tyre_ranges(run_ctx *R, double t, const sim_sample *s) {
             int b = 0;
             while (!(f & (1 << b))) b++;
             snprintf(R->tyre_first, sizeof R->tyre_first, "first at t = %.3f s, %s %s (kappa %.3g, alpha %.3g rad, "
-                     "Fz %.0f N)", t, ih_corner_name[c], what[b], s->wheel[c].kappa, s->wheel[c].alpha, s->corner[c].fz);
+                     "Fz %.0f N)", t, station(S, c), what[b], s->wheel[c].kappa, s->wheel[c].alpha, s->corner[c].fz);
         }
         return;
     }
@@ -105,14 +109,15 @@ static void tyre_ranges(run_ctx *R, double t, const sim_sample *s) {
  * events themselves (0.3 g, rollover, the braking speeds, the stop) are root functions
  * (integrate.c), found where they happen whatever the output grid. */
 void run_track(run_ctx *R, double t, const double *y) {
-    const double *pos = y + R->S.L.pos, *vel = y + R->S.L.vel;
+    const sim_layout *L = &R->S.L;
+    const double *pos = y + L->pos, *vel = y + L->vel;
     if (!R->S.handling) return;
-    if (R->tracked) R->path_m += hypot(pos[VH_X] - R->prev_X, pos[VH_Y] - R->prev_Y);
+    if (R->tracked) R->path_m += hypot(pos[L->ix] - R->prev_X, pos[L->iy] - R->prev_Y);
     R->tracked = 1;
-    R->prev_X = pos[VH_X];
-    R->prev_Y = pos[VH_Y];
+    R->prev_X = pos[L->ix];
+    R->prev_Y = pos[L->iy];
     if (dr_braking(&R->S.dr, t) && R->brake_v0 < 0) { /* the root functions of the braking speeds go live */
-        R->brake_v0 = R->S.brake_v0 = vel[VH_X];
+        R->brake_v0 = R->S.brake_v0 = vel[L->ix];
         R->brake_x0 = R->path_m;
         R->S.root_v08 = R->S.root_v01 = 1;
     }
@@ -123,33 +128,37 @@ static void handling_row(run_ctx *R, double t, const double *y, const sim_sample
     const sim *S = &R->S;
     const sim_layout *L = &S->L;
     const double *pos = y + L->pos, *vel = y + L->vel;
-    double fzl = s->corner[IH_FL].fz + s->corner[IH_RL].fz, fzr = s->corner[IH_FR].fz + s->corner[IH_RR].fz;
+    int ns = S->vm.ns;
+    double fzl = 0.0, fzr = 0.0; /* the tyre loads of the left (even stations) and right side */
+    for (int c = 0; c < ns; c++) *(c % 2 ? &fzr : &fzl) += s->corner[c].fz;
     double ltr = (fzl + fzr) > 0 ? (fzr - fzl) / (fzl + fzr) : 0.0;
-    double head[11] = { pos[VH_X], pos[VH_Y], pos[VH_PSI] * RAD2DEG, vel[VH_X], vel[VH_Y], s->ax, s->ay,
-                        vel[VH_PSI] * RAD2DEG, vel[VH_PHI] * RAD2DEG, s->delta_sw_deg, ltr };
+    double head[11] = { pos[L->ix], pos[L->iy], pos[L->ipsi] * RAD2DEG, vel[L->ix], vel[L->iy], s->ax, s->ay,
+                        vel[L->ipsi] * RAD2DEG, vel[VH_PHI] * RAD2DEG, s->delta_sw_deg, ltr };
     for (int i = 0; i < 11; i++) v[(*k)++] = head[i];
-    for (int c = 0; c < IH_NCORNER; c++) v[(*k)++] = s->wheel[c].fx;
-    for (int c = 0; c < IH_NCORNER; c++) v[(*k)++] = s->wheel[c].fy;
-    for (int c = 0; c < IH_NCORNER; c++) v[(*k)++] = s->wheel[c].kappa;
-    for (int c = 0; c < IH_NCORNER; c++) v[(*k)++] = s->wheel[c].alpha * RAD2DEG;
-    for (int c = 0; c < IH_NCORNER; c++) v[(*k)++] = y[L->w + c];
+    for (int c = 0; c < ns; c++) v[(*k)++] = s->wheel[c].fx;
+    for (int c = 0; c < ns; c++) v[(*k)++] = s->wheel[c].fy;
+    for (int c = 0; c < ns; c++) v[(*k)++] = s->wheel[c].kappa;
+    for (int c = 0; c < ns; c++) v[(*k)++] = s->wheel[c].alpha * RAD2DEG;
+    for (int c = 0; c < ns; c++) v[(*k)++] = y[L->w + c];
     v[(*k)++] = s->drive_Nm;
-    v[(*k)++] = s->brake_Nm[0];
-    v[(*k)++] = s->brake_Nm[1];
+    for (int a = 0; a < S->vm.na; a++) v[(*k)++] = s->brake_Nm[a];
     ih_summary *m = &R->sum;
     if (fabs(ltr) > m->ltr_max) m->ltr_max = fabs(ltr);
     if (fabs(s->ay) > m->ay_max_mps2) m->ay_max_mps2 = fabs(s->ay);
-    if (fabs(vel[VH_PSI] * RAD2DEG) > m->yaw_rate_max_dps) m->yaw_rate_max_dps = fabs(vel[VH_PSI] * RAD2DEG);
-    /* two-wheel lift: both tyres of one side unloaded (the numerical criterion), or both lifted by
-     * at least the stop's lift height */
-    int side_off = (s->corner[IH_FL].fz <= 0 && s->corner[IH_RL].fz <= 0) || (s->corner[IH_FR].fz <= 0 && s->corner[IH_RR].fz <= 0);
+    if (fabs(vel[L->ipsi] * RAD2DEG) > m->yaw_rate_max_dps) m->yaw_rate_max_dps = fabs(vel[L->ipsi] * RAD2DEG);
+    /* two-wheel lift: every tyre of one side unloaded (the numerical criterion), or every one lifted
+     * by at least the stop's lift height (for two axles: both tyres of a side) */
     double hmin = S->scn.lift_height_m;
-    int side_up = (s->corner[IH_FL].tyre_defl <= -hmin && s->corner[IH_RL].tyre_defl <= -hmin) ||
-                  (s->corner[IH_FR].tyre_defl <= -hmin && s->corner[IH_RR].tyre_defl <= -hmin);
+    int off[2] = { 1, 1 }, up[2] = { 1, 1 };
+    for (int c = 0; c < ns; c++) {
+        off[c % 2] &= s->corner[c].fz <= 0;
+        up[c % 2] &= s->corner[c].tyre_defl <= -hmin;
+    }
+    int side_off = off[0] || off[1], side_up = up[0] || up[1];
     if (side_off) { m->two_wheel_lift = 1; if (R->nrows > 0) m->lift_time_s += t - R->prev_t; }
     if (side_up) m->two_wheel_lift_height = 1;
     tyre_ranges(R, t, s);
-    for (int c = 0; c < IH_NCORNER; c++)
+    for (int c = 0; c < ns; c++)
         if (fabs(s->wheel[c].kappa) > m->wheel_slip_max) {
             m->wheel_slip_max = fabs(s->wheel[c].kappa);
             R->slip_max_t = t;
@@ -188,7 +197,7 @@ static void ride_metrics(run_ctx *R, const sim_sample *s, double az, double roll
     if (fabs(az) > m->az_max_mps2) m->az_max_mps2 = fabs(az);
     if (fabs(roll) > m->roll_max_deg) m->roll_max_deg = fabs(roll);
     if (fabs(pitch) > m->pitch_max_deg) m->pitch_max_deg = fabs(pitch);
-    for (int c = 0; c < IH_NCORNER; c++) {
+    for (int c = 0; c < R->S.vm.ns; c++) {
         if (s->corner[c].defl > m->defl_max_m) m->defl_max_m = s->corner[c].defl;
         if (s->corner[c].defl < m->defl_min_m) m->defl_min_m = s->corner[c].defl;
         if (s->corner[c].fz < m->fz_min_N) m->fz_min_N = s->corner[c].fz;
@@ -206,7 +215,7 @@ static void seat_acc(const run_ctx *R, const double *y, const sim_sample *s, dou
     const sim *S = &R->S;
     double x = S->scn.seat_x_m, yy = S->scn.seat_y_m, z = S->scn.seat_z_m;
     double p2 = s->acc[VH_PHI], q2 = s->acc[VH_THETA], r = 0, r2 = 0, ax = 0, ay = 0;
-    if (S->handling) { r = y[S->L.vel + VH_PSI]; r2 = s->yaw_acc; ax = s->ax; ay = s->ay; }
+    if (S->handling) { r = y[S->L.vel + S->L.ipsi]; r2 = s->yaw_acc; ax = s->ax; ay = s->ay; }
     a[0] = ax + q2 * z - r2 * yy - r * r * x;
     a[1] = ay + r2 * x - p2 * z - r * r * yy;
     a[2] = s->acc[VH_Z] + p2 * yy - q2 * x;
@@ -264,10 +273,10 @@ void run_comfort_rates(run_ctx *R, const double *y, const double *ydot) {
      * integrate.c's comfort_at fills */
     for (int i = 0; i < 3; i++) s.acc[VH_Z + i] = ydot[L->vel + VH_Z + i];
     if (R->S.handling) {
-        double u = y[L->vel + VH_X], v = y[L->vel + VH_Y], r = y[L->vel + VH_PSI];
-        s.ax = ydot[L->vel + VH_X] - v * r;
-        s.ay = ydot[L->vel + VH_Y] + u * r;
-        s.yaw_acc = ydot[L->vel + VH_PSI];
+        double u = y[L->vel + L->ix], v = y[L->vel + L->iy], r = y[L->vel + L->ipsi];
+        s.ax = ydot[L->vel + L->ix] - v * r;
+        s.ay = ydot[L->vel + L->iy] + u * r;
+        s.yaw_acc = ydot[L->vel + L->ipsi];
     }
     comfort_add(R, y, &s);
 }
@@ -323,16 +332,16 @@ static int fill_row(run_ctx *R, double t, const double *y, const sim_sample *s) 
     int k = 0;
     double head[7] = { t, pos[VH_Z] - p0[VH_Z], roll, pitch, s->acc[VH_Z], s->acc[VH_PHI], s->acc[VH_THETA] };
     for (int i = 0; i < 7; i++) v[k++] = head[i];
-    for (int c = 0; c < IH_NCORNER; c++) v[k++] = s->corner[c].defl;
-    for (int c = 0; c < IH_NCORNER; c++) v[k++] = s->corner[c].ddefl;
-    for (int c = 0; c < IH_NCORNER; c++) v[k++] = S->seal[c] ? s->ffluid[c] + s->corner[c].fstop + s->ffric[c] : s->ffluid[c] + s->corner[c].fstop;
-    for (int c = 0; c < IH_NCORNER; c++) v[k++] = s->corner[c].fz;
-    for (int c = 0; c < IH_NCORNER; c++) v[k++] = pos[VH_ZU + c] - p0[VH_ZU + c];
-    for (int c = 0; c < IH_NCORNER; c++) v[k++] = s->corner[c].tyre_defl + pos[VH_ZU + c];
+    for (int c = 0; c < S->vm.ns; c++) v[k++] = s->corner[c].defl;
+    for (int c = 0; c < S->vm.ns; c++) v[k++] = s->corner[c].ddefl;
+    for (int c = 0; c < S->vm.ns; c++) v[k++] = S->seal[c] ? s->ffluid[c] + s->corner[c].fstop + s->ffric[c] : s->ffluid[c] + s->corner[c].fstop;
+    for (int c = 0; c < S->vm.ns; c++) v[k++] = s->corner[c].fz;
+    for (int c = 0; c < S->vm.ns; c++) v[k++] = pos[VH_ZU + c] - p0[VH_ZU + c];
+    for (int c = 0; c < S->vm.ns; c++) v[k++] = s->corner[c].tyre_defl + pos[VH_ZU + c];
     if (S->handling) handling_row(R, t, y, s, v, &k);
     for (int i = 0; i < S->net.nnode; i++) v[k++] = s->p[i]; /* chamber pressures, not the states */
     for (int i = S->L.q; i < S->L.q + S->net.nq; i++) v[k++] = y[i];
-    for (int c = 0; c < IH_NCORNER; c++)
+    for (int c = 0; c < S->vm.ns; c++)
         if (S->seal[c]) v[k++] = s->ffric[c];
     for (int i = 0; i < S->net.nnode; i++)
         if (S->net.node[i].thermal) v[k++] = s->Tgas[i];

@@ -69,7 +69,8 @@ static unsigned long long fingerprint(const ih_model *m) {
     h = m->veh_text ? core_fnv(h, m->veh_text, strlen(m->veh_text) + 1) : core_fnv_file(h, m->scn.vehicle_path);
     h = m->susp_text ? core_fnv(h, m->susp_text, strlen(m->susp_text) + 1) : core_fnv_file(h, m->scn.suspension_path);
     h = core_fnv_file(core_fnv_file(h, m->scn.road.csv_path), m->scn.steer.csv_path);
-    return core_fnv_file(core_fnv_file(h, m->veh.axle[0].tyre_file), m->veh.axle[1].tyre_file);
+    for (int a = 0; a < m->veh.naxle; a++) h = core_fnv_file(h, m->veh.axle[a].tyre_file);
+    return h;
 }
 
 /* ---------------------------------------------------------------- models */
@@ -324,7 +325,7 @@ static void collect_warnings(run_ctx *R) {
     R->nwarn = 0;
     if (R->sum.wheel_slip_max > 0.5)
         snprintf(R->warn[R->nwarn++], sizeof R->warn[0], "the %s wheel %s (longitudinal slip %.3g at t = %.3f s): its "
-                 "tyre force is saturated", ih_corner_name[R->slip_max_corner],
+                 "tyre force is saturated", ih_station_name(R->S.vm.na, R->slip_max_corner),
                  R->slip_max_signed > 0 ? "spins" : "locks", R->slip_max_signed, R->slip_max_t);
     if (R->tyre_first[0])
         snprintf(R->warn[R->nwarn++], sizeof R->warn[0], "tyre inputs outside the .tir files' validity ranges for %.3g s "

@@ -31,7 +31,8 @@ char *run_sis_key(const def_scenario *c, const def_vehicle *v, const def_suspens
     char *t[3] = { NULL, NULL, NULL };
     char *key = NULL;
     if (ih_scenario_text_of(c, &t[0]) == IH_OK && ih_vehicle_text_of(v, &t[1]) == IH_OK && ih_suspension_text_of(s, &t[2]) == IH_OK) {
-        unsigned long long h = core_fnv_file(core_fnv_file(CORE_FNV_START, v->axle[0].tyre_file), v->axle[1].tyre_file);
+        unsigned long long h = CORE_FNV_START;
+        for (int a = 0; a < v->naxle; a++) h = core_fnv_file(h, v->axle[a].tyre_file);
         h = core_fnv_file(h, c->road.csv_path);
         size_t n = strlen(t[0]) + strlen(t[1]) + strlen(t[2]) + 32;
         key = malloc(n);

@@ -71,7 +71,7 @@ static json_t *events_json(const sim *S) {
         char t[32];
         snprintf(t, sizeof t, "%.6f", e->t);
         put(o, "t_s", json_real(strtod(t, NULL)));
-        put(o, "corner", json_string(ih_corner_name[e->corner]));
+        put(o, "corner", json_string(ih_station_name(S->vm.na, e->corner)));
         put(o, "kind", json_string(kind[e->kind]));
         put(o, "what", json_string(what));
         json_array_append_new(a, o);
@@ -86,11 +86,11 @@ static json_t *trim_json(const run_ctx *R) {
     put(o, "z_m", num(y[VH_Z]));
     put(o, "roll_deg", num(y[VH_PHI] * RAD2DEG));
     put(o, "pitch_deg", num(y[VH_THETA] * RAD2DEG));
-    double defl[IH_NCORNER], dd, p[FL_MAX_NODES];
+    double defl[IH_MAX_STATION], dd, p[FL_MAX_NODES];
     char key[160];
-    for (int c = 0; c < IH_NCORNER; c++) {
+    for (int c = 0; c < S->vm.ns; c++) {
         vh_corner_kinematics(&S->vm, y + S->L.pos, y + S->L.vel, c, &defl[c], &dd);
-        snprintf(key, sizeof key, "defl_%s_m", ih_corner_name[c]);
+        snprintf(key, sizeof key, "defl_%s_m", ih_station_name(S->vm.na, c));
         put(o, key, num(defl[c]));
     }
     fl_pressures(&S->net, y + S->L.p, defl, p, NULL);

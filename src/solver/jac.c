@@ -13,9 +13,9 @@
 
 /* d defl_c / d pos_j (and d ddefl_c / d vel_j): z_b = z + y phi - x theta, defl = the strut
  * point's height on the axle beam (vh_corner_kinematics) - z_b. */
-static void kinematic_gain(const vh_model *vm, double D[IH_NCORNER][VH_NPOS]) {
-    memset(D, 0, sizeof(double) * IH_NCORNER * VH_NPOS);
-    for (int c = 0; c < IH_NCORNER; c++) {
+static void kinematic_gain(const vh_model *vm, double D[IH_MAX_STATION][VH_NPOS_MAX]) {
+    memset(D, 0, sizeof(double) * IH_MAX_STATION * VH_NPOS_MAX);
+    for (int c = 0; c < vm->ns; c++) {
         D[c][VH_Z] = -1.0;
         D[c][VH_PHI] = -vm->y[c];
         D[c][VH_THETA] = vm->x[c];
@@ -26,19 +26,19 @@ static void kinematic_gain(const vh_model *vm, double D[IH_NCORNER][VH_NPOS]) {
 
 /* Rows of the accelerations: through the strut forces fs (stops, bars, chamber pressures by the
  * inventories and the container volumes) and the tyre loads fz (tyre compression and its rate). */
-static void mechanical_rows(const sim *S, const fl_slopes *sl, const double *p, const double defl[IH_NCORNER],
-                            const double ddefl[IH_NCORNER], const double kt[IH_NCORNER], const double ct[IH_NCORNER],
-                            const double D[IH_NCORNER][VH_NPOS], double *J) {
+static void mechanical_rows(const sim *S, const fl_slopes *sl, const double *p, const double defl[IH_MAX_STATION],
+                            const double ddefl[IH_MAX_STATION], const double kt[IH_MAX_STATION], const double ct[IH_MAX_STATION],
+                            const double D[IH_MAX_STATION][VH_NPOS_MAX], double *J) {
     const vh_model *vm = &S->vm;
     const sim_layout *L = &S->L;
     int n = L->n, nn = S->net.nnode;
-    double gs[VH_NPOS][IH_NCORNER], gz[VH_NPOS][IH_NCORNER], K[IH_NCORNER][IH_NCORNER];
-    double dfs[IH_NCORNER][VH_NPOS]; /* d fs_c / d pos_j */
-    double dF_dv[IH_NCORNER][FL_MAX_NODES], dF_dd[IH_NCORNER][IH_NCORNER];
-    double cf[IH_NCORNER] = { 0 }; /* d (seal friction of c) / d ddefl_c (N s/m) */
+    double gs[VH_NPOS_MAX][IH_MAX_STATION], gz[VH_NPOS_MAX][IH_MAX_STATION], K[IH_MAX_STATION][IH_MAX_STATION];
+    double dfs[IH_MAX_STATION][VH_NPOS_MAX]; /* d fs_c / d pos_j */
+    double dF_dv[IH_MAX_STATION][FL_MAX_NODES], dF_dd[IH_MAX_STATION][IH_MAX_STATION];
+    double cf[IH_MAX_STATION] = { 0 }; /* d (seal friction of c) / d ddefl_c (N s/m) */
     vh_ride_accel_gain(vm, gs, gz);
     vh_bar_gain(vm, K);
-    for (int c = 0; c < IH_NCORNER; c++) {
+    for (int c = 0; c < S->vm.ns; c++) {
         double ks = vh_stop_stiffness(vm, c, defl[c]);
         fl_strut_force_slopes(&S->net, sl, c, dF_dv[c], dF_dd[c]);
         if (S->seal[c]) { /* friction F(ddefl, p1_abs): its load through the bore pressure's slopes */
@@ -46,24 +46,24 @@ static void mechanical_rows(const sim *S, const fl_slopes *sl, const double *p, 
             double fp;
             fl_seal_force(&S->susp.strut[c], ddefl[c], p[n1] + IH_PATM_PA, &cf[c], &fp);
             dF_dv[c][n1] += fp * sl->dv[n1];
-            for (int k = 0; k < IH_NCORNER; k++) dF_dd[c][k] += fp * sl->dC[n1] * fl_node_dC(&S->net.node[n1], k);
+            for (int k = 0; k < S->vm.ns; k++) dF_dd[c][k] += fp * sl->dC[n1] * fl_node_dC(&S->net.node[n1], k);
         }
-        for (int j = 0; j < VH_NPOS; j++) {
+        for (int j = 0; j < S->vm.npos; j++) {
             dfs[c][j] = ks * D[c][j];
-            for (int k = 0; k < IH_NCORNER; k++) dfs[c][j] += (K[c][k] + dF_dd[c][k]) * D[k][j];
+            for (int k = 0; k < S->vm.ns; k++) dfs[c][j] += (K[c][k] + dF_dd[c][k]) * D[k][j];
         }
     }
-    for (int i = 0; i < VH_NPOS; i++) {
+    for (int i = 0; i < S->vm.npos; i++) {
         int row = L->vel + i;
-        for (int j = 0; j < VH_NPOS; j++) {
+        for (int j = 0; j < S->vm.npos; j++) {
             double s = 0.0;
-            for (int c = 0; c < IH_NCORNER; c++) s += gs[i][c] * dfs[c][j];
+            for (int c = 0; c < S->vm.ns; c++) s += gs[i][c] * dfs[c][j];
             J[row + (L->pos + j) * n] = s;
             double sv = 0.0; /* the seals' friction by the velocities, through the deflection rates */
-            for (int c = 0; c < IH_NCORNER; c++) sv += gs[i][c] * cf[c] * D[c][j];
+            for (int c = 0; c < S->vm.ns; c++) sv += gs[i][c] * cf[c] * D[c][j];
             J[row + (L->vel + j) * n] = sv;
         }
-        for (int c = 0; c < IH_NCORNER; c++) { /* fz_c(zr - zu_c, rate - vzu_c) */
+        for (int c = 0; c < S->vm.ns; c++) { /* fz_c(zr - zu_c, rate - vzu_c) */
             J[row + (L->pos + VH_ZU + c) * n] -= gz[i][c] * kt[c];
             J[row + (L->vel + VH_ZU + c) * n] -= gz[i][c] * ct[c];
             for (int k = 0; k < nn; k++) J[row + (L->p + k) * n] += gs[i][c] * dF_dv[c][k]; /* fs_c = p1 A1 - p3 A3 */
@@ -115,7 +115,7 @@ static void eval_wheel(const sim *S, int c, const double z[HJ_NZ], double delta,
 static void tyre_load(const sim *S, double t, const double *y, int c, double *fz, double *d) {
     const double *pos = y + S->L.pos, *vel = y + S->L.vel;
     double rate, zr = sim_road_under(S, t, y, c, &rate);
-    if (S->lin_u) { zr += S->lin_u[SIM_U_ROAD + c]; rate += S->lin_u[SIM_U_ROAD_RATE + c]; }
+    if (S->lin_u) { zr += S->lin_u[SIM_U_ROAD + c]; rate += S->lin_u[SIM_U_ROAD_RATE(S->vm.ns) + c]; }
     *d = zr - pos[VH_ZU + c];
     *fz = vh_tyre_force(&S->vm, c, *d, rate - vel[VH_ZU + c]);
 }
@@ -132,14 +132,14 @@ static void wheel_slopes(sim *S, double t, const double *y, int c, double delta,
     tyre_load(S, t, y, c, &fz, &d);
     *fz0 = fz;
     *d0 = d;
-    z[Z_U] = y[L->vel + VH_X];
-    z[Z_V] = y[L->vel + VH_Y];
-    z[Z_R] = y[L->vel + VH_PSI];
+    z[Z_U] = y[L->vel + L->ix];
+    z[Z_V] = y[L->vel + L->iy];
+    z[Z_R] = y[L->vel + L->ipsi];
     z[Z_OM] = y[L->w + c];
     z[Z_FZ] = fz;
     z[Z_D] = d;
     z[Z_KR] = relax ? y[L->rel + c] : 0.0;
-    z[Z_AR] = relax ? y[L->rel + IH_NCORNER + c] : 0.0;
+    z[Z_AR] = relax ? y[L->rel + S->vm.ns + c] : 0.0;
     eval_wheel(S, c, z, delta, relax, w0);
     wheel_outputs(w0, o0);
     memset(dWz, 0, sizeof dWz);
@@ -154,22 +154,22 @@ static void wheel_slopes(sim *S, double t, const double *y, int c, double delta,
     }
     /* the state columns and d z / d column */
     enum { C_U, C_V, C_R, C_OM, C_ZU, C_VZU, C_X, C_PSI, C_KR, C_AR };
-    cols[C_U] = L->vel + VH_X;
-    cols[C_V] = L->vel + VH_Y;
-    cols[C_R] = L->vel + VH_PSI;
+    cols[C_U] = L->vel + L->ix;
+    cols[C_V] = L->vel + L->iy;
+    cols[C_R] = L->vel + L->ipsi;
     cols[C_OM] = L->w + c;
     cols[C_ZU] = L->pos + VH_ZU + c;
     cols[C_VZU] = L->vel + VH_ZU + c;
-    cols[C_X] = L->pos + VH_X;
-    cols[C_PSI] = L->pos + VH_PSI;
+    cols[C_X] = L->pos + L->ix;
+    cols[C_PSI] = L->pos + L->ipsi;
     cols[C_KR] = relax ? L->rel + c : -1;
-    cols[C_AR] = relax ? L->rel + IH_NCORNER + c : -1;
+    cols[C_AR] = relax ? L->rel + S->vm.ns + c : -1;
     memset(dz, 0, sizeof dz);
     dz[Z_U][C_U] = dz[Z_V][C_V] = dz[Z_R][C_R] = dz[Z_OM][C_OM] = 1.0;
     dz[Z_KR][C_KR] = dz[Z_AR][C_AR] = 1.0;
     double kt, ct, rate;
     sim_road_under(S, t, y, c, &rate); /* the compression d came from tyre_load */
-    if (S->lin_u) rate += S->lin_u[SIM_U_ROAD_RATE + c];
+    if (S->lin_u) rate += S->lin_u[SIM_U_ROAD_RATE(S->vm.ns) + c];
     vh_tyre_force_slope(&S->vm, c, d, rate - y[L->vel + VH_ZU + c], &kt, &ct); /* Fz(d, d' - vzu) */
     dz[Z_FZ][C_ZU] = -kt;
     dz[Z_FZ][C_VZU] = -ct;
@@ -202,14 +202,14 @@ static void handling_jacobian(sim *S, double t, const double *y, double *J) {
     const vh_model *vm = &S->vm;
     int n = L->n;
     const double *pos = y + L->pos, *vel = y + L->vel;
-    double u = vel[VH_X], v = vel[VH_Y], r = vel[VH_PSI], psi = pos[VH_PSI];
-    double dsw = dr_handwheel_deg(&S->dr, t) + (S->lin_u ? S->lin_u[SIM_U_STEER] * 180.0 / M_PI : 0.0);
+    double u = vel[L->ix], v = vel[L->iy], r = vel[L->ipsi], psi = pos[L->ipsi];
+    double dsw = dr_handwheel_deg(&S->dr, t) + (S->lin_u ? S->lin_u[SIM_U_STEER(S->vm.ns)] * 180.0 / M_PI : 0.0);
     double delta = dsw * M_PI / 180.0 / h->steer_ratio;
     double dFx[SIM_JAC_MAXN] = { 0 }, dFy[SIM_JAC_MAXN] = { 0 }, dMz[SIM_JAC_MAXN] = { 0 };
-    int cols[IH_NCORNER][HJ_NC];
-    double dW[IH_NCORNER][HJ_NO][HJ_NC], fz[IH_NCORNER], d[IH_NCORNER];
-    hd_wheel w[IH_NCORNER];
-    for (int c = 0; c < IH_NCORNER; c++) {
+    int cols[IH_MAX_STATION][HJ_NC];
+    double dW[IH_MAX_STATION][HJ_NO][HJ_NC], fz[IH_MAX_STATION], d[IH_MAX_STATION];
+    hd_wheel w[IH_MAX_STATION];
+    for (int c = 0; c < S->vm.ns; c++) {
         wheel_slopes(S, t, y, c, c < 2 ? delta : 0.0, cols[c], dW[c], &w[c], &fz[c], &d[c]);
         for (int m = 0; m < HJ_NC; m++) {
             int j = cols[c][m];
@@ -229,9 +229,9 @@ static void handling_jacobian(sim *S, double t, const double *y, double *J) {
         day[j] = (h->Izz * dFy[j] - h->M * h->xc * dMz[j]) / det;
         drd[j] = (h->M * dMz[j] - h->M * h->xc * dFy[j]) / det;
     }
-    dax[L->vel + VH_PSI] += 2.0 * h->xc * r;
-    int pX = L->pos + VH_X, pY = L->pos + VH_Y, pP = L->pos + VH_PSI;
-    int vX = L->vel + VH_X, vY = L->vel + VH_Y, vP = L->vel + VH_PSI;
+    dax[L->vel + L->ipsi] += 2.0 * h->xc * r;
+    int pX = L->pos + L->ix, pY = L->pos + L->iy, pP = L->pos + L->ipsi;
+    int vX = L->vel + L->ix, vY = L->vel + L->iy, vP = L->vel + L->ipsi;
 #define JA(i, j) J[(i) + (size_t)(j) * n]
     /* X' = u cos psi - v sin psi, Y' = u sin psi + v cos psi, psi' = r */
     JA(pX, vX) += cos(psi);
@@ -261,7 +261,7 @@ static void handling_jacobian(sim *S, double t, const double *y, double *J) {
     for (int j = 0; j < n; j++) {
         JA(rPhi, j) += kmx * day[j] / vm->Ixx;
         JA(rTh, j) += kmy * dax[j] / vm->Iyy;
-        for (int a = 0; a < 2; a++) {
+        for (int a = 0; a < h->na; a++) {
             double kfy = (h->ms_axle[a] * h->h_rc[a] + 2 * h->mu_axle[a] * h->R0[2 * a]) / h->track[a];
             double sx = a == 0 ? -0.5 : 0.5;
             JA(L->vel + VH_ZU + 2 * a, j) += (kfy * day[j] + sx * kfx * dax[j]) / vm->mu[2 * a];
@@ -272,7 +272,7 @@ static void handling_jacobian(sim *S, double t, const double *y, double *J) {
     JA(rTh, L->pos + VH_THETA) += h->ms * IH_G_MPS2 * (h->h_cg - h->h_pc) / vm->Iyy;
     /* the tyre load's dependence on the road under the wheel as it moves (X, psi, u, v): the ride
      * rows hold only its zu and vzu entries */
-    for (int c = 0; c < IH_NCORNER; c++) {
+    for (int c = 0; c < S->vm.ns; c++) {
         double yt[SIM_JAC_MAXN];
         memcpy(yt, y, sizeof(double) * (size_t)n);
         const int rc[4] = { pX, pP, vX, vY };
@@ -301,7 +301,7 @@ static void handling_jacobian(sim *S, double t, const double *y, double *J) {
         dTd_dI = (sim_drive_torque(S, t, yt, &dIp) - Td0) / hI;
         ddI_dI = (dIp - dI0) / hI;
     }
-    for (int c = 0; c < IH_NCORNER; c++) {
+    for (int c = 0; c < S->vm.ns; c++) {
         int a = c / 2, row = L->w + c;
         double Iw = h->Iw[c], om = y[L->w + c], th = tanh(om / 0.5), Tbk = y[L->brk + a];
         for (int m = 0; m < HJ_NC; m++) {
@@ -321,7 +321,7 @@ static void handling_jacobian(sim *S, double t, const double *y, double *J) {
         for (int s = 0; s < 2; s++) {
             double sigma = s == 0 ? h->relax_long[a] : h->relax_lat[a];
             if (!(sigma > 0)) continue;
-            int rrow = L->rel + s * IH_NCORNER + c, oss = s == 0 ? O_KSS : O_ASS;
+            int rrow = L->rel + s * S->vm.ns + c, oss = s == 0 ? O_KSS : O_ASS;
             double gap = s == 0 ? w[c].kappa_ss - w[c].kappa : w[c].alpha_ss - w[c].alpha;
             for (int m = 0; m < HJ_NC; m++) {
                 int j = cols[c][m];
@@ -333,7 +333,7 @@ static void handling_jacobian(sim *S, double t, const double *y, double *J) {
         }
     }
     /* brake lag: T' = (T_demand(t) - T) / lag; the PI integral */
-    for (int a = 0; a < 2; a++) JA(L->brk + a, L->brk + a) -= 1.0 / S->veh.brake_lag_s;
+    for (int a = 0; a < h->na; a++) JA(L->brk + a, L->brk + a) -= 1.0 / S->veh.brake_lag_s;
     JA(L->pi, vX) += ddI_du;
     JA(L->pi, L->pi) += ddI_dI;
 #undef JA
@@ -347,26 +347,26 @@ int sim_jacobian(sim *S, double t, const double *y, const double *ydot, double *
     const vh_model *vm = &S->vm;
     int n = L->n;
     const double *pos = y + L->pos, *vel = y + L->vel;
-    double p[FL_MAX_NODES], defl[IH_NCORNER], ddefl[IH_NCORNER], kt[IH_NCORNER], ct[IH_NCORNER];
-    double D[IH_NCORNER][VH_NPOS], dr[FL_MAX_NODES + FL_MAX_EDGES][IH_NCORNER];
+    double p[FL_MAX_NODES], defl[IH_MAX_STATION], ddefl[IH_MAX_STATION], kt[IH_MAX_STATION], ct[IH_MAX_STATION];
+    double D[IH_MAX_STATION][VH_NPOS_MAX], dr[FL_MAX_NODES + FL_MAX_EDGES][IH_MAX_STATION];
     fl_slopes sl;
     memset(J, 0, sizeof(double) * (size_t)n * (size_t)n);
     kinematic_gain(vm, D);
-    for (int c = 0; c < IH_NCORNER; c++) { /* ride: the road under the wheels depends on t alone */
+    for (int c = 0; c < S->vm.ns; c++) { /* ride: the road under the wheels depends on t alone */
         vh_corner_kinematics(vm, pos, vel, c, &defl[c], &ddefl[c]);
         double rate, zr = sim_road_under(S, t, y, c, &rate);
         vh_tyre_force_slope(vm, c, zr - pos[VH_ZU + c], rate - vel[VH_ZU + c], &kt[c], &ct[c]);
     }
     if (fl_pressures(&S->net, y + L->p, defl, p, &sl) != 0) return 1;
-    for (int i = 0; i < VH_NPOS; i++) J[L->pos + i + (L->vel + i) * n] = 1.0; /* x' = v */
+    for (int i = 0; i < S->vm.npos; i++) J[L->pos + i + (L->vel + i) * n] = 1.0; /* x' = v */
     mechanical_rows(S, &sl, p, defl, ddefl, kt, ct, D, J);
     fl_jac_map m = { n, L->p, L->q, L->th };
     fl_network_jacobian(&S->net, p, y + L->q, &sl, &m, J, dr);
     if (S->net.nth) fl_thermal_jacobian(&S->net, y + L->p, defl, &m, J, dr);
     for (int i = 0; i < S->net.nnode + S->net.nq + S->net.nth; i++) /* network rows by the positions, through the deflections */
-        for (int j = 0; j < VH_NPOS; j++) {
+        for (int j = 0; j < S->vm.npos; j++) {
             double a = 0.0;
-            for (int c = 0; c < IH_NCORNER; c++) a += dr[i][c] * D[c][j];
+            for (int c = 0; c < S->vm.ns; c++) a += dr[i][c] * D[c][j];
             J[L->p + i + (L->pos + j) * n] += a;
         }
     if (S->handling) handling_jacobian(S, t, y, J);
@@ -374,13 +374,13 @@ int sim_jacobian(sim *S, double t, const double *y, const double *ydot, double *
 }
 
 /* Positions a corner's strut deflection depends on: z, roll, pitch and the axle's two wheels. */
-static void corner_support(int c, unsigned char sup[VH_NPOS]) {
+static void corner_support(int c, unsigned char sup[VH_NPOS_MAX]) {
     sup[VH_Z] = sup[VH_PHI] = sup[VH_THETA] = 1;
     sup[VH_ZU + c] = sup[VH_ZU + (c ^ 1)] = 1;
 }
 
 /* Positions node i's pressure depends on (through its container's deflection terms). */
-static void node_support(const fl_network *net, int i, unsigned char sup[VH_NPOS]) {
+static void node_support(const fl_network *net, int i, unsigned char sup[VH_NPOS_MAX]) {
     for (int k = 0; k < net->node[i].nterm; k++) corner_support(net->node[i].term[k].corner, sup);
 }
 
@@ -393,37 +393,37 @@ static void handling_pattern(const sim *S, unsigned char *mask) {
     const sim_layout *L = &S->L;
     int n = L->n, relax = L->rel >= 0;
 #define MARK(r, c) (mask[(r) + (size_t)(c) * n] = 1)
-    int pX = L->pos + VH_X, pY = L->pos + VH_Y, pP = L->pos + VH_PSI;
-    int vX = L->vel + VH_X, vY = L->vel + VH_Y, vP = L->vel + VH_PSI;
+    int pX = L->pos + L->ix, pY = L->pos + L->iy, pP = L->pos + L->ipsi;
+    int vX = L->vel + L->ix, vY = L->vel + L->iy, vP = L->vel + L->ipsi;
     MARK(pX, vX); MARK(pX, vY); MARK(pX, pP);
     MARK(pY, vX); MARK(pY, vY); MARK(pY, pP);
     MARK(pP, vP);
-    int cols[IH_NCORNER][HJ_NC], all[IH_NCORNER * HJ_NC], nall = 0;
-    for (int c = 0; c < IH_NCORNER; c++) {
+    int cols[IH_MAX_STATION][HJ_NC], all[IH_MAX_STATION * HJ_NC], nall = 0;
+    for (int c = 0; c < S->vm.ns; c++) {
         int cc[HJ_NC] = { vX, vY, vP, L->w + c, L->pos + VH_ZU + c, L->vel + VH_ZU + c, pX, pP,
-                          relax ? L->rel + c : -1, relax ? L->rel + IH_NCORNER + c : -1 };
+                          relax ? L->rel + c : -1, relax ? L->rel + S->vm.ns + c : -1 };
         memcpy(cols[c], cc, sizeof cc);
         for (int m = 0; m < HJ_NC; m++) if (cc[m] >= 0) all[nall++] = cc[m];
     }
-    int grows[3 + 2 + IH_NCORNER], ng = 0; /* rows reached through Fx, Fy, Mz */
+    int grows[3 + 2 + IH_MAX_STATION], ng = 0; /* rows reached through Fx, Fy, Mz */
     grows[ng++] = vX; grows[ng++] = vY; grows[ng++] = vP;
     grows[ng++] = L->vel + VH_PHI; grows[ng++] = L->vel + VH_THETA;
-    for (int c = 0; c < IH_NCORNER; c++) grows[ng++] = L->vel + VH_ZU + c;
+    for (int c = 0; c < S->vm.ns; c++) grows[ng++] = L->vel + VH_ZU + c;
     for (int i = 0; i < ng; i++)
         for (int k = 0; k < nall; k++) MARK(grows[i], all[k]);
     MARK(L->vel + VH_PHI, L->pos + VH_PHI);
     MARK(L->vel + VH_THETA, L->pos + VH_THETA);
-    for (int c = 0; c < IH_NCORNER; c++) {
+    for (int c = 0; c < S->vm.ns; c++) {
         for (int m = 0; m < HJ_NC; m++) {
             int j = cols[c][m];
             if (j < 0) continue;
             MARK(L->w + c, j);
-            if (relax) { MARK(L->rel + c, j); MARK(L->rel + IH_NCORNER + c, j); }
+            if (relax) { MARK(L->rel + c, j); MARK(L->rel + S->vm.ns + c, j); }
         }
         MARK(L->w + c, L->brk + c / 2);
         MARK(L->w + c, L->pi);
     }
-    for (int a = 0; a < 2; a++) MARK(L->brk + a, L->brk + a);
+    for (int a = 0; a < S->vm.na; a++) MARK(L->brk + a, L->brk + a);
     MARK(L->pi, vX);
     MARK(L->pi, L->pi);
 #undef MARK
@@ -441,21 +441,21 @@ void sim_jacobian_pattern(const sim *S, unsigned char *mask) {
     /* the whole diagonal: CVODE forms I - gamma J in the same storage, and SUNMatScaleAddI_Sparse
      * reallocates the matrix whenever a diagonal entry is missing from its pattern */
     for (int i = 0; i < n; i++) MARK(i, i);
-    for (int i = 0; i < VH_NPOS; i++) MARK(L->pos + i, L->vel + i);
-    for (int c = 0; c < IH_NCORNER; c++) {
-        unsigned char sup[VH_NPOS] = { 0 }; /* positions strut force c depends on */
+    for (int i = 0; i < S->vm.npos; i++) MARK(L->pos + i, L->vel + i);
+    for (int c = 0; c < S->vm.ns; c++) {
+        unsigned char sup[VH_NPOS_MAX] = { 0 }; /* positions strut force c depends on */
         corner_support(c, sup);
         corner_support(c ^ 1, sup); /* the anti-roll bar */
         int nodes[2] = { net->chamber[c][1], net->chamber[c][3] };
         for (int k = 0; k < 2; k++) node_support(net, nodes[k], sup);
-        int rows[VH_NPOS], nr = 0; /* accelerations strut force c enters */
+        int rows[VH_NPOS_MAX], nr = 0; /* accelerations strut force c enters */
         rows[nr++] = VH_Z;
         rows[nr++] = VH_PHI;
         rows[nr++] = VH_THETA;
         rows[nr++] = VH_ZU + c;
         rows[nr++] = VH_ZU + (c ^ 1);
         for (int r = 0; r < nr; r++) {
-            for (int j = 0; j < VH_NPOS; j++)
+            for (int j = 0; j < S->vm.npos; j++)
                 if (sup[j]) MARK(L->vel + rows[r], L->pos + j);
             for (int k = 0; k < 2; k++) {
                 MARK(L->vel + rows[r], L->p + nodes[k]);
@@ -463,10 +463,10 @@ void sim_jacobian_pattern(const sim *S, unsigned char *mask) {
             }
         }
         if (S->seal[c]) { /* seal friction by the deflection rate of c */
-            unsigned char sv[VH_NPOS] = { 0 };
+            unsigned char sv[VH_NPOS_MAX] = { 0 };
             corner_support(c, sv);
             for (int r = 0; r < nr; r++)
-                for (int j = 0; j < VH_NPOS; j++)
+                for (int j = 0; j < S->vm.npos; j++)
                     if (sv[j]) MARK(L->vel + rows[r], L->vel + j);
         }
         MARK(L->vel + VH_ZU + c, L->pos + VH_ZU + c); /* the tyre */
@@ -475,7 +475,7 @@ void sim_jacobian_pattern(const sim *S, unsigned char *mask) {
     for (int k = 0; k < net->nedge; k++) {
         const fl_edge *e = &net->edge[k];
         int ra = L->p + e->a, rb = L->p + e->b;
-        unsigned char sup[VH_NPOS] = { 0 };
+        unsigned char sup[VH_NPOS_MAX] = { 0 };
         node_support(net, e->a, sup);
         node_support(net, e->b, sup);
         int rows[3] = { ra, rb, e->q >= 0 ? L->q + e->q : -1 };
@@ -493,7 +493,7 @@ void sim_jacobian_pattern(const sim *S, unsigned char *mask) {
             MARK(rb, rb);
         }
         for (int r = e->q >= 0 ? 2 : 0; r < (e->q >= 0 ? 3 : 2); r++) {
-            for (int j = 0; j < VH_NPOS; j++)
+            for (int j = 0; j < S->vm.npos; j++)
                 if (sup[j]) MARK(rows[r], L->pos + j);
             for (int end = 0; end < 2; end++) { /* a thermal end's pressure by its temperature */
                 const fl_node *nd = &net->node[end ? e->b : e->a];
@@ -505,11 +505,11 @@ void sim_jacobian_pattern(const sim *S, unsigned char *mask) {
         const fl_node *nd = &net->node[i];
         if (!nd->thermal) continue;
         int r = L->th + nd->th;
-        unsigned char sup[VH_NPOS] = { 0 };
+        unsigned char sup[VH_NPOS_MAX] = { 0 };
         node_support(net, i, sup);
         MARK(r, r);
         MARK(r, L->p + i);
-        for (int j = 0; j < VH_NPOS; j++)
+        for (int j = 0; j < S->vm.npos; j++)
             if (sup[j]) MARK(r, L->pos + j);
     }
     if (S->handling) handling_pattern(S, mask);

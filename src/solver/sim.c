@@ -14,20 +14,24 @@
 
 static void set_layout(sim *S) {
     sim_layout *L = &S->L;
-    int any_relax = S->handling && (S->veh.axle[0].relax_long_m > 0 || S->veh.axle[0].relax_lat_m > 0 ||
-                                    S->veh.axle[1].relax_long_m > 0 || S->veh.axle[1].relax_lat_m > 0);
-    L->npos = S->handling ? VH_NPOS_HANDLING : VH_NPOS;
+    int any_relax = 0, ns = S->vm.ns;
+    for (int a = 0; S->handling && a < S->veh.naxle; a++)
+        any_relax |= S->veh.axle[a].relax_long_m > 0 || S->veh.axle[a].relax_lat_m > 0;
+    L->npos = S->handling ? S->vm.npos + VH_NPLANAR : S->vm.npos;
+    L->ix = S->handling ? S->vm.npos + VH_DX : -1;
+    L->iy = S->handling ? S->vm.npos + VH_DY : -1;
+    L->ipsi = S->handling ? S->vm.npos + VH_DPSI : -1;
     L->pos = 0;
     L->vel = L->npos;
     int k = 2 * L->npos;
     L->w = S->handling ? k : -1;
-    k += S->handling ? IH_NCORNER : 0;
+    k += S->handling ? ns : 0;
     L->brk = S->handling ? k : -1;
-    k += S->handling ? 2 : 0;
+    k += S->handling ? S->vm.na : 0;
     L->pi = S->handling ? k : -1;
     k += S->handling ? 1 : 0;
     L->rel = any_relax ? k : -1;
-    k += any_relax ? 2 * IH_NCORNER : 0;
+    k += any_relax ? 2 * ns : 0;
     L->p = k;
     L->q = L->p + S->net.nnode;
     L->th = L->q + S->net.nq;
@@ -40,7 +44,7 @@ static void brake_torques(sim *S) {
     const ih_brake_def *b = &S->scn.brake;
     const hd_model *h = &S->hd;
     double share_f = b->front_share >= 0 ? b->front_share : (h->ms_axle[0] + 2 * h->mu_axle[0]) / h->M;
-    for (int a = 0; a < 2; a++) {
+    for (int a = 0; a < h->na; a++) {
         double share = a == 0 ? share_f : 1.0 - share_f;
         if (b->kind == IH_BRAKE_DECEL) S->brake_T[a] = 0.5 * share * h->M * b->decel_mps2 * h->R0[2 * a];
         else if (b->kind == IH_BRAKE_PRESSURE) S->brake_T[a] = S->veh.axle[a].brake_gain_Nm_per_Pa * b->pressure_Pa;
@@ -80,7 +84,6 @@ int sim_init(sim *S, const def_vehicle *v, const def_suspension *s, const def_sc
     S->scn = *scn;
     S->speed_mps = scn->speed_mps;
     S->handling = scn->model == IH_MODEL_HANDLING;
-    S->nroot = S->handling ? SIM_NROOT_ALL : SIM_NROOT;
     S->brake_v0 = -1.0;
     char err[512];
     int line = 0;
@@ -116,7 +119,9 @@ int sim_init(sim *S, const def_vehicle *v, const def_suspension *s, const def_sc
         return -1;
     }
     vh_model_init(&S->vm, v, s);
-    for (int c = 0; c < IH_NCORNER; c++) S->seal[c] = fl_seal_on(&s->strut[c]);
+    S->hroot = 3 * S->vm.ns;
+    S->nroot = S->hroot + (S->handling ? SIM_NROOT_HANDLING : 0);
+    for (int c = 0; c < S->vm.ns; c++) S->seal[c] = fl_seal_on(&s->strut[c]);
     if (S->handling) {
         if (hd_model_init(&S->hd, v) != 0 || dr_init(&S->dr, scn) != 0) return -1;
         brake_torques(S);
@@ -137,9 +142,9 @@ static double travel(const sim *S, double t, const double *y, double *ds) {
         *ds = S->speed_mps;
         return S->speed_mps * t;
     }
-    double psi = y[S->L.pos + VH_PSI], u = y[S->L.vel + VH_X], v = y[S->L.vel + VH_Y];
+    double psi = y[S->L.pos + S->L.ipsi], u = y[S->L.vel + S->L.ix], v = y[S->L.vel + S->L.iy];
     *ds = u * cos(psi) - v * sin(psi);
-    return y[S->L.pos + VH_X];
+    return y[S->L.pos + S->L.ix];
 }
 
 /* Road height and its time rate under wheel c for the travelled distance x and its rate dx. */
@@ -159,7 +164,7 @@ double sim_drive_torque(const sim *S, double t, const double *y, double *dI) {
     const ih_speed_def *sp = &S->scn.speed;
     *dI = 0.0;
     if (sp->kind == IH_SPEED_COAST || dr_braking(&S->dr, t)) return 0.0;
-    double e = S->speed_mps - y[S->L.vel + VH_X], I = y[S->L.pi];
+    double e = S->speed_mps - y[S->L.vel + S->L.ix], I = y[S->L.pi];
     double F = S->hd.M * (sp->kp_per_s * e + sp->ki_per_s2 * I);
     /* a drive cannot brake: below zero the torque is zero and the integral holds (anti-windup) */
     if (F <= 0.0) { *dI = e > 0 ? e : 0.0; return 0.0; }
@@ -172,12 +177,13 @@ static void handling_terms(sim *S, double t, const double *y, double *ydot, sim_
     const sim_layout *L = &S->L;
     const hd_model *h = &S->hd;
     const double *pos = y + L->pos, *vel = y + L->vel;
-    double u = vel[VH_X], v = vel[VH_Y], r = vel[VH_PSI], psi = pos[VH_PSI];
-    smp->delta_sw_deg = dr_handwheel_deg(&S->dr, t) + (S->lin_u ? S->lin_u[SIM_U_STEER] * 180.0 / M_PI : 0.0);
+    double u = vel[L->ix], v = vel[L->iy], r = vel[L->ipsi], psi = pos[L->ipsi];
+    int ns = h->ns;
+    smp->delta_sw_deg = dr_handwheel_deg(&S->dr, t) + (S->lin_u ? S->lin_u[SIM_U_STEER(ns)] * 180.0 / M_PI : 0.0);
     double delta = smp->delta_sw_deg * M_PI / 180.0 / h->steer_ratio;
     double Fx = 0, Fy = 0, Mz = 0;
-    for (int c = 0; c < IH_NCORNER; c++) {
-        const double *kr = L->rel >= 0 ? &y[L->rel + c] : NULL, *ar = L->rel >= 0 ? &y[L->rel + IH_NCORNER + c] : NULL;
+    for (int c = 0; c < ns; c++) {
+        const double *kr = L->rel >= 0 ? &y[L->rel + c] : NULL, *ar = L->rel >= 0 ? &y[L->rel + ns + c] : NULL;
         hd_wheel *w = &smp->wheel[c];
         hd_wheel_eval(h, c, u, v, r, y[L->w + c], c < 2 ? delta : 0.0, smp->corner[c].fz, smp->corner[c].tyre_defl,
                       S->scn.friction, kr, ar, w);
@@ -200,7 +206,7 @@ static void handling_terms(sim *S, double t, const double *y, double *ydot, sim_
               h->ms * IH_G_MPS2 * (h->h_cg - h->h_ra) * (pos[VH_PHI] - S->phi0);
     ext->My = -h->ms * ax * (h->h_cg - h->h_pc) + h->ms * IH_G_MPS2 * (h->h_cg - h->h_pc) * (pos[VH_THETA] - S->theta0);
     double dfx = -(h->ms * ax * h->h_pc + 2 * (h->mu_axle[0] * h->R0[0] + h->mu_axle[1] * h->R0[2]) * ax) / h->L;
-    for (int a = 0; a < 2; a++) {
+    for (int a = 0; a < h->na; a++) {
         /* geometric transfer: the roll-centre couple and the wheels' own inertia go straight to the tyres */
         double dfy = (h->ms_axle[a] * ay * h->h_rc[a] + 2 * h->mu_axle[a] * ay * h->R0[2 * a]) / h->track[a];
         ext->fw[2 * a] = dfy + (a == 0 ? -0.5 : 0.5) * dfx;
@@ -208,15 +214,15 @@ static void handling_terms(sim *S, double t, const double *y, double *ydot, sim_
     }
     double dI, Td = sim_drive_torque(S, t, y, &dI);
     smp->drive_Nm = Td;
-    for (int a = 0; a < 2; a++) smp->brake_Nm[a] = y[L->brk + a];
+    for (int a = 0; a < h->na; a++) smp->brake_Nm[a] = y[L->brk + a];
     if (!ydot) return;
-    ydot[L->pos + VH_X] = u * cos(psi) - v * sin(psi);
-    ydot[L->pos + VH_Y] = u * sin(psi) + v * cos(psi);
-    ydot[L->pos + VH_PSI] = r;
-    ydot[L->vel + VH_X] = ax + v * r;
-    ydot[L->vel + VH_Y] = ay - u * r;
-    ydot[L->vel + VH_PSI] = rdot;
-    for (int c = 0; c < IH_NCORNER; c++) {
+    ydot[L->pos + L->ix] = u * cos(psi) - v * sin(psi);
+    ydot[L->pos + L->iy] = u * sin(psi) + v * cos(psi);
+    ydot[L->pos + L->ipsi] = r;
+    ydot[L->vel + L->ix] = ax + v * r;
+    ydot[L->vel + L->iy] = ay - u * r;
+    ydot[L->vel + L->ipsi] = rdot;
+    for (int c = 0; c < ns; c++) {
         const hd_wheel *w = &smp->wheel[c];
         double om = y[L->w + c], Tb = y[L->brk + c / 2] * tanh(om / 0.5); /* smooth Coulomb brake */
         double T = (c / 2 == h->drive_axle ? Td : 0.0) - Tb - w->fx * w->Re;
@@ -226,10 +232,10 @@ static void handling_terms(sim *S, double t, const double *y, double *ydot, sim_
             /* relaxation rate |Vcx| / sigma (time constant sigma / u), kept finite at standstill */
             double vt = sqrt(w->vcx * w->vcx + h->tyre[a].VXLOW * h->tyre[a].VXLOW);
             ydot[L->rel + c] = h->relax_long[a] > 0 ? vt / h->relax_long[a] * (w->kappa_ss - w->kappa) : 0.0;
-            ydot[L->rel + IH_NCORNER + c] = h->relax_lat[a] > 0 ? vt / h->relax_lat[a] * (w->alpha_ss - w->alpha) : 0.0;
+            ydot[L->rel + ns + c] = h->relax_lat[a] > 0 ? vt / h->relax_lat[a] * (w->alpha_ss - w->alpha) : 0.0;
         }
     }
-    for (int a = 0; a < 2; a++)
+    for (int a = 0; a < h->na; a++)
         ydot[L->brk + a] = ((dr_braking(&S->dr, t) ? S->brake_T[a] : 0.0) - y[L->brk + a]) / S->veh.brake_lag_s;
     ydot[L->pi] = dI;
 }
@@ -237,19 +243,20 @@ static void handling_terms(sim *S, double t, const double *y, double *ydot, sim_
 int sim_eval(sim *S, double t, const double *y, double *ydot, sim_sample *out) {
     const vh_model *vm = &S->vm;
     const double *pos = y + S->L.pos, *vel = y + S->L.vel, *q = y + S->L.q;
-    double defl[IH_NCORNER], ddefl[IH_NCORNER], fs[IH_NCORNER], fz[IH_NCORNER], fbar[IH_NCORNER];
+    int ns = vm->ns;
+    double defl[IH_MAX_STATION], ddefl[IH_MAX_STATION], fs[IH_MAX_STATION], fz[IH_MAX_STATION], fbar[IH_MAX_STATION];
     sim_sample local;
     sim_sample *smp = out ? out : &local;
     double *p = smp->p;
-    for (int c = 0; c < IH_NCORNER; c++) vh_corner_kinematics(vm, pos, vel, c, &defl[c], &ddefl[c]);
+    for (int c = 0; c < ns; c++) vh_corner_kinematics(vm, pos, vel, c, &defl[c], &ddefl[c]);
     /* chamber pressures from the oil inventories (gas law, cavitation floor) */
     if (fl_pressures(&S->net, y + S->L.p, defl, p, NULL) != 0) return 1;
     vh_bar_forces(vm, defl, fbar);
     double dx, x = travel(S, t, y, &dx);
     const double *u = S->lin_u;
-    for (int c = 0; c < IH_NCORNER; c++) {
+    for (int c = 0; c < ns; c++) {
         double rate, zr = road_at(S, c, x, dx, &rate);
-        if (u) { zr += u[SIM_U_ROAD + c]; rate += u[SIM_U_ROAD_RATE + c]; }
+        if (u) { zr += u[SIM_U_ROAD + c]; rate += u[SIM_U_ROAD_RATE(ns) + c]; }
         vh_corner *k = &smp->corner[c];
         k->defl = defl[c];
         k->ddefl = ddefl[c];
@@ -262,10 +269,10 @@ int sim_eval(sim *S, double t, const double *y, double *ydot, sim_sample *out) {
         smp->ffric[c] = S->seal[c] ? fl_seal_force(&S->susp.strut[c], ddefl[c], p[S->net.chamber[c][1]] + IH_PATM_PA, NULL, NULL) : 0.0;
         smp->fstrut[c] = fs[c] = smp->ffluid[c] + k->fstop + k->fbar + smp->ffric[c];
     }
-    vh_ext ext = { 0, 0, 0, { 0, 0, 0, 0 } };
+    vh_ext ext = { 0, 0, 0, { 0 } };
     int hand = S->handling && !S->trimming;
     if (hand) handling_terms(S, t, y, ydot, smp, &ext);
-    if (u) { ext.Fz += u[SIM_U_FZ]; ext.Mx += u[SIM_U_MX]; ext.My += u[SIM_U_MY]; }
+    if (u) { ext.Fz += u[SIM_U_FZ(ns)]; ext.Mx += u[SIM_U_MX(ns)]; ext.My += u[SIM_U_MY(ns)]; }
     vh_ride_accel(vm, fs, fz, hand || u ? &ext : NULL, smp->acc);
     if (!ydot) {
         if (S->net.nth) fl_thermal_rates(&S->net, y + S->L.p, defl, NULL, smp->Tgas);
@@ -273,7 +280,7 @@ int sim_eval(sim *S, double t, const double *y, double *ydot, sim_sample *out) {
     }
     if (S->handling && S->trimming)
         for (int i = 0; i < S->L.p; i++) ydot[i] = 0.0;
-    for (int i = 0; i < VH_NPOS; i++) {
+    for (int i = 0; i < vm->npos; i++) {
         ydot[S->L.pos + i] = vel[i];
         ydot[S->L.vel + i] = smp->acc[i];
     }
@@ -287,9 +294,9 @@ void sim_start_rolling(sim *S, double *y, double u) {
     const sim_layout *L = &S->L;
     S->phi0 = y[L->pos + VH_PHI];
     S->theta0 = y[L->pos + VH_THETA];
-    y[L->vel + VH_X] = u;
+    y[L->vel + L->ix] = u;
     double dx, x = travel(S, 0.0, y, &dx);
-    for (int c = 0; c < IH_NCORNER; c++) {
+    for (int c = 0; c < S->vm.ns; c++) {
         double rate, d = road_at(S, c, x, dx, &rate) - y[L->pos + VH_ZU + c];
         y[L->w + c] = u / hd_rolling_radius(&S->hd, c, d); /* free rolling: zero slip */
     }
@@ -302,13 +309,14 @@ double sim_lateral_accel(sim *S, double t, const double *y) {
     const double *pos = y + S->L.pos, *vel = y + S->L.vel, *u = S->lin_u;
     sim_sample smp;
     double dx, x = travel(S, t, y, &dx);
-    for (int c = 0; c < IH_NCORNER; c++) {
+    int ns = S->vm.ns;
+    for (int c = 0; c < ns; c++) {
         double rate, zr = road_at(S, c, x, dx, &rate);
-        if (u) { zr += u[SIM_U_ROAD + c]; rate += u[SIM_U_ROAD_RATE + c]; }
+        if (u) { zr += u[SIM_U_ROAD + c]; rate += u[SIM_U_ROAD_RATE(ns) + c]; }
         smp.corner[c].tyre_defl = zr - pos[VH_ZU + c];
         smp.corner[c].fz = vh_tyre_force(&S->vm, c, smp.corner[c].tyre_defl, rate - vel[VH_ZU + c]);
     }
-    vh_ext ext = { 0, 0, 0, { 0, 0, 0, 0 } };
+    vh_ext ext = { 0, 0, 0, { 0 } };
     handling_terms(S, t, y, NULL, &smp, &ext);
     return smp.ay;
 }
@@ -321,8 +329,9 @@ double sim_lateral_accel(sim *S, double t, const double *y) {
  * speed's falls to stopped_mps and to 0.8 and 0.1 of the speed at brake application. */
 static void handling_roots(sim *S, double t, const double *y, double *g) {
     const double *pos = y + S->L.pos, *vel = y + S->L.vel;
-    double sign = S->scn.steer.right_first ? -1.0 : 1.0, u = vel[VH_X];
+    double sign = S->scn.steer.right_first ? -1.0 : 1.0, u = vel[S->L.ix];
     double thr = S->scn.steer.roll_rate_dps * M_PI / 180.0;
+    g += S->hroot;
     g[SIM_ROOT_FISHHOOK] = dr_waiting_for_roll_rate(&S->dr, t) ? sign * vel[VH_PHI] - thr : 1.0;
     g[SIM_ROOT_ROLLOVER] = S->scn.rollover_deg - fabs(pos[VH_PHI]) * 180.0 / M_PI;
     g[SIM_ROOT_0P3G] = 1.0;
@@ -337,7 +346,7 @@ static void handling_roots(sim *S, double t, const double *y, double *g) {
 void sim_roots(sim *S, double t, const double *y, double *g) {
     const double *pos = y + S->L.pos, *vel = y + S->L.vel;
     double dx, x = travel(S, t, y, &dx);
-    for (int c = 0; c < IH_NCORNER; c++) {
+    for (int c = 0; c < S->vm.ns; c++) {
         double defl, ddefl, rate;
         vh_corner_kinematics(&S->vm, pos, vel, c, &defl, &ddefl);
         g[3 * c + EV_BUMP_STOP] = defl - S->vm.bump[c];
@@ -347,21 +356,26 @@ void sim_roots(sim *S, double t, const double *y, double *g) {
     if (S->handling) handling_roots(S, t, y, g);
 }
 
+/* Name of position or velocity coordinate i (vel: of the velocity block). */
+static void coord_name(const sim *S, int i, int vel, char *buf, size_t len) {
+    static const char *const body[2][3] = { { "z_m", "roll_rad", "pitch_rad" }, { "vz_mps", "roll_rate_radps", "pitch_rate_radps" } };
+    static const char *const planar[2][VH_NPLANAR] = { { "x_m", "y_m", "yaw_rad" }, { "u_mps", "v_mps", "yaw_rate_radps" } };
+    if (i < VH_ZU) snprintf(buf, len, "%s", body[vel][i]);
+    else if (i < S->vm.npos) snprintf(buf, len, vel ? "vzu_%s_mps" : "zu_%s_m", ih_station_name(S->vm.na, i - VH_ZU));
+    else snprintf(buf, len, "%s", planar[vel][i - S->vm.npos]);
+}
+
 void sim_state_name(const sim *S, int i, char *buf, size_t len) {
-    static const char *const posn[VH_NPOS_HANDLING] = { "z_m", "roll_rad", "pitch_rad", "zu_fl_m", "zu_fr_m",
-                                                        "zu_rl_m", "zu_rr_m", "x_m", "y_m", "yaw_rad" };
-    static const char *const veln[VH_NPOS_HANDLING] = { "vz_mps", "roll_rate_radps", "pitch_rate_radps", "vzu_fl_mps",
-                                                        "vzu_fr_mps", "vzu_rl_mps", "vzu_rr_mps", "u_mps", "v_mps",
-                                                        "yaw_rate_radps" };
     const sim_layout *L = &S->L;
-    if (i < L->vel) snprintf(buf, len, "%s", posn[i - L->pos]);
-    else if (i < L->vel + L->npos) snprintf(buf, len, "%s", veln[i - L->vel]);
-    else if (L->w >= 0 && i < L->w + IH_NCORNER) snprintf(buf, len, "omega_%s_radps", ih_corner_name[i - L->w]);
-    else if (L->brk >= 0 && i < L->brk + 2) snprintf(buf, len, "brake_%s_Nm", i == L->brk ? "front" : "rear");
+    int ns = S->vm.ns;
+    if (i < L->vel) coord_name(S, i - L->pos, 0, buf, len);
+    else if (i < L->vel + L->npos) coord_name(S, i - L->vel, 1, buf, len);
+    else if (L->w >= 0 && i < L->w + ns) snprintf(buf, len, "omega_%s_radps", ih_station_name(S->vm.na, i - L->w));
+    else if (L->brk >= 0 && i < L->brk + S->vm.na) snprintf(buf, len, "brake_%s_Nm", i == L->brk ? "front" : "rear");
     else if (i == L->pi) snprintf(buf, len, "speed_error_integral_m");
-    else if (L->rel >= 0 && i < L->rel + 2 * IH_NCORNER)
-        snprintf(buf, len, "%s_%s", i < L->rel + IH_NCORNER ? "kappa_relaxed" : "alpha_relaxed_rad",
-                 ih_corner_name[(i - L->rel) % IH_NCORNER]);
+    else if (L->rel >= 0 && i < L->rel + 2 * ns)
+        snprintf(buf, len, "%s_%s", i < L->rel + ns ? "kappa_relaxed" : "alpha_relaxed_rad",
+                 ih_station_name(S->vm.na, (i - L->rel) % ns));
     else if (i < L->q) snprintf(buf, len, "oil_%s_m3", S->net.node[i - L->p].name);
     else if (i >= L->th) {
         for (int k = 0; k < S->net.nnode; k++)

@@ -1,6 +1,6 @@
 /* Static trim with KINSOL (MODEL.md 4): the equilibrium of the whole vehicle on the road at t = 0.
- * Unknowns: the 7 ride positions and one pressure per static group. Equations: the 7 force and
- * moment balances and, per group, conservation of the fluid charged at design height (oil volume
+ * Unknowns: the npos = 3 + ns ride positions (7 for two axles) and one pressure per static group.
+ * Equations: the npos force and moment balances and, per group, conservation of the fluid charged at design height (oil volume
  * at design density plus the polytropic gas). Invariant: the result is an exact equilibrium of
  * sim_eval (zero flows because each group shares one pressure, zero velocities); the network
  * states are the inventories at those pressures. */
@@ -22,14 +22,15 @@ typedef struct { sim *S; double *y; double *ydot; const double *fext; } trim_dat
 /* The state at trim unknowns u: positions, zero rates, and each node's oil inventory at its
  * group's pressure (the inventory that fl_pressures maps back to that pressure). */
 static void fill_state(const sim *S, const double *u, double *y) {
-    double defl[IH_NCORNER], ddefl, rest[VH_NPOS] = { 0 };
+    int np = S->vm.npos;
+    double defl[IH_MAX_STATION], ddefl, rest[VH_NPOS_MAX] = { 0 };
     memset(y, 0, (size_t)S->L.n * sizeof *y);
-    for (int i = 0; i < VH_NPOS; i++) y[S->L.pos + i] = u[i];
-    for (int c = 0; c < IH_NCORNER; c++) vh_corner_kinematics(&S->vm, u, rest, c, &defl[c], &ddefl);
+    for (int i = 0; i < np; i++) y[S->L.pos + i] = u[i];
+    for (int c = 0; c < S->vm.ns; c++) vh_corner_kinematics(&S->vm, u, rest, c, &defl[c], &ddefl);
     for (int k = 0; k < S->net.nnode; k++) {
         const fl_node *n = &S->net.node[k];
-        y[S->L.p + k] = fl_node_inventory(&S->net, n, u[VH_NPOS + n->group], defl);
-        if (n->thermal) y[S->L.th + n->th] = fl_node_thermal_rest(&S->net, n, u[VH_NPOS + n->group], defl);
+        y[S->L.p + k] = fl_node_inventory(&S->net, n, u[np + n->group], defl);
+        if (n->thermal) y[S->L.th + n->th] = fl_node_thermal_rest(&S->net, n, u[np + n->group], defl);
     }
 }
 
@@ -41,18 +42,19 @@ static int trim_residual(N_Vector uv, N_Vector fv, void *user) {
     fill_state(S, u, d->y);
     if (sim_eval(S, 0.0, d->y, d->ydot, NULL) != 0) return 1;
     const double *acc = d->ydot + S->L.vel;
+    int np = S->vm.npos;
     f[VH_Z] = S->vm.m * acc[VH_Z];
     f[VH_PHI] = S->vm.Ixx * acc[VH_PHI];
     f[VH_THETA] = S->vm.Iyy * acc[VH_THETA];
-    for (int c = 0; c < IH_NCORNER; c++) f[VH_ZU + c] = S->vm.mu[c] * acc[VH_ZU + c];
+    for (int c = 0; c < S->vm.ns; c++) f[VH_ZU + c] = S->vm.mu[c] * acc[VH_ZU + c];
     if (d->fext)
-        for (int i = 0; i < VH_NPOS; i++) f[i] += d->fext[i]; /* a generalised load on coordinate i */
-    double defl[IH_NCORNER], ddefl, rest[VH_NPOS] = { 0 }, zero[IH_NCORNER] = { 0 };
-    for (int c = 0; c < IH_NCORNER; c++) vh_corner_kinematics(&S->vm, u, rest, c, &defl[c], &ddefl);
-    for (int g = 0; g < S->net.ngroup; g++) f[VH_NPOS + g] = 0.0;
+        for (int i = 0; i < np; i++) f[i] += d->fext[i]; /* a generalised load on coordinate i */
+    double defl[IH_MAX_STATION], ddefl, rest[VH_NPOS_MAX] = { 0 }, zero[IH_MAX_STATION] = { 0 };
+    for (int c = 0; c < S->vm.ns; c++) vh_corner_kinematics(&S->vm, u, rest, c, &defl[c], &ddefl);
+    for (int g = 0; g < S->net.ngroup; g++) f[np + g] = 0.0;
     for (int k = 0; k < S->net.nnode; k++) {
         const fl_node *n = &S->net.node[k];
-        f[VH_NPOS + n->group] += fl_node_inventory(&S->net, n, u[VH_NPOS + n->group], defl) -
+        f[np + n->group] += fl_node_inventory(&S->net, n, u[np + n->group], defl) -
                                  fl_node_inventory(&S->net, n, n->p_design_Pa, zero);
     }
     return 0;
@@ -61,8 +63,8 @@ static int trim_residual(N_Vector uv, N_Vector fv, void *user) {
 /* Start from the design height with the tyres carrying the static axle loads. */
 static void initial_guess(const sim *S, double *u) {
     const def_vehicle *v = &S->veh;
-    double L = v->lf_m + v->lr_m, zu[IH_NCORNER];
-    for (int c = 0; c < IH_NCORNER; c++) {
+    double L = v->lf_m + v->lr_m, zu[IH_MAX_STATION];
+    for (int c = 0; c < S->vm.ns; c++) {
         double share = c < 2 ? v->lr_m / L : v->lf_m / L;
         double W = 0.5 * v->mass_kg * IH_G_MPS2 * share + S->vm.mu[c] * IH_G_MPS2;
         zu[c] = -W / S->vm.kt[c];
@@ -72,19 +74,20 @@ static void initial_guess(const sim *S, double *u) {
     u[VH_THETA] = (zr - zf) / L;
     u[VH_Z] = zf + v->lf_m * u[VH_THETA];
     u[VH_PHI] = 0.0;
-    for (int k = 0; k < S->net.nnode; k++) u[VH_NPOS + S->net.node[k].group] = S->net.node[k].p_design_Pa;
+    for (int k = 0; k < S->net.nnode; k++) u[S->vm.npos + S->net.node[k].group] = S->net.node[k].p_design_Pa;
 }
 
 static void set_scales(const sim *S, double *us, double *fs) {
     double W = S->vm.m * IH_G_MPS2;
-    for (int i = 0; i < VH_NPOS; i++) { us[i] = 10.0; fs[i] = 1.0 / W; }
+    int np = S->vm.npos;
+    for (int i = 0; i < np; i++) { us[i] = 10.0; fs[i] = 1.0 / W; }
     double gvol[FL_MAX_NODES] = { 0 };
     for (int k = 0; k < S->net.nnode; k++) {
         const fl_node *n = &S->net.node[k];
-        us[VH_NPOS + n->group] = 1.0 / (n->p_design_Pa + IH_PATM_PA);
+        us[np + n->group] = 1.0 / (n->p_design_Pa + IH_PATM_PA);
         gvol[n->group] += n->C0_m3;
     }
-    for (int g = 0; g < S->net.ngroup; g++) fs[VH_NPOS + g] = 1.0 / gvol[g];
+    for (int g = 0; g < S->net.ngroup; g++) fs[np + g] = 1.0 / gvol[g];
 }
 
 #define KCHECK(call)                                                                  \
@@ -96,7 +99,7 @@ static void set_scales(const sim *S, double *us, double *fs) {
 /* The equilibrium under generalised loads fext (N on z and the wheels, N m on roll and pitch;
  * NULL: none), from the guess u0 (NULL: the design-height guess). */
 static int trim_loaded(sim *S, double *y, const double *fext, const double *u0) {
-    int n = VH_NPOS + S->net.ngroup, rc = -1;
+    int n = S->vm.npos + S->net.ngroup, rc = -1;
     S->trimming = 1; /* the static equilibrium is the ride core's; handling terms start after it */
     SUNContext ctx = NULL;
     N_Vector u = NULL, us = NULL, fsc = NULL, yw = NULL, ydw = NULL;
@@ -164,7 +167,7 @@ int sim_trim(sim *S, double *y) {
     double *yd = malloc((size_t)S->L.n * sizeof *yd);
     sim_sample smp;
     if (!yd || sim_eval(S, 0.0, y, yd, &smp) != 0) { free(yd); return -1; }
-    for (int c = 0; c < IH_NCORNER; c++)
+    for (int c = 0; c < S->vm.ns; c++)
         if (smp.corner[c].tyre_defl > 0.0) S->vm.tyre_ds[c] = smp.corner[c].tyre_defl;
     free(yd);
     return 0;
@@ -173,26 +176,27 @@ int sim_trim(sim *S, double *y) {
 /* Static compliance by central differences of loaded trims (Maxwell-Betti: a reciprocal model
  * gives a symmetric matrix). Loads of 1e-5 of the coordinate's static load scale keep the
  * displacements within 1e-4 of the springs' nonlinearity lengths. */
-int sim_compliance(sim *S, const double *y0, double C[VH_NPOS][VH_NPOS]) {
-    int n = VH_NPOS + S->net.ngroup;
-    double u0[VH_NPOS + FL_MAX_NODES], *yp = malloc((size_t)S->L.n * sizeof *yp), *ym = malloc((size_t)S->L.n * sizeof *ym);
+int sim_compliance(sim *S, const double *y0, double *C) {
+    int np = S->vm.npos;
+    double u0[VH_NPOS_MAX + FL_MAX_NODES], *yp = malloc((size_t)S->L.n * sizeof *yp), *ym = malloc((size_t)S->L.n * sizeof *ym);
     if (!yp || !ym) { free(yp); free(ym); ih_set_error("compliance: out of memory"); return -1; }
-    for (int i = 0; i < VH_NPOS; i++) u0[i] = y0[S->L.pos + i];
-    double p[FL_MAX_NODES], defl[IH_NCORNER], dd;
-    for (int c = 0; c < IH_NCORNER; c++) vh_corner_kinematics(&S->vm, y0 + S->L.pos, y0 + S->L.vel, c, &defl[c], &dd);
+    for (int i = 0; i < np; i++) u0[i] = y0[S->L.pos + i];
+    double p[FL_MAX_NODES], defl[IH_MAX_STATION], dd;
+    for (int c = 0; c < S->vm.ns; c++) vh_corner_kinematics(&S->vm, y0 + S->L.pos, y0 + S->L.vel, c, &defl[c], &dd);
     fl_pressures(&S->net, y0 + S->L.p, defl, p, NULL);
-    for (int k = 0; k < S->net.nnode; k++) u0[VH_NPOS + S->net.node[k].group] = p[k];
-    double W = S->vm.m * IH_G_MPS2, scale[VH_NPOS] = { W, W * S->vm.ts[0], W * S->vm.x[0] };
-    for (int c = 0; c < IH_NCORNER; c++) scale[VH_ZU + c] = 0.25 * W + S->vm.mu[c] * IH_G_MPS2;
+    for (int k = 0; k < S->net.nnode; k++) u0[np + S->net.node[k].group] = p[k];
+    /* load scales: the weight, its moment at the first strut's half spacing and lever, and per
+     * station its share of the weight (a quarter for two axles) plus its wheel's */
+    double W = S->vm.m * IH_G_MPS2, scale[VH_NPOS_MAX] = { W, W * S->vm.ts[0], W * S->vm.x[0] };
+    for (int c = 0; c < S->vm.ns; c++) scale[VH_ZU + c] = W / S->vm.ns + S->vm.mu[c] * IH_G_MPS2;
     int rc = 0;
-    (void)n;
-    for (int j = 0; j < VH_NPOS && rc == 0; j++) {
-        double F = 1e-5 * scale[j], f[VH_NPOS] = { 0 };
+    for (int j = 0; j < np && rc == 0; j++) {
+        double F = 1e-5 * scale[j], f[VH_NPOS_MAX] = { 0 };
         f[j] = F;
         rc |= trim_loaded(S, yp, f, u0);
         f[j] = -F;
         rc |= trim_loaded(S, ym, f, u0);
-        for (int i = 0; i < VH_NPOS && rc == 0; i++) C[i][j] = (yp[S->L.pos + i] - ym[S->L.pos + i]) / (2 * F);
+        for (int i = 0; i < np && rc == 0; i++) C[i * np + j] = (yp[S->L.pos + i] - ym[S->L.pos + i]) / (2 * F);
     }
     free(yp);
     free(ym);

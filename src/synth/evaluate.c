@@ -22,12 +22,12 @@ void dgelsd_(const int *m, const int *n, const int *nrhs, double *a, const int *
              double *s, const double *rcond, int *rank, double *work, const int *lwork, int *iwork, int *info);
 void dgesv_(const int *n, const int *nrhs, double *a, const int *lda, int *ipiv, double *b, const int *ldb, int *info);
 
-static const char *const cname[IH_NCORNER] = { "fl", "fr", "rl", "rr" };
+static const char *const cname[SY_NSTRUT] = { "fl", "fr", "rl", "rr" };
 
 static int uf(int *p, int i) { return p[i] == i ? i : (p[i] = uf(p, p[i])); }
 
 int sy_groups(const sy_wiring *w, int group[8]) {
-    int parent[8], port3_piped[IH_NCORNER] = { 0 };
+    int parent[8], port3_piped[SY_NSTRUT] = { 0 };
     for (int s = 0; s < 8; s++) parent[s] = s;
     for (int l = 0; l < w->nline; l++)
         for (int i = 0; i < w->line[l].n; i++) {
@@ -36,7 +36,7 @@ int sy_groups(const sy_wiring *w, int group[8]) {
             int s = 2 * (p / 3) + (p % 3 == 1), s0 = 2 * (w->line[l].port[0] / 3) + (w->line[l].port[0] % 3 == 1);
             parent[uf(parent, s)] = uf(parent, s0);
         }
-    for (int c = 0; c < IH_NCORNER; c++) /* strut B: a13 joins 1 and 3 while port 3 is unpiped */
+    for (int c = 0; c < SY_NSTRUT; c++) /* strut B: a13 joins 1 and 3 while port 3 is unpiped */
         if (w->types[c] == 'B' && !port3_piped[c]) parent[uf(parent, 2 * c + 1)] = uf(parent, 2 * c);
     int id[8], n = 0;
     for (int s = 0; s < 8; s++) id[s] = -1;
@@ -53,7 +53,7 @@ int sy_groups(const sy_wiring *w, int group[8]) {
 static int force_rank(const def_suspension *d, const int group[8], int ng) {
     double M[4 * 8] = { 0 }, sv[4], work[8192], rcond = -1, b[8] = { 0 };
     int m = 4, n = ng, one = 1, rank = 0, info = 0, lwork = 8192, iwork[1024], ldb = ng > 4 ? ng : 4;
-    for (int c = 0; c < IH_NCORNER; c++) {
+    for (int c = 0; c < SY_NSTRUT; c++) {
         double F0 = d->design.m_corner_kg[c / 2] * IH_G_MPS2, A1 = F0 / (d->design.p0_Pa * (1 - d->design.area_ratio));
         M[c + 4 * group[2 * c]] += A1;
         M[c + 4 * group[2 * c + 1]] -= d->design.area_ratio * A1;
@@ -161,17 +161,17 @@ static void case_vehicle(const sy_ctx *ctx, const def_suspension *s, int which, 
 }
 
 /* Strut forces that hold the body level: sum F = W, moments about the CG zero, no warp. */
-static int warp_free_loads(const vh_model *vm, double F[IH_NCORNER]) {
+static int warp_free_loads(const vh_model *vm, double F[IH_MAX_STATION]) {
     double A[16], b[4] = { vm->m * IH_G_MPS2, 0, 0, 0 };
     int n = 4, one = 1, piv[4], info;
-    for (int c = 0; c < IH_NCORNER; c++) {
+    for (int c = 0; c < SY_NSTRUT; c++) {
         A[0 + 4 * c] = 1.0;
         A[1 + 4 * c] = vm->y[c];
         A[2 + 4 * c] = vm->x[c];
         A[3 + 4 * c] = (c == IH_FL || c == IH_RR) ? 1.0 : -1.0;
     }
     dgesv_(&n, &one, A, &n, piv, b, &n, &info);
-    for (int c = 0; c < IH_NCORNER; c++) F[c] = b[c];
+    for (int c = 0; c < SY_NSTRUT; c++) F[c] = b[c];
     return info;
 }
 
@@ -198,22 +198,22 @@ static int least_norm(const double *M, int ng, const int *fixed, const double *b
  * working range: a group the least-norm charge takes out of it is set at the range's edge (2 %
  * inside) and the rest re-solved (an active set, at most one pass per group). 0; 1 if no charge
  * carries F; 2 if none does inside the range (p[] then holds the least-norm charge). */
-static int recharge_pressures(const fl_network *net, const double F[IH_NCORNER], double *p) {
+static int recharge_pressures(const fl_network *net, const double F[IH_MAX_STATION], double *p) {
     int ng = net->ngroup, fixed[FL_MAX_NODES] = { 0 };
     double M[4 * FL_MAX_NODES] = { 0 }, b[4], p0[FL_MAX_NODES], dp[FL_MAX_NODES] = { 0 };
     const double lo = SY_P_MIN_PA * 1.02, hi = SY_P_MAX_PA * 0.98;
     for (int i = 0; i < net->nnode; i++) p0[net->node[i].group] = net->node[i].p_design_Pa;
-    for (int c = 0; c < IH_NCORNER; c++) { /* F = p1 A1 - p3 A3 (MODEL.md section 2) */
+    for (int c = 0; c < SY_NSTRUT; c++) { /* F = p1 A1 - p3 A3 (MODEL.md section 2) */
         M[c + 4 * net->node[net->chamber[c][1]].group] += net->A1[c];
         M[c + 4 * net->node[net->chamber[c][3]].group] -= net->A3[c];
     }
-    for (int c = 0; c < IH_NCORNER; c++) {
+    for (int c = 0; c < SY_NSTRUT; c++) {
         b[c] = F[c];
         for (int g = 0; g < ng; g++) b[c] -= M[c + 4 * g] * p0[g];
     }
     for (int pass = 0; pass <= ng; pass++) {
         if (least_norm(M, ng, fixed, b, dp) != 0) return 1;
-        for (int c = 0; c < IH_NCORNER; c++) { /* met exactly, or not at all */
+        for (int c = 0; c < SY_NSTRUT; c++) { /* met exactly, or not at all */
             double f = 0;
             for (int g = 0; g < ng; g++) f += M[c + 4 * g] * (p0[g] + dp[g]);
             if (fabs(f - F[c]) > 1e-6 * fabs(F[c])) return pass == 0 ? 1 : 2;
@@ -231,10 +231,10 @@ static int recharge_pressures(const fl_network *net, const double F[IH_NCORNER],
 /* The recharged suspension: each circuit's charge as the file's design-height values. A circuit
  * with oil keeps its gas masses and takes the oil that holds pressure p_g at deflections defl;
  * a circuit of gas only is recharged with gas to p_g at defl. */
-static int recharged_suspension(const fl_network *net, const def_suspension *s, const double defl[IH_NCORNER],
+static int recharged_suspension(const fl_network *net, const def_suspension *s, const double defl[IH_MAX_STATION],
                                 const double *p, def_suspension *out) {
     *out = *s;
-    double n = net->fluid.gas_n, zero[IH_NCORNER] = { 0 };
+    double n = net->fluid.gas_n, zero[IH_MAX_STATION] = { 0 };
     for (int g = 0; g < net->ngroup; g++) {
         double C0_oil = 0, C0_gas = 0, Vg0 = 0, Pd = 0;
         int has_oil = 0;
@@ -270,7 +270,7 @@ static int recharged_suspension(const fl_network *net, const def_suspension *s, 
             pnew = (p[g] + IH_PATM_PA) * pow(Vd / Vg0, n) - IH_PATM_PA;
         }
         /* the struts' design-height values: pressure, and the gas 4 volume its gas mass has there */
-        for (int c = 0; c < IH_NCORNER; c++) {
+        for (int c = 0; c < SY_NSTRUT; c++) {
             ih_strut_def *t = &out->strut[c];
             const ih_strut_def *t0 = &s->strut[c];
             if (net->node[net->chamber[c][1]].group == g) {
@@ -297,21 +297,21 @@ static int load_case(const sy_ctx *ctx, const def_suspension *s, int which, cons
     sim *S = calloc(1, sizeof *S);
     if (!S) return -1;
     int rc = 1;
-    double F[IH_NCORNER], pos[VH_NPOS] = { 0 }, vel[VH_NPOS] = { 0 }, defl[IH_NCORNER], dd, fbar[IH_NCORNER], ffl[IH_NCORNER];
+    double F[IH_MAX_STATION], pos[VH_NPOS_MAX] = { 0 }, vel[VH_NPOS_MAX] = { 0 }, defl[IH_MAX_STATION], dd, fbar[IH_MAX_STATION], ffl[IH_MAX_STATION];
     double p[FL_MAX_NODES];
     def_suspension rs;
     if (sim_init(S, &v, s, &scn) != 0 || warp_free_loads(&S->vm, F) != 0) { free(S); return -1; }
     pos[VH_Z] = att[0];
     pos[VH_PHI] = att[1];
     pos[VH_THETA] = att[2];
-    for (int c = 0; c < IH_NCORNER; c++) { /* the wheels under the body at its design attitude */
+    for (int c = 0; c < SY_NSTRUT; c++) { /* the wheels under the body at its design attitude */
         int a = c / 2, o = c ^ 1;
         double fz = S->vm.lever_self[a] * F[c] + S->vm.lever_other[a] * F[o] + S->vm.mu[c] * IH_G_MPS2;
         pos[VH_ZU + c] = -fz / S->vm.kt[c];
     }
-    for (int c = 0; c < IH_NCORNER; c++) vh_corner_kinematics(&S->vm, pos, vel, c, &defl[c], &dd);
+    for (int c = 0; c < SY_NSTRUT; c++) vh_corner_kinematics(&S->vm, pos, vel, c, &defl[c], &dd);
     vh_bar_forces(&S->vm, defl, fbar);
-    for (int c = 0; c < IH_NCORNER; c++) ffl[c] = F[c] - fbar[c] - vh_stop_force(&S->vm, c, defl[c]);
+    for (int c = 0; c < SY_NSTRUT; c++) ffl[c] = F[c] - fbar[c] - vh_stop_force(&S->vm, c, defl[c]);
     int charge = recharge_pressures(&S->net, ffl, p);
     if (charge == 1)
         snprintf(r->reason, sizeof r->reason, "%s: no charge of the circuits carries it level", what[which]);
@@ -327,7 +327,7 @@ static int load_case(const sy_ctx *ctx, const def_suspension *s, int which, cons
         double *y = NULL;
         if (sim_init(S, &v, &rs, &scn) == 0 && (y = calloc((size_t)S->L.n, sizeof *y)) && sim_trim(S, y) == 0) {
             double q[FL_MAX_NODES], lvl = fmax(fabs(y[VH_PHI] - att[1]), fabs(y[VH_THETA] - att[2])) * 180 / M_PI;
-            for (int c = 0; c < IH_NCORNER; c++) vh_corner_kinematics(&S->vm, y, y + S->L.vel, c, &defl[c], &dd);
+            for (int c = 0; c < SY_NSTRUT; c++) vh_corner_kinematics(&S->vm, y, y + S->L.vel, c, &defl[c], &dd);
             fl_pressures(&S->net, y + S->L.p, defl, q, NULL);
             double lo = 1e30, hi = -1e30;
             for (int i = 0; i < S->net.nnode; i++) lo = fmin(lo, q[i]), hi = fmax(hi, q[i]);

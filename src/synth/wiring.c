@@ -12,7 +12,7 @@
 
 #include "core/core.h"
 
-static const char *const cname[IH_NCORNER] = { "fl", "fr", "rl", "rr" };
+static const char *const cname[SY_NSTRUT] = { "fl", "fr", "rl", "rr" };
 static const int pnum[3] = { 1, 3, 4 };
 
 int sy_port_corner(int p) { return p / 3; }
@@ -23,7 +23,7 @@ int sy_port_gas(const char *types, int p) {
 }
 
 static void types_of(int tc, char types[5]) {
-    for (int c = 0; c < IH_NCORNER; c++) types[c] = (tc >> (3 - c)) & 1 ? 'B' : 'A';
+    for (int c = 0; c < SY_NSTRUT; c++) types[c] = (tc >> (3 - c)) & 1 ? 'B' : 'A';
     types[4] = '\0';
 }
 
@@ -187,7 +187,7 @@ static int mirror_port(int p) { return 3 * (sy_port_corner(p) ^ 1) + p % 3; }
 
 void sy_mirror(const sy_wiring *w, sy_wiring *m) {
     *m = *w;
-    for (int c = 0; c < IH_NCORNER; c++) m->types[c] = w->types[c ^ 1];
+    for (int c = 0; c < SY_NSTRUT; c++) m->types[c] = w->types[c ^ 1];
     for (int l = 0; l < w->nline; l++)
         for (int i = 0; i < w->line[l].n; i++) m->line[l].port[i] = mirror_port(w->line[l].port[i]);
     normalise(m);
@@ -236,7 +236,7 @@ int sy_is_canonical(const sy_wiring *w) {
 /* A port name of n characters, "fl1" .. "rr4" (either case). 0, or -1. */
 static int parse_port(const char *s, size_t n, int *p) {
     if (n != 3) return -1;
-    for (int c = 0; c < IH_NCORNER; c++)
+    for (int c = 0; c < SY_NSTRUT; c++)
         if (tolower((unsigned char)s[0]) == cname[c][0] && tolower((unsigned char)s[1]) == cname[c][1])
             for (int k = 0; k < 3; k++)
                 if (s[2] - '0' == pnum[k]) { *p = 3 * c + k; return 0; }
@@ -391,7 +391,7 @@ int sy_design(const sy_wiring *w, const def_suspension *t, def_suspension *d) {
     *d = *t;
     snprintf(d->name, sizeof d->name, "synth");
     d->npipe = 0;
-    for (int c = 0; c < IH_NCORNER; c++) d->strut[c].type = w->types[c] == 'A' ? IH_STRUT_A : IH_STRUT_B;
+    for (int c = 0; c < SY_NSTRUT; c++) d->strut[c].type = w->types[c] == 'A' ? IH_STRUT_A : IH_STRUT_B;
     for (int l = 0; l < w->nline; l++) {
         int pp[3][2], k = line_pipes(&w->line[l], pp);
         for (int i = 0; i < k; i++) {
@@ -414,7 +414,7 @@ static int port_index(int corner, int port) { return 3 * corner + (port == 1 ? 0
 
 int sy_from_suspension(const def_suspension *s, sy_wiring *w) {
     memset(w, 0, sizeof *w);
-    for (int c = 0; c < IH_NCORNER; c++) w->types[c] = s->strut[c].type == IH_STRUT_A ? 'A' : 'B';
+    for (int c = 0; c < SY_NSTRUT; c++) w->types[c] = s->strut[c].type == IH_STRUT_A ? 'A' : 'B';
     int parent[SY_NPORT];
     for (int p = 0; p < SY_NPORT; p++) parent[p] = p;
     for (int k = 0; k < s->npipe; k++) { /* pipes that share a port join one line */

@@ -11,6 +11,7 @@
 #include "ihsim/ihsim.h"
 #include "core/defs.h"
 
+#define SY_NSTRUT 4     /* the synthesis enumerates the wirings of four struts (two axles) */
 #define SY_NPORT 12     /* port p of corner c is index 3 c + k, k = 0, 1, 2 for ports 1, 3, 4 */
 #define SY_MAXLINE 12
 

@@ -13,7 +13,13 @@
 int hd_model_init(hd_model *h, const def_vehicle *v) {
     memset(h, 0, sizeof *h);
     char err[512];
-    for (int a = 0; a < 2; a++) {
+    if (v->naxle != 2) {
+        ih_set_error("%s: the handling model has two axles; this vehicle has %d (valid: [scenario] model = ride)", v->path, v->naxle);
+        return -1;
+    }
+    h->na = v->naxle;
+    h->ns = 2 * v->naxle;
+    for (int a = 0; a < h->na; a++) {
         const def_axle *ax = &v->axle[a];
         if (!ax->tyre_file[0]) {
             ih_set_error("%s: [axle.%s] tyre_file is needed for a handling run", v->path, a ? "rear" : "front");
@@ -37,7 +43,7 @@ int hd_model_init(hd_model *h, const def_vehicle *v) {
     h->ms_axle[1] = v->mass_kg * v->lf_m / h->L;
     h->M = v->mass_kg;
     h->Izz = v->Izz_kg_m2;
-    for (int c = 0; c < IH_NCORNER; c++) {
+    for (int c = 0; c < h->ns; c++) {
         int a = c / 2;
         h->xw[c] = a == 0 ? v->lf_m : -v->lr_m;
         h->yw[c] = (c % 2 == 0 ? 0.5 : -0.5) * v->axle[a].track_m - v->cg_lateral_m;

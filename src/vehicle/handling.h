@@ -10,16 +10,17 @@
 #include "vehicle/vehicle.h"
 
 typedef struct hd_model {
-    mf_tyre tyre[2];            /* per axle */
-    double ntyre[2];            /* tyres per wheel (duals: 2) */
+    int na, ns;                 /* axles (2: the handling equations are two-axle ones) and wheel stations */
+    mf_tyre tyre[IH_MAX_AXLE];  /* per axle */
+    double ntyre[IH_MAX_AXLE];  /* tyres per wheel (duals: 2) */
     double M, Izz;              /* total mass, yaw inertia about the sprung CG (body + wheels) */
     double xc;                  /* mass centre of the whole vehicle ahead of the sprung CG */
-    double ms, ms_axle[2];      /* sprung mass and its static share per axle */
-    double mu_axle[2];          /* unsprung mass per corner of each axle */
-    double xw[IH_NCORNER], yw[IH_NCORNER]; /* tyre contact positions from the CG */
-    double Iw[IH_NCORNER], R0[IH_NCORNER];
-    double relax_long[2], relax_lat[2];
-    double h_cg, h_rc[2], h_pc, track[2], L;
+    double ms, ms_axle[IH_MAX_AXLE];      /* sprung mass and its static share per axle */
+    double mu_axle[IH_MAX_AXLE];          /* unsprung mass per corner of each axle */
+    double xw[IH_MAX_STATION], yw[IH_MAX_STATION]; /* tyre contact positions from the CG */
+    double Iw[IH_MAX_STATION], R0[IH_MAX_STATION];
+    double relax_long[IH_MAX_AXLE], relax_lat[IH_MAX_AXLE];
+    double h_cg, h_rc[IH_MAX_AXLE], h_pc, track[IH_MAX_AXLE], L;
     double h_ra;                /* roll-axis height at the CG (the roll centres weighted by axle load) */
     double steer_ratio;
     int drive_axle;
@@ -37,7 +38,8 @@ typedef struct hd_wheel {
     int out_of_range;       /* MF_OUT_* flags: inputs outside the tyre file's validity ranges */
 } hd_wheel;
 
-/* Build from the vehicle; reads the .tir files. 0 or -1 with ih_last_error. */
+/* Build from the vehicle; reads the .tir files. 0 or -1 with ih_last_error (also for a vehicle
+ * of other than two axles: issue 22's handling model for N axles is not there yet). */
 int hd_model_init(hd_model *h, const def_vehicle *v);
 /* Effective rolling radius at tyre compression d (m). */
 double hd_rolling_radius(const hd_model *h, int c, double d);

@@ -8,7 +8,10 @@ void vh_model_init(vh_model *vm, const def_vehicle *v, const def_suspension *s) 
     vm->Ixx = v->Ixx_kg_m2;
     vm->Iyy = v->Iyy_kg_m2;
     double L = v->lf_m + v->lr_m;
-    for (int c = 0; c < IH_NCORNER; c++) {
+    vm->na = v->naxle;
+    vm->ns = 2 * v->naxle;
+    vm->npos = 3 + vm->ns;
+    for (int c = 0; c < vm->ns; c++) {
         int a = c / 2; /* 0 front, 1 rear */
         const def_axle *ax = &v->axle[a];
         vm->x[c] = a == 0 ? v->lf_m : -v->lr_m;
@@ -24,7 +27,7 @@ void vh_model_init(vh_model *vm, const def_vehicle *v, const def_suspension *s) 
         double share = a == 0 ? v->lr_m / L : v->lf_m / L;
         vm->tyre_ds[c] = (0.5 * v->mass_kg * share + ax->unsprung_kg) * IH_G_MPS2 / ax->tyre_k_N_per_m;
     }
-    for (int a = 0; a < 2; a++) {
+    for (int a = 0; a < vm->na; a++) {
         vm->ts[a] = v->axle[a].strut_half_m;
         vm->track[a] = v->axle[a].track_m;
         vm->bar[a] = s->bar_Nm_per_rad[a];
@@ -88,8 +91,8 @@ void vh_tyre_force_slope(const vh_model *vm, int c, double delta, double ddelta,
 
 /* The bar resists the axle's relative roll angle (defl_l - defl_r) / (2 ts) with rate k_bar:
  * moment k_bar * angle, carried by equal and opposite forces at the struts, lever 2 ts. */
-void vh_bar_forces(const vh_model *vm, const double defl[IH_NCORNER], double fbar[IH_NCORNER]) {
-    for (int a = 0; a < 2; a++) {
+void vh_bar_forces(const vh_model *vm, const double defl[IH_MAX_STATION], double fbar[IH_MAX_STATION]) {
+    for (int a = 0; a < vm->na; a++) {
         int l = 2 * a, r = 2 * a + 1;
         double ts = vm->ts[a];
         double f = vm->bar[a] * (defl[l] - defl[r]) / (4.0 * ts * ts);
@@ -98,10 +101,10 @@ void vh_bar_forces(const vh_model *vm, const double defl[IH_NCORNER], double fba
     }
 }
 
-void vh_bar_gain(const vh_model *vm, double K[IH_NCORNER][IH_NCORNER]) {
-    for (int i = 0; i < IH_NCORNER; i++)
-        for (int j = 0; j < IH_NCORNER; j++) K[i][j] = 0.0;
-    for (int a = 0; a < 2; a++) { /* the same law as vh_bar_forces */
+void vh_bar_gain(const vh_model *vm, double K[IH_MAX_STATION][IH_MAX_STATION]) {
+    for (int i = 0; i < vm->ns; i++)
+        for (int j = 0; j < vm->ns; j++) K[i][j] = 0.0;
+    for (int a = 0; a < vm->na; a++) { /* the same law as vh_bar_forces */
         int l = 2 * a, r = 2 * a + 1;
         double g = vm->bar[a] / (4.0 * vm->ts[a] * vm->ts[a]);
         K[l][l] = K[r][r] = g;
@@ -109,10 +112,10 @@ void vh_bar_gain(const vh_model *vm, double K[IH_NCORNER][IH_NCORNER]) {
     }
 }
 
-void vh_ride_accel(const vh_model *vm, const double fs[IH_NCORNER], const double fz[IH_NCORNER], const vh_ext *ext,
-                   double acc[VH_NPOS]) {
+void vh_ride_accel(const vh_model *vm, const double fs[IH_MAX_STATION], const double fz[IH_MAX_STATION], const vh_ext *ext,
+                   double acc[VH_NPOS_MAX]) {
     double F = ext ? ext->Fz : 0.0, Mx = ext ? ext->Mx : 0.0, My = ext ? ext->My : 0.0;
-    for (int c = 0; c < IH_NCORNER; c++) {
+    for (int c = 0; c < vm->ns; c++) {
         int a = c / 2, o = c ^ 1;
         F += fs[c];
         Mx += fs[c] * vm->y[c];  /* up-force on the left lifts the left side: +roll */
@@ -126,10 +129,10 @@ void vh_ride_accel(const vh_model *vm, const double fs[IH_NCORNER], const double
     acc[VH_THETA] = My / vm->Iyy;
 }
 
-void vh_ride_accel_gain(const vh_model *vm, double dfs[VH_NPOS][IH_NCORNER], double dfz[VH_NPOS][IH_NCORNER]) {
-    for (int i = 0; i < VH_NPOS; i++)
-        for (int c = 0; c < IH_NCORNER; c++) dfs[i][c] = dfz[i][c] = 0.0;
-    for (int c = 0; c < IH_NCORNER; c++) { /* term by term as in vh_ride_accel */
+void vh_ride_accel_gain(const vh_model *vm, double dfs[VH_NPOS_MAX][IH_MAX_STATION], double dfz[VH_NPOS_MAX][IH_MAX_STATION]) {
+    for (int i = 0; i < vm->npos; i++)
+        for (int c = 0; c < vm->ns; c++) dfs[i][c] = dfz[i][c] = 0.0;
+    for (int c = 0; c < vm->ns; c++) { /* term by term as in vh_ride_accel */
         int a = c / 2;
         dfs[VH_Z][c] = 1.0 / vm->m;
         dfs[VH_PHI][c] = vm->y[c] / vm->Ixx;

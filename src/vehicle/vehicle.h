@@ -1,6 +1,7 @@
-/* The vehicle: sprung body on four struts, unsprung masses on vertical tyres (MODEL.md 5).
- * Ride core: 7 DOF (bounce, roll, pitch, four wheel hops). The mechanical state is addressed
- * through vh_layout so the handling DOF can be added as further blocks. */
+/* The vehicle: sprung body on a strut per wheel station, unsprung masses on vertical tyres
+ * (MODEL.md 5). Ride core: 3 + ns DOF (bounce, roll, pitch, a wheel hop per station; 7 for two
+ * axles). The mechanical state is addressed through sim_layout so the handling DOF can be added as
+ * further blocks. */
 #ifndef IH_VEHICLE_VEHICLE_H
 #define IH_VEHICLE_VEHICLE_H
 
@@ -8,24 +9,27 @@
 #include "core/defs.h"
 
 /* Position block of the state; the velocity block follows with the same order. The ride core has
- * VH_NPOS positions; handling runs add the planar positions X, Y, psi (velocities u, v, r). */
-enum { VH_Z = 0, VH_PHI = 1, VH_THETA = 2, VH_ZU = 3, VH_NPOS = 7, VH_X = 7, VH_Y = 8, VH_PSI = 9, VH_NPOS_HANDLING = 10 };
+ * vh_model.npos = 3 + ns positions (at most VH_NPOS_MAX); handling runs add the planar positions X,
+ * Y, psi after them (velocities u, v, r): at npos + VH_DX, VH_DY, VH_DPSI. */
+enum { VH_Z = 0, VH_PHI = 1, VH_THETA = 2, VH_ZU = 3, VH_NPOS_MAX = 3 + IH_MAX_STATION };
+enum { VH_DX = 0, VH_DY = 1, VH_DPSI = 2, VH_NPLANAR = 3 };
 
 /* Loads from the handling model on the ride core: a roll and a pitch moment on the body (N m)
  * and a vertical force on each wheel (N, up), the geometric load transfer through the roll and
  * pitch centres. */
-typedef struct vh_ext { double Fz, Mx, My, fw[IH_NCORNER]; } vh_ext; /* external loads on the ride core */
+typedef struct vh_ext { double Fz, Mx, My, fw[IH_MAX_STATION]; } vh_ext; /* external loads on the ride core */
 
 typedef struct vh_model {
+    int na, ns, npos;                      /* axles, wheel stations (2 na), ride positions (3 + ns) */
     double m, Ixx, Iyy;
-    double x[IH_NCORNER], y[IH_NCORNER];   /* strut positions from the CG (x forward, y left) */
-    double mu[IH_NCORNER], kt[IH_NCORNER], ct[IH_NCORNER];
-    double tyre_ds[IH_NCORNER];            /* static tyre compression under the static corner load (m) */
-    double ts[2], bar[2];                  /* strut half spacing and anti-roll bar rate per axle */
-    double track[2];                       /* tyre track per axle */
-    double lever_self[2], lever_other[2];  /* strut-point height per wheel height of the axle (rigid beam) */
-    double bump[IH_NCORNER], rebound[IH_NCORNER], stop_k[IH_NCORNER], stop_w[IH_NCORNER];
-    double s0[IH_NCORNER];                 /* road distance of each wheel at t = 0 */
+    double x[IH_MAX_STATION], y[IH_MAX_STATION];   /* strut positions from the CG (x forward, y left) */
+    double mu[IH_MAX_STATION], kt[IH_MAX_STATION], ct[IH_MAX_STATION];
+    double tyre_ds[IH_MAX_STATION];            /* static tyre compression under the static corner load (m) */
+    double ts[IH_MAX_AXLE], bar[IH_MAX_AXLE]; /* strut half spacing and anti-roll bar rate per axle */
+    double track[IH_MAX_AXLE];             /* tyre track per axle */
+    double lever_self[IH_MAX_AXLE], lever_other[IH_MAX_AXLE];  /* strut-point height per wheel height of the axle (rigid beam) */
+    double bump[IH_MAX_STATION], rebound[IH_MAX_STATION], stop_k[IH_MAX_STATION], stop_w[IH_MAX_STATION];
+    double s0[IH_MAX_STATION];                 /* road distance of each wheel at t = 0 */
 } vh_model;
 
 /* Forces at one corner for the current state. */
@@ -52,17 +56,17 @@ double vh_stop_stiffness(const vh_model *vm, int c, double defl);
 double vh_tyre_force(const vh_model *vm, int c, double delta, double ddelta);
 /* Partial derivatives of vh_tyre_force by delta (k, N/m) and by ddelta (d, N s/m); zero when lifted. */
 void vh_tyre_force_slope(const vh_model *vm, int c, double delta, double ddelta, double *k, double *d);
-/* Anti-roll bar forces on the body at the four struts (N). */
-void vh_bar_forces(const vh_model *vm, const double defl[IH_NCORNER], double fbar[IH_NCORNER]);
+/* Anti-roll bar forces on the body at the struts (N). */
+void vh_bar_forces(const vh_model *vm, const double defl[IH_MAX_STATION], double fbar[IH_MAX_STATION]);
 /* The bar forces' (linear) gain: K[i][j] = d fbar_i / d defl_j (N/m). */
-void vh_bar_gain(const vh_model *vm, double K[IH_NCORNER][IH_NCORNER]);
-/* Ride equations: accelerations of the 7 position DOF from the strut forces fs (N, up on body,
+void vh_bar_gain(const vh_model *vm, double K[IH_MAX_STATION][IH_MAX_STATION]);
+/* Ride equations: accelerations of the npos position DOF from the strut forces fs (N, up on body,
  * all contributions) and tyre loads fz (N). The strut forces reach the wheel coordinates through
  * the transpose of the strut-point map (virtual work), so the stiffness stays symmetric. */
-void vh_ride_accel(const vh_model *vm, const double fs[IH_NCORNER], const double fz[IH_NCORNER], const vh_ext *ext,
-                   double acc[VH_NPOS]);
+void vh_ride_accel(const vh_model *vm, const double fs[IH_MAX_STATION], const double fz[IH_MAX_STATION], const vh_ext *ext,
+                   double acc[VH_NPOS_MAX]);
 /* vh_ride_accel is linear in fs and fz (ext fixed): its gains d acc_i / d fs_c and d acc_i / d fz_c
  * (m/s^2 per N, rad/s^2 per N). */
-void vh_ride_accel_gain(const vh_model *vm, double dfs[VH_NPOS][IH_NCORNER], double dfz[VH_NPOS][IH_NCORNER]);
+void vh_ride_accel_gain(const vh_model *vm, double dfs[VH_NPOS_MAX][IH_MAX_STATION], double dfz[VH_NPOS_MAX][IH_MAX_STATION]);
 
 #endif
