@@ -78,6 +78,11 @@ int th_failures;
     X(test_handling_jacobian)                 \
     X(test_oil_conservation)                  \
     X(test_compliance_symmetry)               \
+    X(test_three_axle_static_loads)           \
+    X(test_three_axle_compliance_symmetry)    \
+    X(test_multiaxle_files)                   \
+    X(test_three_axle_bounce_pitch)           \
+    X(test_three_axle_bump)                   \
     X(test_roll_gradient_compliant_tyres)     \
     X(test_damping_from_physics)              \
     X(test_stop_force_closed_form)            \

@@ -68,7 +68,8 @@ void test_analysis_api_modes_are_eigenvalues(void) {
     ih_mode modes[32];
     int n = 0, nr = ih_ride_coord_count(ih_model_vehicle(m)->naxle);
     double share[32 * 7];
-    CHECK(nr == 7 && !strcmp(ih_ride_coord(2, 3), "zu_fl_m") && ih_ride_coord(2, 7) == NULL && ih_ride_coord_count(3) == 0);
+    CHECK(nr == 7 && !strcmp(ih_ride_coord(2, 3), "zu_fl_m") && ih_ride_coord(2, 7) == NULL && ih_ride_coord_count(3) == 9 &&
+          !strcmp(ih_ride_coord(3, 8), "zu_3r_m") && ih_ride_coord_count(7) == 0);
     CHECK_MSG(ih_modes(m, 0, 30.0, modes, 32, &n, share, nr) == IH_OK, "%s", ih_last_error());
     CHECK(n >= 7);
     if (L) {

@@ -241,7 +241,7 @@ void test_api_bad_arguments(void) {
     ih_suspension_def_release(NULL);
     ih_vehicle_def_release(NULL);
     ih_scenario_def_release(NULL);
-    CHECK(ih_station_name(2, 4) == NULL && ih_station_name(3, 0) == NULL && ih_station_name(2, -1) == NULL &&
+    CHECK(ih_station_name(2, 4) == NULL && ih_station_name(7, 0) == NULL && ih_station_name(2, -1) == NULL &&
           !strcmp(ih_station_name(2, 3), "rr"));
     CHECK(ih_model_set(NULL, "body.mass_kg=1") == IH_ERR_INPUT);
     CHECK(ih_model_run(NULL, NULL, NULL) == IH_ERR_INPUT);

@@ -31,8 +31,9 @@ typedef enum { IH_OK = 0, IH_ERR_SOLVER = 1, IH_ERR_INPUT = 2, IH_ERR_IO = 3 } i
 
 /* Wheel stations: two per axle, left then right, axles front to rear (two axles: fl fr rl rr).
  * Every per-station array and output column is in this order. */
-/* The name of wheel station i of a vehicle with naxle axles ("fl" .. "rr" for two axles); a static
- * string, NULL when i or naxle is out of range (naxle: 2, the axle counts this library models). */
+/* The name of wheel station i of a vehicle with naxle axles: "fl" "fr" "rl" "rr" for two axles,
+ * "1l" "1r" "2l" ... (axle number from the front, side) for 3 to 6; a static string, NULL when i
+ * or naxle is out of range (naxle: 2 to 6, the axle counts this library models). */
 IH_API const char *ih_station_name(int naxle, int i);
 
 typedef enum { IH_STRUT_B = 0, IH_STRUT_A = 1 } ih_strut_type; /* B single gas, A twin gas */
@@ -176,6 +177,8 @@ typedef struct ih_axle_def {
     double relax_long_m, relax_lat_m; /* first-order relaxation lengths (0: none) */
     double brake_gain_Nm_per_Pa; /* wheel brake torque per unit brake pressure */
     int tyre_limits;          /* ih_tyre_limits: inputs outside the .tir validity ranges */
+    double x_m;               /* axle position ahead of the sprung CG (m; behind it negative): vehicles of
+                                 3 or more axles; two-axle ones are placed by lf_m, lr_m (x_m unused) */
 } ih_axle_def;
 /* Slips and loads outside a .tir file's ranges: evaluated at the limit (as MF tools do) or by the
  * formula as it is. Either way the time spent there is reported (summary tyre_out_of_range_s). */
@@ -189,12 +192,12 @@ typedef struct ih_vehicle_def {
     double Ixx_kg_m2, Iyy_kg_m2, Izz_kg_m2;
     double cg_height_m;      /* sprung-mass CG above ground */
     double cg_lateral_m;     /* sprung-mass CG left of the centre line (an off-centre payload; default 0) */
-    double lf_m, lr_m;       /* CG to front and rear axle */
+    double lf_m, lr_m;       /* CG to front and rear axle (more than two axles: the first's x_m and minus the last's) */
     double pitch_centre_m;   /* pitch-centre height: longitudinal forces reach the body there */
     double steering_ratio;   /* handwheel angle / road-wheel angle */
     double brake_lag_s;      /* first-order lag of the (air) brake torque */
     int drive_axle;          /* index into axle[] of the driven axle */
-    int naxle;               /* axles (2), front to rear */
+    int naxle;               /* axles (2 to 6), front to rear */
     ih_axle_def *axle;
     void *alloc;             /* the library's block behind a definition it filled; NULL in yours */
 } ih_vehicle_def;

@@ -224,6 +224,7 @@ class ih_axle_def(Structure):
         ('relax_lat_m', c_double),
         ('brake_gain_Nm_per_Pa', c_double),
         ('tyre_limits', c_int),
+        ('x_m', c_double),
     ]
 
 

@@ -20,19 +20,30 @@
 #include "ihsim/ihsim_analysis.h"
 #include "solver/sim.h"
 
-/* The ride coordinates (body heave, roll, pitch and a hop per wheel station) of a two-axle model,
- * the only axle count the public definitions take yet (io/defs_public.c). */
-#define NRIDE2 (3 + 4)
-static const char *const ride_coord[NRIDE2] = { "z_m", "roll_rad", "pitch_rad", "zu_fl_m", "zu_fr_m", "zu_rl_m", "zu_rr_m" };
+/* The ride coordinates: body heave, roll, pitch and a hop per wheel station (ih_station_name). */
+static const char *const ride_body[3] = { "z_m", "roll_rad", "pitch_rad" };
+static const char *const ride_hop2[4] = { "zu_fl_m", "zu_fr_m", "zu_rl_m", "zu_rr_m" };
+static const char *const ride_hop[IH_MAX_STATION] = { "zu_1l_m", "zu_1r_m", "zu_2l_m", "zu_2r_m", "zu_3l_m", "zu_3r_m",
+                                                      "zu_4l_m", "zu_4r_m", "zu_5l_m", "zu_5r_m", "zu_6l_m", "zu_6r_m" };
 
-int ih_ride_coord_count(int naxle) { return naxle == 2 ? NRIDE2 : 0; }
+int ih_ride_coord_count(int naxle) { return naxle >= 2 && naxle <= IH_MAX_AXLE ? 3 + 2 * naxle : 0; }
 
-const char *ih_ride_coord(int naxle, int i) { return naxle == 2 && i >= 0 && i < NRIDE2 ? ride_coord[i] : NULL; }
+const char *ih_ride_coord(int naxle, int i) {
+    if (i < 0 || i >= ih_ride_coord_count(naxle)) return NULL;
+    return i < 3 ? ride_body[i] : naxle == 2 ? ride_hop2[i - 3] : ride_hop[i - 3];
+}
 
-/* n, the caller's count of ride coordinates, is the model's (NRIDE2): IH_OK or IH_ERR_INPUT. */
-static ih_status nride_ok(const char *fn, const char *what, int n) {
-    if (n == NRIDE2) return IH_OK;
-    ih_set_error("%s: %s %d (valid: %d, ih_ride_coord_count of the model's axles)", fn, what, n, NRIDE2);
+/* The axles of a model (2 without one: the caller's error is found later). */
+static int model_naxle(const ih_model *m) {
+    const ih_vehicle_def *v = m ? ih_model_vehicle(m) : NULL;
+    return v ? v->naxle : 2;
+}
+
+/* n, the caller's count of ride coordinates, is the model's (naxle axles): IH_OK or IH_ERR_INPUT. */
+static ih_status nride_ok(const char *fn, const char *what, int n, int naxle) {
+    if (n == ih_ride_coord_count(naxle)) return IH_OK;
+    ih_set_error("%s: %s %d (valid: %d, ih_ride_coord_count of the model's %d axles)", fn, what, n,
+                 ih_ride_coord_count(naxle), naxle);
     return IH_ERR_INPUT;
 }
 
@@ -162,7 +173,7 @@ static ih_status compliance(trimmed *k, ih_status st, double *C);
 
 ih_status ih_compliance(const ih_model *m, double *C, int n) {
     if (!C) { ih_set_error("ih_compliance: C is NULL"); return IH_ERR_INPUT; }
-    if (nride_ok("ih_compliance", "n", n) != IH_OK) return IH_ERR_INPUT;
+    if (nride_ok("ih_compliance", "n", n, model_naxle(m)) != IH_OK) return IH_ERR_INPUT;
     trimmed k;
     return compliance(&k, trimmed_init(m, 1, &k), C);
 }
@@ -170,7 +181,7 @@ ih_status ih_compliance(const ih_model *m, double *C, int n) {
 ih_status ih_compliance_of_defs(const ih_scenario_def *scenario, const ih_vehicle_def *v, const ih_suspension_def *s,
                                 double *C, int n) {
     if (!C || !scenario || !v) { ih_set_error("ih_compliance_of_defs: NULL %s", C ? "definition" : "C"); return IH_ERR_INPUT; }
-    if (nride_ok("ih_compliance_of_defs", "n", n) != IH_OK) return IH_ERR_INPUT;
+    if (nride_ok("ih_compliance_of_defs", "n", n, v->naxle) != IH_OK) return IH_ERR_INPUT;
     defs3 *d;
     ih_status st = defs_in("ih_compliance_of_defs", scenario, v, s, 0, &d);
     if (st != IH_OK) return st;
@@ -338,26 +349,27 @@ ih_status ih_linear_write(const ih_linear *L, const char *format, FILE *f) {
 /* ---------------------------------------------------------------- modes */
 
 /* The caller's arrays of ih_modes: out and n, share for max * nride values (IH_OK or IH_ERR_INPUT). */
-static ih_status modes_args(const char *fn, ih_mode *out, int max, int *n, const double *share, int nride, double fmax_Hz) {
+static ih_status modes_args(const char *fn, ih_mode *out, int max, int *n, const double *share, int nride, int naxle,
+                            double fmax_Hz) {
     if (!n || max < 0 || (max > 0 && (!out || !share))) { ih_set_error("%s: NULL out, share or n", fn); return IH_ERR_INPUT; }
     if (!(fmax_Hz > 0)) { ih_set_error("%s: fmax_Hz %g (valid: above 0)", fn, fmax_Hz); return IH_ERR_INPUT; }
     *n = 0;
-    return nride_ok(fn, "nride", nride);
+    return nride_ok(fn, "nride", nride, naxle);
 }
 
 static ih_status modes(trimmed *kp, ih_status st, int road_class, double fmax_Hz, ih_mode *out, int max, int *n, double *share);
 
 ih_status ih_modes(const ih_model *m, int road_class, double fmax_Hz, ih_mode *out, int max, int *n, double *share,
                    int nride) {
-    if (modes_args("ih_modes", out, max, n, share, nride, fmax_Hz) != IH_OK) return IH_ERR_INPUT;
+    if (modes_args("ih_modes", out, max, n, share, nride, model_naxle(m), fmax_Hz) != IH_OK) return IH_ERR_INPUT;
     trimmed k;
     return modes(&k, trimmed_init(m, 1, &k), road_class, fmax_Hz, out, max, n, share);
 }
 
 ih_status ih_modes_of_defs(const ih_scenario_def *scenario, const ih_vehicle_def *v, const ih_suspension_def *s,
                            int road_class, double fmax_Hz, ih_mode *out, int max, int *n, double *share, int nride) {
-    if (modes_args("ih_modes_of_defs", out, max, n, share, nride, fmax_Hz) != IH_OK) return IH_ERR_INPUT;
     if (!scenario || !v) { ih_set_error("ih_modes_of_defs: NULL definition"); return IH_ERR_INPUT; }
+    if (modes_args("ih_modes_of_defs", out, max, n, share, nride, v->naxle, fmax_Hz) != IH_OK) return IH_ERR_INPUT;
     defs3 *d;
     ih_status st = defs_in("ih_modes_of_defs", scenario, v, s, 0, &d);
     if (st != IH_OK) return st;
@@ -373,7 +385,7 @@ static ih_status modes(trimmed *kp, ih_status st, int road_class, double fmax_Hz
     ln_model M;
     if ((st = linear_of(&k, road_class, &M)) != IH_OK) { trimmed_free(&k); return st; }
     md_mode *md = calloc((size_t)(max > 0 ? max : 1), sizeof *md);
-    int count = md ? md_modes_of(k.S, &M, k.y0, fmax_Hz, md, max) : -1;
+    int count = md ? md_modes_of(k.S, &M, k.y0, fmax_Hz, md, max) : -1, nr = k.S->vm.npos;
     if (!md) ih_set_error("ih_modes: out of memory");
     ln_free(&M);
     trimmed_free(&k);
@@ -382,8 +394,8 @@ static ih_status modes(trimmed *kp, ih_status st, int road_class, double fmax_Hz
         ih_mode *o = &out[i];
         memset(o, 0, sizeof *o);
         o->f_Hz = md[i].f_Hz, o->zeta = md[i].zeta, o->re = md[i].re, o->im = md[i].im, o->fluid = md[i].fluid;
-        o->share = share + (size_t)i * NRIDE2;
-        for (int c = 0; c < NRIDE2; c++) share[(size_t)i * NRIDE2 + c] = md[i].share[c];
+        o->share = share + (size_t)i * nr;
+        for (int c = 0; c < nr; c++) share[(size_t)i * nr + c] = md[i].share[c];
         snprintf(o->name, sizeof o->name, "%s", md[i].dof);
     }
     free(md);

@@ -30,8 +30,17 @@ static void dof_masses(const sim *S, double m[VH_NPOS_MAX]) {
     for (int c = 0; c < S->vm.ns; c++) m[VH_ZU + c] = S->vm.mu[c];
 }
 
-/* Label of a wheel-hop shape from the wheels' complex velocities v (fl fr rl rr) and their energy
- * (two axles: the labels of more are issue 22's analyses stage). */
+/* Label of a wheel-hop shape of na > 2 axles: the axle with the most of the wheels' energy and
+ * whether its wheels move apart (roll) or together (bounce): hop_axle2_roll. */
+static void hop_label_n(int na, const double complex *v, const double *e, char *out, size_t len) {
+    int k = 0;
+    for (int a = 1; a < na; a++)
+        if (e[2 * a] + e[2 * a + 1] > e[2 * k] + e[2 * k + 1]) k = a;
+    int roll = cabs(v[2 * k] - v[2 * k + 1]) > cabs(v[2 * k] + v[2 * k + 1]);
+    snprintf(out, len, "hop_axle%c_%s", (char)('1' + k % 9), roll ? "roll" : "bounce");
+}
+
+/* Label of a wheel-hop shape from the wheels' complex velocities v (fl fr rl rr) and their energy. */
 static void hop_label(const double complex *v, const double *e, char *out, size_t len) {
     double front = e[0] + e[1], rear = e[2] + e[3];
     double complex rf = v[0] - v[1], rr = v[2] - v[3], bf = v[0] + v[1], br = v[2] + v[3];
@@ -78,7 +87,8 @@ static void shape(const sim *S, const ln_model *M, const double *y0, const doubl
         snprintf(md->dof, sizeof md->dof, "%s", body_name[k]);
         return;
     }
-    hop_label(v + VH_ZU, e + VH_ZU, md->dof, sizeof md->dof);
+    if (S->vm.na == 2) hop_label(v + VH_ZU, e + VH_ZU, md->dof, sizeof md->dof);
+    else hop_label_n(S->vm.na, v + VH_ZU, e + VH_ZU, md->dof, sizeof md->dof);
 }
 
 int md_modes_of(const sim *S, const ln_model *M, const double *y0, double fmax, md_mode *out, int max) {

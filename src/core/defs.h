@@ -68,6 +68,7 @@ typedef struct def_axle {
     double relax_long_m, relax_lat_m; /* first-order relaxation lengths (0: none) */
     double brake_gain_Nm_per_Pa; /* wheel brake torque per unit brake pressure */
     int tyre_limits;          /* ih_tyre_limits: inputs outside the .tir validity ranges */
+    double x_m;               /* position ahead of the sprung CG (3 or more axles; two: lf_m, -lr_m) */
 } def_axle;
 
 typedef struct def_vehicle {
@@ -77,7 +78,7 @@ typedef struct def_vehicle {
     double Ixx_kg_m2, Iyy_kg_m2, Izz_kg_m2;
     double cg_height_m;      /* sprung-mass CG above ground */
     double cg_lateral_m;     /* sprung-mass CG left of the centre line (an off-centre payload; default 0) */
-    double lf_m, lr_m;       /* CG to front and rear axle */
+    double lf_m, lr_m;       /* CG to front and rear axle (3 or more axles: axle[0].x_m, -axle[naxle-1].x_m) */
     double pitch_centre_m;   /* pitch-centre height: longitudinal forces reach the body there */
     double steering_ratio;   /* handwheel angle / road-wheel angle */
     double brake_lag_s;      /* first-order lag of the (air) brake torque */

@@ -81,9 +81,13 @@ ih_status defs_suspension_in(const char *fn, const ih_suspension_def *p, def_sus
     ih_status st = str_in(fn, "suspension.name", p->name, o->name, sizeof o->name);
     if (st == IH_OK) st = str_in(fn, "suspension.path", p->path, o->path, sizeof o->path);
     if (st == IH_OK) st = design_in(fn, &p->design, &o->design);
-    if (st == IH_OK) st = count_in(fn, "suspension.nstrut", p->nstrut, "suspension.strut", p->strut, 4, 4, 0);
+    if (st == IH_OK) st = count_in(fn, "suspension.nstrut", p->nstrut, "suspension.strut", p->strut, 4, IH_MAX_STATION, 0);
+    if (st == IH_OK && p->nstrut % 2) {
+        ih_set_error("%s: suspension.nstrut is %d (valid: even, two struts per axle: 4 to %d)", fn, p->nstrut, IH_MAX_STATION);
+        st = IH_ERR_INPUT;
+    }
     if (st == IH_OK) st = count_in(fn, "suspension.npipe", p->npipe, "suspension.pipe", p->pipe, 0, IH_MAX_PIPES, 0);
-    if (st == IH_OK) st = count_in(fn, "suspension.naxle", p->naxle, "suspension.bar_Nm_per_rad", p->bar_Nm_per_rad, 2, 2, 1);
+    if (st == IH_OK) st = count_in(fn, "suspension.naxle", p->naxle, "suspension.bar_Nm_per_rad", p->bar_Nm_per_rad, p->nstrut / 2, p->nstrut / 2, 1);
     if (st != IH_OK) return st;
     o->vpi = p->vpi;
     o->nstrut = p->nstrut;
@@ -109,6 +113,7 @@ static ih_status axle_in(const char *fn, int a, const ih_axle_def *p, def_axle *
     o->relax_lat_m = p->relax_lat_m;
     o->brake_gain_Nm_per_Pa = p->brake_gain_Nm_per_Pa;
     o->tyre_limits = p->tyre_limits;
+    o->x_m = p->x_m;
     char field[48];
     snprintf(field, sizeof field, "vehicle.axle[%d].tyre_file", a);
     return str_in(fn, field, p->tyre_file, o->tyre_file, sizeof o->tyre_file);
@@ -119,7 +124,7 @@ ih_status defs_vehicle_in(const char *fn, const ih_vehicle_def *p, def_vehicle *
     memset(o, 0, sizeof *o);
     ih_status st = str_in(fn, "vehicle.name", p->name, o->name, sizeof o->name);
     if (st == IH_OK) st = str_in(fn, "vehicle.path", p->path, o->path, sizeof o->path);
-    if (st == IH_OK) st = count_in(fn, "vehicle.naxle", p->naxle, "vehicle.axle", p->axle, 2, 2, 0);
+    if (st == IH_OK) st = count_in(fn, "vehicle.naxle", p->naxle, "vehicle.axle", p->axle, 2, IH_MAX_AXLE, 0);
     for (int a = 0; st == IH_OK && a < p->naxle; a++) st = axle_in(fn, a, &p->axle[a], &o->axle[a]);
     if (st != IH_OK) return st;
     o->naxle = p->naxle;
@@ -300,6 +305,7 @@ static void axle_out(const def_axle *d, ih_axle_def *o, blk *b) {
     o->tyres_per_wheel = d->tyres_per_wheel;
     o->wheel_inertia_kg_m2 = d->wheel_inertia_kg_m2;
     o->relax_long_m = d->relax_long_m;
+    o->x_m = d->x_m;
     o->relax_lat_m = d->relax_lat_m;
     o->brake_gain_Nm_per_Pa = d->brake_gain_Nm_per_Pa;
     o->tyre_limits = d->tyre_limits;
@@ -401,7 +407,9 @@ ih_status defs_scenario_out(const def_scenario *d, ih_scenario_def *o) {
 /* ---------------------------------------------------------------- defaults */
 
 const char *ih_station_name(int naxle, int i) {
-    return naxle == 2 && i >= 0 && i < 2 * naxle ? ih_corner_name[i] : NULL;
+    static const char *const numbered[IH_MAX_STATION] = { "1l", "1r", "2l", "2r", "3l", "3r", "4l", "4r", "5l", "5r", "6l", "6r" };
+    if (naxle < 2 || naxle > IH_MAX_AXLE || i < 0 || i >= 2 * naxle) return NULL;
+    return naxle == 2 ? ih_corner_name[i] : numbered[i];
 }
 
 /* The public defaults are the engine's scalars with no parts: the fills' measuring pass writes

@@ -7,6 +7,7 @@
 #include "io/model_files.h"
 #include "tyre/mf.h"
 #include "fluid/n2.h"
+#include "vehicle/vehicle.h"
 
 #include <errno.h>
 #include <math.h>
@@ -52,7 +53,7 @@ def_suspension def_suspension_default(void) {
     def_suspension d;
     memset(&d, 0, sizeof d);
     d.nstrut = 4;
-    for (int i = 0; i < d.nstrut; i++) d.strut[i] = ih_strut_default_def();
+    for (int i = 0; i < IH_MAX_STATION; i++) d.strut[i] = ih_strut_default_def(); /* whichever the file names */
     d.fluid.rho_kg_per_m3 = 870.0;
     d.fluid.mu_Pa_s = 0.03;
     d.fluid.beta_Pa = 1.0e9;
@@ -76,7 +77,7 @@ def_vehicle def_vehicle_default(void) {
     def_vehicle v;
     memset(&v, 0, sizeof v);
     v.naxle = 2;
-    for (int a = 0; a < v.naxle; a++) {
+    for (int a = 0; a < IH_MAX_AXLE; a++) { /* x_m 0: given only in the numbered form ([axle.1] .. [axle.N]) */
         v.axle[a].tyre_radius_m = 0.53;
         v.axle[a].tyres_per_wheel = 1;
         v.axle[a].wheel_inertia_kg_m2 = 12.0;
@@ -140,7 +141,13 @@ static void *bind_axle(ihini_ctx *ctx, void *def, const char *name) {
     def_vehicle *v = def;
     if (!strcmp(name, "axle.front")) return &v->axle[0];
     if (!strcmp(name, "axle.rear")) return &v->axle[1];
-    ihini_fail(ctx, ctx->line, "unknown section [%s] (valid: [axle.front], [axle.rear])", name);
+    for (int a = 0; a < IH_MAX_AXLE; a++) {
+        char sec[16];
+        snprintf(sec, sizeof sec, "axle.%d", a + 1);
+        if (!strcmp(name, sec)) return &v->axle[a];
+    }
+    ihini_fail(ctx, ctx->line, "unknown section [%s] (valid: [axle.front], [axle.rear] for two axles, or [axle.1] .. "
+               "[axle.%d] numbered from the front)", name, IH_MAX_AXLE);
     return NULL;
 }
 
@@ -159,8 +166,8 @@ static const ihini_key body_keys[] = {
     NUM(def_vehicle, Izz_kg_m2, 0, 1e8, POS | REQ, "kg m^2", "yaw inertia of the sprung mass about its CG"),
     NUM(def_vehicle, cg_height_m, 0, 10, POS | REQ, "m", "sprung-mass CG height above ground"),
     NUM(def_vehicle, cg_lateral_m, -1, 1, 0, "m", "sprung-mass CG left of the centre line: an off-centre payload (default 0)"),
-    NUM(def_vehicle, lf_m, 0, 20, POS | REQ, "m", "CG to front axle, longitudinal"),
-    NUM(def_vehicle, lr_m, 0, 20, POS | REQ, "m", "CG to rear axle, longitudinal"),
+    NUM(def_vehicle, lf_m, 0, 20, POS, "m", "CG to front axle, longitudinal (required with [axle.front] and [axle.rear]; numbered axles are placed by their x_m instead)"),
+    NUM(def_vehicle, lr_m, 0, 20, POS, "m", "CG to rear axle, longitudinal (required with [axle.front] and [axle.rear]; numbered axles are placed by their x_m instead)"),
     NUMK("pitch_centre_height_m", def_vehicle, pitch_centre_m, 0, 5, 0, "m", "pitch-centre height: longitudinal tyre forces reach the body there (default 0)"),
     END };
 static const ihini_key axle_keys[] = {
@@ -177,12 +184,13 @@ static const ihini_key axle_keys[] = {
     NUMK("relax_long_m", def_axle, relax_long_m, 0, 10, 0, "m", "longitudinal relaxation length (0: none, default)"),
     NUMK("relax_lat_m", def_axle, relax_lat_m, 0, 10, 0, "m", "lateral relaxation length (0: none, default)"),
     NUMK("brake_gain_Nm_per_Pa", def_axle, brake_gain_Nm_per_Pa, 0, 1, 0, "N m/Pa", "wheel brake torque per unit brake pressure (pressure demand)"),
+    NUMK("x_m", def_axle, x_m, -20, 20, 0, "m", "axle position ahead of the sprung CG (behind it negative): required in [axle.1] .. [axle.N], decreasing front to rear; not in [axle.front], [axle.rear] (placed by lf_m, lr_m)"),
     { "tyre_limits", IHINI_ENUM, offsetof(def_axle, tyre_limits), 0, 0, 0, "-", "slips and loads outside the tyre file's KPUMIN/KPUMAX, ALPMIN/ALPMAX, FZMAX: clamp (evaluate at the limit, as MF tools do; default) or extrapolate; either way summary.json reports tyre_out_of_range_s", tyre_limit_names, 0 },
     END };
 static const ihini_section vehicle_sections[] = {
     { "vehicle", vehicle_keys, bind_vehicle, "identification" },
     { "body", body_keys, bind_vehicle, "sprung mass: mass, inertias, CG position" },
-    { "axle.", axle_keys, bind_axle, "per axle ([axle.front], [axle.rear]): unsprung mass, geometry, vertical tyre" },
+    { "axle.", axle_keys, bind_axle, "per axle ([axle.front] and [axle.rear] for two axles, or [axle.1] .. [axle.N] numbered from the front, N 2 to 6, each with its x_m): unsprung mass, geometry, vertical tyre" },
     { NULL, NULL, NULL, NULL } };
 const ihini_schema ih_vehicle_schema = { "vehicle", vehicle_sections, NULL };
 
@@ -191,15 +199,33 @@ const ihini_schema ih_vehicle_schema = { "vehicle", vehicle_sections, NULL };
 
 static void *bind_susp(ihini_ctx *ctx, void *def, const char *name) { return def; }
 static void *bind_fluid(ihini_ctx *ctx, void *def, const char *name) { return &((susp_stage *)def)->def.fluid; }
-static int corner_index(const char *s) {
+/* Station index of a name: "fl" "fr" "rl" "rr" (two axles), or "Kl", "Kr" (axle K of 1 to 6 from
+ * the front, left or right); -1 for neither. *numbered: which form. */
+static int corner_index(const char *s, int *numbered) {
+    *numbered = 0;
     for (int i = 0; i < 4; i++) /* the two-axle station names */
         if (!strcmp(s, ih_corner_name[i])) return i;
+    *numbered = 1;
+    if (s[0] >= '1' && s[0] <= '0' + IH_MAX_AXLE && (s[1] == 'l' || s[1] == 'r') && s[2] == '\0')
+        return 2 * (s[0] - '1') + (s[1] == 'r');
     return -1;
 }
+/* Station c's name as the file's form has it: fl .. rr, or 1l .. Nr. */
+static const char *station_label(const susp_stage *st, int c) {
+    return st->numbered ? ih_station_name(IH_MAX_AXLE, c) : ih_corner_name[c];
+}
+static int station_of(susp_stage *st, const char *s) {
+    int numbered, c = corner_index(s, &numbered);
+    if (c < 0) return c;
+    if (numbered) st->numbered = 1, st->nstation = c + 1 > st->nstation ? c + 1 : st->nstation;
+    else st->named = 1;
+    return c;
+}
 static void *bind_strut(ihini_ctx *ctx, void *def, const char *name) {
-    int c = corner_index(name + strlen("strut."));
+    int c = station_of(def, name + strlen("strut."));
     if (c < 0) {
-        ihini_fail(ctx, ctx->line, "unknown section [%s] (valid: [strut.fl] [strut.fr] [strut.rl] [strut.rr])", name);
+        ihini_fail(ctx, ctx->line, "unknown section [%s] (valid: [strut.fl] [strut.fr] [strut.rl] [strut.rr] for two "
+                   "axles, or [strut.1l] [strut.1r] [strut.2l] .. [strut.%dr]: axle from the front, left or right)", name, IH_MAX_AXLE);
         return NULL;
     }
     return &((susp_stage *)def)->def.strut[c];
@@ -223,8 +249,10 @@ static void *bind_pipe(ihini_ctx *ctx, void *def, const char *name) {
 static void *bind_bar(ihini_ctx *ctx, void *def, const char *name) {
     susp_stage *st = def;
     if (!strcmp(name, "bar.front")) return &st->def.bar_Nm_per_rad[0];
-    if (!strcmp(name, "bar.rear")) return &st->def.bar_Nm_per_rad[1];
-    ihini_fail(ctx, ctx->line, "unknown section [%s] (valid: [bar.front], [bar.rear])", name);
+    if (!strcmp(name, "bar.rear")) { st->bar_rear = 1; return &st->def.bar_Nm_per_rad[1]; }
+    if (name[4] >= '1' && name[4] <= '0' + IH_MAX_AXLE && name[5] == '\0') return &st->def.bar_Nm_per_rad[name[4] - '1'];
+    ihini_fail(ctx, ctx->line, "unknown section [%s] (valid: [bar.front], [bar.rear] for two axles, or [bar.1] .. [bar.%d] "
+               "by axle from the front)", name, IH_MAX_AXLE);
     return NULL;
 }
 
@@ -335,9 +363,9 @@ static const ihini_key bar_keys[] = {
 static const ihini_section susp_sections[] = {
     { "suspension", susp_keys, bind_susp, "identification" },
     { "fluid", fluid_keys, bind_fluid, "oil and gas properties, orifice model" },
-    { "strut.", strut_keys, bind_strut, "one per corner ([strut.fl] [strut.fr] [strut.rl] [strut.rr])" },
+    { "strut.", strut_keys, bind_strut, "one per wheel station: [strut.fl] [strut.fr] [strut.rl] [strut.rr] for two axles, or [strut.1l] [strut.1r] [strut.2l] .. [strut.Nr] (axle from the front, left or right; N 2 to 6, the vehicle's axle count; fl fr rl rr are 1l 1r 2l 2r)" },
     { "pipe.", pipe_keys, bind_pipe, "any number of pipes ([pipe.NAME]) joining two ports" },
-    { "bar.", bar_keys, bind_bar, "optional anti-roll bars ([bar.front], [bar.rear])" },
+    { "bar.", bar_keys, bind_bar, "optional anti-roll bars: [bar.front], [bar.rear] (two axles), or [bar.1] .. [bar.N] by axle" },
     { "design", design_keys, bind_design, "the design the file was sized for (written by `ihsim size`)" },
     { "vpi", vpi_keys, bind_vpi, "the paper's Table 1 qualitative stiffness scales" },
     { NULL, NULL, NULL, NULL } };
@@ -567,6 +595,85 @@ ih_status ih_vehicle_load_sized(const char *path, const char *const *ov, int nov
     PUBLIC_LOAD(vehicle, st, ih_vehicle_load_src(path, NULL, ov, nov, d));
 }
 
+void axle_section(const def_vehicle *v, int a, char *sec, size_t len) {
+    if (v->naxle == 2 && v->axle[0].x_m == 0.0) snprintf(sec, len, "axle.%s", a ? "rear" : "front"); /* numbered: x_1 > 0 */
+    else snprintf(sec, len, "axle.%d", a + 1);
+}
+
+/* [body] lf_m or lr_m (key) of the two-axle form: required, as ihini_check_required says it. */
+static int require_body_key(ihini_ctx *ctx, const char *key) {
+    if (ihini_line_of(ctx, "body", key) != 0) return 0;
+    const ihini_section *s = ihini_find_section(&ih_vehicle_schema, "body");
+    for (const ihini_key *k = s->keys; k->name; k++) {
+        if (strcmp(k->name, key)) continue;
+        char range[256];
+        ihini_range_text(k, range, sizeof range);
+        return ihini_fail(ctx, ihini_line_of(ctx, "body", NULL), "[body] missing required key '%s' (%s; valid: %s)", key,
+                          k->doc, range);
+    }
+    return -1;
+}
+
+/* The numbered axles [axle.1] .. [axle.n]: no gap, each with its x_m, front to rear, the CG
+ * between the first and the last; [body] without lf_m, lr_m (they follow from the x_m). */
+static int numbered_axles(ihini_ctx *ctx, def_vehicle *v, int n) {
+    char sec[16], prev[16] = "";
+    for (int a = 0; a < n; a++) {
+        snprintf(sec, sizeof sec, "axle.%d", a + 1);
+        if (ihini_line_of(ctx, sec, NULL) == 0)
+            return ihini_fail(ctx, ctx->line, "missing section [%s] (the axles are numbered 1 to %d from the front, without gaps)", sec, n);
+        double x = v->axle[a].x_m;
+        if (ihini_line_of(ctx, sec, "x_m") == 0)
+            return ihini_fail(ctx, ihini_line_of(ctx, sec, NULL), "[%s] missing required key 'x_m' (axle position ahead of "
+                              "the sprung CG, m; valid: -20 to 20 m, decreasing front to rear)", sec);
+        if (a > 0 && !(x < v->axle[a - 1].x_m))
+            return ihini_fail(ctx, where(ctx, sec, "x_m"), "[%s] x_m = %g m is not behind [%s] x_m = %g m (valid: the "
+                              "axles numbered front to rear, x_m decreasing)", sec, x, prev, v->axle[a - 1].x_m);
+        snprintf(prev, sizeof prev, "%s", sec);
+    }
+    for (int k = 0; k < 2; k++) {
+        const char *key = k ? "lr_m" : "lf_m";
+        if (ihini_line_of(ctx, "body", key) != 0)
+            return ihini_fail(ctx, where(ctx, "body", key), "[body] %s: numbered axles are placed by their x_m (lf_m is "
+                              "[axle.1] x_m, lr_m minus [axle.%d] x_m); remove %s", key, n, key);
+    }
+    v->lf_m = v->axle[0].x_m;
+    v->lr_m = -v->axle[n - 1].x_m;
+    if (!(v->lf_m > 0 && v->lr_m > 0))
+        return ihini_fail(ctx, where(ctx, v->lf_m > 0 ? sec : "axle.1", "x_m"), "[axle.1] x_m = %g m and [%s] x_m = %g m: the "
+                          "sprung CG must lie between the first and the last axle (valid: [axle.1] x_m > 0 > [%s] x_m)",
+                          v->lf_m, sec, -v->lr_m, sec);
+    v->naxle = n;
+    return 0;
+}
+
+/* The axles of a vehicle file: [axle.front] and [axle.rear] placed by [body] lf_m, lr_m (two
+ * axles), or [axle.1] .. [axle.N] (numbered_axles); the two forms do not mix. */
+static int vehicle_axles(ihini_ctx *ctx, def_vehicle *v) {
+    int n = 0, named = ihini_line_of(ctx, "axle.front", NULL) || ihini_line_of(ctx, "axle.rear", NULL);
+    char sec[16];
+    for (int a = 0; a < IH_MAX_AXLE; a++) {
+        snprintf(sec, sizeof sec, "axle.%d", a + 1);
+        if (ihini_line_of(ctx, sec, NULL) != 0) n = a + 1;
+    }
+    if (n && named)
+        return ihini_fail(ctx, ihini_line_of(ctx, ihini_line_of(ctx, "axle.front", NULL) ? "axle.front" : "axle.rear", NULL),
+                          "[axle.front]/[axle.rear] and numbered [axle.N] sections in one file (valid: [axle.front] and "
+                          "[axle.rear] for two axles, or [axle.1] .. [axle.N], N 2 to %d)", IH_MAX_AXLE);
+    if (n == 1) return ihini_fail(ctx, ihini_line_of(ctx, "axle.1", NULL), "[axle.1] is the only axle (valid: 2 to %d numbered axles)", IH_MAX_AXLE);
+    if (n) return numbered_axles(ctx, v, n);
+    for (int a = 0; a < 2; a++) {
+        const char *s = a ? "axle.rear" : "axle.front";
+        if (ihini_line_of(ctx, s, NULL) == 0) return ihini_fail(ctx, ctx->line, "missing section [%s]", s);
+        if (ihini_line_of(ctx, s, "x_m") != 0)
+            return ihini_fail(ctx, where(ctx, s, "x_m"), "[%s] x_m: [axle.front] and [axle.rear] are placed by [body] lf_m "
+                              "and lr_m; remove x_m, or number the axles [axle.1] .. [axle.N] each with its x_m", s);
+    }
+    v->naxle = 2;
+    int rc = require_body_key(ctx, "lf_m");
+    return rc ? rc : require_body_key(ctx, "lr_m");
+}
+
 ih_status ih_vehicle_load_src(const char *path, const char *text, const char *const *ov, int nov, def_vehicle *out) {
     if (src_name_bad(path)) return IH_ERR_INPUT;
     ihini_ctx ctx;
@@ -574,24 +681,25 @@ ih_status ih_vehicle_load_src(const char *path, const char *text, const char *co
     int rc = load_src(&ctx, &ih_vehicle_schema, out, path, text);
     if (rc == 0) rc = apply_overrides(&ctx, ov, nov);
     if (rc == 0) rc = ihini_check_required(&ctx);
-    const char *need[] = { "body", "axle.front", "axle.rear" };
-    for (int i = 0; rc == 0 && i < 3; i++)
-        if (ihini_line_of(&ctx, need[i], NULL) == 0)
-            rc = ihini_fail(&ctx, ctx.line, "missing section [%s]", need[i]);
+    if (rc == 0 && ihini_line_of(&ctx, "body", NULL) == 0) rc = ihini_fail(&ctx, ctx.line, "missing section [body]");
+    if (rc == 0) rc = vehicle_axles(&ctx, out);
+    char sec[16];
     for (int a = 0; rc == 0 && a < out->naxle; a++) {
         const def_axle *ax = &out->axle[a];
-        const char *sec = a ? "axle.rear" : "axle.front";
+        axle_section(out, a, sec, sizeof sec);
         if (ax->strut_half_m > ax->track_m)
             rc = ihini_fail(&ctx, where(&ctx, sec, "strut_half_spacing_m"),
                           "[%s] strut_half_spacing_m = %g is more than the track %g m (valid: <= track_m)", sec,
                           ax->strut_half_m, ax->track_m);
     }
+    double share[IH_MAX_AXLE];
+    if (rc == 0) vh_static_shares(out, share);
     for (int a = 0; rc == 0 && a < out->naxle; a++) {
         def_axle *ax = &out->axle[a];
         if (!ax->tyre_file[0]) continue;
         char rel[IH_PATH_MAX];
         snprintf(rel, sizeof rel, "%s", ax->tyre_file);
-        const char *sec = a ? "axle.rear" : "axle.front";
+        axle_section(out, a, sec, sizeof sec);
         rc = check_ref(&ctx, sec, "tyre_file", rel, ax->tyre_file, sizeof ax->tyre_file);
         /* the tyre file is read here too, so that its errors name the line that refers to it */
         mf_tyre tyre;
@@ -599,8 +707,7 @@ ih_status ih_vehicle_load_src(const char *path, const char *text, const char *co
         if (rc == 0 && mf_read_tir(ax->tyre_file, &tyre, err, sizeof err) != 0)
             rc = ihini_fail(&ctx, where(&ctx, sec, "tyre_file"), "[%s] tyre_file = '%s': %s", sec, rel, err);
         /* a tyre whose data end below the vehicle's static load does not fit the vehicle */
-        double L = out->lf_m + out->lr_m, share = a ? out->lf_m / L : out->lr_m / L;
-        double load = (0.5 * out->mass_kg * share + ax->unsprung_kg) * IH_G_MPS2 / ax->tyres_per_wheel;
+        double load = (0.5 * out->mass_kg * share[a] + ax->unsprung_kg) * IH_G_MPS2 / ax->tyres_per_wheel;
         if (rc == 0 && isfinite(tyre.FZMAX) && tyre.FZMAX < load)
             rc = ihini_fail(&ctx, where(&ctx, sec, "tyre_file"), "[%s] tyre_file = '%s': FZMAX = %g N is below the static "
                           "load of each tyre on this axle, %.0f N: the file does not cover this vehicle", sec, rel, tyre.FZMAX, load);
@@ -610,14 +717,41 @@ ih_status ih_vehicle_load_src(const char *path, const char *text, const char *co
     return finish(&ctx, rc);
 }
 
-static int parse_port(const char *s, int *corner, int *port) {
+/* "station.port" of a suspension of nstrut stations: fl .. rr name stations of two axles only. */
+static int parse_port(const char *s, int nstrut, int *corner, int *port) {
     char c[8];
-    int p;
+    int p, numbered;
     char extra;
-    if (sscanf(s, "%2[a-z].%d%c", c, &p, &extra) != 2) return -1;
-    *corner = corner_index(c);
+    if (sscanf(s, "%2[a-z0-9].%d%c", c, &p, &extra) != 2) return -1;
+    *corner = corner_index(c, &numbered);
     *port = p;
-    return (*corner >= 0 && (p == 1 || p == 3 || p == 4)) ? 0 : -1;
+    if (!numbered && nstrut != 4) return -1;
+    return (*corner >= 0 && *corner < nstrut && (p == 1 || p == 3 || p == 4)) ? 0 : -1;
+}
+
+/* The suspension's stations from its strut sections: [strut.fl] .. [strut.rr] (4), or
+ * [strut.1l] .. [strut.Nr] (2 N, N 2 to 6); the forms do not mix, and [bar.rear] is a two-axle
+ * name. Sets nstrut. */
+static int suspension_stations(ihini_ctx *ctx, susp_stage *st) {
+    def_suspension *d = &st->def;
+    if (st->named && st->numbered)
+        return ihini_fail(ctx, ctx->line, "struts named both fl fr rl rr and 1l 1r 2l ... (valid: one form: fl fr rl rr for "
+                          "two axles, or 1l .. Nr)");
+    d->nstrut = st->numbered ? 2 * ((st->nstation + 1) / 2) : 4;
+    if (d->nstrut < 4)
+        return ihini_fail(ctx, ctx->line, "[strut.1l] and [strut.1r] are one axle (valid: 2 to %d axles, [strut.1l] .. "
+                          "[strut.Nr])", IH_MAX_AXLE);
+    for (int a = d->nstrut / 2; a < IH_MAX_AXLE; a++)
+        if (d->bar_Nm_per_rad[a] != 0.0) {
+            char sec[16];
+            snprintf(sec, sizeof sec, "bar.%d", a + 1);
+            return ihini_fail(ctx, where(ctx, sec, NULL), "[%s]: this suspension has %d axles (valid: [bar.1] .. [bar.%d])",
+                              sec, d->nstrut / 2, d->nstrut / 2);
+        }
+    if (st->bar_rear && d->nstrut != 4)
+        return ihini_fail(ctx, where(ctx, "bar.rear", NULL), "[bar.rear] names the rear axle of two; this suspension has "
+                          "%d axles (valid: [bar.1] .. [bar.%d])", d->nstrut / 2, d->nstrut / 2);
+    return 0;
 }
 
 /* 1 oil, 2 gas. B: 1 oil, 3 oil, 4 gas. A: 1 oil, 3 gas, 4 gas (MODEL.md section 2). */
@@ -668,10 +802,11 @@ static int check_valve(ihini_ctx *ctx, const char *sec, const char *pre, const i
     return 0;
 }
 
-static int check_strut(ihini_ctx *ctx, const def_suspension *d, int c, const int port3_piped[]) {
+static int check_strut(ihini_ctx *ctx, const susp_stage *st, int c, const int port3_piped[]) {
+    const def_suspension *d = &st->def;
     const ih_strut_def *s = &d->strut[c];
     char sec[32];
-    snprintf(sec, sizeof sec, "strut.%s", ih_corner_name[c]);
+    snprintf(sec, sizeof sec, "strut.%s", station_label(st, c));
     if (ihini_line_of(ctx, sec, NULL) == 0) return ihini_fail(ctx, ctx->line, "missing section [%s]", sec);
     if (!(s->A3_m2 < s->A1_m2))
         return ihini_fail(ctx, where(ctx, sec, "A3_m2"), "[%s] A3_m2 = %g must be less than A1_m2 = %g m^2", sec,
@@ -742,10 +877,10 @@ static int check_pipes(ihini_ctx *ctx, susp_stage *st, int port3_piped[]) {
         for (int e = 0; e < 2; e++) {
             if (ends[e][0] == '\0')
                 return ihini_fail(ctx, where(ctx, sec, NULL), "[%s] missing required key '%s' (corner.port, e.g. fl.1)", sec, keys[e]);
-            if (parse_port(ends[e], &cs[e], &pt[e]) != 0)
+            if (parse_port(ends[e], d->nstrut, &cs[e], &pt[e]) != 0)
                 return ihini_fail(ctx, where(ctx, sec, keys[e]),
-                                "[%s] %s = '%s' is not a port (valid: corner.port with corner fl fr rl rr, port 1 3 4)", sec,
-                                keys[e], ends[e]);
+                                "[%s] %s = '%s' is not a port (valid: station.port with station %s, port 1 3 4)", sec,
+                                keys[e], ends[e], d->nstrut == 4 ? "fl fr rl rr (or 1l 1r 2l 2r)" : "1l 1r .. of this suspension's axles");
         }
         int ma = port_medium(&d->strut[cs[0]], pt[0]), mb = port_medium(&d->strut[cs[1]], pt[1]);
         if (ma != mb)
@@ -761,13 +896,13 @@ static int check_pipes(ihini_ctx *ctx, susp_stage *st, int port3_piped[]) {
             if (gm[0] != gm[1]) {
                 int th = gm[0] == IH_GAS_THERMAL ? 0 : 1;
                 char ssec[32], gkey[16];
-                snprintf(ssec, sizeof ssec, "strut.%s", ih_corner_name[cs[th]]);
+                snprintf(ssec, sizeof ssec, "strut.%s", station_label(st, cs[th]));
                 snprintf(gkey, sizeof gkey, "gas%d_model", pt[th]);
                 return ihini_fail(ctx, where(ctx, ssec, gkey), "[%s] %s = thermal, but [%s] (line %d) joins %s to %s, whose "
                                 "gas%d_model is polytropic: gas spaces joined by a gas pipe are one space and need the same "
                                 "model (set gas%d_model = thermal in [strut.%s] too, or remove this one)", ssec, gkey, sec,
                                 where(ctx, sec, NULL), ends[th], ends[1 - th], pt[1 - th], pt[1 - th],
-                                ih_corner_name[cs[1 - th]]);
+                                station_label(st, cs[1 - th]));
             }
         }
         p->corner_a = cs[0]; p->port_a = pt[0]; p->corner_b = cs[1]; p->port_b = pt[1];
@@ -801,10 +936,11 @@ ih_status ih_suspension_load_design_src(const char *path, const char *text, def_
         if (isnan(st.pipe[i].length_m))
             rc = ihini_fail(&ctx, where(&ctx, st.pipe_name[i], NULL), "[%s] missing required key 'length_m'", st.pipe_name[i]);
     }
+    if (rc == 0) rc = suspension_stations(&ctx, &st);
     if (rc == 0) rc = check_pipes(&ctx, &st, port3_piped);
     for (int c = 0; rc == 0 && c < st.def.nstrut; c++) {
         char sec[32];
-        snprintf(sec, sizeof sec, "strut.%s", ih_corner_name[c]);
+        snprintf(sec, sizeof sec, "strut.%s", station_label(&st, c));
         if (ihini_line_of(&ctx, sec, NULL) == 0) rc = ihini_fail(&ctx, ctx.line, "missing section [%s]", sec);
     }
     *out = st.def;
@@ -838,8 +974,9 @@ ih_status ih_suspension_load_src(const char *path, const char *text, const char 
     if (rc == 0) rc = apply_overrides(&ctx, ov, nov);
     if (rc == 0) rc = ihini_check_required(&ctx);
     int port3_piped[IH_MAX_STATION] = { 0 };
+    if (rc == 0) rc = suspension_stations(&ctx, &st);
     if (rc == 0) rc = check_pipes(&ctx, &st, port3_piped);
-    for (int c = 0; rc == 0 && c < st.def.nstrut; c++) rc = check_strut(&ctx, &st.def, c, port3_piped);
+    for (int c = 0; rc == 0 && c < st.def.nstrut; c++) rc = check_strut(&ctx, &st, c, port3_piped);
     *out = st.def;
     if (rc == 0 && out->name[0] == '\0') snprintf(out->name, sizeof out->name, "suspension");
     snprintf(out->path, sizeof out->path, "%s", path);

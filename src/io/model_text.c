@@ -126,12 +126,21 @@ ih_status ih_vehicle_text_of(const def_vehicle *v, char **text) {
     size_t len;
     if (open_text(&t, &ih_vehicle_schema, &buf, &len, text) != 0) return IH_ERR_IO;
     def_vehicle w = *v, d0 = def_vehicle_default();
-    static const char *const axle[2] = { "axle.front", "axle.rear" };
+    /* two axles: [axle.front], [axle.rear] placed by lf_m, lr_m (x_m unused); more: numbered, each
+     * placed by its x_m, lf_m and lr_m following from them */
+    for (int a = 0; a < IH_MAX_AXLE; a++) {
+        if (w.naxle == 2) w.axle[a].x_m = 0.0;
+        else d0.axle[a].x_m = NAN; /* written whatever its value (0: an axle under the CG) */
+    }
+    if (w.naxle > 2) w.lf_m = d0.lf_m, w.lr_m = d0.lr_m;
     section(&t, "vehicle", &w, &d0);
     section(&t, "body", &w, &d0);
-    for (int a = 0; a < w.naxle; a++)
-        if (absolute(&t, axle[a], "tyre_file", w.axle[a].tyre_file, sizeof w.axle[a].tyre_file) == 0)
-            section(&t, axle[a], &w.axle[a], &d0.axle[a]);
+    char sec[16];
+    for (int a = 0; a < w.naxle && a < IH_MAX_AXLE; a++) {
+        axle_section(&w, a, sec, sizeof sec);
+        if (absolute(&t, sec, "tyre_file", w.axle[a].tyre_file, sizeof w.axle[a].tyre_file) == 0)
+            section(&t, sec, &w.axle[a], &d0.axle[a]);
+    }
     return finish(&t, &buf, text);
 }
 
@@ -141,8 +150,9 @@ static void pipes_to_stage(susp_stage *st) {
         const ih_pipe_def *p = &st->def.pipe[k];
         pipe_stage *q = &st->pipe[k];
         int ok = p->corner_a >= 0 && p->corner_a < st->def.nstrut && p->corner_b >= 0 && p->corner_b < st->def.nstrut;
-        snprintf(q->from, sizeof q->from, "%s.%d", ok ? ih_corner_name[p->corner_a] : "?", p->port_a);
-        snprintf(q->to, sizeof q->to, "%s.%d", ok ? ih_corner_name[p->corner_b] : "?", p->port_b);
+        int na = st->def.nstrut / 2;
+        snprintf(q->from, sizeof q->from, "%s.%d", ok ? ih_station_name(na, p->corner_a) : "?", p->port_a);
+        snprintf(q->to, sizeof q->to, "%s.%d", ok ? ih_station_name(na, p->corner_b) : "?", p->port_b);
         q->length_m = p->length_m;
         q->diameter_m = p->diameter_m;
         q->inertance = p->inertance;
@@ -150,14 +160,14 @@ static void pipes_to_stage(susp_stage *st) {
 }
 
 static void suspension_sections(tx *t, susp_stage *st, const susp_stage *s0) {
-    static const char *const bar[2] = { "bar.front", "bar.rear" };
+    int na = st->def.nstrut / 2;
     section(t, "suspension", st, s0);
     section(t, "fluid", &st->def.fluid, &s0->def.fluid);
     if (st->def.design.present) section(t, "design", &st->def.design, &s0->def.design);
     if (st->def.vpi.present) section(t, "vpi", &st->def.vpi, &s0->def.vpi);
     for (int c = 0; c < st->def.nstrut; c++) {
         char name[32];
-        snprintf(name, sizeof name, "strut.%s", ih_corner_name[c]);
+        snprintf(name, sizeof name, "strut.%s", ih_station_name(na, c));
         section(t, name, &st->def.strut[c], &s0->def.strut[c]);
     }
     static const pipe_stage none; /* a design's pipes may leave their sizes to `ihsim size` */
@@ -168,7 +178,10 @@ static void suspension_sections(tx *t, susp_stage *st, const susp_stage *s0) {
     }
     for (int a = 0; a < st->def.nstrut / 2; a++) { /* +0 is no bar; anything else (NaN, negative, -0) goes to the loader's check */
         double k = st->def.bar_Nm_per_rad[a], zero = 0.0;
-        if (memcmp(&k, &zero, sizeof k) != 0) section(t, bar[a], &st->def.bar_Nm_per_rad[a], NULL);
+        char bar[16];
+        if (na == 2) snprintf(bar, sizeof bar, "bar.%s", a ? "rear" : "front");
+        else snprintf(bar, sizeof bar, "bar.%d", a + 1);
+        if (memcmp(&k, &zero, sizeof k) != 0) section(t, bar, &st->def.bar_Nm_per_rad[a], NULL);
     }
 }
 

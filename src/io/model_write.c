@@ -50,7 +50,7 @@ void io_suspension_write(FILE *f, const def_suspension *s, const char *comment) 
                 s->vpi.warp);
     for (int c = 0; c < s->nstrut; c++) {
         const ih_strut_def *t = &s->strut[c];
-        fprintf(f, "[strut.%s]\ntype = %s\n", ih_corner_name[c], t->type == IH_STRUT_A ? "A" : "B");
+        fprintf(f, "[strut.%s]\ntype = %s\n", ih_station_name(s->nstrut / 2, c), t->type == IH_STRUT_A ? "A" : "B");
         fprintf(f, "A1_m2 = %.9g\nA3_m2 = %.9g\nV10_m3 = %.9g\nV20_m3 = %.9g\nV30_m3 = %.9g\nV40_m3 = %.9g\n", t->A1_m2,
                 t->A3_m2, t->V10_m3, t->V20_m3, t->V30_m3, t->V40_m3);
         fprintf(f, "p0_Pa = %.9g\n", t->p0_Pa);
@@ -72,15 +72,18 @@ void io_suspension_write(FILE *f, const def_suspension *s, const char *comment) 
     }
     for (int k = 0; k < s->npipe; k++) {
         const ih_pipe_def *p = &s->pipe[k];
-        const char *a = ih_corner_name[p->corner_a], *b = ih_corner_name[p->corner_b];
+        const char *a = ih_station_name(s->nstrut / 2, p->corner_a), *b = ih_station_name(s->nstrut / 2, p->corner_b);
         fprintf(f, "[pipe.%s_%d-%s_%d]\nfrom = %s.%d\nto = %s.%d\nlength_m = %.9g\ndiameter_m = %.9g\n", a, p->port_a, b,
                 p->port_b, a, p->port_a, b, p->port_b, p->length_m, p->diameter_m);
         if (p->inertance) fprintf(f, "inertance = true\n");
         fprintf(f, "\n");
     }
     static const char *const axle[2] = { "front", "rear" };
-    for (int a = 0; a < s->nstrut / 2; a++)
-        if (s->bar_Nm_per_rad[a] > 0) fprintf(f, "[bar.%s]\nk_Nm_per_rad = %.9g\n\n", axle[a], s->bar_Nm_per_rad[a]);
+    for (int a = 0; a < s->nstrut / 2; a++) {
+        if (!(s->bar_Nm_per_rad[a] > 0)) continue;
+        if (s->nstrut == 4) fprintf(f, "[bar.%s]\nk_Nm_per_rad = %.9g\n\n", axle[a], s->bar_Nm_per_rad[a]);
+        else fprintf(f, "[bar.%d]\nk_Nm_per_rad = %.9g\n\n", a + 1, s->bar_Nm_per_rad[a]);
+    }
 }
 
 ih_status ih_suspension_write(FILE *f, const ih_suspension_def *s, const char *comment) {

@@ -87,6 +87,12 @@ int sim_init(sim *S, const def_vehicle *v, const def_suspension *s, const def_sc
     S->brake_v0 = -1.0;
     char err[512];
     int line = 0;
+    if (s->nstrut != 2 * v->naxle) {
+        ih_set_error("%s has %d struts (%s) and %s %d axles: a suspension has a strut per wheel station (valid: %d struts, "
+                     "[strut.%s] .. [strut.%s])", s->path, s->nstrut, s->nstrut == 4 ? "two axles" : "numbered stations",
+                     v->path, v->naxle, 2 * v->naxle, ih_station_name(v->naxle, 0), ih_station_name(v->naxle, 2 * v->naxle - 1));
+        return -1;
+    }
     if (!isnan(scn->oil_temperature_C)) { /* the oil's viscosity at the scenario's temperature (fluid/oil.c) */
         const ih_fluid_def *f = &s->fluid;
         char at[IH_PATH_MAX + 64], a40[IH_PATH_MAX + 64], a100[IH_PATH_MAX + 64];

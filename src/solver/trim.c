@@ -60,17 +60,19 @@ static int trim_residual(N_Vector uv, N_Vector fv, void *user) {
     return 0;
 }
 
-/* Start from the design height with the tyres carrying the static axle loads. */
+/* Start from the design height with the tyres carrying the static axle loads (vh_static_shares),
+ * the body on the line through the first and last axles' wheels. */
 static void initial_guess(const sim *S, double *u) {
     const def_vehicle *v = &S->veh;
-    double L = v->lf_m + v->lr_m, zu[IH_MAX_STATION];
+    double L = v->lf_m + v->lr_m, zu[IH_MAX_STATION], share[IH_MAX_AXLE];
+    vh_static_shares(v, share);
     for (int c = 0; c < S->vm.ns; c++) {
-        double share = c < 2 ? v->lr_m / L : v->lf_m / L;
-        double W = 0.5 * v->mass_kg * IH_G_MPS2 * share + S->vm.mu[c] * IH_G_MPS2;
+        double W = 0.5 * v->mass_kg * IH_G_MPS2 * share[c / 2] + S->vm.mu[c] * IH_G_MPS2;
         zu[c] = -W / S->vm.kt[c];
         u[VH_ZU + c] = zu[c];
     }
-    double zf = 0.5 * (zu[0] + zu[1]), zr = 0.5 * (zu[2] + zu[3]);
+    int r = S->vm.ns - 2; /* the last axle's left wheel */
+    double zf = 0.5 * (zu[0] + zu[1]), zr = 0.5 * (zu[r] + zu[r + 1]);
     u[VH_THETA] = (zr - zf) / L;
     u[VH_Z] = zf + v->lf_m * u[VH_THETA];
     u[VH_PHI] = 0.0;

@@ -3,18 +3,44 @@
  * and down on the wheel; gravity acts on every mass; the tyre force is never negative. */
 #include "vehicle/vehicle.h"
 
+double vh_axle_x(const def_vehicle *v, int a) {
+    if (v->naxle == 2) return a == 0 ? v->lf_m : -v->lr_m;
+    return v->axle[a].x_m;
+}
+
+/* Two axles: the lever rule. More: loads F_a = K_a (z - x_a theta) on springs K_a = 2 kt_a (the
+ * axle's two tyres) with sum F_a = W and sum F_a x_a = 0 (moments about the CG), so
+ * F_a / W = K_a (S2 - x_a S1) / (S0 S2 - S1^2), S_k = sum K_a x_a^k (Timoshenko and Young,
+ * Elements of Strength of Materials, a rigid bar on elastic supports). */
+void vh_static_shares(const def_vehicle *v, double share[IH_MAX_AXLE]) {
+    if (v->naxle == 2) {
+        double L = v->lf_m + v->lr_m;
+        share[0] = v->lr_m / L;
+        share[1] = v->lf_m / L;
+        return;
+    }
+    double S0 = 0.0, S1 = 0.0, S2 = 0.0;
+    for (int a = 0; a < v->naxle; a++) {
+        double K = 2.0 * v->axle[a].tyre_k_N_per_m, x = v->axle[a].x_m;
+        S0 += K, S1 += K * x, S2 += K * x * x;
+    }
+    for (int a = 0; a < v->naxle; a++)
+        share[a] = 2.0 * v->axle[a].tyre_k_N_per_m * (S2 - v->axle[a].x_m * S1) / (S0 * S2 - S1 * S1);
+}
+
 void vh_model_init(vh_model *vm, const def_vehicle *v, const def_suspension *s) {
     vm->m = v->mass_kg;
     vm->Ixx = v->Ixx_kg_m2;
     vm->Iyy = v->Iyy_kg_m2;
-    double L = v->lf_m + v->lr_m;
     vm->na = v->naxle;
     vm->ns = 2 * v->naxle;
     vm->npos = 3 + vm->ns;
+    double share[IH_MAX_AXLE];
+    vh_static_shares(v, share);
     for (int c = 0; c < vm->ns; c++) {
-        int a = c / 2; /* 0 front, 1 rear */
+        int a = c / 2; /* axle, front to rear */
         const def_axle *ax = &v->axle[a];
-        vm->x[c] = a == 0 ? v->lf_m : -v->lr_m;
+        vm->x[c] = vh_axle_x(v, a);
         vm->y[c] = ((c % 2 == 0) ? ax->strut_half_m : -ax->strut_half_m) - v->cg_lateral_m; /* from the CG */
         vm->mu[c] = ax->unsprung_kg;
         vm->kt[c] = ax->tyre_k_N_per_m;
@@ -23,9 +49,9 @@ void vh_model_init(vh_model *vm, const def_vehicle *v, const def_suspension *s) 
         vm->rebound[c] = s->strut[c].rebound_m;
         vm->stop_k[c] = s->strut[c].stop_k_N_per_m;
         vm->stop_w[c] = s->strut[c].stop_ramp_m;
-        vm->s0[c] = a == 0 ? 0.0 : -L; /* front axle at road distance 0 at t = 0 */
-        double share = a == 0 ? v->lr_m / L : v->lf_m / L;
-        vm->tyre_ds[c] = (0.5 * v->mass_kg * share + ax->unsprung_kg) * IH_G_MPS2 / ax->tyre_k_N_per_m;
+        /* front axle at road distance 0 at t = 0; two axles: the rear at -(lf + lr) */
+        vm->s0[c] = a == 0 ? 0.0 : v->naxle == 2 ? -(v->lf_m + v->lr_m) : ax->x_m - v->axle[0].x_m;
+        vm->tyre_ds[c] = (0.5 * v->mass_kg * share[a] + ax->unsprung_kg) * IH_G_MPS2 / ax->tyre_k_N_per_m;
     }
     for (int a = 0; a < vm->na; a++) {
         vm->ts[a] = v->axle[a].strut_half_m;

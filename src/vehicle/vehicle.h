@@ -42,6 +42,13 @@ typedef struct vh_corner {
 } vh_corner;
 
 void vh_model_init(vh_model *vm, const def_vehicle *v, const def_suspension *s);
+/* Position of axle a ahead of the sprung CG (m): lf_m and -lr_m for two axles, else its x_m. */
+double vh_axle_x(const def_vehicle *v, int a);
+/* Share of the sprung weight each axle carries at rest, as a first estimate (the trim then solves
+ * the load split through the suspension and tyre compliances): lr / L and lf / L for two axles
+ * (statically determinate); for more, the rigid body on the axles' tyre springs (a statically
+ * indeterminate beam: force and moment balance plus compatibility). */
+void vh_static_shares(const def_vehicle *v, double share[IH_MAX_AXLE]);
 /* Strut compression and rate of corner c from the position and velocity blocks. The wheel
  * coordinates zu are the heights of the tyre contact points (at +-track/2) of a rigid axle beam;
  * its strut points (at +-ts) move by lever_self zu_c + lever_other zu_other. */

@@ -1,0 +1,200 @@
+/* Vehicles of more than two axles (issue 22): the numbered vehicle and suspension files, the
+ * statically indeterminate static load split against the closed form of a rigid beam on equal
+ * springs, and the reciprocity of the trimmed compliance. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "harness.h"
+#include "io/model_files.h"
+#include "analysis/modes.h"
+#include "solver/sim.h"
+
+#define RIGID3 "tests/fixtures/rigid_3axle_flat.ini"
+
+static int load3(sim *S, const char *scenario) {
+    static def_scenario scn;
+    static def_vehicle v;
+    static def_suspension s;
+    if (ih_scenario_load_src(scenario, NULL, 0, NULL, 0, &scn) != IH_OK ||
+        ih_vehicle_load_src(scn.vehicle_path, NULL, NULL, 0, &v) != IH_OK ||
+        ih_suspension_load_src(scn.suspension_path, NULL, NULL, 0, &s) != IH_OK)
+        return -1;
+    return sim_init(S, &v, &s, &scn);
+}
+
+/* Three axles at x = 2.5, -1.0, -2.5 m on equal tyre springs under a body many times stiffer
+ * (struts ~250 kt): a rigid beam on three equal springs. With the positions x_a taken from the
+ * mass centre of the whole vehicle (body and wheels, weight W), force balance sum F = W, moment
+ * balance sum F x = 0 and compatibility F_a = k (z - x_a theta) give
+ * F_a = W (S2 - x_a S1) / (n S2 - S1^2), S1 = sum x, S2 = sum x^2 (Timoshenko and Young,
+ * Elements of Strength of Materials, statically indeterminate beams on elastic supports). The
+ * two-axle lever rule would put no load where a third axle stands. The struts' compliance differs
+ * between the axles by their load (the gas stiffens with pressure): 1/250 of a tyre's, a few 1e-5
+ * of the split. */
+void test_three_axle_static_loads(void) {
+    static sim S;
+    if (load3(&S, RIGID3) != 0) { CHECK_MSG(0, "%s", ih_last_error()); return; }
+    CHECK(S.vm.na == 3 && S.vm.ns == 6 && S.vm.npos == 9);
+    double *y = calloc((size_t)S.L.n, sizeof *y), *f = calloc((size_t)S.L.n, sizeof *f);
+    sim_sample smp;
+    CHECK_MSG(sim_trim(&S, y) == 0, "%s", ih_last_error());
+    CHECK(sim_eval(&S, 0.0, y, f, &smp) == 0);
+    const double x[3] = { 2.5, -1.0, -2.5 }, ms = 20000.0, mu = 50.0;
+    double M = ms + 6 * mu, xc = 0.0, S1 = 0.0, S2 = 0.0;
+    for (int a = 0; a < 3; a++) xc += 2 * mu * x[a] / M;
+    for (int a = 0; a < 3; a++) S1 += x[a] - xc, S2 += (x[a] - xc) * (x[a] - xc);
+    for (int a = 0; a < 3; a++) {
+        double ref = M * 9.80665 * (S2 - (x[a] - xc) * S1) / (3 * S2 - S1 * S1);
+        CHECK_REL(smp.corner[2 * a].fz + smp.corner[2 * a + 1].fz, ref, 5e-4);
+        CHECK_REL(smp.corner[2 * a].fz, smp.corner[2 * a + 1].fz, 1e-9); /* laterally symmetric */
+    }
+    free(y);
+    free(f);
+    sim_free(&S);
+}
+
+/* Maxwell-Betti for three axles: the trimmed compliance (9 ride coordinates) is symmetric, as for
+ * two (test_compliance_symmetry). */
+void test_three_axle_compliance_symmetry(void) {
+    static sim S;
+    if (load3(&S, RIGID3) != 0) { CHECK_MSG(0, "%s", ih_last_error()); return; }
+    int n = S.vm.npos;
+    double *y0 = calloc((size_t)S.L.n, sizeof *y0), C[9 * 9];
+    CHECK(n == 9 && sim_trim(&S, y0) == 0);
+    CHECK_MSG(sim_compliance(&S, y0, C) == 0, "%s", ih_last_error());
+    double worst = 0.0;
+    for (int i = 0; i < n; i++) {
+        CHECK(C[i * n + i] > 0);
+        for (int j = 0; j < n; j++) worst = fmax(worst, fabs(C[i * n + j] - C[j * n + i]) / sqrt(fabs(C[i * n + i] * C[j * n + j])));
+    }
+    CHECK_MSG(worst < 1e-7, "compliance asymmetry %.3g", worst);
+    /* a load on the middle axle's wheels lifts the outer axles' (the body pivots on it) */
+    CHECK(C[(VH_ZU + 2) * n + VH_ZU] < C[(VH_ZU + 2) * n + VH_ZU + 2]);
+    free(y0);
+    sim_free(&S);
+}
+
+/* A copy of the three-axle vehicle (or suspension) with one text replaced must be refused with
+ * the message part want. */
+static void refused(const char *src, const char *from, const char *to, const char *want) {
+    const char *p = th_tmp(strstr(src, "susp") ? "multi_susp.ini" : "multi_vehicle.ini");
+    CHECK(th_copy_edit(src, p, from, to) == 0);
+    static def_vehicle v;
+    static def_suspension s;
+    ih_status st = strstr(src, "susp") ? ih_suspension_load_src(p, NULL, NULL, 0, &s) : ih_vehicle_load_src(p, NULL, NULL, 0, &v);
+    CHECK_MSG(st == IH_ERR_INPUT && strstr(ih_last_error(), want), "%s -> %s: %s (want '%s')", from, to, ih_last_error(), want);
+}
+
+/* Numbered axles and stations: names, the checks of the vehicle and suspension files (each
+ * naming the file, line, key and valid range), the CLI run, and the two-axle aliases. */
+void test_multiaxle_files(void) {
+    CHECK(!strcmp(ih_station_name(2, 2), "rl") && !strcmp(ih_station_name(3, 2), "2l") && !strcmp(ih_station_name(6, 11), "6r"));
+    CHECK(ih_station_name(7, 0) == NULL && ih_station_name(3, 6) == NULL && ih_station_name(1, 0) == NULL);
+    const char *veh = "tests/fixtures/rigid_3axle.ini", *susp = "tests/fixtures/rigid_3axle_susp.ini";
+    refused(veh, "[axle.2]", "[axle.4]", "missing section [axle.2] (the axles are numbered 1 to 4");
+    refused(veh, "x_m = -1.0", "x_m = 3.0", "[axle.2] x_m = 3 m is not behind [axle.1] x_m = 2.5 m");
+    refused(veh, "x_m = -2.5", "", "[axle.3] missing required key 'x_m'");
+    refused(veh, "[axle.3]", "[axle.rear]", "[axle.front]/[axle.rear] and numbered [axle.N] sections in one file");
+    refused(veh, "cg_height_m = 1.5", "cg_height_m = 1.5\nlf_m = 2.5", "[body] lf_m: numbered axles are placed by their x_m");
+    refused(veh, "x_m = 2.5", "x_m = -0.5", "the sprung CG must lie between the first and the last axle");
+    refused(veh, "[axle.1]", "[axle.7]", "unknown section [axle.7]");
+    refused("models/vehicles/truck_2axle.ini", "track_m = 2.05", "track_m = 2.05\nx_m = 3", "[axle.front] x_m: [axle.front] and [axle.rear] are placed by [body] lf_m");
+    refused("models/vehicles/truck_2axle.ini", "lr_m = 1.735", "", "[body] missing required key 'lr_m'");
+    refused(susp, "[strut.3l]", "[strut.rl]", "struts named both fl fr rl rr and 1l 1r 2l");
+    refused(susp, "[suspension]", "[bar.rear]\nk_Nm_per_rad = 1e5\n\n[suspension]", "[bar.rear] names the rear axle of two");
+    refused(susp, "[suspension]", "[bar.4]\nk_Nm_per_rad = 1e5\n\n[suspension]", "[bar.4]: this suspension has 3 axles");
+    refused(susp, "[suspension]", "[pipe.x]\nfrom = rl.1\nto = 3l.1\nlength_m = 2\ndiameter_m = 0.02\n\n[suspension]",
+            "from = 'rl.1' is not a port");
+    /* the CLI runs it; a two-axle suspension on it is refused naming both files */
+    char err[2048], cmd[512];
+    snprintf(cmd, sizeof cmd, "run %s -o %s", RIGID3, th_tmp("rigid3"));
+    CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+    char *head = th_slurp(th_tmp("rigid3/trace.csv"));
+    CHECK(head && strstr(head, ",fz_3r_N,") && strstr(head, ",zu_2l_m,") && !strstr(head, "_rr_"));
+    free(head);
+    snprintf(cmd, sizeof cmd, "run %s -o %s --set scenario.suspension=../../models/suspensions/U1.ini", RIGID3, th_tmp("rigid3_u1"));
+    CHECK(th_run(cmd, err, sizeof err) == 2 && strstr(err, "has 4 struts") && strstr(err, "3 axles"));
+    /* a two-axle vehicle in the numbered form is the same vehicle as in the named one (the text
+     * read as if it stood beside the shipped one, for its tyre files) */
+    char *t = th_slurp("models/vehicles/truck_2axle.ini"), *num = t ? malloc(strlen(t) + 64) : NULL;
+    char *fr = t ? strstr(t, "[axle.front]") : NULL, *rr = t ? strstr(t, "[axle.rear]") : NULL;
+    char *lf = t ? strstr(t, "lf_m = 3.265") : NULL, *lr = t ? strstr(t, "lr_m = 1.735") : NULL;
+    if (num && fr && rr && lf && lr) {
+        *lf = *lr = ';'; /* comment both out */
+        sprintf(num, "%.*s[axle.1]\nx_m = 3.265\n%.*s[axle.2]\nx_m = -1.735\n%s", (int)(fr - t), t, (int)(rr - fr - 12), fr + 12,
+                rr + 11);
+        static def_vehicle v1, v2;
+        CHECK(ih_vehicle_load_src("models/vehicles/truck_2axle.ini", NULL, NULL, 0, &v1) == IH_OK);
+        CHECK_MSG(ih_vehicle_load_src("models/vehicles/numbered.ini", num, NULL, 0, &v2) == IH_OK, "%s", ih_last_error());
+        CHECK(v2.naxle == 2 && v2.lf_m == v1.lf_m && v2.lr_m == v1.lr_m && v2.axle[1].tyre_k_N_per_m == v1.axle[1].tyre_k_N_per_m);
+        CHECK(vh_axle_x(&v2, 1) == vh_axle_x(&v1, 1));
+    } else CHECK_MSG(0, "models/vehicles/truck_2axle.ini changed: update this test");
+    free(t);
+    free(num);
+}
+
+/* Lower natural frequency (Hz) of the two-DOF system M = diag(m1, m2), K = [k11 k12; k12 k22]:
+ * w^2 = (k11/m1 + k22/m2 - sqrt((k11/m1 - k22/m2)^2 + 4 k12^2 / (m1 m2))) / 2. */
+static double lower_f(double m1, double m2, double k11, double k12, double k22) {
+    double a = k11 / m1, b = k22 / m2;
+    return sqrt(0.5 * (a + b - sqrt((a - b) * (a - b) + 4 * k12 * k12 / (m1 * m2)))) / (2 * M_PI);
+}
+
+/* Bounce and pitch of a symmetric three-axle vehicle (axles at +a, 0, -a from the CG, equal
+ * stations) against the closed form. By symmetry they decouple. Each strut is a gas spring in
+ * series with its oil: k_s = A^2 / (V_g / (n p_abs) + V_oil / beta) (A = A1 - A3, the bore and
+ * annulus joined by the open a13; V_g = V40 at design height, where the charge carries the load;
+ * V_oil = V10 + V30, the oil-only node; the gas node's oil is incompressible, MODEL.md). Bounce:
+ * body m on 6 k_s over the six wheels (6 m_u) on 6 k_t. Pitch: the middle axle stands still; the
+ * outer wheels move opposite (z_f = -z_r), so theta and z_f with M = diag(Iyy, 4 m_u) and
+ * K = [4 k_s a^2, 4 k_s a; 4 k_s a, 4 (k_s + k_t)]. The linear model's bounce and pitch modes
+ * (|lambda| / 2 pi; the wide bleeds leave them all but undamped: 9e-9 apart here) within 1e-5. */
+void test_three_axle_bounce_pitch(void) {
+    static sim S;
+    if (load3(&S, "tests/fixtures/sym_3axle_flat.ini") != 0) { CHECK_MSG(0, "%s", ih_last_error()); return; }
+    const double m = 18000, Iyy = 60000, mu = 60, kt = 8e5, a = 2.0, A1 = 0.006, A3 = 0.0009;
+    const double A = A1 - A3, p0 = m * 9.80665 / 6 / A, Vg = 0.0007, Voil = 0.0013 + 0.0002, n = 1.4, beta = 1e9;
+    double ks = A * A / (Vg / (n * (p0 + 101325.0)) + Voil / beta);
+    double fb = lower_f(m, 6 * mu, 6 * ks, -6 * ks, 6 * (ks + kt));
+    double fp = lower_f(Iyy, 4 * mu, 4 * ks * a * a, 4 * ks * a, 4 * (ks + kt));
+    double *y0 = calloc((size_t)S.L.n, sizeof *y0);
+    md_mode md[MD_MAX];
+    CHECK(sim_trim(&S, y0) == 0);
+    int k = md_modes(&S, y0, 30.0, md, MD_MAX), found = 0;
+    for (int i = 0; i < k; i++) {
+        int b = !strcmp(md[i].dof, "bounce"), p = !strcmp(md[i].dof, "pitch");
+        if (b || p) CHECK_REL(md[i].f_Hz, b ? fb : fp, 1e-5);
+        found |= b | 2 * p;
+    }
+    CHECK_MSG(found == 3, "bounce and pitch modes among %d", k);
+    free(y0);
+    sim_free(&S);
+}
+
+/* The symmetric three-axle vehicle over a bump at 10 m/s: each axle meets it (spacing / speed =
+ * 0.2 s) after the one before, as the road under each station is read at its own distance; the
+ * oil of every circuit is kept (its relative drift below 1e-9, as for two axles). */
+void test_three_axle_bump(void) {
+    char err[2048], cmd[512];
+    snprintf(cmd, sizeof cmd, "run tests/fixtures/sym_3axle_bump.ini -o %s", th_tmp("sym3_bump"));
+    CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+    th_csv c;
+    if (th_csv_read(th_tmp("sym3_bump/trace.csv"), &c) != 0) { CHECK(0); return; }
+    double first[3] = { NAN, NAN, NAN };
+    for (int a = 0; a < 3; a++) {
+        char name[32];
+        snprintf(name, sizeof name, "road_%dl_m", a + 1);
+        int k = th_csv_col(&c, name), t = th_csv_col(&c, "t_s");
+        for (long r = 0; k >= 0 && r < c.nrow && isnan(first[a]); r++)
+            if (th_csv_at(&c, r, k) > 0) first[a] = th_csv_at(&c, r, t);
+    }
+    th_csv_free(&c);
+    CHECK_NEAR(first[0], 0.5, 0.0021); /* 5 m at 10 m/s, to the output step */
+    CHECK_NEAR(first[1] - first[0], 0.2, 0.0021);
+    CHECK_NEAR(first[2] - first[1], 0.2, 0.0021);
+    snprintf(cmd, sizeof cmd, "%s", th_tmp("sym3_bump/summary.json"));
+    CHECK(th_json_number(cmd, "oil_mass_error_rel_max") < 1e-9);
+    CHECK(th_json_number(cmd, "pitch_max_deg") > 0.1); /* the bump pitches the body */
+}
