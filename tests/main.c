@@ -83,6 +83,7 @@ int th_failures;
     X(test_multiaxle_files)                   \
     X(test_three_axle_bounce_pitch)           \
     X(test_three_axle_bump)                   \
+    X(test_three_axle_bogie_equalisation)     \
     X(test_roll_gradient_compliant_tyres)     \
     X(test_damping_from_physics)              \
     X(test_stop_force_closed_form)            \

@@ -198,3 +198,34 @@ void test_three_axle_bump(void) {
     CHECK(th_json_number(cmd, "oil_mass_error_rel_max") < 1e-9);
     CHECK(th_json_number(cmd, "pitch_max_deg") > 0.1); /* the bump pitches the body */
 }
+
+/* Static axle loads (sum of the axle's two tyres) of a trimmed three-axle scenario. */
+static int axle_loads(const char *scenario, double F[3]) {
+    static sim S;
+    if (load3(&S, scenario) != 0) return -1;
+    double *y = calloc((size_t)S.L.n, sizeof *y), *f = calloc((size_t)S.L.n, sizeof *f);
+    sim_sample smp;
+    int rc = y && f && sim_trim(&S, y) == 0 && sim_eval(&S, 0.0, y, f, &smp) == 0 ? 0 : -1;
+    for (int a = 0; rc == 0 && a < 3; a++) F[a] = smp.corner[2 * a].fz + smp.corner[2 * a + 1].fz;
+    free(y);
+    free(f);
+    sim_free(&S);
+    return rc;
+}
+
+/* Bogie equalisation: the symmetric three-axle vehicle with its rear left wheel on a 50 mm block.
+ * With the tandem's bores piped per side each side of the bogie is one static group: one pressure
+ * on equal areas, so its two struts carry equal forces whatever the block, the two bogie axles
+ * equal loads, and the vehicle is statically determinate: the front axle (x = 2 m) carries
+ * W (0 - x_b) / (2 - x_b) of the whole weight W about the bogie's centre x_b = -1 m, a third (the
+ * wheels' masses stand symmetrically about the CG). Unconnected, the blocked axle takes more: the
+ * block compresses its station's springs (here some 9 % between the bogie axles). */
+void test_three_axle_bogie_equalisation(void) {
+    double Fb[3], Fu[3], W = (18000 + 6 * 60) * 9.80665;
+    CHECK_MSG(axle_loads("tests/fixtures/sym_3axle_block_bogie.ini", Fb) == 0, "%s", ih_last_error());
+    CHECK_MSG(axle_loads("tests/fixtures/sym_3axle_block.ini", Fu) == 0, "%s", ih_last_error());
+    CHECK_REL(Fb[1], Fb[2], 1e-9);
+    CHECK_REL(Fb[0], W / 3, 1e-6);
+    CHECK_REL(Fb[0] + Fb[1] + Fb[2], W, 1e-9);
+    CHECK_MSG(Fu[2] / Fu[1] - 1 > 0.05, "unconnected: bogie axles %.6g and %.6g N", Fu[1], Fu[2]);
+}

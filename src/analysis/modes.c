@@ -30,14 +30,17 @@ static void dof_masses(const sim *S, double m[VH_NPOS_MAX]) {
     for (int c = 0; c < S->vm.ns; c++) m[VH_ZU + c] = S->vm.mu[c];
 }
 
-/* Label of a wheel-hop shape of na > 2 axles: the axle with the most of the wheels' energy and
- * whether its wheels move apart (roll) or together (bounce): hop_axle2_roll. */
+/* Label of a wheel-hop shape of na > 2 axles: whether the wheels of the axle with the most of
+ * their energy move apart (roll) or together (bounce), and that axle when it alone holds the
+ * energy (no other above 0.3 of it, as hop_label's two): hop_axle2_roll, else hop_roll. */
 static void hop_label_n(int na, const double complex *v, const double *e, char *out, size_t len) {
-    int k = 0;
+    int k = 0, shared = 0;
     for (int a = 1; a < na; a++)
         if (e[2 * a] + e[2 * a + 1] > e[2 * k] + e[2 * k + 1]) k = a;
+    for (int a = 0; a < na; a++) shared += a != k && e[2 * a] + e[2 * a + 1] > 0.3 * (e[2 * k] + e[2 * k + 1]);
     int roll = cabs(v[2 * k] - v[2 * k + 1]) > cabs(v[2 * k] + v[2 * k + 1]);
-    snprintf(out, len, "hop_axle%c_%s", (char)('1' + k % 9), roll ? "roll" : "bounce");
+    if (shared) snprintf(out, len, "hop_%s", roll ? "roll" : "bounce");
+    else snprintf(out, len, "hop_axle%c_%s", (char)('1' + k % 9), roll ? "roll" : "bounce");
 }
 
 /* Label of a wheel-hop shape from the wheels' complex velocities v (fl fr rl rr) and their energy. */

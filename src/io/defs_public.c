@@ -140,6 +140,10 @@ ih_status defs_vehicle_in(const char *fn, const ih_vehicle_def *p, def_vehicle *
     o->steering_ratio = p->steering_ratio;
     o->brake_lag_s = p->brake_lag_s;
     o->drive_axle = p->drive_axle;
+    if (o->naxle > 2) { /* the numbered form: lf_m and lr_m follow from the outer axles' positions */
+        o->lf_m = o->axle[0].x_m;
+        o->lr_m = -o->axle[o->naxle - 1].x_m;
+    }
     return IH_OK;
 }
 
