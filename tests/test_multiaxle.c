@@ -175,7 +175,8 @@ void test_three_axle_bounce_pitch(void) {
 
 /* The symmetric three-axle vehicle over a bump at 10 m/s: each axle meets it (spacing / speed =
  * 0.2 s) after the one before, as the road under each station is read at its own distance; the
- * oil of every circuit is kept (its relative drift below 1e-9, as for two axles). */
+ * oil of every circuit is kept (its relative drift below 1e-9, as for two axles), after the bump
+ * and on a class C road with the bogie circuit. */
 void test_three_axle_bump(void) {
     char err[2048], cmd[512];
     snprintf(cmd, sizeof cmd, "run tests/fixtures/sym_3axle_bump.ini -o %s", th_tmp("sym3_bump"));
@@ -197,6 +198,14 @@ void test_three_axle_bump(void) {
     snprintf(cmd, sizeof cmd, "%s", th_tmp("sym3_bump/summary.json"));
     CHECK(th_json_number(cmd, "oil_mass_error_rel_max") < 1e-9);
     CHECK(th_json_number(cmd, "pitch_max_deg") > 0.1); /* the bump pitches the body */
+    /* 10 s of an ISO 8608 class C road at 60 km/h with the bogie circuit (oil flowing between
+     * the tandem's struts): each circuit keeps its oil */
+    snprintf(cmd, sizeof cmd, "run tests/fixtures/sym_3axle_bump.ini -o %s --set scenario.suspension=sym_3axle_bogie_susp.ini "
+             "--set road.random_class=C --set road.random_length_m=200 --set scenario.speed_kmh=60 --set scenario.duration_s=10 "
+             "--set output.step_s=0.01", th_tmp("sym3_road"));
+    CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+    snprintf(cmd, sizeof cmd, "%s", th_tmp("sym3_road/summary.json"));
+    CHECK(th_json_number(cmd, "oil_mass_error_rel_max") < 1e-9 && th_json_number(cmd, "az_rms_mps2") > 0.1);
 }
 
 /* Static axle loads (sum of the axle's two tyres) of a trimmed three-axle scenario. */
