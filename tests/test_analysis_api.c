@@ -68,7 +68,8 @@ void test_analysis_api_modes_are_eigenvalues(void) {
     ih_mode modes[32];
     int n = 0, nr = ih_ride_coord_count(ih_model_vehicle(m)->naxle);
     double share[32 * 7];
-    CHECK(nr == 7 && !strcmp(ih_ride_coord(2, 3), "zu_fl_m") && ih_ride_coord(2, 7) == NULL && ih_ride_coord_count(3) == 0);
+    CHECK(nr == 7 && !strcmp(ih_ride_coord(2, 3), "zu_fl_m") && ih_ride_coord(2, 7) == NULL && ih_ride_coord_count(3) == 9 &&
+          !strcmp(ih_ride_coord(3, 8), "zu_3r_m") && ih_ride_coord_count(7) == 0);
     CHECK_MSG(ih_modes(m, 0, 30.0, modes, 32, &n, share, nr) == IH_OK, "%s", ih_last_error());
     CHECK(n >= 7);
     if (L) {
@@ -158,7 +159,7 @@ void test_analysis_api_trim(void) {
     if (t && L) {
         const ih_vehicle_def *v = ih_model_vehicle(m);
         double fz = 0, mass = v->mass_kg + 2 * (v->axle[0].unsprung_kg + v->axle[1].unsprung_kg);
-        for (int c = 0; c < IH_NCORNER; c++) {
+        for (int c = 0; c < T_NS; c++) {
             char name[32];
             snprintf(name, sizeof name, "fz_%s_N", ih_corner_name[c]);
             int i = name_index(t->output_names, t->ny, name);

@@ -23,11 +23,24 @@ static int cmp_mode(const void *a, const void *b) {
 }
 
 /* The mass of each mechanical DOF: body mass and inertias, the wheels' masses. */
-static void dof_masses(const sim *S, double m[VH_NPOS]) {
+static void dof_masses(const sim *S, double m[VH_NPOS_MAX]) {
     m[VH_Z] = S->vm.m;
     m[VH_PHI] = S->vm.Ixx;
     m[VH_THETA] = S->vm.Iyy;
-    for (int c = 0; c < IH_NCORNER; c++) m[VH_ZU + c] = S->vm.mu[c];
+    for (int c = 0; c < S->vm.ns; c++) m[VH_ZU + c] = S->vm.mu[c];
+}
+
+/* Label of a wheel-hop shape of na > 2 axles: whether the wheels of the axle with the most of
+ * their energy move apart (roll) or together (bounce), and that axle when it alone holds the
+ * energy (no other above 0.3 of it, as hop_label's two): hop_axle2_roll, else hop_roll. */
+static void hop_label_n(int na, const double complex *v, const double *e, char *out, size_t len) {
+    int k = 0, shared = 0;
+    for (int a = 1; a < na; a++)
+        if (e[2 * a] + e[2 * a + 1] > e[2 * k] + e[2 * k + 1]) k = a;
+    for (int a = 0; a < na; a++) shared += a != k && e[2 * a] + e[2 * a + 1] > 0.3 * (e[2 * k] + e[2 * k + 1]);
+    int roll = cabs(v[2 * k] - v[2 * k + 1]) > cabs(v[2 * k] + v[2 * k + 1]);
+    if (shared) snprintf(out, len, "hop_%s", roll ? "roll" : "bounce");
+    else snprintf(out, len, "hop_axle%c_%s", (char)('1' + k % 9), roll ? "roll" : "bounce");
 }
 
 /* Label of a wheel-hop shape from the wheels' complex velocities v (fl fr rl rr) and their energy. */
@@ -47,19 +60,19 @@ static void hop_label(const double complex *v, const double *e, char *out, size_
 
 /* Shares and label of the mode whose eigenvector is vr + j vi (states). */
 static void shape(const sim *S, const ln_model *M, const double *y0, const double *vr, const double *vi, md_mode *md) {
-    double mass[VH_NPOS], e[VH_NPOS], ke = 0.0;
-    double complex v[VH_NPOS];
+    double mass[VH_NPOS_MAX], e[VH_NPOS_MAX], ke = 0.0;
+    double complex v[VH_NPOS_MAX];
     dof_masses(S, mass);
-    for (int i = 0; i < VH_NPOS; i++) {
+    for (int i = 0; i < S->vm.npos; i++) {
         v[i] = vr[S->L.vel + i] + I * vi[S->L.vel + i];
         e[i] = 0.5 * mass[i] * creal(v[i] * conj(v[i]));
         ke += e[i];
     }
-    for (int i = 0; i < VH_NPOS; i++) md->share[i] = ke > 0 ? e[i] / ke : 0.0;
+    for (int i = 0; i < S->vm.npos; i++) md->share[i] = ke > 0 ? e[i] / ke : 0.0;
     /* compression energies of the nodes: c |dp|^2 / 2, dp from the pressure outputs */
-    double defl[IH_NCORNER], dd, e_oil = 0.0, e_gas = 0.0;
-    for (int c = 0; c < IH_NCORNER; c++) vh_corner_kinematics(&S->vm, y0 + S->L.pos, y0 + S->L.vel, c, &defl[c], &dd);
-    int np = ln_output(M, "z_m") + 6 + 3 * IH_NCORNER;
+    double defl[IH_MAX_STATION], dd, e_oil = 0.0, e_gas = 0.0;
+    for (int c = 0; c < S->vm.ns; c++) vh_corner_kinematics(&S->vm, y0 + S->L.pos, y0 + S->L.vel, c, &defl[c], &dd);
+    int np = ln_output(M, "z_m") + 6 + 3 * S->vm.ns;
     for (int k = 0; k < S->net.nnode; k++) {
         double complex dp = 0.0;
         for (int j = 0; j < M->nx; j++) dp += M->C[np + k + (size_t)j * M->ny] * (vr[j] + I * vi[j]);
@@ -77,7 +90,8 @@ static void shape(const sim *S, const ln_model *M, const double *y0, const doubl
         snprintf(md->dof, sizeof md->dof, "%s", body_name[k]);
         return;
     }
-    hop_label(v + VH_ZU, e + VH_ZU, md->dof, sizeof md->dof);
+    if (S->vm.na == 2) hop_label(v + VH_ZU, e + VH_ZU, md->dof, sizeof md->dof);
+    else hop_label_n(S->vm.na, v + VH_ZU, e + VH_ZU, md->dof, sizeof md->dof);
 }
 
 int md_modes_of(const sim *S, const ln_model *M, const double *y0, double fmax, md_mode *out, int max) {
