@@ -489,7 +489,7 @@ static const ihini_key solver_keys[] = {
     NUM(ih_solver_def, atol_ang_rad, 0, 1, POS, "rad", "absolute tolerance of angles (default 1e-6)"),
     NUM(ih_solver_def, atol_rate_radps, 0, 10, POS, "rad/s", "absolute tolerance of roll, pitch and yaw rates (default 1e-5)"),
     NUM(ih_solver_def, atol_vel_mps, 0, 10, POS, "m/s", "absolute tolerance of linear velocities and wheel spins (default 1e-4)"),
-    NUM(ih_solver_def, atol_p_Pa, 0, 1e6, POS, "Pa", "absolute tolerance of the node pressures (default 30: the valves' laminar range is a few pascals; tools/tolerance_study keeps every shipped peak within 1 % of a 100x tighter run)"),
+    NUM(ih_solver_def, atol_p_Pa, 0, 1e6, POS, "Pa", "absolute tolerance of the node pressures (default 30: the valves' laminar range is a few pascals; tools/tolerance_study compares every shipped peak with a 100x tighter run: docs/MODEL.md gives its result)"),
     NUM(ih_solver_def, atol_q_m3ps, 0, 1, POS, "m^3/s", "absolute tolerance of pipe flows (default 1e-8)"),
     NUM(ih_solver_def, max_step_s, 0, 10, POS, "s", "largest step CVODE may take (default 0.05)"),
     { "max_steps", IHINI_LONG, offsetof(ih_solver_def, max_steps), 1, 1e12, 0, "-", "limit on the number of steps (default 1e7)", NULL, 0 },
