@@ -601,3 +601,37 @@ void test_study_batch_checks(void) {
     ih_plan_free(h);
     ih_plan_free(ride);
 }
+
+/* ih_batch_sis_groups: fishhook x {U1, C1} x 3 speeds makes two pre-runs, each shared by one
+ * suspension's three runs (the amplitude search does not depend on the entrance speed's runs but on
+ * the vehicle and suspension: docs/MODEL.md), in the order of their first runs; a bump makes none;
+ * a third suspension at one speed shares nothing (a group of one makes its own). */
+void test_study_sis_groups(void) {
+    const char *scen[] = { "scenarios/fishhook.ini", "scenarios/bump.ini" };
+    const char *susp[] = { "models/suspensions/U1.ini", "models/suspensions/C1.ini" };
+    const char *kmh[] = { "40", "45", "50" };
+    ih_plan_vary v = { sizeof v, "scenario.speed_kmh", kmh, 3 };
+    ih_plan_def d = ih_plan_default_def();
+    d.outdir = th_tmp("sis_groups");
+    d.scenarios = scen, d.nscenarios = 2;
+    d.suspensions = susp, d.nsuspensions = 2;
+    d.vary = &v, d.nvary = 1;
+    ih_plan *p = NULL;
+    CHECK(ih_plan_create(&d, &p) == IH_OK && ih_plan_count(p) == 12);
+    if (!p) return;
+    int group[12], lead[12], ng = -1;
+    CHECK(ih_batch_sis_groups(NULL, 0, group, lead, &ng) == IH_ERR_INPUT && strstr(ih_last_error(), "plan"));
+    CHECK(ih_batch_sis_groups(p, 0, NULL, lead, &ng) == IH_ERR_INPUT && ih_batch_sis_groups(p, 0, group, lead, NULL) == IH_ERR_INPUT);
+    CHECK(ih_batch_sis_groups(p, 0, group, lead, &ng) == IH_OK);
+    const int want[12] = { 0, 0, 0, 1, 1, 1, -1, -1, -1, -1, -1, -1 }; /* fishhook U1 x 3, C1 x 3, then the bumps */
+    int same = ng == 2;
+    for (int i = 0; i < 12; i++) same &= group[i] == want[i];
+    CHECK_MSG(same && lead[0] == 0 && lead[1] == 3, "%d groups, leads %d %d", ng, lead[0], lead[1]);
+    CHECK(ih_batch_sis_groups(p, 0, group, NULL, &ng) == IH_OK && ng == 2); /* lead may be NULL */
+    ih_plan_free(p);
+    /* one speed: every group has one run, nothing is shared */
+    v.nvalues = 1;
+    CHECK(ih_plan_create(&d, &p) == IH_OK && ih_batch_sis_groups(p, 0, group, lead, &ng) == IH_OK && ng == 0);
+    for (int i = 0; p && i < ih_plan_count(p); i++) CHECK(group[i] == -1);
+    ih_plan_free(p);
+}

@@ -470,6 +470,11 @@ IH_API void ih_plan_free(ih_plan *p);
  * sis_deg: a shared SIS pre-run's angle for its model (deg; NAN: none). The run's status, its
  * message in ih_last_error. Thread-safe for distinct i of one plan. */
 IH_API ih_status ih_batch_run(const ih_plan *p, int i, const ih_run_options *options, double sis_deg);
+/* The SIS pre-runs (fishhook amplitudes) that two or more runs of p make with the same inputs
+ * (ih_model_sis_key), to run once before them: group[i] (the caller's, one int per run) the pre-run
+ * run i shares (0 .. *ngroups - 1), or -1 (it makes its own, needs none or, with resume, is reused);
+ * lead[g] (NULL, or one int per run) the run whose model pre-run g is for. IH_ERR_INPUT for NULLs. */
+IH_API ih_status ih_batch_sis_groups(const ih_plan *p, int resume, int *group, int *lead, int *ngroups);
 /* Record in run i's folder that it produced no summary: summary.json with status (e.g. "crash")
  * and message, under the folder's lock (a no-op while another process holds it). IH_OK,
  * IH_ERR_INPUT for bad arguments, IH_ERR_IO when it cannot be written. */

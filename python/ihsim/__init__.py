@@ -419,14 +419,35 @@ def _run_plan(h, jobs, resume, keep_sis):
     opt = _lib.ih_run_default_options()
     opt.keep_sis_trace = 1 if keep_sis else 0
 
+    angle = _shared_sis(h, n, resume, jobs) if not keep_sis else {}
+
     def one(i):
         if resume and _lib.ih_plan_run_done(h, i):
             return
-        status[i] = _lib.ih_batch_run(h, i, ctypes.byref(opt), math.nan)
+        status[i] = _lib.ih_batch_run(h, i, ctypes.byref(opt), angle.get(i, math.nan))
 
     with ThreadPoolExecutor(max_workers=max(1, int(jobs))) as pool:
         list(pool.map(one, range(n)))
     return status
+
+
+def _shared_sis(h, n, resume, jobs):
+    """The SIS pre-runs two or more runs share (ih_batch_sis_groups), each run once on jobs threads
+    as the CLI does before its runs: {run index: its angle (deg)}; a failed pre-run is left out (its
+    runs then make their own and say why)."""
+    group, lead, ng = (ctypes.c_int * max(1, n))(), (ctypes.c_int * max(1, n))(), ctypes.c_int()
+    _check(_lib.ih_batch_sis_groups(h, 1 if resume else 0, group, lead, ctypes.byref(ng)))
+
+    def pre(g):
+        r = _abi.ih_plan_run()
+        _check(_lib.ih_plan_get_sized(h, lead[g], ctypes.byref(r), ctypes.sizeof(r)))
+        v = ctypes.c_double(math.nan)
+        ok = _lib.ih_model_sis(r.model, None, ctypes.byref(v)) == 0 and math.isfinite(v.value)
+        return v.value if ok else None
+
+    with ThreadPoolExecutor(max_workers=max(1, int(jobs))) as pool:
+        deg = list(pool.map(pre, range(ng.value)))
+    return {i: deg[group[i]] for i in range(n) if group[i] >= 0 and deg[group[i]] is not None}
 
 
 def _check_baseline(plan, baseline):

@@ -998,6 +998,7 @@ FUNCTIONS = {
     'ih_plan_run_done': (c_int, [c_void_p, c_int]),
     'ih_plan_free': (None, [c_void_p]),
     'ih_batch_run': (c_int, [c_void_p, c_int, POINTER(ih_run_options), c_double]),
+    'ih_batch_sis_groups': (c_int, [c_void_p, c_int, POINTER(c_int), POINTER(c_int), POINTER(c_int)]),
     'ih_batch_run_failed': (c_int, [c_void_p, c_int, c_char_p, c_char_p, POINTER(ih_io_hooks)]),
     'ih_batch_table_read': (c_int, [c_void_p, POINTER(c_int), POINTER(c_void_p)]),
     'ih_batch_table_count': (c_int, [c_void_p]),

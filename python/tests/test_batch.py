@@ -74,6 +74,31 @@ class BatchIsTheCliTest(unittest.TestCase):
                 s = json.loads(read(os.path.join(a, r, "summary.json"), "r"))
                 self.assertEqual(float(rows["pitch_max_deg"][i]), float("%.9g" % s["pitch_max_deg"]))
 
+    def test_shared_sis_pre_runs(self):
+        """Fishhook x U1, C1 x 3 speeds: the CLI runs 2 SIS pre-runs shared by the 6 runs, and so does
+        ihsim.batch (ih_batch_sis_groups): every run takes its pre-run's angle (timing.sis_pre_run_s 0),
+        with the bytes of runs that make their own (keep_sis=True: each one's > 0)."""
+        with tempfile.TemporaryDirectory() as d:
+            a, b, own = (os.path.join(d, n) for n in ("cli", "py", "own"))
+            vary = {"scenario.speed_kmh": [40, 45, 50]}
+            plan = ["--scenarios", FISHHOOK, "--suspensions", ",".join(SUSP), "--vary", "scenario.speed_kmh=40,45,50",
+                    "--set", "scenario.duration_s=6"]
+            rc, _, err = cli(*plan, "-j", "2", "-o", a)
+            self.assertEqual(rc, 0, err)
+            self.assertIn("batch: 2 SIS pre-runs first, shared by 6 fishhook runs", err)
+            ihsim.batch([FISHHOOK], SUSP, set={"scenario.duration_s": 6}, vary=vary, jobs=2, outdir=b)
+            ihsim.batch([FISHHOOK], SUSP, set={"scenario.duration_s": 6}, vary=vary, jobs=2, outdir=own, keep_sis=True)
+            dirs = run_dirs(a)
+            self.assertEqual(len(dirs), 6)
+            for r in dirs:
+                sa, sb, so = (json.loads(read(os.path.join(x, r, "summary.json"), "r")) for x in (a, b, own))
+                self.assertEqual(sb["timing"]["sis_pre_run_s"], 0, r)
+                self.assertGreater(so["timing"]["sis_pre_run_s"], 0, r)
+                for s in (sa, sb, so):
+                    s.pop("timing")
+                self.assertEqual(sa, sb, r)
+                self.assertEqual(sb, so, r)
+
     def test_resume_either_way(self):
         with tempfile.TemporaryDirectory() as d:
             out = os.path.join(d, "o")

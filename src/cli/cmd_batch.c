@@ -61,9 +61,8 @@ typedef struct run_item {
 /* An SIS pre-run that two or more of a round's runs make (fishhooks of one vehicle and suspension
  * at several speeds): run once, on the pool, before them. */
 typedef struct shared_sis {
-    const ih_model *model;      /* the first run's model that needs it: its result is keyed by its inputs */
-    unsigned long long key;     /* ih_model_sis_key: the runs that share it */
-    int users, ok;
+    const ih_model *model;      /* its lead run's model (ih_batch_sis_groups): its result is keyed by its inputs */
+    int ok;
     double delta_deg;           /* its 0.3 g handwheel angle (ok), handed to each worker that needs it */
 } shared_sis;
 
@@ -256,31 +255,17 @@ static int share_sis(batch *b) {
     b->nsis = 0;
     for (int i = 0; i < b->nruns; i++) b->runs[i].sis = -1;
     if (b->keep_sis) return CLI_POOL_OK;
-    shared_sis *all = calloc((size_t)(b->nruns > 0 ? b->nruns : 1), sizeof *all);
-    int *group = calloc((size_t)(b->nruns > 0 ? b->nruns : 1), sizeof *group);
-    int n = 0;
-    for (int i = 0; all && group && i < b->nruns; i++) {
-        const run_item *r = &b->runs[i];
-        unsigned long long k;
-        group[i] = -1;
-        if (!r->model || (b->resume && ih_plan_run_done(b->plan, i)) || !ih_model_sis_key(r->model, &k)) continue;
-        int g = 0;
-        while (g < n && all[g].key != k) g++;
-        if (g == n) all[n++] = (shared_sis){ r->model, k, 0, 0, NAN };
-        all[g].users++;
-        group[i] = g;
+    size_t n = (size_t)(b->nruns > 0 ? b->nruns : 1);
+    int *group = calloc(n, sizeof *group), *lead = calloc(n, sizeof *lead), nshared = 0, users = 0;
+    b->sis = calloc(n, sizeof *b->sis);
+    if (!group || !lead || !b->sis || ih_batch_sis_groups(b->plan, b->resume, group, lead, &nshared) != IH_OK) {
+        free(group), free(lead), free(b->sis), b->sis = NULL; /* each run its own */
+        return CLI_POOL_OK;
     }
-    int *task = calloc((size_t)(n > 0 ? n : 1), sizeof *task);
-    if (!all || !group || !task) { free(all); free(group); free(task); return CLI_POOL_OK; } /* each run its own */
-    int nshared = 0, users = 0;
-    for (int g = 0; g < n; g++) {
-        task[g] = all[g].users >= 2 ? nshared : -1;
-        if (all[g].users >= 2) all[nshared++] = all[g], users += all[g].users;
-    }
-    for (int i = 0; i < b->nruns; i++) b->runs[i].sis = group[i] >= 0 ? task[group[i]] : -1;
+    for (int i = 0; i < b->nruns; i++) users += (b->runs[i].sis = group[i]) >= 0;
+    for (int g = 0; g < nshared; g++) b->sis[g] = (shared_sis){ b->runs[lead[g]].model, 0, NAN };
     free(group);
-    free(task);
-    b->sis = all;
+    free(lead);
     b->nsis = nshared;
     if (nshared == 0) return CLI_POOL_OK;
     fprintf(stderr, "batch: %d SIS pre-runs first, shared by %d fishhook runs\n", nshared, users);

@@ -92,6 +92,45 @@ ih_status ih_batch_run(const ih_plan *p, int i, const ih_run_options *options, d
     return st;
 }
 
+/* ---------------------------------------------------------------- shared SIS pre-runs */
+
+/* The key of run i's SIS pre-run, or 0 with *key untouched: it makes none, does not load, or
+ * resume reuses its folder. */
+static int sis_key_of(const ih_plan *p, int i, int resume, unsigned long long *key) {
+    const plan_run *r = &p->runs[i];
+    if (!r->model || (resume && ih_plan_run_done(p, i))) return 0;
+    return ih_model_sis_key(r->model, key);
+}
+
+/* Groups of runs by their pre-run's key, in the order of each group's first run; then only the
+ * groups of two or more runs kept, renumbered in that order (the others' runs make their own). */
+ih_status ih_batch_sis_groups(const ih_plan *p, int resume, int *group, int *lead, int *ngroups) {
+    if (!p || !group || !ngroups) { ih_set_error("ih_batch_sis_groups: %s is NULL", !p ? "plan" : !group ? "group" : "ngroups"); return IH_ERR_INPUT; }
+    int n = p->nruns > 0 ? p->nruns : 1, ng = 0, nshared = 0;
+    unsigned long long *key = calloc((size_t)n, sizeof *key);
+    int *first = calloc((size_t)n, sizeof *first), *users = calloc((size_t)n, sizeof *users);
+    if (!key || !first || !users) { free(key); free(first); free(users); ih_set_error("ih_batch_sis_groups: out of memory"); return IH_ERR_IO; }
+    for (int i = 0; i < p->nruns; i++) {
+        unsigned long long k;
+        group[i] = -1;
+        if (!sis_key_of(p, i, resume, &k)) continue;
+        int g = 0;
+        while (g < ng && key[g] != k) g++;
+        if (g == ng) key[ng] = k, first[ng++] = i;
+        users[g]++;
+        group[i] = g;
+    }
+    for (int g = 0; g < ng; g++) { /* users[g] becomes the shared number, -1 for a group of one */
+        int shared = users[g] >= 2 ? nshared++ : -1;
+        if (shared >= 0 && lead) lead[shared] = first[g];
+        users[g] = shared;
+    }
+    for (int i = 0; i < p->nruns; i++) group[i] = group[i] >= 0 ? users[group[i]] : -1;
+    *ngroups = nshared;
+    free(key); free(first); free(users);
+    return IH_OK;
+}
+
 /* ---------------------------------------------------------------- the table */
 
 typedef struct row {
