@@ -275,6 +275,7 @@ int th_failures;
     X(test_study_plan)                        \
     X(test_study_batch_checks)                \
     X(test_study_sis_groups)                  \
+    X(test_study_evaluate_rank)               \
     X(test_study_synth_files)                 \
     X(test_study_sweep_args)
 

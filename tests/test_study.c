@@ -635,3 +635,54 @@ void test_study_sis_groups(void) {
     for (int i = 0; p && i < ih_plan_count(p); i++) CHECK(group[i] == -1);
     ih_plan_free(p);
 }
+
+/* Write text to dir/name (dirs made). */
+static void put_file(const char *dir, const char *name, const char *text) {
+    char p[900];
+    snprintf(p, sizeof p, "mkdir -p '%s'", dir);
+    CHECK(system(p) == 0);
+    snprintf(p, sizeof p, "%s/%s", dir, name);
+    FILE *f = fopen(p, "w");
+    CHECK(f != NULL);
+    if (f) { fputs(text, f); fclose(f); }
+}
+
+/* ih_synth_evaluate_rank on folders written by hand: ride Wk RMS 1.000, 1.005 and 2.000 m/s^2 and a
+ * failed run. Competition ranking ("1224") with ties within the metric's 0.01 m/s^2 floor
+ * (docs/TABLES.md): 1, 1, 3; the failed run unranked and listed last; the table in order of the
+ * mean rank, equal means in the names' natural order (C2 before C10). Bad arguments name themselves. */
+void test_study_evaluate_rank(void) {
+    char out[600], d[800];
+    snprintf(out, sizeof out, "%s", th_tmp("evaluate_rank"));
+    snprintf(d, sizeof d, "rm -rf '%s'", out);
+    CHECK(system(d) == 0);
+    static const struct { const char *run, *json; } r[] = {
+        { "C10", "{\"status\": \"ok\", \"model\": \"ride\", \"az_wk_rms_mps2\": 1.005}\n" },
+        { "C2", "{\"status\": \"ok\", \"model\": \"ride\", \"az_wk_rms_mps2\": 1.0}\n" },
+        { "U1", "{\"status\": \"ok\", \"model\": \"ride\", \"az_wk_rms_mps2\": 2.0}\n" },
+        { "U2", "{\"status\": \"solver_failure\", \"model\": \"ride\"}\n" },
+    };
+    const char *runs[4], *scen[] = { "bump" };
+    for (int i = 0; i < 4; i++) {
+        snprintf(d, sizeof d, "%s/evaluate/bump/%s", out, r[i].run);
+        put_file(d, "summary.json", r[i].json);
+        runs[i] = r[i].run;
+    }
+    CHECK(ih_synth_evaluate_rank(NULL, scen, 1, runs, 4, NULL) == IH_ERR_INPUT && strstr(ih_last_error(), "outdir"));
+    CHECK(ih_synth_evaluate_rank(out, scen, 0, runs, 4, NULL) == IH_ERR_INPUT && strstr(ih_last_error(), "1..16"));
+    CHECK(ih_synth_evaluate_rank(out, scen, 1, runs, IH_SYNTH_EVAL_MAX_RUNS + 1, NULL) == IH_ERR_INPUT);
+    const char *bad[] = { "../x" };
+    CHECK(ih_synth_evaluate_rank(out, bad, 1, runs, 4, NULL) == IH_ERR_INPUT && strstr(ih_last_error(), "without '/'"));
+    CHECK(ih_synth_evaluate_rank(out, scen, 1, runs, 4, NULL) == IH_OK);
+    snprintf(d, sizeof d, "%s/evaluate/ranking.csv", out);
+    FILE *f = fopen(d, "r");
+    char line[4][512] = { "", "", "", "" }, head[512] = "";
+    CHECK(f && fgets(head, sizeof head, f));
+    for (int i = 0; f && i < 4; i++) CHECK(fgets(line[i], sizeof line[i], f) != NULL);
+    if (f) fclose(f);
+    CHECK_MSG(!strncmp(head, "run,wiring,static_score,static_rank,bump_metric,bump_value,bump_rank,mean_rank", 78), "%s", head);
+    CHECK_MSG(!strcmp(line[0], "C2,\"\",,,az_wk_rms_mps2,1,1,1\n"), "%s", line[0]);
+    CHECK_MSG(!strcmp(line[1], "C10,\"\",,,az_wk_rms_mps2,1.005,1,1\n"), "%s", line[1]);
+    CHECK_MSG(!strcmp(line[2], "U1,\"\",,,az_wk_rms_mps2,2,3,3\n"), "%s", line[2]);
+    CHECK_MSG(!strcmp(line[3], "U2,\"\",,,,,,\n"), "%s", line[3]);
+}

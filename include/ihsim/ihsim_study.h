@@ -213,6 +213,19 @@ IH_API ih_status ih_synth_evaluate_sized(const ih_synth *y, long index, ih_synth
 IH_API ih_status ih_synth_evaluate_wiring_sized(const ih_synth *y, const char *wiring, ih_synth_row *row, size_t row_size,
                                                 ih_suspension_def *sized);
 #define ih_synth_evaluate_wiring(y, wiring, row, sized) ih_synth_evaluate_wiring_sized((y), (wiring), (row), sizeof *(row), (sized))
+/* synth --evaluate's ranking: OUTDIR/evaluate/ranking.md and ranking.csv from the runs batch wrote
+ * to OUTDIR/evaluate/SCENARIO/RUN/summary.json (scenarios[nscen], runs[nrun]: folder names, 1..63
+ * bytes without '/'; at most IH_SYNTH_EVAL_MAX_SCENARIOS and IH_SYNTH_EVAL_MAX_RUNS), per scenario
+ * the deciding value (ride: Wk RMS az; braking: stopping distance; handling: no rollover, a later
+ * one, the lowest peak LTR) and its competition rank beyond the metric's noise floor, the mean rank,
+ * and each run's static score and rank from OUTDIR/catalogue.csv (a run "topNN" found by the wiring
+ * in OUTDIR/top/topNN.ini, another by its paper name); a missing or failed run is listed unranked.
+ * Outputs through hooks (NULL: none). IH_OK, IH_ERR_INPUT (an argument, named), IH_ERR_IO. */
+#define IH_SYNTH_EVAL_MAX_SCENARIOS 16
+#define IH_SYNTH_EVAL_MAX_RUNS 1100
+IH_API ih_status ih_synth_evaluate_rank(const char *outdir, const char *const *scenarios, int nscen, const char *const *runs, int nrun,
+                                        const ih_io_hooks *hooks);
+
 /* The canonical string of wiring's mirror pair into out (len bytes, at least IH_WIRING_LEN); *is_canonical
  * (may be NULL) 1 if wiring itself is it. IH_ERR_INPUT for a string that does not read. */
 IH_API ih_status ih_wiring_canonical(const char *wiring, char *out, size_t len, int *is_canonical);

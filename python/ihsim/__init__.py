@@ -1618,6 +1618,18 @@ def _sweep_rounds(h, jobs, taken):
         _check(_lib.ih_sweep_take(h, cb, None))
 
 
+def evaluate_rank(outdir, scenarios, runs):
+    """synth --evaluate's ranking (ih_synth_evaluate_rank): outdir/evaluate/ranking.md and
+    ranking.csv from the runs batch wrote to outdir/evaluate/SCENARIO/RUN/ (scenarios, runs: folder
+    names; e.g. ihsim.batch(scenarios, top files and paper designs, outdir=outdir + "/evaluate")),
+    each run's static score and rank from outdir/catalogue.csv. Returns ranking.csv's rows (a
+    DataFrame with pandas, else a dict of lists); bad input raises Error with the library's message."""
+    sc, ru = _cstrings(scenarios, "scenarios"), _cstrings(runs, "runs")
+    _check(_lib.ih_synth_evaluate_rank(_text(outdir, "outdir"), sc, len(scenarios), ru, len(runs), None))
+    with open(os.path.join(os.fspath(outdir), "evaluate", "ranking.csv"), newline="") as f:
+        return _csv_columns(f.read(), "wiring")
+
+
 def sweep(scenario, speed=(30, 100, 5), resolution=0.5, criterion="load", set=None, jobs=1, outdir="out/sweep"):
     """`ihsim sweep` in this process (ih_sweep): the lowest entrance speed (km/h) of a handling
     scenario that lifts both wheels of one side ("load") or by lift_height_m ("height"), a scan

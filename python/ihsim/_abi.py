@@ -69,6 +69,8 @@ IH_STRUT_B = 0
 IH_SWEEP_MAX_JOBS = 256
 IH_SWEEP_MIN_KMH = 1e-06
 IH_SYNTH_CHUNK = 512
+IH_SYNTH_EVAL_MAX_RUNS = 1100
+IH_SYNTH_EVAL_MAX_SCENARIOS = 16
 IH_TEXT_MAX = 67108864
 IH_TRACK_BOTH = 3
 IH_TRACK_LEFT = 1
@@ -961,6 +963,7 @@ FUNCTIONS = {
     'ih_synth_range_in_plan': (c_int, [c_void_p, c_long, c_long]),
     'ih_synth_evaluate_sized': (c_int, [c_void_p, c_long, POINTER(ih_synth_row), c_size_t]),
     'ih_synth_evaluate_wiring_sized': (c_int, [c_void_p, c_char_p, POINTER(ih_synth_row), c_size_t, POINTER(ih_suspension_def)]),
+    'ih_synth_evaluate_rank': (c_int, [c_char_p, POINTER(c_char_p), c_int, POINTER(c_char_p), c_int, POINTER(ih_io_hooks)]),
     'ih_wiring_canonical': (c_int, [c_char_p, c_char_p, c_size_t, POINTER(c_int)]),
     'ih_wiring_of_suspension': (c_int, [POINTER(ih_suspension_def), c_char_p, c_size_t]),
     'ih_synth_files_default_def': (ih_synth_files_def, []),

@@ -60,6 +60,30 @@ class SynthTest(unittest.TestCase):
         self.assertEqual(again.returncode, 0, again.stderr)
         self.assertNotIn("chunks of 512 wirings to evaluate", again.stderr)
 
+    def test_evaluate_rank_equals_cli(self):
+        """synth --evaluate's ranking from Python (ihsim.evaluate_rank over the batch folders the CLI
+        wrote) gives the CLI's ranking.md and ranking.csv byte for byte, whatever the runs' order."""
+        import shutil
+        ev = os.path.join(self.tmp, "evaluate")
+        shutil.copytree(self.ref, ev)
+        r = cli("synth", "--evaluate", "scenarios/bump.ini", "--top", "2", "-j", "2", "-o", ev)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        def read(n):
+            with open(os.path.join(ev, "evaluate", n), "rb") as f:
+                return f.read()
+        ref = {n: read(n) for n in ("ranking.md", "ranking.csv")}
+        for n in ref:
+            os.remove(os.path.join(ev, "evaluate", n))
+        runs = sorted(os.listdir(os.path.join(ev, "evaluate", "bump")), reverse=True)
+        self.assertEqual(len(runs), 28)  # the top 2 and the paper's 26
+        rows = ihsim.evaluate_rank(ev, ["bump"], runs)
+        for n in ref:
+            self.assertEqual(read(n), ref[n], n)
+        self.assertEqual(len(rows["run"]), 28)
+        with self.assertRaises(ihsim.Error) as e:
+            ihsim.evaluate_rank(ev, ["../bump"], runs)
+        self.assertIn("without '/'", str(e.exception))
+
     def test_cli_shard_and_python_shard_merge(self):
         out = os.path.join(self.tmp, "shards")
         r = cli("synth", *PLAN, "--shard", "1/2", "-o", out)
