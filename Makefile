@@ -93,11 +93,8 @@ ifeq ($(MAKELEVEL),0)
   endif
 endif
 
-# src/cli/table.c (the comparison tables' one writer, over the public API only) is the library's
-# too: batch's summary.md and critical.md are written by the library (src/study/batch.c,
-# crit_study.c), the CLI's report and ranking by the CLI, with the same code, linked once.
-LIB_SRC  := $(sort $(filter-out src/cli/%,$(wildcard src/*/*.c)) src/cli/table.c)
-CLI_SRC  := $(sort $(filter-out src/cli/table.c,$(wildcard src/cli/*.c)))
+LIB_SRC  := $(sort $(filter-out src/cli/%,$(wildcard src/*/*.c)))
+CLI_SRC  := $(sort $(wildcard src/cli/*.c))
 TEST_SRC := $(sort $(wildcard tests/*.c))
 LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/obj/%.o)
 CLI_OBJ  := $(CLI_SRC:%.c=$(BUILD)/obj/%.o)

@@ -9,7 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli/table.h"
+#include "ihsim/ihsim_study.h"
 #include "harness.h"
 #include "ihsim/ihsim.h"
 #include "core/defs.h"
@@ -265,9 +265,9 @@ static void check_batch_headers(void) {
         for (char *c = line + 23, *bar; c < end && (bar = strstr(c, " |")); c = bar + 3, cells++) {
             *bar = '\0';
             int found = 0;
-            for (const tab_metric *t = tab_metrics(); t->key && !found; t++) {
+            for (const ih_table_metric *t = ih_table_metrics(); t->key && !found; t++) {
                 char h[160];
-                tab_header(h, sizeof h, t);
+                ih_table_header(h, sizeof h, t);
                 found = !strcmp(h, c) && find(t->key);
             }
             CHECK_MSG(found, "summary.md column '%s' is not a metric of the table", c);
@@ -290,7 +290,7 @@ void test_metrics_table_columns(void) {
                                         "wheel_slip_max", NULL };
     const char *const *want[2] = { ride, hand };
     for (int h = 0; h < 2; h++) {
-        const char *const *got = tab_deciding(h);
+        const char *const *got = ih_table_deciding(h);
         int i = 0;
         for (; want[h][i] && got[i]; i++) CHECK_MSG(!strcmp(want[h][i], got[i]), "%s column %d: %s, want %s", h ? "handling" : "ride", i, got[i], want[h][i]);
         CHECK_MSG(!want[h][i] && !got[i], "%s: %d columns differ in number", h ? "handling" : "ride", i);
@@ -298,7 +298,7 @@ void test_metrics_table_columns(void) {
     }
     int compared = 0, n = 0;
     for (int i = 0; i < ih_metric_count(); i++) compared += ih_metric_info(i)->floor > 0;
-    for (const tab_metric *t = tab_metrics(); t->key; t++, n++) {
+    for (const ih_table_metric *t = ih_table_metrics(); t->key; t++, n++) {
         const ih_metric *m = find(t->key);
         CHECK_MSG(m && !strcmp(m->label, t->label) && !strcmp(m->unit, t->unit) && m->better == t->better &&
                   m->floor == t->floor_abs, "%s", t->key);

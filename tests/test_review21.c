@@ -9,7 +9,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "cli/table.h"
+#include "ihsim/ihsim_study.h"
 #include "analysis/iso2631.h"
 #include "harness.h"
 
@@ -139,14 +139,14 @@ void test_plot_paths_with_equals(void) {
 }
 
 /* 4. plot_compare: names as written (the CSV's leading quote against formula injection dropped, as
- * cli_csv_uncell does), so -b +cmd names the run; legends, title and axis with the metric's label
+ * ih_csv_uncell does), so -b +cmd names the run; legends, title and axis with the metric's label
  * and unit from the one metric table (plotstyle.METRICS is table.c's). */
 void test_plot_compare_names_units(void) {
     const char *csvp = th_tmp("cmp_summary.csv");
     FILE *f = fopen(csvp, "w");
     CHECK(f != NULL);
     if (!f) return;
-    /* as cli_csv_cell writes them: '+cmd and '=x are the names +cmd and =x */
+    /* as ih_csv_cell writes them: '+cmd and '=x are the names +cmd and =x */
     fprintf(f, "scenario,suspension,run,status,roll_max_deg,ltr_max\n"
                "fishhook,U1,U1,ok,8.0,0.9\nfishhook,'+cmd,'+cmd,ok,4.0,0.6\nfishhook,'=x,'=x,ok,2.0,0.3\n");
     fclose(f);
@@ -171,7 +171,7 @@ void test_plot_compare_names_units(void) {
     snprintf(cmd, sizeof cmd, "(cd tools && /usr/bin/python3 -c 'import plotstyle as p\nfor k in sorted(p.METRICS): print(k, *p.METRICS[k], sep=\"|\")')");
     s = capture(cmd);
     int n = 0;
-    for (const tab_metric *m = tab_metrics(); m->key; m++, n++) {
+    for (const ih_table_metric *m = ih_table_metrics(); m->key; m++, n++) {
         char line[256];
         snprintf(line, sizeof line, "%s|%s|%s\n", m->key, m->label, m->unit[0] ? m->unit : "yes/no");
         CHECK_MSG(s && strstr(s, line), "plotstyle.METRICS lacks %s", line);
@@ -374,11 +374,11 @@ void test_report_marks_floor(void) {
  * escaped (the run's cell and the "relative to run" line). */
 void test_md_names_neutralised(void) {
     char buf[64];
-    cli_md_escape(buf, sizeof buf, "=1+2|x");
+    ih_md_escape(buf, sizeof buf, "=1+2|x");
     CHECK(!strcmp(buf, "\\=1+2\\|x"));
-    cli_md_escape(buf, sizeof buf, "@a\nb");
+    ih_md_escape(buf, sizeof buf, "@a\nb");
     CHECK(!strcmp(buf, "\\@a b"));
-    cli_md_escape(buf, sizeof buf, "C1");
+    ih_md_escape(buf, sizeof buf, "C1");
     CHECK(!strcmp(buf, "C1"));
     char cmd[4096], err[4096], p[2048];
     const char *dir = th_tmp("md_names");
@@ -491,21 +491,21 @@ void test_report_columns_per_scenario(void) {
  * of LTR on a straight stop: 1e-5 against 5e-3, whose ratio would print +49900 %); a metric with
  * no direction (peak ay) is never bold, however far apart its values. */
 void test_table_mutants(void) {
-    const tab_metric *ltr = tab_metric_find("ltr_max"), *ay = tab_metric_find("ay_max_mps2");
+    const ih_table_metric *ltr = ih_table_metric_find("ltr_max"), *ay = ih_table_metric_find("ay_max_mps2");
     CHECK(ltr && ay && ay->better == 0);
     if (!ltr || !ay) return;
     double v[2] = { 1e-5, 5e-3 };
-    tab_spec t = { ltr, 1, 2, v, NULL, 0, NULL, 1, 0, NULL, NULL };
+    ih_table_spec t = { ltr, 1, 2, v, NULL, 0, NULL, 1, 0, NULL, NULL };
     char buf[96];
-    tab_fmt f = tab_column_format(v, 2, 1);
-    tab_cell(&t, 1, 0, f, buf, sizeof buf);
+    ih_table_fmt f = ih_table_column_format(v, 2, 1);
+    ih_table_cell(&t, 1, 0, f, buf, sizeof buf);
     CHECK_MSG(!strchr(buf, '%') && !strstr(buf, "(=)") && !strcmp(buf, "0.005000"), "LTR 5e-3 beside 1e-5: '%s'", buf);
     double w[2] = { 1.0, 5.0 };
-    tab_spec u = { ay, 1, 2, w, NULL, 0, NULL, 1, -1, NULL, NULL };
-    CHECK(!tab_is_best(&u, 0, 0) && !tab_is_best(&u, 1, 0));
+    ih_table_spec u = { ay, 1, 2, w, NULL, 0, NULL, 1, -1, NULL, NULL };
+    CHECK(!ih_table_is_best(&u, 0, 0) && !ih_table_is_best(&u, 1, 0));
     /* the same values of a lower-is-better metric: the first is bold */
-    tab_spec z = { ltr, 1, 2, w, NULL, 0, NULL, 1, -1, NULL, NULL };
-    CHECK(tab_is_best(&z, 0, 0) && !tab_is_best(&z, 1, 0));
+    ih_table_spec z = { ltr, 1, 2, w, NULL, 0, NULL, 1, -1, NULL, NULL };
+    CHECK(ih_table_is_best(&z, 0, 0) && !ih_table_is_best(&z, 1, 0));
 }
 
 /* Mutant of iso2631.c: the crest factor's peak is of |a_w|: a signal whose largest magnitude is

@@ -29,7 +29,7 @@ void test_random_road_outlived(void) {
 /* CSV cells of user text (names, tags, messages) against formula injection, per OWASP's "CSV
  * Injection": a cell starting with =, +, -, @, tab or CR gets a leading ' and quotes; a number
  * (-5, +1e3) stays a number; quotes and commas per RFC 4180. Expected cells written by hand. */
-#include "cli/table.h"
+#include "ihsim/ihsim_study.h"
 
 void test_csv_injection(void) {
     static const struct { const char *in, *out; } c[] = {
@@ -41,12 +41,12 @@ void test_csv_injection(void) {
         char *buf = NULL;
         size_t len = 0;
         FILE *f = open_memstream(&buf, &len);
-        cli_csv_cell(f, c[i].in);
+        ih_csv_cell(f, c[i].in);
         fclose(f);
         CHECK_MSG(buf && !strcmp(buf, c[i].out), "'%s' written %s, want %s", c[i].in, buf ? buf : "?", c[i].out);
         free(buf);
     }
-    CHECK(!strcmp(cli_csv_uncell("'=x"), "=x") && !strcmp(cli_csv_uncell("''x"), "'x") && !strcmp(cli_csv_uncell("-5"), "-5"));
+    CHECK(!strcmp(ih_csv_uncell("'=x"), "=x") && !strcmp(ih_csv_uncell("''x"), "'x") && !strcmp(ih_csv_uncell("-5"), "-5"));
     /* end to end: a suspension file named =HYPERLINK(1).ini (its run named =HYPERLINK_1_~HASH) in batch's summary.csv,
      * and the report still finds its run */
     char cmd[4096], err[8192], dir[1000], path[1200];

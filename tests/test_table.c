@@ -1,20 +1,20 @@
-/* The comparison table (src/cli/table.c): differences within a metric's noise floor are "=" and
+/* The comparison table (src/study/table.c): differences within a metric's noise floor are "=" and
  * never bold; every column in one notation with 4 significant digits; headers with units. The
  * expected cells are written out by hand from the floors of docs/TABLES.md. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli/table.h"
+#include "ihsim/ihsim_study.h"
 #include "harness.h"
 
 /* The table written to a string. */
-static char *table_text(const tab_spec *t) {
+static char *table_text(const ih_table_spec *t) {
     char *buf = NULL;
     size_t len = 0;
     FILE *f = open_memstream(&buf, &len);
     if (!f) return NULL;
-    tab_write(f, t);
+    ih_table_write(f, t);
     fclose(f);
     return buf;
 }
@@ -22,12 +22,12 @@ static char *table_text(const tab_spec *t) {
 /* The braking case of issue 21: LTR and ay of a straight stop (noise, 1e-5..1e-4), mean
  * deceleration 4.911 against 4.909 m/s^2 (within 0.01), lowest tyre load 9664 and 11364 N. */
 void test_table_noise_floor(void) {
-    tab_metric cols[4] = { *tab_metric_find("ltr_max"), *tab_metric_find("ay_max_mps2"), *tab_metric_find("mean_decel_mps2"),
-                           *tab_metric_find("fz_min_N") };
+    ih_table_metric cols[4] = { *ih_table_metric_find("ltr_max"), *ih_table_metric_find("ay_max_mps2"), *ih_table_metric_find("mean_decel_mps2"),
+                           *ih_table_metric_find("fz_min_N") };
     double v[2 * 4] = { 1.2e-5, 1.2e-5, 4.909, 9664.0,
                         4.9e-4, 8.5e-4, 4.911, 11364.0 };
     const char *labels[2] = { "U1", "C1" }, *heads[1] = { "run" };
-    tab_spec t = { cols, 4, 2, v, labels, 1, heads, 1, 0, NULL, NULL };
+    ih_table_spec t = { cols, 4, 2, v, labels, 1, heads, 1, 0, NULL, NULL };
     char *md = table_text(&t);
     CHECK(md != NULL);
     if (!md) return;
@@ -53,17 +53,17 @@ void test_table_notation(void) {
         { { 123456, 1, 2 }, { "1.235e+05", "1.000e+00", "2.000e+00" } },
         { { 0.01234, 0.5, 0.9999 }, { "0.0123", "0.5000", "0.9999" } } };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
-        tab_fmt f = tab_column_format(cases[i].v, 3, 1);
+        ih_table_fmt f = ih_table_column_format(cases[i].v, 3, 1);
         for (int k = 0; k < 3; k++) {
             char b[32];
-            tab_number(b, sizeof b, f, cases[i].v[k]);
+            ih_table_number(b, sizeof b, f, cases[i].v[k]);
             CHECK_MSG(!strcmp(b, cases[i].want[k]), "case %zu: %.9g shown %s, want %s", i, cases[i].v[k], b, cases[i].want[k]);
         }
     }
     /* every metric of the deciding lists is in the table, with a unit and a floor */
     for (int h = 0; h < 2; h++)
-        for (const char *const *k = tab_deciding(h); *k; k++) {
-            const tab_metric *m = tab_metric_find(*k);
+        for (const char *const *k = ih_table_deciding(h); *k; k++) {
+            const ih_table_metric *m = ih_table_metric_find(*k);
             CHECK_MSG(m && m->label && m->unit && m->floor_abs > 0, "%s", *k);
         }
 }
@@ -173,7 +173,7 @@ void test_table_docs(void) {
     doc[n] = '\0';
     CHECK(n > 0);
     int rows = 0;
-    for (const tab_metric *m = tab_metrics(); m->key; m++, rows++) {
+    for (const ih_table_metric *m = ih_table_metrics(); m->key; m++, rows++) {
         char row[256];
         snprintf(row, sizeof row, "| `%s` | %s | %s | %s | %g |\n", m->key, m->label, m->unit[0] ? m->unit : "yes/no",
                  m->better > 0 ? "higher" : m->better < 0 ? "lower" : "neither", m->floor_abs);
@@ -198,9 +198,9 @@ void test_table_decades(void) {
                 if (r >= 10000) { E++; r = round(fabs(v) / pow(10.0, E - 3)); }
                 double want = sign * r * pow(10.0, E - 3);
                 int sci = E >= 5 || E < -3;
-                tab_fmt f = tab_column_format(&v, 1, 1);
+                ih_table_fmt f = ih_table_column_format(&v, 1, 1);
                 char b[48];
-                tab_number(b, sizeof b, f, v);
+                ih_table_number(b, sizeof b, f, v);
                 double got = strtod(b, NULL);
                 int is_sci = strchr(b, 'e') != NULL;
                 /* a fixed integer's trailing zeros are not significant (11360): at least 4 digits up to the point */
@@ -215,16 +215,16 @@ void test_table_decades(void) {
     /* the issue's two: 9.99996 is 10.00, 99999.7 is 1.000e+05 */
     double a = 9.99996, c = 99999.7;
     char b[48];
-    tab_number(b, sizeof b, tab_column_format(&a, 1, 1), a);
+    ih_table_number(b, sizeof b, ih_table_column_format(&a, 1, 1), a);
     CHECK_MSG(!strcmp(b, "10.00"), "%s", b);
-    tab_number(b, sizeof b, tab_column_format(&c, 1, 1), c);
+    ih_table_number(b, sizeof b, ih_table_column_format(&c, 1, 1), c);
     CHECK_MSG(!strcmp(b, "1.000e+05"), "%s", b);
 }
 
 /* The noise floors of the metric table, written out here from issue 21's list (LTR 1e-3, angles
  * 0.01 deg, accelerations 0.01 m/s^2, travel 0.1 mm, load 1 N, times 0.01 s, speeds 0.01 km/h,
  * yes/no half a step): a difference of 0.9 floor is "=" and never bold, 1.1 floor is a difference.
- * Halving (or doubling) any floor in src/cli/table.c fails here, whatever docs/TABLES.md says. */
+ * Halving (or doubling) any floor in src/study/table.c fails here, whatever docs/TABLES.md says. */
 void test_table_floors(void) {
     static const struct { const char *key; double floor; } want[] = {
         { "az_wk_rms_mps2", 0.01 }, { "az_rms_mps2", 0.01 }, { "az_max_mps2", 0.01 }, { "seat_az_wk_rms_mps2", 0.01 },
@@ -235,10 +235,10 @@ void test_table_floors(void) {
         { "mean_decel_mps2", 0.01 }, { "tyre_out_of_range_s", 0.01 }, { "wheel_slip_max", 1e-3 }, { "lift_time_s", 0.01 },
         { "critical_speed_kmh", 0.01 } };
     int n = 0;
-    for (const tab_metric *m = tab_metrics(); m->key; m++) n++;
+    for (const ih_table_metric *m = ih_table_metrics(); m->key; m++) n++;
     CHECK_MSG(n == (int)(sizeof want / sizeof want[0]), "%d metrics in the table, %zu here", n, sizeof want / sizeof want[0]);
     for (size_t i = 0; i < sizeof want / sizeof want[0]; i++) {
-        const tab_metric *m = tab_metric_find(want[i].key);
+        const ih_table_metric *m = ih_table_metric_find(want[i].key);
         CHECK_MSG(m != NULL, "%s", want[i].key);
         if (!m) continue;
         CHECK_MSG(m->floor_abs == want[i].floor, "%s: floor %g, want %g", m->key, m->floor_abs, want[i].floor);
@@ -248,23 +248,23 @@ void test_table_floors(void) {
             double d = k ? 1.1 * fl : 0.9 * fl;
             double v[3] = { base, base + d, base - 5 * fl }; /* the third row: out of the floor, so a column has a best */
             const char *labels[3] = { "A", "B", "C" }, *heads[1] = { "run" };
-            tab_metric col = *m;
-            tab_spec t = { &col, 1, 3, v, labels, 1, heads, 1, 0, NULL, NULL };
+            ih_table_metric col = *m;
+            ih_table_spec t = { &col, 1, 3, v, labels, 1, heads, 1, 0, NULL, NULL };
             char cell[96];
-            tab_cell(&t, 1, 0, tab_column_format(v, 3, 1), cell, sizeof cell);
+            ih_table_cell(&t, 1, 0, ih_table_column_format(v, 3, 1), cell, sizeof cell);
             CHECK_MSG((strstr(cell, "(=)") != NULL) == !k, "%s: %g apart shown '%s'", m->key, d, cell);
-            CHECK_MSG(tab_differ(m, base, base + d) == k, "%s: tab_differ at %g", m->key, d);
+            CHECK_MSG(ih_table_differ(m, base, base + d) == k, "%s: ih_table_differ at %g", m->key, d);
             /* higher better: B is best, A with it only within the floor; lower better: C alone */
             if (m->better > 0)
-                CHECK_MSG(tab_is_best(&t, 1, 0) && tab_is_best(&t, 0, 0) == !k && !tab_is_best(&t, 2, 0), "%s: best at %g apart", m->key, d);
+                CHECK_MSG(ih_table_is_best(&t, 1, 0) && ih_table_is_best(&t, 0, 0) == !k && !ih_table_is_best(&t, 2, 0), "%s: best at %g apart", m->key, d);
             else if (m->better < 0)
-                CHECK_MSG(tab_is_best(&t, 2, 0) && !tab_is_best(&t, 0, 0) && !tab_is_best(&t, 1, 0), "%s: best at %g apart", m->key, d);
+                CHECK_MSG(ih_table_is_best(&t, 2, 0) && !ih_table_is_best(&t, 0, 0) && !ih_table_is_best(&t, 1, 0), "%s: best at %g apart", m->key, d);
         }
     }
 }
 
 /* One natural order everywhere (issue 21): the 26 shipped suspensions U1, U1bar, ..., U4bar, C1,
- * ..., C18, written out here; cli_natcmp sorts them so from any order, batch plans its runs so
+ * ..., C18, written out here; ih_natcmp sorts them so from any order, batch plans its runs so
  * (the files of a glob), and tools/plotstyle.py's natural_key agrees. */
 void test_natural_order(void) {
     static const char *const want[] = { "U1", "U1bar", "U2", "U2bar", "U3", "U3bar", "U4", "U4bar", "C1", "C2", "C3", "C4", "C5",
@@ -273,11 +273,11 @@ void test_natural_order(void) {
     const char *v[N];
     for (int i = 0; i < N; i++) v[i] = want[(i * 7 + 3) % N]; /* 7 is prime to 26: a permutation */
     qsort(v, N, sizeof v[0], (int (*)(const void *, const void *))strcmp); /* the C-before-U order of strcmp */
-    for (int i = 1; i < N; i++) /* insertion sort by cli_natcmp */
-        for (int j = i; j > 0 && cli_natcmp(v[j - 1], v[j]) > 0; j--) { const char *t = v[j]; v[j] = v[j - 1]; v[j - 1] = t; }
+    for (int i = 1; i < N; i++) /* insertion sort by ih_natcmp */
+        for (int j = i; j > 0 && ih_natcmp(v[j - 1], v[j]) > 0; j--) { const char *t = v[j]; v[j] = v[j - 1]; v[j - 1] = t; }
     for (int i = 0; i < N; i++) CHECK_MSG(!strcmp(v[i], want[i]), "%d: %s, want %s", i, v[i], want[i]);
-    CHECK(cli_natcmp("models/suspensions/U4bar.ini", "models/suspensions/C1.ini") < 0);
-    CHECK(cli_natcmp("x/C2.ini", "a/C10.ini") < 0 && cli_natcmp("C010", "C9") > 0);
+    CHECK(ih_natcmp("models/suspensions/U4bar.ini", "models/suspensions/C1.ini") < 0);
+    CHECK(ih_natcmp("x/C2.ini", "a/C10.ini") < 0 && ih_natcmp("C010", "C9") > 0);
     /* batch's plan: --list prints the runs in the plan's order */
     char cmd[1024];
     const char *bin = getenv("IHSIM_BIN") ? getenv("IHSIM_BIN") : "build/ihsim";

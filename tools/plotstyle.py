@@ -124,7 +124,7 @@ def split_file_label(arg, exists=None):
     return arg[:i], arg[i + 1:]
 
 
-# The comparison tables' metric table (src/cli/table.c, docs/TABLES.md: make test checks they agree):
+# The comparison tables' metric table (src/study/table.c, docs/TABLES.md: make test checks they agree):
 # key -> (label, unit; "yes/no" for a flag)
 METRICS = {
     "az_wk_rms_mps2": ("Wk RMS az", "m/s^2"),
@@ -167,5 +167,5 @@ def metric_label(key):
 
 def csv_uncell(s):
     """A text cell as written: drops the single quote ihsim adds before a leading = + - @, tab,
-    carriage return or quote against CSV formula injection (cli_csv_uncell in src/core/csv.c)."""
+    carriage return or quote against CSV formula injection (ih_csv_uncell in src/study/table.c)."""
     return s[1:] if len(s) > 1 and s[0] == "'" and s[1] in "=+-@\t\r'" else s

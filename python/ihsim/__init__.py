@@ -145,6 +145,14 @@ _C_ONLY = {"ih_run_scenario": "the C one-call shortcut of ih_run without options
            "ih_critical_study_not_found": "the CLI's exit status; Python returns critical.csv's rows (status per run)",
            "ih_synth_row_write": "a row as a chunk file's CSV line (the CLI's --show): Python has rows as dicts "
                                  "(Synth.evaluate) and the catalogue ihsim.synth reads back",
+           **{n: "the comparison tables' writer and text cells, for C clients that render tables: Python returns the "
+                 "library's tables (summary.csv, critical.csv, catalogue.csv, ranking.csv) as DataFrames and the "
+                 "Markdown files the library wrote"
+              for n in ("ih_table_deciding", "ih_table_metrics", "ih_table_metric_find", "ih_table_floor", "ih_table_differ",
+                        "ih_table_column_format", "ih_table_number", "ih_table_header", "ih_table_is_best", "ih_table_cell",
+                        "ih_table_write", "ih_table_critical_columns", "ih_table_critical_note",
+                        "ih_table_write_metric_reference", "ih_csv_cell", "ih_csv_uncell", "ih_md_escape", "ih_md_text",
+                        "ih_natcmp")},
            "ih_sweep_speed": "a round's point's speed: Python's threads read it from the ih_sweep_point ih_sweep_run gives",
            **{n: "definitions are dicts here, copied with copy.deepcopy"
               for n in ("ih_suspension_def_copy", "ih_vehicle_def_copy", "ih_scenario_def_copy")}}
@@ -371,7 +379,7 @@ def _library_text(call):
 def _csv_columns(text, numeric_after):
     """A CSV table of the library (summary.csv, critical.csv) as a DataFrame when pandas is
     installed, else a dict of lists: each column after numeric_after whose cells are numbers as
-    floats (an empty cell NaN), every other column as the text of its cells (as cli_csv_uncell)."""
+    floats (an empty cell NaN), every other column as the text of its cells (as ih_csv_uncell)."""
     def number(c):
         try:
             return float(c) if c != "" else math.nan
@@ -386,7 +394,7 @@ def _csv_columns(text, numeric_after):
         cells = [r[j] for r in body]
         nums = [number(c) for c in cells] if j >= first else [None]
         # a text cell as written: the library's guard against formula injection (a leading quote
-        # before = + - @ tab CR or a quote, cli_csv_cell) taken off again
+        # before = + - @ tab CR or a quote, ih_csv_cell) taken off again
         text_cells = [c[1:] if len(c) > 1 and c[0] == "'" and c[1] in "=+-@\t\r'" else c for c in cells]
         cols[name] = text_cells if None in nums else nums
     try:

@@ -839,6 +839,39 @@ class ih_critical_study_def(Structure):
     ]
 
 
+class ih_table_metric(Structure):
+    _fields_ = [
+        ('key', c_char_p),
+        ('label', c_char_p),
+        ('unit', c_char_p),
+        ('better', c_int),
+        ('floor_abs', c_double),
+    ]
+
+
+class ih_table_fmt(Structure):
+    _fields_ = [
+        ('sci', c_int),
+        ('decimals', c_int),
+    ]
+
+
+class ih_table_spec(Structure):
+    _fields_ = [
+        ('cols', POINTER(ih_table_metric)),
+        ('ncols', c_int),
+        ('nrows', c_int),
+        ('v', POINTER(c_double)),
+        ('labels', POINTER(c_char_p)),
+        ('nlabels', c_int),
+        ('label_heads', POINTER(c_char_p)),
+        ('md', c_int),
+        ('baseline', c_int),
+        ('rankable', POINTER(c_int)),
+        ('notes', POINTER(c_char_p)),
+    ]
+
+
 OBJECTS = {
 }
 
@@ -1019,9 +1052,28 @@ FUNCTIONS = {
     'ih_critical_study_write': (c_int, [c_void_p, POINTER(ih_io_hooks)]),
     'ih_critical_study_text': (c_int, [c_void_p, c_int, POINTER(c_char_p)]),
     'ih_critical_study_free': (None, [c_void_p]),
+    'ih_table_deciding': (POINTER(c_char_p), [c_int]),
+    'ih_table_metrics': (POINTER(ih_table_metric), []),
+    'ih_table_metric_find': (POINTER(ih_table_metric), [c_char_p]),
+    'ih_table_floor': (c_double, [POINTER(ih_table_metric), c_double, c_double]),
+    'ih_table_differ': (c_int, [POINTER(ih_table_metric), c_double, c_double]),
+    'ih_table_column_format': (ih_table_fmt, [POINTER(c_double), c_size_t, c_size_t]),
+    'ih_table_number': (None, [c_char_p, c_size_t, ih_table_fmt, c_double]),
+    'ih_table_header': (None, [c_char_p, c_size_t, POINTER(ih_table_metric)]),
+    'ih_table_is_best': (c_int, [POINTER(ih_table_spec), c_int, c_int]),
+    'ih_table_cell': (None, [POINTER(ih_table_spec), c_int, c_int, ih_table_fmt, c_char_p, c_size_t]),
+    'ih_table_write': (None, [c_void_p, POINTER(ih_table_spec)]),
+    'ih_table_critical_columns': (c_int, [POINTER(ih_table_metric), c_int, c_double]),
+    'ih_table_critical_note': (c_char_p, [c_char_p]),
+    'ih_table_write_metric_reference': (None, [c_void_p]),
+    'ih_csv_cell': (None, [c_void_p, c_char_p]),
+    'ih_csv_uncell': (c_char_p, [c_char_p]),
+    'ih_md_escape': (None, [c_char_p, c_size_t, c_char_p]),
+    'ih_md_text': (None, [c_void_p, c_char_p]),
+    'ih_natcmp': (c_int, [c_char_p, c_char_p]),
 }
 
-STRUCTS = [ih_valve_def, ih_strut_def, ih_pipe_def, ih_fluid_def, ih_design_def, ih_vpi_def, ih_suspension_def, ih_axle_def, ih_vehicle_def, ih_bump_def, ih_road_def, ih_solver_def, ih_steer_def, ih_brake_def, ih_speed_def, ih_scenario_def, ih_summary, ih_metric, ih_event, ih_run_options, ih_run_def, ih_trim_result, ih_linear, ih_mode, ih_props, ih_body_stiffness, ih_io_hooks, ih_csv, ih_bracket, ih_critical_run, ih_critical_def, ih_critical_result, ih_synth_def, ih_synth_row, ih_synth_files_def, ih_synth_catalogue_info, ih_sweep_def, ih_sweep_point, ih_sweep_result, ih_plan_vary, ih_plan_def, ih_plan_run, ih_plan_variant, ih_critical_study_def]
+STRUCTS = [ih_valve_def, ih_strut_def, ih_pipe_def, ih_fluid_def, ih_design_def, ih_vpi_def, ih_suspension_def, ih_axle_def, ih_vehicle_def, ih_bump_def, ih_road_def, ih_solver_def, ih_steer_def, ih_brake_def, ih_speed_def, ih_scenario_def, ih_summary, ih_metric, ih_event, ih_run_options, ih_run_def, ih_trim_result, ih_linear, ih_mode, ih_props, ih_body_stiffness, ih_io_hooks, ih_csv, ih_bracket, ih_critical_run, ih_critical_def, ih_critical_result, ih_synth_def, ih_synth_row, ih_synth_files_def, ih_synth_catalogue_info, ih_sweep_def, ih_sweep_point, ih_sweep_result, ih_plan_vary, ih_plan_def, ih_plan_run, ih_plan_variant, ih_critical_study_def, ih_table_metric, ih_table_fmt, ih_table_spec]
 
 
 def bind(lib):

@@ -30,7 +30,6 @@
 #include "commands.h"
 #include "critical.h"
 #include "pool.h"
-#include "table.h"
 #include "ihsim/ihsim.h"
 #include "ihsim/ihsim_study.h"
 
@@ -86,10 +85,10 @@ typedef struct batch {
 
 /* ---------------------------------------------------------------- options */
 
-static int natural(const void *a, const void *b) { return cli_natcmp(*(char *const *)a, *(char *const *)b); }
+static int natural(const void *a, const void *b) { return ih_natcmp(*(char *const *)a, *(char *const *)b); }
 
 /* Comma-separated paths or globs, each glob in the one natural order (U1..U4, C1, C2, ..., C10, C18:
- * cli_natcmp), duplicates dropped. */
+ * ih_natcmp), duplicates dropped. */
 static int expand(const char *opt, const char *arg, char **out, int *n) {
     char buf[8192];
     if (strlen(arg) >= sizeof buf) return cli_error("batch", "%s: a list of %zu characters (valid: at most %zu)", opt, strlen(arg), sizeof buf - 1);

@@ -23,7 +23,7 @@
 #include "commands.h"
 #include "report.h"
 #include "critical.h"
-#include "table.h"
+#include "ihsim/ihsim_study.h"
 #include "ihsim/ihsim.h"
 
 #define RP_MAX_COLS 16
@@ -114,8 +114,8 @@ static int table_read(const char *path, rp_table *t) {
         if (t->ncol == 0) t->ncol = n;
         for (int c = 0; c < t->ncol; c++) {
             if (cells == capc) t->cell = realloc(t->cell, (capc = capc ? 2 * capc : 1024) * sizeof *t->cell);
-            if (c < n && v[c][0] == '\'') { /* a text cell neutralised against formula injection (cli_csv_cell) */
-                char *u = strdup(cli_csv_uncell(v[c]));
+            if (c < n && v[c][0] == '\'') { /* a text cell neutralised against formula injection (ih_csv_cell) */
+                char *u = strdup(ih_csv_uncell(v[c]));
                 free(v[c]);
                 v[c] = u;
             }
@@ -566,7 +566,7 @@ static int report_run(FILE *f, const char *dir, colset *cols) {
     json_t *v;
     json_object_foreach(s, k, v) {
         if (json_is_object(v) || json_is_array(v)) continue;
-        const tab_metric *m = tab_metric_find(k);
+        const ih_table_metric *m = ih_table_metric_find(k);
         char name[160];
         if (m) snprintf(name, sizeof name, "%s", m->label);
         else {
@@ -586,7 +586,7 @@ static int report_run(FILE *f, const char *dir, colset *cols) {
         else if (json_is_number(v)) {
             double x = json_number_value(v);
             char num[48];
-            tab_number(num, sizeof num, tab_column_format(&x, 1, 1), x);
+            ih_table_number(num, sizeof num, ih_table_column_format(&x, 1, 1), x);
             fprintf(f, "%s", num);
         } else if (json_is_boolean(v)) fprintf(f, "%s", json_is_true(v) ? "yes" : "no");
         else if (json_is_string(v)) rp_html(f, json_string_value(v));
@@ -647,13 +647,13 @@ static void scenario_heading(FILE *f, const char *sc, const char *kind, char *si
 
 /* The deciding metrics (table.c: units, directions, noise floors) that some of the rows have, and
  * their columns (as batch's summary.md). */
-static int deciding_cols(const rp_table *t, const long *rows, int n, const char *const *list, tab_metric *cols, int *tc) {
+static int deciding_cols(const rp_table *t, const long *rows, int n, const char *const *list, ih_table_metric *cols, int *tc) {
     int nc = 0;
     for (int m = 0; list[m] && nc < 32; m++) {
         int any = 0;
         if ((tc[nc] = tcol(t, list[m])) < 0) continue;
         for (int i = 0; i < n; i++) any |= isfinite(tnum(t, rows[i], tc[nc]));
-        if (any) cols[nc++] = *tab_metric_find(list[m]);
+        if (any) cols[nc++] = *ih_table_metric_find(list[m]);
     }
     return nc;
 }
@@ -667,7 +667,7 @@ static void fill_spec(const rp_table *t, const long *rows, int n, int cst, const
 }
 
 /* A table of the given columns (table.c's notation, floors and best), the rows in order; cend < 0: no end column. */
-static void spec_table(FILE *f, const rp_table *t, const long *rows, int n, const tab_metric *cols, const int *tc, int nc, int cst,
+static void spec_table(FILE *f, const rp_table *t, const long *rows, int n, const ih_table_metric *cols, const int *tc, int nc, int cst,
                        int cend, int crun, const char *sid) {
     double *v = calloc((size_t)(n ? n : 1) * (size_t)(nc ? nc : 1), sizeof *v);
     int *ok = calloc((size_t)(n ? n : 1), sizeof *ok);
@@ -677,7 +677,7 @@ static void spec_table(FILE *f, const rp_table *t, const long *rows, int n, cons
     if (!notes) { free(v); free(ok); return; }
     for (int i = 0; i < n; i++) /* a critical speed found only as "below LO" or "above HI" says so */
         for (int c = 0; c < nc; c++)
-            if (!strcmp(cols[c].key, "critical_speed_kmh")) notes[(size_t)i * (size_t)nc + (size_t)c] = crit_note(cell(t, rows[i], cst));
+            if (!strcmp(cols[c].key, "critical_speed_kmh")) notes[(size_t)i * (size_t)nc + (size_t)c] = ih_table_critical_note(cell(t, rows[i], cst));
     /* differences beside the baseline (--baseline RUN, else the first run, as batch's summary.md and
      * critical.md): "(=)" within the metric's floor, a percentage beyond it */
     int base = n > 0 ? 0 : -1;
@@ -688,14 +688,14 @@ static void spec_table(FILE *f, const rp_table *t, const long *rows, int n, cons
         rp_html(f, cell(t, rows[base], crun));
         fprintf(f, "; \"(=)\": within the metric's noise floor of it.</p>\n");
     }
-    tab_spec ts = { cols, nc, n, v, NULL, 0, NULL, 1, base, ok, notes };
+    ih_table_spec ts = { cols, nc, n, v, NULL, 0, NULL, 1, base, ok, notes };
     fprintf(f, "<table id=\"report-table-%s\">\n<tr><th class=\"t\">run</th><th class=\"t\">status</th>%s", sid,
             cend >= 0 ? "<th class=\"t\">end</th>" : "");
     char buf[160];
-    for (int c = 0; c < nc; c++) { tab_header(buf, sizeof buf, &cols[c]); fprintf(f, "<th>"); rp_html(f, buf); fprintf(f, "</th>"); }
+    for (int c = 0; c < nc; c++) { ih_table_header(buf, sizeof buf, &cols[c]); fprintf(f, "<th>"); rp_html(f, buf); fprintf(f, "</th>"); }
     fprintf(f, "</tr>\n");
-    tab_fmt fmt[32];
-    for (int c = 0; c < nc; c++) fmt[c] = tab_column_format(v + c, (size_t)n, (size_t)nc);
+    ih_table_fmt fmt[32];
+    for (int c = 0; c < nc; c++) fmt[c] = ih_table_column_format(v + c, (size_t)n, (size_t)nc);
     for (int i = 0; i < n; i++) {
         long r = rows[i];
         fprintf(f, "<tr><td class=\"t\">");
@@ -705,8 +705,8 @@ static void spec_table(FILE *f, const rp_table *t, const long *rows, int n, cons
         fprintf(f, "</td>");
         if (cend >= 0) { fprintf(f, "<td class=\"t\">"); rp_html(f, cell(t, r, cend)); fprintf(f, "</td>"); }
         for (int c = 0; c < nc; c++) {
-            tab_cell(&ts, i, c, fmt[c], buf, sizeof buf);
-            fprintf(f, "<td%s>", tab_is_best(&ts, i, c) ? " class=\"best\"" : "");
+            ih_table_cell(&ts, i, c, fmt[c], buf, sizeof buf);
+            fprintf(f, "<td%s>", ih_table_is_best(&ts, i, c) ? " class=\"best\"" : "");
             rp_html(f, buf);
             fprintf(f, "</td>");
         }
@@ -719,7 +719,7 @@ static void spec_table(FILE *f, const rp_table *t, const long *rows, int n, cons
 }
 
 /* The bar charts of the deciding metrics: the best bar marked only where the table bolds it. */
-static void spec_bars(FILE *f, const rp_table *t, const long *rows, int n, const tab_metric *cols, const int *tc, int nc, int cst,
+static void spec_bars(FILE *f, const rp_table *t, const long *rows, int n, const ih_table_metric *cols, const int *tc, int nc, int cst,
                       int crun, const char *sid) {
     int colors[RP_MAX_RUNS];
     const char *labels[RP_MAX_RUNS];
@@ -727,9 +727,9 @@ static void spec_bars(FILE *f, const rp_table *t, const long *rows, int n, const
     int *ok = calloc((size_t)(n ? n : 1), sizeof *ok);
     if (!v || !ok) { free(v); free(ok); return; }
     fill_spec(t, rows, n, cst, tc, nc, v, ok);
-    tab_spec ts = { cols, nc, n, v, NULL, 0, NULL, 1, -1, ok, NULL };
+    ih_table_spec ts = { cols, nc, n, v, NULL, 0, NULL, 1, -1, ok, NULL };
     for (int i = 0; i < n; i++) { labels[i] = cell(t, rows[i], crun); colors[i] = i; }
-    tab_fmt fmt;
+    ih_table_fmt fmt;
     char text[RP_MAX_RUNS][96], reft[96];
     const char *tp[RP_MAX_RUNS];
     int best[RP_MAX_RUNS];
@@ -738,15 +738,15 @@ static void spec_bars(FILE *f, const rp_table *t, const long *rows, int n, const
         for (int i = 0; i < n; i++) {
             col[i] = v[(size_t)i * (size_t)nc + (size_t)c];
             any |= isfinite(col[i]);
-            best[i] = tab_is_best(&ts, i, c);
+            best[i] = ih_table_is_best(&ts, i, c);
             if (ref < 0 && best[i]) ref = i;
         }
         if (!any || !cols[c].unit[0]) continue; /* no bars of yes/no */
-        fmt = tab_column_format(col, (size_t)n, 1);
+        fmt = ih_table_column_format(col, (size_t)n, 1);
         for (int i = 0; i < n; i++) {
-            const char *note = !strcmp(cols[c].key, "critical_speed_kmh") ? crit_note(cell(t, rows[i], cst)) : NULL;
+            const char *note = !strcmp(cols[c].key, "critical_speed_kmh") ? ih_table_critical_note(cell(t, rows[i], cst)) : NULL;
             if (note) snprintf(text[i], sizeof text[i], "%s", note);
-            else tab_number(text[i], sizeof text[i], fmt, col[i]);
+            else ih_table_number(text[i], sizeof text[i], fmt, col[i]);
             tp[i] = text[i];
         }
         /* the band around the best (where one stands out), else around the first value there is */
@@ -765,13 +765,13 @@ static void spec_bars(FILE *f, const rp_table *t, const long *rows, int n, const
 }
 
 static void batch_table(FILE *f, const rp_table *t, const long *rows, int n, const char *const *list, int cst, int cend, int crun, const char *sid) {
-    tab_metric cols[32];
+    ih_table_metric cols[32];
     int tc[32], nc = deciding_cols(t, rows, n, list, cols, tc);
     spec_table(f, t, rows, n, cols, tc, nc, cst, cend, crun, sid);
 }
 
 static void batch_bars(FILE *f, const rp_table *t, const long *rows, int n, const char *const *list, int cst, int crun, const char *sid) {
-    tab_metric cols[32];
+    ih_table_metric cols[32];
     int tc[32], nc = deciding_cols(t, rows, n, list, cols, tc);
     spec_bars(f, t, rows, n, cols, tc, nc, cst, crun, sid);
 }
@@ -803,7 +803,7 @@ static int report_batch(FILE *f, const char *dir, colset *cols) {
         for (int i = 0; i < n; i++) handling |= cl >= 0 && isfinite(tnum(&t, rows[i], cl));
         char sid[140];
         scenario_heading(f, sc, handling ? "handling" : "ride", sid, sizeof sid);
-        const char *const *list = tab_deciding(handling);
+        const char *const *list = ih_table_deciding(handling);
         batch_table(f, &t, rows, n, list, cst, cend, crun, sid);
         batch_bars(f, &t, rows, n, list, cst, crun, sid);
         const char *labels[RP_MAX_RUNS];
@@ -886,8 +886,8 @@ static int report_critical(FILE *f, const char *dir) {
         table_free(&t);
         return 2;
     }
-    tab_metric cols[8];
-    int tc[8], nc = crit_columns(cols, 8, tnum(&t, 0, cres));
+    ih_table_metric cols[8];
+    int tc[8], nc = ih_table_critical_columns(cols, 8, tnum(&t, 0, cres));
     for (int c = 0; c < nc; c++) tc[c] = tcol(&t, cols[c].key);
     page_head(f, "critical speeds", dir);
     fprintf(f, "<p id=\"report-table\">%ld bisections of ihsim batch --critical-speed (criterion %s, resolution %g km/h): the "
@@ -935,12 +935,12 @@ static int report_synth(FILE *f, const char *dir) {
          * in one notation per column */
         static const char *const head[] = { "wiring", "paper name", "pipes", "DOF", "roll stiffness (N m/rad)",
                                             "pitch stiffness (N m/rad)", "warp stiffness (N m/rad)", "RSDR (-)", "VPI (-)" };
-        tab_fmt fmt[9];
+        ih_table_fmt fmt[9];
         for (int i = 0; show[i]; i++) {
             int c = tcol(&par, show[i]);
             double *col = malloc(((size_t)par.nrow + 1) * sizeof *col);
             for (long r = 0; col && r < par.nrow; r++) col[r] = c >= 0 ? tnum(&par, r, c) : NAN;
-            fmt[i] = col ? tab_column_format(col, (size_t)par.nrow, 1) : (tab_fmt){ 0, 0 };
+            fmt[i] = col ? ih_table_column_format(col, (size_t)par.nrow, 1) : (ih_table_fmt){ 0, 0 };
             free(col);
         }
         fprintf(f, "<h2>Pareto front</h2>\n<table id=\"report-table\">\n<tr>");
@@ -958,7 +958,7 @@ static int report_synth(FILE *f, const char *dir) {
                 char num[48];
                 if (text) rp_html(f, cell(&par, r, c));
                 else if (i < 4) fprintf(f, "%.0f", v); /* counts */
-                else { tab_number(num, sizeof num, fmt[i], v); fprintf(f, "%s", num); }
+                else { ih_table_number(num, sizeof num, fmt[i], v); fprintf(f, "%s", num); }
                 fprintf(f, "</td>");
             }
             fprintf(f, "</tr>\n");

@@ -26,7 +26,6 @@
 #include "args.h"
 #include "commands.h"
 #include "pool.h"
-#include "table.h"
 #include "ihsim/ihsim.h"
 #include "ihsim/ihsim_study.h"
 

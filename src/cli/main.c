@@ -8,7 +8,7 @@
 #include "args.h"
 #include "commands.h"
 #include "pool.h"
-#include "table.h"
+#include "ihsim/ihsim_study.h"
 #include "ihsim/ihsim.h"
 
 static int usage(FILE *f, int code) {
@@ -71,7 +71,7 @@ int main(int argc, char **argv) {
             return 0;
         }
         ih_write_key_reference(stdout);
-        tab_write_metric_reference(stdout);
+        ih_table_write_metric_reference(stdout);
         return 0;
     }
     if (!strcmp(argv[1], "version") || !strcmp(argv[1], "--version") || !strcmp(argv[1], "-V")) {

@@ -62,7 +62,7 @@ void rp_label(const char *col, char *out, size_t len);
 const char *rp_unit(const char *col);
 /* Text escaped for HTML. */
 void rp_html(FILE *f, const char *s);
-/* Natural order of names: U1 < U2 < C1 < C2 < C10 (cli_natcmp: batch, report and the plot tools agree). */
+/* Natural order of names: U1 < U2 < C1 < C2 < C10 (ih_natcmp: batch, report and the plot tools agree). */
 int rp_natcmp(const char *a, const char *b);
 
 #endif

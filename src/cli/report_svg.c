@@ -10,7 +10,7 @@
 #include <string.h>
 
 #include "report.h"
-#include "table.h"
+#include "ihsim/ihsim_study.h"
 
 /* 13 colours apart on white (tab10 without its light ones, plus black, navy, dark green, magenta) */
 static const char *const COLORS[13] = { "#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#c20088",
@@ -85,7 +85,7 @@ void rp_label(const char *col, char *out, size_t len) {
 
 /* ---------------------------------------------------------------- natural order */
 
-int rp_natcmp(const char *a, const char *b) { return cli_natcmp(a, b); }
+int rp_natcmp(const char *a, const char *b) { return ih_natcmp(a, b); }
 
 /* ---------------------------------------------------------------- axes */
 

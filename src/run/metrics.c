@@ -1,7 +1,7 @@
 /* The one metric table and the public lookup over it (ih_metric_*, ih_result_get). Invariants:
  * every number or yes/no at the top level of summary.json is one row here, in the order written
  * (tests/test_metrics.c parses summary.json against it); a name carries its unit's suffix; a row
- * with a floor above 0 is a column of the comparison tables (cli/table.c) with that noise floor
+ * with a floor above 0 is a column of the comparison tables (study/table.c) with that noise floor
  * and direction, and its ride/handling column positions are batch summary.md's deciding columns;
  * the table is constant (no state: any thread may read it). The meanings and sources of the
  * figures are in README.md (Outputs) and docs/MODEL.md; the floors in docs/TABLES.md. */

@@ -16,7 +16,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli/table.h"
+#include "ihsim/ihsim_study.h"
 #include "core/core.h"
 #include "study/plan.h"
 
@@ -261,23 +261,23 @@ static const char *susp_label(const ih_plan *p, const plan_run *r) { return ih_p
 static void write_csv(FILE *f, const ih_batch_table *t) {
     const ih_plan *p = t->plan;
     fprintf(f, "scenario,suspension,run");
-    for (int k = 0; k < p->nvary; k++) { fputc(',', f); cli_csv_cell(f, p->vary_key[k]); }
+    for (int k = 0; k < p->nvary; k++) { fputc(',', f); ih_csv_cell(f, p->vary_key[k]); }
     fprintf(f, ",status,end_reason,message,inputs_fingerprint");
     for (int i = 0; i < t->nkey; i++) fprintf(f, ",%s", t->key[i]);
     fprintf(f, "\n");
     for (int r = 0; r < p->nruns; r++) {
         const plan_run *it = &p->runs[r];
         const row *w = &t->rows[r];
-        cli_csv_cell(f, p->scen_name[it->scen]);
+        ih_csv_cell(f, p->scen_name[it->scen]);
         fputc(',', f);
-        cli_csv_cell(f, susp_label(p, it));
+        ih_csv_cell(f, susp_label(p, it));
         fputc(',', f);
-        cli_csv_cell(f, it->name);
-        for (int k = 0; k < p->nvary; k++) { fputc(',', f); cli_csv_cell(f, p->vary_val[k][it->value[k]]); }
+        ih_csv_cell(f, it->name);
+        for (int k = 0; k < p->nvary; k++) { fputc(',', f); ih_csv_cell(f, p->vary_val[k][it->value[k]]); }
         fprintf(f, ",%s,", w->status);
-        cli_csv_cell(f, w->end_reason);
+        ih_csv_cell(f, w->end_reason);
         fputc(',', f);
-        cli_csv_cell(f, w->message);
+        ih_csv_cell(f, w->message);
         fprintf(f, ",%s", w->fingerprint);
         for (int i = 0; i < t->nkey; i++)
             if (w->has[i]) fprintf(f, ",%.9g", w->v[i]);
@@ -291,9 +291,9 @@ static void write_timing(FILE *f, const ih_batch_table *t) {
     const ih_plan *p = t->plan;
     fprintf(f, "scenario,run,wall_s,realtime_factor\n");
     for (int r = 0; r < p->nruns; r++) {
-        cli_csv_cell(f, p->scen_name[p->runs[r].scen]);
+        ih_csv_cell(f, p->scen_name[p->runs[r].scen]);
         fputc(',', f);
-        cli_csv_cell(f, p->runs[r].name);
+        ih_csv_cell(f, p->runs[r].name);
         fprintf(f, ",%.6g,%.6g\n", t->rows[r].wall_s, t->rows[r].rtf);
     }
 }
@@ -309,30 +309,30 @@ static int find_baseline(const ih_plan *p, const char *baseline, int sc) {
 }
 
 /* The deciding metrics (table.c) that some run of scenario sc has: their columns and keys. */
-static int md_columns(const ih_batch_table *t, int sc, tab_metric *cols, int *idx, int max) {
+static int md_columns(const ih_batch_table *t, int sc, ih_table_metric *cols, int *idx, int max) {
     const ih_plan *p = t->plan;
     int handling = 0, nc = 0;
     for (int r = 0; r < p->nruns; r++) handling |= p->runs[r].scen == sc && !strcmp(t->rows[r].model, "handling");
-    const char *const *list = tab_deciding(handling);
+    const char *const *list = ih_table_deciding(handling);
     for (int m = 0; list[m] && nc < max; m++) {
         int i = key_find(t, list[m]), any = 0;
         for (int r = 0; r < p->nruns && i >= 0; r++) any |= p->runs[r].scen == sc && t->rows[r].has[i] && !isnan(t->rows[r].v[i]);
-        if (any) { idx[nc] = i; cols[nc++] = *tab_metric_find(list[m]); }
+        if (any) { idx[nc] = i; cols[nc++] = *ih_table_metric_find(list[m]); }
     }
     return nc;
 }
 
 static void md_heading(FILE *f, const ih_plan *p, int sc, int base) {
     fprintf(f, "## ");
-    cli_md_text(f, p->scen_name[sc]);
+    ih_md_text(f, p->scen_name[sc]);
     fprintf(f, " (");
-    cli_md_text(f, p->scen[sc]);
+    ih_md_text(f, p->scen[sc]);
     fprintf(f, ")\n\n");
-    if (base >= 0) { /* the run's name and path as the user wrote them: neutralised (cli_md_text) */
+    if (base >= 0) { /* the run's name and path as the user wrote them: neutralised (ih_md_text) */
         fprintf(f, "Percentages relative to run ");
-        cli_md_text(f, p->runs[base].name);
+        ih_md_text(f, p->runs[base].name);
         fprintf(f, " (");
-        cli_md_text(f, p->runs[base].susp >= 0 ? p->susp[p->runs[base].susp] : "the scenario's own suspension");
+        ih_md_text(f, p->runs[base].susp >= 0 ? p->susp[p->runs[base].susp] : "the scenario's own suspension");
         fprintf(f, "); \"(=)\": within the metric's noise floor of it.");
     }
     fprintf(f, " In **bold**: the best value of a column among the ok runs, where it stands out of the noise floor.\n\n");
@@ -342,7 +342,7 @@ static void md_heading(FILE *f, const ih_plan *p, int sc, int base) {
  * runs of the scenario in plan order, bold and "=" from the floors, percentages of the baseline. */
 static void md_scenario(FILE *f, const ih_batch_table *t, const char *baseline, int sc) {
     const ih_plan *p = t->plan;
-    tab_metric cols[32];
+    ih_table_metric cols[32];
     int idx[32], n = 0, bpos = -1, base = find_baseline(p, baseline, sc);
     int nc = md_columns(t, sc, cols, idx, 32);
     double *v = calloc((size_t)p->nruns * (size_t)(nc ? nc : 1), sizeof *v);
@@ -362,8 +362,8 @@ static void md_scenario(FILE *f, const ih_batch_table *t, const char *baseline, 
     }
     md_heading(f, p, sc, base);
     static const char *const heads[] = { "run", "status", "end" };
-    tab_spec ts = { cols, nc, n, v, labels, 3, heads, 1, bpos, ok, NULL };
-    tab_write(f, &ts);
+    ih_table_spec ts = { cols, nc, n, v, labels, 3, heads, 1, bpos, ok, NULL };
+    ih_table_write(f, &ts);
     free(v);
     free(labels);
     free(ok);

@@ -19,7 +19,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli/table.h"
+#include "ihsim/ihsim_study.h"
 #include "core/core.h"
 #include "study/plan.h"
 
@@ -271,9 +271,9 @@ static const char *item_run(const ih_critical_study *s, int i) { return s->plan-
 
 static void csv_row(FILE *f, const ih_critical_study *s, int i) {
     const bisection *b = &s->s[i];
-    cli_csv_cell(f, item_scenario(s, i));
+    ih_csv_cell(f, item_scenario(s, i));
     fputc(',', f);
-    cli_csv_cell(f, item_run(s, i));
+    ih_csv_cell(f, item_run(s, i));
     fprintf(f, ",%s,%s", crit_names[s->def.criterion], b->status);
     csv_num(f, crit_speed(b));
     csv_num(f, b->below.dir ? b->below.v_kmh : NAN);
@@ -288,9 +288,9 @@ static void csv_row(FILE *f, const ih_critical_study *s, int i) {
     csv_num(f, b->below.dir ? b->below.res.ay_mps2 : NAN);
     csv_num(f, b->above.dir ? b->above.res.ay_mps2 : NAN);
     fputc(',', f);
-    cli_csv_cell(f, rel(s->plan, b->below.dir));
+    ih_csv_cell(f, rel(s->plan, b->below.dir));
     fputc(',', f);
-    cli_csv_cell(f, rel(s->plan, b->above.dir));
+    ih_csv_cell(f, rel(s->plan, b->above.dir));
     fputc('\n', f);
 }
 
@@ -303,8 +303,8 @@ static void write_csv(FILE *f, const ih_critical_study *s) {
 /* The table of one scenario, items i0..i1-1 (md: markdown, else the console's aligned text). */
 static void write_table(FILE *f, const ih_critical_study *s, int i0, int i1, int md) {
     enum { NC = 6 };
-    tab_metric all[NC];
-    crit_columns(all, NC, s->def.resolution_kmh);
+    ih_table_metric all[NC];
+    ih_table_critical_columns(all, NC, s->def.resolution_kmh);
     int n = i1 - i0;
     double *v = malloc(sizeof *v * (size_t)(n > 0 ? n : 1) * NC);
     const char **labels = malloc(sizeof *labels * (size_t)(n > 0 ? n : 1) * 2);
@@ -318,14 +318,14 @@ static void write_table(FILE *f, const ih_critical_study *s, int i0, int i1, int
         memcpy(v + (size_t)i * NC, row, sizeof row);
         labels[2 * i] = item_run(s, i0 + i);
         labels[2 * i + 1] = b->status;
-        notes[(size_t)i * NC] = crit_note(b->status);
+        notes[(size_t)i * NC] = ih_table_critical_note(b->status);
     }
     /* differences beside the baseline run (baseline, else the first): "(=)" within the floor, as summary.md */
     int base = n > 0 ? 0 : -1;
     for (int i = 0; s->def.baseline && i < n; i++)
         if (!strcmp(item_run(s, i0 + i), s->def.baseline)) base = i;
-    tab_spec t = { all, NC, n, v, labels, 2, (const char *[]){ "run", "status" }, md, base, NULL, notes };
-    tab_write(f, &t);
+    ih_table_spec t = { all, NC, n, v, labels, 2, (const char *[]){ "run", "status" }, md, base, NULL, notes };
+    ih_table_write(f, &t);
     free(notes);
     free(v);
     free(labels);
@@ -333,15 +333,15 @@ static void write_table(FILE *f, const ih_critical_study *s, int i0, int i1, int
 
 static void md_heading(FILE *f, const ih_critical_study *s, int i0, int i1) {
     fprintf(f, "## ");
-    cli_md_text(f, item_scenario(s, i0));
+    ih_md_text(f, item_scenario(s, i0));
     fprintf(f, " (");
-    cli_md_text(f, item_file(s, i0));
+    ih_md_text(f, item_file(s, i0));
     fprintf(f, ")\n\n");
     const char *base = item_run(s, i0);
     for (int i = i0; s->def.baseline && i < i1; i++)
         if (!strcmp(item_run(s, i), s->def.baseline)) base = item_run(s, i);
     fprintf(f, "Percentages relative to run ");
-    cli_md_text(f, base);
+    ih_md_text(f, base);
     fprintf(f, "; \"(=)\": within the metric's floor of it (the resolution for the speeds).\n\n");
 }
 

@@ -14,7 +14,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli/table.h"
 #include "core/core.h"
 #include "ihsim/ihsim_io.h"
 #include "ihsim/ihsim_study.h"
@@ -111,7 +110,7 @@ static int cmp_mean(const void *a, const void *b) {
     const ev_run *x = a, *y = b;
     if (isnan(x->mean_rank) != isnan(y->mean_rank)) return isnan(x->mean_rank) ? 1 : -1; /* never ranked: last */
     if (x->mean_rank != y->mean_rank) return x->mean_rank < y->mean_rank ? -1 : 1;
-    return cli_natcmp(x->name, y->name); /* ties: U1..U4bar, C1..C18 */
+    return ih_natcmp(x->name, y->name); /* ties: U1..U4bar, C1..C18 */
 }
 
 /* The deciding value as ranking.md shows it: the metric's label, the value in the notation of the
@@ -121,9 +120,9 @@ static void ev_shown(ev_run *ev, int nrun, int r, int s) {
     int n = 0;
     for (int q = 0; q < nrun; q++)
         if (ev[q].rank[s] && !strcmp(ev[q].what[s], ev[r].what[s])) v[n++] = ev[q].val[s];
-    const tab_metric *m = tab_metric_find(ev[r].what[s]);
+    const ih_table_metric *m = ih_table_metric_find(ev[r].what[s]);
     char num[48];
-    tab_number(num, sizeof num, tab_column_format(v, (size_t)n, 1), ev[r].val[s]);
+    ih_table_number(num, sizeof num, ih_table_column_format(v, (size_t)n, 1), ev[r].val[s]);
     if (m) snprintf(ev[r].shown[s], sizeof ev[r].shown[s], "%.26s %.12s%s%.6s", m->label, num, m->unit[0] ? " " : "", m->unit);
 }
 
@@ -133,7 +132,7 @@ static void competition_ranks(ev_run *ev, int nrun, int s) {
     double key[EV_MAX_RUNS], floor_abs[EV_MAX_RUNS];
     int rank[EV_MAX_RUNS];
     for (int r = 0; r < nrun; r++) {
-        const tab_metric *m = tab_metric_find(ev[r].what[s]);
+        const ih_table_metric *m = ih_table_metric_find(ev[r].what[s]);
         key[r] = ev[r].key[s];
         floor_abs[r] = m ? m->floor_abs : 0.0;
     }
@@ -188,14 +187,14 @@ static ih_status rank_evaluation(const char *outdir, const char *const *scen, in
                   "of the mean rank. Static: the score and rank in catalogue.csv.\n\n| run | wiring / paper | static score (rank) |",
             nrun, nscen);
     fprintf(cs.f, "run,wiring,static_score,static_rank");
-    for (int s = 0; s < nscen; s++) { /* header cells from the scenarios' names: user text (cli_csv_cell) */
+    for (int s = 0; s < nscen; s++) { /* header cells from the scenarios' names: user text (ih_csv_cell) */
         static const char *const part[] = { "metric", "value", "rank" };
         fprintf(md.f, " %s |", scen[s]);
         for (int k = 0; k < 3; k++) {
             char h[96];
             snprintf(h, sizeof h, "%.63s_%s", scen[s], part[k]);
             fputc(',', cs.f);
-            cli_csv_cell(cs.f, h);
+            ih_csv_cell(cs.f, h);
         }
     }
     fprintf(md.f, " mean rank |\n|---|---|---|");
@@ -207,7 +206,7 @@ static ih_status rank_evaluation(const char *outdir, const char *const *scen, in
         fprintf(md.f, "| %s | %s%s%s | ", e->name, e->wiring[0] ? "`" : "", e->wiring[0] ? e->wiring : "paper", e->wiring[0] ? "`" : "");
         if (isfinite(e->score)) fprintf(md.f, "%.3f (%ld) |", e->score, e->static_rank);
         else fprintf(md.f, "- |");
-        cli_csv_cell(cs.f, e->name);
+        ih_csv_cell(cs.f, e->name);
         fprintf(cs.f, ",\"%s\",", e->wiring); /* a wiring string: always quoted (it holds commas) */
         if (isfinite(e->score)) fprintf(cs.f, "%.6g,%ld", e->score, e->static_rank);
         else fprintf(cs.f, ",");

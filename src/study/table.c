@@ -10,7 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "table.h"
+#include "ihsim/ihsim_study.h"
 #include "ihsim/ihsim.h"
 
 /* The comparison tables' metrics are the library's metric table's rows with a noise floor
@@ -18,7 +18,7 @@
  * shipped scenarios resolves beyond its solver tolerances and output step; docs/TABLES.md lists
  * them and make test checks it does), and the deciding columns its ride/handling positions. */
 #define TAB_MAX 64
-static tab_metric metrics[TAB_MAX + 1];
+static ih_table_metric metrics[TAB_MAX + 1];
 static const char *deciding[2][TAB_MAX + 1];
 static pthread_once_t once = PTHREAD_ONCE_INIT;
 
@@ -37,41 +37,41 @@ static void build(void) {
     int n = 0;
     for (int i = 0; i < ih_metric_count() && n < TAB_MAX; i++) {
         const ih_metric *m = ih_metric_info(i);
-        if (m->floor > 0) metrics[n++] = (tab_metric){ m->name, m->label, m->unit, m->better, m->floor };
+        if (m->floor > 0) metrics[n++] = (ih_table_metric){ m->name, m->label, m->unit, m->better, m->floor };
     }
-    metrics[n] = (tab_metric){ NULL, NULL, NULL, 0, 0.0 };
+    metrics[n] = (ih_table_metric){ NULL, NULL, NULL, 0, 0.0 };
     build_deciding(0);
     build_deciding(1);
 }
 
-const tab_metric *tab_metrics(void) {
+const ih_table_metric *ih_table_metrics(void) {
     pthread_once(&once, build);
     return metrics;
 }
 
-const char *const *tab_deciding(int handling) {
+const char *const *ih_table_deciding(int handling) {
     pthread_once(&once, build);
     return deciding[handling ? 1 : 0];
 }
 
-const tab_metric *tab_metric_find(const char *key) {
-    for (const tab_metric *m = tab_metrics(); m->key; m++)
+const ih_table_metric *ih_table_metric_find(const char *key) {
+    for (const ih_table_metric *m = ih_table_metrics(); m->key; m++)
         if (!strcmp(m->key, key)) return m;
     return NULL;
 }
 
-double tab_floor(const tab_metric *m, double a, double b) {
+double ih_table_floor(const ih_table_metric *m, double a, double b) {
     double rel = 1e-9 * fmax(fabs(a), fabs(b));
     return fmax(m ? m->floor_abs : 0.0, rel);
 }
 
-int tab_differ(const tab_metric *m, double a, double b) { return fabs(a - b) > tab_floor(m, a, b); }
+int ih_table_differ(const ih_table_metric *m, double a, double b) { return fabs(a - b) > ih_table_floor(m, a, b); }
 
-tab_fmt tab_column_format(const double *v, size_t n, size_t stride) {
+ih_table_fmt ih_table_column_format(const double *v, size_t n, size_t stride) {
     double mx = 0.0;
     for (size_t i = 0; i < n; i++)
         if (isfinite(v[i * stride])) mx = fmax(mx, fabs(v[i * stride]));
-    tab_fmt f = { 0, 0 };
+    ih_table_fmt f = { 0, 0 };
     if (mx == 0.0) return f;
     /* the decade of the largest value as printed with 4 digits (9.99996 is 1.000e+01, 99999.7 is
      * 1.000e+05): the notation and the decimals follow the rounded value, not the raw one */
@@ -83,7 +83,7 @@ tab_fmt tab_column_format(const double *v, size_t n, size_t stride) {
     return f;
 }
 
-void tab_number(char *buf, size_t len, tab_fmt f, double v) {
+void ih_table_number(char *buf, size_t len, ih_table_fmt f, double v) {
     if (!isfinite(v)) { snprintf(buf, len, "-"); return; }
     if (f.sci) { snprintf(buf, len, "%.3e", v); return; }
     if (f.decimals >= 0) { snprintf(buf, len, "%.*f", f.decimals, v); return; }
@@ -91,68 +91,68 @@ void tab_number(char *buf, size_t len, tab_fmt f, double v) {
     snprintf(buf, len, "%.0f", round(v / q) * q);
 }
 
-void tab_header(char *buf, size_t len, const tab_metric *m) {
+void ih_table_header(char *buf, size_t len, const ih_table_metric *m) {
     if (m->unit[0]) snprintf(buf, len, "%s (%s)", m->label, m->unit);
     else snprintf(buf, len, "%s", m->label);
 }
 
-static double at(const tab_spec *t, int r, int c) { return t->v[(size_t)r * (size_t)t->ncols + (size_t)c]; }
-static int rankable(const tab_spec *t, int r) { return !t->rankable || t->rankable[r]; }
+static double at(const ih_table_spec *t, int r, int c) { return t->v[(size_t)r * (size_t)t->ncols + (size_t)c]; }
+static int rankable(const ih_table_spec *t, int r) { return !t->rankable || t->rankable[r]; }
 
-int tab_is_best(const tab_spec *t, int r, int c) {
-    const tab_metric *m = &t->cols[c];
+int ih_table_is_best(const ih_table_spec *t, int r, int c) {
+    const ih_table_metric *m = &t->cols[c];
     if (m->better == 0 || !rankable(t, r) || !isfinite(at(t, r, c))) return 0;
     int best = -1, apart = 0;
     for (int q = 0; q < t->nrows; q++)
         if (rankable(t, q) && isfinite(at(t, q, c)) && (best < 0 || m->better * (at(t, q, c) - at(t, best, c)) > 0)) best = q;
     for (int q = 0; q < t->nrows; q++)
-        if (rankable(t, q) && isfinite(at(t, q, c))) apart |= tab_differ(m, at(t, q, c), at(t, best, c));
-    return apart && !tab_differ(m, at(t, r, c), at(t, best, c));
+        if (rankable(t, q) && isfinite(at(t, q, c))) apart |= ih_table_differ(m, at(t, q, c), at(t, best, c));
+    return apart && !ih_table_differ(m, at(t, r, c), at(t, best, c));
 }
 
-void tab_cell(const tab_spec *t, int r, int c, tab_fmt f, char *buf, size_t len) {
-    const tab_metric *m = &t->cols[c];
+void ih_table_cell(const ih_table_spec *t, int r, int c, ih_table_fmt f, char *buf, size_t len) {
+    const ih_table_metric *m = &t->cols[c];
     double v = at(t, r, c);
     const char *note = t->notes ? t->notes[(size_t)r * (size_t)t->ncols + (size_t)c] : NULL;
     if (note) { snprintf(buf, len, "%s", note); return; }
     if (!isfinite(v)) { snprintf(buf, len, "-"); return; }
     char num[48];
     if (!m->unit[0]) snprintf(num, sizeof num, "%s", v != 0 ? "yes" : "no");
-    else tab_number(num, sizeof num, f, v);
+    else ih_table_number(num, sizeof num, f, v);
     double b = t->baseline >= 0 && t->baseline != r ? at(t, t->baseline, c) : NAN;
     if (!isfinite(b) || !m->unit[0]) snprintf(buf, len, "%s", num);
-    else if (!tab_differ(m, v, b)) snprintf(buf, len, "%s (=)", num);
-    else if (fabs(b) > tab_floor(m, b, b)) snprintf(buf, len, "%s (%+.1f %%)", num, 100.0 * (v / b - 1.0));
+    else if (!ih_table_differ(m, v, b)) snprintf(buf, len, "%s (=)", num);
+    else if (fabs(b) > ih_table_floor(m, b, b)) snprintf(buf, len, "%s (%+.1f %%)", num, 100.0 * (v / b - 1.0));
     else snprintf(buf, len, "%s", num); /* a baseline within the floor of zero: no percentage of noise */
 }
 
-static void header(const tab_spec *t, int c, char *buf, size_t len) {
+static void header(const ih_table_spec *t, int c, char *buf, size_t len) {
     if (c < t->nlabels) snprintf(buf, len, "%s", t->label_heads[c]);
-    else tab_header(buf, len, &t->cols[c - t->nlabels]);
+    else ih_table_header(buf, len, &t->cols[c - t->nlabels]);
 }
 
 /* The text of cell (r, c) of the whole table (labels first), bold marks included. */
-static void text(const tab_spec *t, const tab_fmt *fmt, int r, int c, char *buf, size_t len) {
+static void text(const ih_table_spec *t, const ih_table_fmt *fmt, int r, int c, char *buf, size_t len) {
     if (c < t->nlabels) { /* a name: neutralised in Markdown (a leading = + - @, '|') */
         const char *s = t->labels[(size_t)r * (size_t)t->nlabels + (size_t)c];
-        if (t->md) cli_md_escape(buf, len, s);
+        if (t->md) ih_md_escape(buf, len, s);
         else snprintf(buf, len, "%s", s);
         return;
     }
     int k = c - t->nlabels;
     char cell[96];
-    tab_cell(t, r, k, fmt[k], cell, sizeof cell);
-    int best = tab_is_best(t, r, k);
+    ih_table_cell(t, r, k, fmt[k], cell, sizeof cell);
+    int best = ih_table_is_best(t, r, k);
     if (best && t->md) snprintf(buf, len, "**%s**", cell);
     else snprintf(buf, len, "%s%s", cell, best ? " *" : "");
 }
 
-void tab_write(FILE *f, const tab_spec *t) {
+void ih_table_write(FILE *f, const ih_table_spec *t) {
     int nc = t->nlabels + t->ncols;
-    tab_fmt *fmt = calloc((size_t)(t->ncols > 0 ? t->ncols : 1), sizeof *fmt);
+    ih_table_fmt *fmt = calloc((size_t)(t->ncols > 0 ? t->ncols : 1), sizeof *fmt);
     int *w = calloc((size_t)(nc > 0 ? nc : 1), sizeof *w);
     if (!fmt || !w) { free(fmt); free(w); return; }
-    for (int k = 0; k < t->ncols; k++) fmt[k] = tab_column_format(t->v + k, (size_t)t->nrows, (size_t)t->ncols);
+    for (int k = 0; k < t->ncols; k++) fmt[k] = ih_table_column_format(t->v + k, (size_t)t->nrows, (size_t)t->ncols);
     char buf[256];
     for (int c = 0; c < nc && !t->md; c++) {
         header(t, c, buf, sizeof buf);
@@ -183,14 +183,14 @@ void tab_write(FILE *f, const tab_spec *t) {
 /* One metric's row of the reference: key, unit, meaning, which runs, how the tables compare it. */
 static void reference_row(FILE *f, const ih_metric *m) {
     char desc[512], cmp[96] = "";
-    cli_md_escape(desc, sizeof desc, m->description);
+    ih_md_escape(desc, sizeof desc, m->description);
     if (m->floor > 0)
         snprintf(cmp, sizeof cmp, "%s, floor %g", m->better > 0 ? "higher" : m->better < 0 ? "lower" : "neither", m->floor);
     fprintf(f, "| `%s` | %s | %s | %s | %s |\n", m->name, m->unit[0] ? m->unit : "yes/no", desc,
             m->study ? "study" : m->handling_only ? "handling" : "all", cmp);
 }
 
-void tab_write_metric_reference(FILE *f) {
+void ih_table_write_metric_reference(FILE *f) {
     fprintf(f, "## summary.json metrics\n\n"
                "Every number and yes/no at the top level of a run's `summary.json`, in its order, from the one metric "
                "table (`src/run/metrics.c`): C reads them from a run's `ih_summary` with `ih_result_get(&s, \"pitch_max_deg\", "
@@ -215,7 +215,7 @@ static int csv_is_number(const char *s) {
 
 static int csv_risky(const char *s) { return s[0] && strchr("=+-@\t\r'", s[0]) != NULL && !csv_is_number(s); }
 
-void cli_csv_cell(FILE *f, const char *s) {
+void ih_csv_cell(FILE *f, const char *s) {
     if (!s) s = "";
     int risky = csv_risky(s);
     if (!risky && !strpbrk(s, ",\"\n\r")) { fputs(s, f); return; }
@@ -225,9 +225,9 @@ void cli_csv_cell(FILE *f, const char *s) {
     fputc('"', f);
 }
 
-const char *cli_csv_uncell(const char *s) { return s[0] == '\'' && s[1] && strchr("=+-@\t\r'", s[1]) ? s + 1 : s; }
+const char *ih_csv_uncell(const char *s) { return s[0] == '\'' && s[1] && strchr("=+-@\t\r'", s[1]) ? s + 1 : s; }
 
-void cli_md_escape(char *out, size_t len, const char *s) {
+void ih_md_escape(char *out, size_t len, const char *s) {
     size_t k = 0;
     if (!len) return;
     if (!s) s = "";
@@ -238,7 +238,7 @@ void cli_md_escape(char *out, size_t len, const char *s) {
     out[k] = '\0';
 }
 
-void cli_md_text(FILE *f, const char *s) {
+void ih_md_text(FILE *f, const char *s) {
     if (!s) s = "";
     for (const char *c = s; *c; c++) {
         if ((c == s && strchr("=+-@", *c)) || *c == '|') fputc('\\', f);
@@ -275,7 +275,7 @@ static int nat_names(const char *a, const char *b) {
     return (unsigned char)*a - (unsigned char)*b;
 }
 
-int cli_natcmp(const char *a, const char *b) {
+int ih_natcmp(const char *a, const char *b) {
     const char *sa = strrchr(a, '/'), *sb = strrchr(b, '/');
     int c = nat_names(sa ? sa + 1 : a, sb ? sb + 1 : b);
     return c ? c : strcmp(a, b);
@@ -283,8 +283,8 @@ int cli_natcmp(const char *a, const char *b) {
 
 /* ---------------------------------------------------------------- critical.md's columns */
 
-int crit_columns(tab_metric *out, int max, double res_kmh) {
-    static const tab_metric cols[] = {
+int ih_table_critical_columns(ih_table_metric *out, int max, double res_kmh) {
+    static const ih_table_metric cols[] = {
         { "critical_speed_kmh", "critical speed", "km/h", +1, 0.0 }, { "below_kmh", "not met at", "km/h", 0, 0.0 },
         { "ltr_below", "LTR below", "-", 0, 1e-3 }, { "ltr_above", "LTR above", "-", 0, 1e-3 },
         { "roll_max_below_deg", "peak roll below", "deg", 0, 0.01 }, { "roll_max_above_deg", "peak roll above", "deg", 0, 0.01 } };
@@ -295,6 +295,6 @@ int crit_columns(tab_metric *out, int max, double res_kmh) {
     return n;
 }
 
-const char *crit_note(const char *status) {
+const char *ih_table_critical_note(const char *status) {
     return !strcmp(status, "met_at_lo") ? "below LO" : !strcmp(status, "not_met_up_to_hi") ? "above HI" : NULL;
 }
