@@ -127,6 +127,7 @@ int th_failures;
     X(test_write_roundtrip_beyond)            \
     X(test_thermal_pipe_line)                 \
     X(test_linear_friction_messages)          \
+    X(test_linear_validity)                   \
     X(test_floor_law)                         \
     X(test_orifice_asymptotes)                \
     X(test_tyre_damping_at_trim)              \

@@ -401,3 +401,50 @@ void test_analysis_api_reentrant(void) {
     }
     CHECK(serial[0].mag[0] != serial[1].mag[0]); /* two different suspensions */
 }
+
+/* ih_linear_validity on C1 over the bump's trim: no warning at small RMS values; a travel RMS of a
+ * third of the bump stop's clearance plus 1 mm reaches a stop at every station (3 sigma from the
+ * trim), a tyre-load RMS above a third of the static load lifts the wheel (the static loads from
+ * the weight: the four add up to the vehicle's weight), one line per station in station order. */
+void test_linear_validity(void) {
+    ih_model *m = NULL;
+    CHECK_MSG(ih_model_load("scenarios/bump.ini", NULL, 0, &m) == IH_OK, "%s", ih_last_error());
+    ih_linear *L = NULL;
+    CHECK_MSG(m && ih_linearize(m, 0, &L) == IH_OK && L, "%s", ih_last_error());
+    if (!L) { ih_model_free(m); return; }
+    const ih_suspension_def *s = ih_model_suspension(m);
+    int ns = s->nstrut;
+    double small[12], travel[12], fz[12];
+    char *t = NULL;
+    for (int c = 0; c < ns; c++) small[c] = 1e-4;
+    CHECK(ih_linear_validity(L, m, small, small, &t) == IH_OK && t && t[0] == '\0');
+    ih_free(t);
+    CHECK(ih_linear_validity(NULL, m, NULL, NULL, &t) == IH_ERR_INPUT && ih_linear_validity(L, m, NULL, NULL, NULL) == IH_ERR_INPUT);
+    double d0[12], fz0[12], weight = 0;
+    for (int c = 0; c < ns; c++) {
+        char n[32];
+        snprintf(n, sizeof n, "defl_%s_m", ih_station_name(2, c));
+        for (int i = 0; i < L->ny; i++) if (!strcmp(L->output_names[i], n)) d0[c] = L->y0[i];
+        snprintf(n, sizeof n, "fz_%s_N", ih_station_name(2, c));
+        for (int i = 0; i < L->ny; i++) if (!strcmp(L->output_names[i], n)) fz0[c] = L->y0[i];
+        travel[c] = (s->strut[c].bump_m - d0[c]) / 3 + 1e-3;
+        fz[c] = fz0[c] / 3 * 1.01;
+        weight += fz0[c];
+    }
+    const ih_vehicle_def *v = ih_model_vehicle(m);
+    double mass = v->mass_kg;
+    for (int a = 0; a < v->naxle; a++) mass += 2 * v->axle[a].unsprung_kg;
+    CHECK_REL(weight, mass * IH_G_MPS2, 1e-3); /* the trim's tyre loads carry the weight */
+    CHECK(ih_linear_validity(L, m, travel, NULL, &t) == IH_OK);
+    int lines = 0;
+    for (const char *p = t; p && (p = strstr(p, "reaches a stop")); p++) lines++;
+    CHECK_MSG(lines == ns && !strncmp(t, "strut fl:", 9), "%s", t);
+    ih_free(t);
+    CHECK(ih_linear_validity(L, m, NULL, fz, &t) == IH_OK);
+    lines = 0;
+    for (const char *p = t; p && (p = strstr(p, "the wheel lifts")); p++) lines++;
+    CHECK_MSG(lines == ns && strstr(t, "tyre rr:"), "%s", t);
+    ih_free(t);
+    ih_linear_free(L);
+    ih_model_free(m);
+}

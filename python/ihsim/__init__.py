@@ -752,6 +752,25 @@ class Linear(_Handle):
                                 int(nf), rms, None))
         return dict(zip(outs, rms[:len(outs)]))
 
+    def validity(self, model, travel_rms_m=None, fz_rms_N=None):
+        """Where this linear model stops describing model (the Model it was made of), as `ihsim
+        linearize` and `frf` warn (ih_linear_validity): a list of warnings, [] when none.
+        travel_rms_m, fz_rms_N: None, or one value per wheel station (e.g. road_rms of
+        defl_STATION_m and fz_STATION_N): a 3 x RMS stroke reaching a stop, a 3 x RMS tyre load
+        above the static one."""
+        n = len(model.definitions()["suspension"]["strut"])
+        arrays = []
+        for v, what in ((travel_rms_m, "travel_rms_m"), (fz_rms_N, "fz_rms_N")):
+            if v is None:
+                arrays.append(None)
+                continue
+            keep, ptr = _doubles(v, what, 1)
+            if keep.size != n:
+                raise ValueError(f"{what}: {keep.size} values (valid: one per wheel station, {n})")
+            arrays.append((keep, ptr))
+        text = _library_text(lambda buf: _lib.ih_linear_validity(self._h, model._handle(), *(a and a[1] for a in arrays), buf))
+        return text.splitlines()
+
     def write(self, path, format="json"):
         """Write the linear model as `ihsim linearize -o PATH` does: format "json" or "octave"."""
         f = _libc.fopen(_text(path, "path"), b"w")

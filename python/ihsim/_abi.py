@@ -930,6 +930,7 @@ FUNCTIONS = {
     'ih_linear_free': (None, [POINTER(ih_linear)]),
     'ih_frf': (c_int, [POINTER(ih_linear), c_char_p, POINTER(c_char_p), c_int, POINTER(c_double), c_int, POINTER(c_double), POINTER(c_double)]),
     'ih_road_rms': (c_int, [POINTER(ih_linear), c_int, POINTER(c_char_p), c_int, c_int, POINTER(c_double), POINTER(c_double)]),
+    'ih_linear_validity': (c_int, [POINTER(ih_linear), c_void_p, POINTER(c_double), POINTER(c_double), POINTER(c_char_p)]),
     'ih_linear_write': (c_int, [POINTER(ih_linear), c_char_p, c_void_p]),
     'ih_modes': (c_int, [c_void_p, c_int, c_double, POINTER(ih_mode), c_int, POINTER(c_int), POINTER(c_double), c_int]),
     'ih_modes_of_defs': (c_int, [POINTER(ih_scenario_def), POINTER(ih_vehicle_def), POINTER(ih_suspension_def), c_int, c_double, POINTER(ih_mode), c_int, POINTER(c_int), POINTER(c_double), c_int]),

@@ -85,6 +85,20 @@ class ModelLinearTest(unittest.TestCase):
         self.assertGreater(fz, 0)
         np.testing.assert_allclose([t["states"][s] for s in self.lin.states], self.lin.x0, rtol=0)
 
+    def test_validity_warnings(self):
+        """Linear.validity as ihsim frf warns: none at the trim; a 3 x RMS stroke past the bump stop's
+        clearance at every station (one warning each, in station order); the wrong count refused."""
+        L = self.model.linearize()
+        self.assertEqual(L.validity(self.model), [])
+        d0 = [L.y0[L.outputs.index(f"defl_{c}_m")] for c in ("fl", "fr", "rl", "rr")]
+        bump = [s["bump_m"] for s in self.model.definitions()["suspension"]["strut"]]
+        w = L.validity(self.model, travel_rms_m=[(b - d) / 3 + 1e-3 for b, d in zip(bump, d0)])
+        self.assertEqual(len(w), 4)
+        self.assertTrue(all("reaches a stop" in x for x in w), w)
+        self.assertTrue(w[0].startswith("strut fl:") and w[3].startswith("strut rr:"), w)
+        with self.assertRaises(ValueError):
+            L.validity(self.model, fz_rms_N=[1.0, 2.0])
+
     def test_props_and_compliance(self):
         p = self.model.props()
         self.assertTrue(p["feasible"])

@@ -181,16 +181,6 @@ static const char usage_frf[] =
     "exit: 0 ok, 2 bad input, 3 I/O error\n";
 
 /* Unit of a signal from its name's suffix ("az_mps2" -> "mps2"). */
-static const char *suffix(const char *name) {
-    static const char *const units[] = { "radps2", "mps2", "radps", "mps", "rad", "Pa", "Nm", "N", "m", NULL };
-    size_t n = strlen(name);
-    for (int i = 0; units[i]; i++) {
-        size_t k = strlen(units[i]);
-        if (n > k && name[n - k - 1] == '_' && !strcmp(name + n - k, units[i])) return units[i];
-    }
-    return "-";
-}
-
 static int parse_freqs(const char *spec, double *lo, double *hi, long *n) {
     char buf[128];
     if (spec && strlen(spec) >= sizeof buf) return cli_error("frf", "--f: at most %zu characters", sizeof buf - 1);
@@ -259,45 +249,25 @@ static int frf_table(const ih_linear *L, const lin_args *a, FILE *f) {
         }
         fprintf(f, "\n");
     }
-    (void)suffix;
     return 0;
 }
 
-/* Where the linear model stops describing the vehicle: the trim on a stop, and (with road RMS
- * values: travel[c], tyre load[c]; NULL without) a 3-sigma travel that reaches a stop or a
- * 3-sigma dynamic tyre load above the static one (the wheel lifts). Each goes to stderr and into
- * the JSON array w (when not NULL). */
 /* The model's wheel stations (one strut each) and station c's name ("fl" ...). */
 static int stations(const ih_model *m) { return ih_model_suspension(m)->nstrut; }
 static const char *station(const ih_model *m, int c) { return ih_station_name(ih_model_vehicle(m)->naxle, c); }
 
+/* Where the linear model stops describing the vehicle (ih_linear_validity): each warning to
+ * stderr and into the JSON array w (when not NULL). */
 static void validity_warnings(const lin_case *k, const double *travel, const double *fz, json_t *w) {
-    const ih_linear *L = k->L;
-    for (int c = 0; c < stations(k->m); c++) {
-        const ih_strut_def *t = &ih_model_suspension(k->m)->strut[c];
-        const char *sn = station(k->m, c);
-        double d0 = NAN, fz0 = NAN;
-        char msg[300] = "", name[32];
-        snprintf(name, sizeof name, "defl_%s_m", sn); /* the strut deflection at the trim */
-        int di = index_of(L->output_names, L->ny, name);
-        if (di >= 0) d0 = L->y0[di];
-        snprintf(name, sizeof name, "fz_%s_N", sn);
-        int fi = index_of(L->output_names, L->ny, name);
-        if (fi >= 0) fz0 = L->y0[fi];
-        if (d0 >= t->bump_m || -d0 >= t->rebound_m)
-            snprintf(msg, sizeof msg, "the trim rests on strut %s's %s stop (deflection %.4f m): the linear model holds its stiffness",
-                     sn, d0 > 0 ? "bump" : "rebound", d0);
-        else if (travel && (d0 + 3 * travel[c] > t->bump_m || d0 - 3 * travel[c] < -t->rebound_m))
-            snprintf(msg, sizeof msg, "strut %s: 3 x travel RMS (%.1f mm) from the trim (%.1f mm) reaches a stop (+%.0f / -%.0f mm), "
-                     "which the linear model does not see", sn, 3e3 * travel[c], 1e3 * d0, 1e3 * t->bump_m,
-                     1e3 * t->rebound_m);
-        else if (fz && isfinite(fz0) && 3 * fz[c] > fz0)
-            snprintf(msg, sizeof msg, "tyre %s: 3 x dynamic load RMS (%.0f N) exceeds the static load (%.0f N): the wheel lifts, "
-                     "which the linear model does not see", sn, 3 * fz[c], fz0);
-        if (!msg[0]) continue;
-        fprintf(stderr, "warning: %s\n", msg);
-        if (w) json_array_append_new(w, json_string(msg));
+    char *text = NULL;
+    if (ih_linear_validity(k->L, k->m, travel, fz, &text) != IH_OK) { fprintf(stderr, "warning: %s\n", ih_last_error()); return; }
+    for (char *line = text, *end; line && *line; line = end + 1) {
+        end = strchr(line, '\n');
+        *end = '\0';
+        fprintf(stderr, "warning: %s\n", line);
+        if (w) json_array_append_new(w, json_string(line));
     }
+    ih_free(text);
 }
 
 /* The response to the road class: RMS values, printed and as JSON. */
