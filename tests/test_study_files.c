@@ -202,3 +202,83 @@ void test_study_sweep_args(void) {
     ih_sweep_free(s2);
     ih_sweep_free(NULL);
 }
+
+/* ------------------------------------------------------------------ damaged chunks */
+
+/* Copy src to dst, keeping its first keep bytes (-1: all) and appending extra. */
+static int copy_cut(const char *src, const char *dst, long keep, const char *extra) {
+    FILE *in = fopen(src, "rb"), *out = in ? fopen(dst, "wb") : NULL;
+    long n = 0;
+    int c;
+    while (out && (c = fgetc(in)) != EOF && (keep < 0 || n < keep)) fputc(c, out), n++;
+    if (out && extra) fputs(extra, out);
+    int ok = out && fclose(out) == 0;
+    if (in) fclose(in);
+    return ok;
+}
+
+/* A chunk file that is not what ih_synth_chunk_write committed (a line cut short, one lost at the
+ * end or in the middle, a foreign line added) makes the catalogue step refuse it, naming the file,
+ * instead of cataloguing what is left (a rerun skips a chunk on disk: the catalogue would silently
+ * lose those wirings for good); the intact file gives back the same catalogue. */
+void test_study_synth_chunk_damaged(void) {
+    ih_suspension_def d;
+    CHECK(ih_suspension_load_design("models/designs/C1.ini", &d) == IH_OK);
+    const char *bb[] = { "BBBB" };
+    ih_synth *y = make_synth(&d, bb, 1, 2);
+    ih_synth_files_def fd = ih_synth_files_default_def();
+    fd.design_path = "models/designs/C1.ini";
+    fd.outdir = th_tmp("study_synth_chunk_damaged");
+    fd.top = 0;
+    ih_synth_files *f = NULL;
+    CHECK(y && ih_synth_files_create(y, &fd, &f) == IH_OK);
+    if (!f) { ih_synth_free(y); ih_suspension_def_release(&d); return; }
+    long nc = ih_synth_chunk_count(f), big = -1, lines_big = 0;
+    char path[PATH_MAX + 32], keep[PATH_MAX + 40];
+    for (long k = 0; k < nc; k++) {
+        if (!ih_synth_chunk_in_plan(f, k)) continue;
+        CHECK(ih_synth_chunk_write(f, k) == IH_OK);
+        static long idx[IH_SYNTH_CHUNK + 1];
+        snprintf(path, sizeof path, "%s/chunk_%06ld.csv", ih_synth_files_parts_dir(f), k);
+        long n = chunk_indices(path, idx, IH_SYNTH_CHUNK + 1);
+        if (n > lines_big) lines_big = n, big = k;
+    }
+    ih_synth_catalogue_info good, info;
+    CHECK_MSG(ih_synth_catalogue(f, &good) == IH_OK && good.configurations > 0, "%s", ih_last_error());
+    CHECK_MSG(big >= 0 && lines_big >= 3, "the largest chunk has %ld lines", lines_big);
+    if (big < 0 || lines_big < 3) { ih_synth_files_free(f); ih_synth_free(y); ih_suspension_def_release(&d); return; }
+    snprintf(path, sizeof path, "%s/chunk_%06ld.csv", ih_synth_files_parts_dir(f), big);
+    snprintf(keep, sizeof keep, "%s.keep", path);
+    CHECK(copy_cut(path, keep, -1, NULL));
+    FILE *kf = fopen(keep, "rb");
+    char first[8192] = "";
+    CHECK(kf && fgets(first, sizeof first, kf));
+    if (kf) fclose(kf);
+    long len1 = (long)strlen(first);
+    struct { long cut; const char *extra; const char *why; } dmg[] = {
+        { len1 / 2, NULL, "cut short" },                      /* the first line cut in the middle */
+        { len1, NULL, "ends before wiring" },                 /* only the first line */
+        { -1, "garbage\n", "not the chunk columns" },         /* a foreign line after the rows */
+        { -1, first, "not the next wiring" },                 /* a row twice */
+        { 0, NULL, "ends before wiring" },                    /* empty */
+    };
+    for (size_t i = 0; i < sizeof dmg / sizeof *dmg; i++) {
+        CHECK(copy_cut(keep, path, dmg[i].cut, dmg[i].extra));
+        ih_status st = ih_synth_catalogue(f, &info);
+        CHECK_MSG(st == IH_ERR_INPUT && has("is damaged", dmg[i].why) && strstr(ih_last_error(), path), "case %zu: %d %s", i, (int)st,
+                  ih_last_error());
+    }
+    /* a middle row lost: the rows before and after it are each the plan's, one is missing between */
+    FILE *in = fopen(keep, "rb"), *out = fopen(path, "wb");
+    char line[8192];
+    for (int n = 0; in && out && fgets(line, sizeof line, in); n++)
+        if (n != 1) fputs(line, out);
+    if (in) fclose(in);
+    if (out) fclose(out);
+    CHECK(ih_synth_catalogue(f, &info) == IH_ERR_INPUT && has("is damaged", "not the next wiring"));
+    CHECK(copy_cut(keep, path, -1, NULL));
+    CHECK(ih_synth_catalogue(f, &info) == IH_OK && info.configurations == good.configurations && info.feasible == good.feasible);
+    ih_synth_files_free(f);
+    ih_synth_free(y);
+    ih_suspension_def_release(&d);
+}

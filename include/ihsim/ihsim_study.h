@@ -280,7 +280,8 @@ IH_API ih_status ih_synth_chunk_write(const ih_synth_files *f, long k);
 /* The catalogue step: every chunk of the plan read back in index order, the ESIS classes, the paper's
  * names, the Pareto front and the scores, then catalogue.csv, pareto.csv, summary.md and top/ written
  * as one set (MANIFEST last; top files of an earlier plan removed). IH_ERR_INPUT when a chunk is
- * missing (the message names it and the plan id), IH_ERR_IO when a file cannot be written or out of
+ * missing (the message names it and the plan id) or damaged (not the rows ih_synth_chunk_write
+ * commits: the message names it, to delete and compute again), IH_ERR_IO when a file cannot be written or out of
  * memory (the folder's previous set kept). *out (may be NULL; out_size = sizeof *out) says what was written. */
 IH_API ih_status ih_synth_catalogue_sized(const ih_synth_files *f, ih_synth_catalogue_info *out, size_t out_size);
 #define ih_synth_catalogue(f, out) ih_synth_catalogue_sized((f), (out), sizeof *(out))

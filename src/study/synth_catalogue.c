@@ -8,6 +8,7 @@
  * is untouched unless every file of the new one was written. */
 #define _GNU_SOURCE
 #include <dirent.h>
+#include <errno.h>
 #include <fnmatch.h>
 #include <limits.h>
 #include <math.h>
@@ -70,6 +71,25 @@ static double fnum(const char *line, int k) {
 enum { C_INDEX = 0, C_WIRING = 1, C_PIPES = 3, C_DOF = 5, C_FEAS = 7, C_KBF = 9, C_KBR = 10, C_KR = 13, C_KP = 14, C_KW = 15,
        C_SB = 29, C_VPI = 33, C_ESIS = 37 };
 
+/* The first index of the plan from i on (space when none). */
+static long next_in_plan(const ih_synth *y, long i, long space) {
+    while (i < space && !ih_synth_in_plan(y, i)) i++;
+    return i;
+}
+
+/* Why a chunk file's line (len bytes) is not the row of wiring want as ih_synth_row_write writes
+ * it (a complete line of the columns, its index want), or NULL. */
+static const char *chunk_line_bad(const char *line, ssize_t len, long want) {
+    if (line[len - 1] != '\n') return "a line cut short";
+    const char *fl[C_ESIS + 2];
+    if (split_fields(line, fl, C_ESIS + 2) != C_ESIS + 1 || strchr(fl[C_ESIS], '"')) return "not the chunk columns";
+    char *end;
+    errno = 0;
+    long idx = strtol(line, &end, 10);
+    if (end == line || *end != ',' || errno) return "no wiring index";
+    return idx == want ? NULL : "not the next wiring of the plan";
+}
+
 static ih_status read_chunks(const sc_opts *y, catalogue *cat) {
     for (long k = 0; k < y->nchunks; k++) {
         char p[PATH_MAX + 64];
@@ -83,7 +103,19 @@ static ih_status read_chunks(const sc_opts *y, catalogue *cat) {
         }
         char *line = NULL;
         size_t cap = 0;
-        while (getline(&line, &cap, f) > 0) {
+        long space = ih_synth_space_size(y->syn), next = next_in_plan(y->syn, k * IH_SYNTH_CHUNK, space), lineno = 0;
+        ssize_t len;
+        while ((len = getline(&line, &cap, f)) > 0) {
+            const char *why = chunk_line_bad(line, len, next);
+            lineno++;
+            if (why) { /* a damaged file (not as ih_synth_chunk_write commits them): no row of it is taken */
+                ih_set_error("%s is damaged (line %ld: %s): delete it and run the synthesis again (the other chunks are kept)", p,
+                             lineno, why);
+                free(line);
+                fclose(f);
+                return IH_ERR_INPUT;
+            }
+            next = next_in_plan(y->syn, next + 1, space);
             if (cat->n == cat->cap) {
                 cat->cap = cat->cap ? 2 * cat->cap : 4096;
                 cat->r = realloc(cat->r, sizeof *cat->r * (size_t)cat->cap);
@@ -114,6 +146,11 @@ static ih_status read_chunks(const sc_opts *y, catalogue *cat) {
         }
         free(line);
         fclose(f);
+        if (next < (k + 1) * IH_SYNTH_CHUNK && next < space) {
+            ih_set_error("%s is damaged (it ends before wiring %ld of the plan): delete it and run the synthesis again (the other "
+                         "chunks are kept)", p, next);
+            return IH_ERR_INPUT;
+        }
     }
     return IH_OK;
 }
