@@ -506,9 +506,15 @@ def batch(scenarios, suspensions=None, set=None, vary=None, jobs=2, outdir="out/
     """
     if merge and shard is not None:
         raise ValueError("shard with merge: a shard runs its part, merge builds the tables of all")
+    if int(jobs) < 1:
+        raise ValueError(f"jobs={jobs!r} (valid: at least 1)")
     with Plan(scenarios, suspensions, set=set, vary=vary, outdir=outdir, shard=shard) as plan:
         _check_baseline(plan, baseline)
         crit = _critical_def(critical_speed, criterion, resolution, baseline) if critical_speed is not None else None
+        if crit is not None:  # a bad range or a ride scenario refused before OUTDIR is made, as the CLI
+            s = ctypes.c_void_p()
+            _check(_lib.ih_critical_study_create(plan._h, ctypes.byref(crit[0]), ctypes.byref(s)))
+            _lib.ih_critical_study_free(s)
         fd = _lock_outdir(outdir, shard, merge)
         try:
             write = shard is None or merge

@@ -153,6 +153,11 @@ class BatchErrorsTest(unittest.TestCase):
             with self.assertRaises(ihsim.Error) as e:
                 ihsim.batch([FISHHOOK], outdir=out, critical_speed=(30, 70), resolution=50)
             self.assertIn("resolution_kmh 50 (valid:", str(e.exception))
+            self.assertFalse(os.path.exists(out))  # the critical-speed refusals too: nothing written, as the CLI
+            with self.assertRaises(ValueError) as e:  # the CLI refuses -j 0; so does batch, before anything runs
+                ihsim.batch([BUMP], SUSP, outdir=out, jobs=0)
+            self.assertIn("jobs=0 (valid: at least 1)", str(e.exception))
+            self.assertFalse(os.path.exists(out))
 
     def test_failed_run_is_a_row(self):
         with tempfile.TemporaryDirectory() as d:
