@@ -601,3 +601,61 @@ void test_study_batch_checks(void) {
     ih_plan_free(h);
     ih_plan_free(ride);
 }
+
+/* The summary.md line of run name (a table row "| name |"), into line; 1 if found. */
+static int md_row(const char *path, const char *name, char *line, size_t len) {
+    char want[64];
+    snprintf(want, sizeof want, "| %s |", name);
+    FILE *f = fopen(path, "r");
+    int found = 0;
+    while (f && !found && fgets(line, (int)len, f)) found = !strncmp(line, want, strlen(want));
+    if (f) fclose(f);
+    return found;
+}
+
+/* summary.md's percentages refer to the baseline named (a suspension's folder name), not to the
+ * scenario's first run: the baseline's row carries no comparison and names it in the heading,
+ * the other run's cells compare with it ("(=)": within the floor); a baseline run that is not ok
+ * is no reference (no comparison on any row) rather than a row of empty numbers. */
+void test_study_batch_baseline(void) {
+    char out[600];
+    snprintf(out, sizeof out, "%s", th_tmp("batch_baseline"));
+    char cmd[700], path[700], line[4096];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", out);
+    CHECK(system(cmd) == 0);
+    const char *scen[] = { "scenarios/bump.ini" }, *susp[] = { "models/suspensions/U1.ini", "models/suspensions/C1.ini" };
+    const char *sets[] = { "scenario.duration_s=0.3" };
+    ih_plan_def d = ih_plan_default_def();
+    d.outdir = out;
+    d.scenarios = scen, d.nscenarios = 1;
+    d.suspensions = susp, d.nsuspensions = 2;
+    d.sets = sets, d.nsets = 1;
+    ih_plan *p = NULL;
+    CHECK(ih_plan_create(&d, &p) == IH_OK && ih_plan_count(p) == 2);
+    if (!p) return;
+    int iu = -1, ic = -1;
+    for (int i = 0; i < 2; i++) {
+        ih_plan_run r;
+        CHECK(ih_plan_get(p, i, &r) == IH_OK && ih_batch_run(p, i, NULL, NAN) == IH_OK);
+        if (!strcmp(r.suspension_name, "U1")) iu = i;
+        if (!strcmp(r.suspension_name, "C1")) ic = i;
+    }
+    CHECK(iu == 0 && ic == 1);
+    snprintf(path, sizeof path, "%s/summary.md", out);
+    ih_batch_table *t = NULL;
+    CHECK(ih_batch_table_read(p, NULL, &t) == IH_OK && ih_batch_table_not_ok(t) == 0);
+    CHECK(ih_batch_table_write(t, "C1", NULL) == IH_OK);
+    ih_batch_table_free(t);
+    char *md = th_slurp(path);
+    CHECK_MSG(md && strstr(md, "Percentages relative to run C1 ("), "%s", md ? md : "(no summary.md)");
+    free(md);
+    CHECK_MSG(md_row(path, "C1", line, sizeof line) && !strstr(line, "(=)") && !strstr(line, "%"), "C1: %s", line);
+    CHECK_MSG(md_row(path, "U1", line, sizeof line) && strstr(line, "(=)"), "U1: %s", line);
+    /* the baseline's run recorded as failed: no row compares with it */
+    CHECK(ih_batch_run_failed(p, ic, "crash", "the run crashed with signal 9", NULL) == IH_OK);
+    CHECK(ih_batch_table_read(p, NULL, &t) == IH_OK && ih_batch_table_not_ok(t) == 1);
+    CHECK(ih_batch_table_write(t, "C1", NULL) == IH_OK);
+    ih_batch_table_free(t);
+    CHECK_MSG(md_row(path, "U1", line, sizeof line) && !strstr(line, "(=)") && !strstr(line, "%"), "U1: %s", line);
+    ih_plan_free(p);
+}
