@@ -659,3 +659,104 @@ void test_study_batch_baseline(void) {
     CHECK_MSG(md_row(path, "U1", line, sizeof line) && !strstr(line, "(=)") && !strstr(line, "%"), "U1: %s", line);
     ih_plan_free(p);
 }
+
+/* Run i's summary.json rewritten with from replaced by to, committed as a run's (its MANIFEST
+ * then vouches for it: a folder copied in from elsewhere, a merged shard). */
+static int forge_summary(const ih_plan *p, int i, const char *from, const char *to) {
+    ih_plan_run r;
+    char src[700], tmp[720];
+    if (ih_plan_get(p, i, &r) != IH_OK) return -1;
+    snprintf(src, sizeof src, "%s/summary.json", r.dir);
+    snprintf(tmp, sizeof tmp, "%s.forged", src);
+    if (th_copy_edit(src, tmp, from, to) != 0) return -1;
+    char *text = th_slurp(tmp);
+    ih_file_set *set = NULL;
+    static const ih_io_hooks none = { sizeof(ih_io_hooks), NULL, NULL, 0 };
+    FILE *f = text && ih_file_set_new(r.dir, &none, &set) == IH_OK ? ih_file_set_open(set, "summary.json") : NULL;
+    if (f) fputs(text, f);
+    free(text);
+    remove(tmp);
+    return f && ih_file_set_commit(set, NULL) == IH_OK ? 0 : -1;
+}
+
+/* The fields of each RFC 4180 record of text into counts (at most max records); the count of
+ * records, or -1 when a field starts with a formula character outside quotes-and-apostrophe. */
+static int csv_records(const char *text, int *counts, int max) {
+    int n = 0, fields = 1, quoted = 0, start = 1;
+    for (const char *c = text; *c; c++) {
+        if (start && !quoted && strchr("=+@", *c)) return -1;
+        start = 0;
+        if (quoted) {
+            if (*c == '"' && c[1] == '"') c++;
+            else if (*c == '"') quoted = 0;
+        } else if (*c == '"') quoted = 1;
+        else if (*c == ',') fields++, start = 1;
+        else if (*c == '\n') {
+            if (n < max) counts[n] = fields;
+            n++, fields = 1, start = 1;
+        }
+    }
+    return n;
+}
+
+/* summary.csv from folders whose committed summary.json holds hostile text (a status, a metric
+ * name, an inputs fingerprint with commas, quotes, line breaks and a leading '='): every cell
+ * quoted as RFC 4180 and formula-neutralised, so the table keeps one record per run, each of the
+ * header's width (the status, fingerprint and metric names were written raw: a forged folder
+ * could add rows and shift columns). critical.csv's status likewise. */
+void test_study_batch_hostile_summary(void) {
+    char out[600];
+    snprintf(out, sizeof out, "%s", th_tmp("batch_hostile_summary"));
+    char cmd[700];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", out);
+    CHECK(system(cmd) == 0);
+    const char *scen[] = { "scenarios/bump.ini" }, *susp[] = { "models/suspensions/U1.ini", "models/suspensions/C1.ini" };
+    const char *sets[] = { "scenario.duration_s=0.3" };
+    ih_plan_def d = ih_plan_default_def();
+    d.outdir = out;
+    d.scenarios = scen, d.nscenarios = 1;
+    d.suspensions = susp, d.nsuspensions = 2;
+    d.sets = sets, d.nsets = 1;
+    ih_plan *p = NULL;
+    CHECK(ih_plan_create(&d, &p) == IH_OK && ih_plan_count(p) == 2);
+    if (!p) return;
+    for (int i = 0; i < 2; i++) CHECK(ih_batch_run(p, i, NULL, NAN) == IH_OK);
+    ih_plan_run r1;
+    CHECK(ih_plan_get(p, 1, &r1) == IH_OK);
+    char fp[64], bad_fp[96];
+    snprintf(fp, sizeof fp, "\"inputs_fingerprint\": \"%s\"", r1.fingerprint);
+    snprintf(bad_fp, sizeof bad_fp, "\"inputs_fingerprint\": \"=1+1,\\\"x\\n|y\"");
+    CHECK(forge_summary(p, 0, "\"status\": \"ok\"", "\"status\": \"ok\\n=cmd|x,y\\\"\", \"a,b\\n=c\": 1") == 0);
+    CHECK(forge_summary(p, 1, fp, bad_fp) == 0);
+    ih_batch_table *t = NULL;
+    char *text = NULL;
+    CHECK(ih_batch_table_read(p, NULL, &t) == IH_OK && ih_batch_table_csv(t, &text) == IH_OK);
+    int counts[8] = { 0 }, n = text ? csv_records(text, counts, 8) : -2;
+    CHECK_MSG(n == 3 && counts[1] == counts[0] && counts[2] == counts[0], "%d records (%d %d %d fields): %s", n, counts[0], counts[1],
+              counts[2], text ? text : "");
+    CHECK(t && !strcmp(ih_batch_table_status(t, 1), "stale"));
+    ih_free(text);
+    ih_batch_table_free(t);
+    ih_plan_free(p);
+    /* a critical-speed round's run whose folder says a hostile status: the bisection ends with it, quoted */
+    const char *fh[] = { "scenarios/fishhook.ini" };
+    d.scenarios = fh, d.nsuspensions = 1, d.nsets = 0;
+    p = NULL;
+    CHECK(ih_plan_create(&d, &p) == IH_OK);
+    ih_critical_study_def cd = ih_critical_study_default_def();
+    cd.lo_kmh = 40, cd.hi_kmh = 80, cd.resolution_kmh = 10;
+    ih_critical_study *s = NULL;
+    const ih_plan *round = NULL;
+    CHECK(p && ih_critical_study_create(p, &cd, &s) == IH_OK && ih_critical_study_next(s, &round) == IH_OK && round);
+    if (!round) { ih_critical_study_free(s); ih_plan_free(p); return; }
+    CHECK(ih_batch_run(round, 0, NULL, NAN) == IH_OK);
+    CHECK(forge_summary(round, 0, "\"status\": \"ok\"", "\"status\": \"=cmd,x\\n\\\"\"") == 0);
+    CHECK(ih_critical_study_take(s, NULL) == IH_OK && ih_critical_study_not_found(s) == 1);
+    text = NULL;
+    CHECK(ih_critical_study_text(s, 1, &text) == IH_OK);
+    n = text ? csv_records(text, counts, 8) : -2;
+    CHECK_MSG(n == 2 && counts[1] == counts[0], "critical.csv: %d records (%d %d fields): %s", n, counts[0], counts[1], text ? text : "");
+    ih_free(text);
+    ih_critical_study_free(s);
+    ih_plan_free(p);
+}

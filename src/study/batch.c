@@ -224,7 +224,7 @@ static void write_csv(FILE *f, const ih_batch_table *t) {
     fprintf(f, "scenario,suspension,run");
     for (int k = 0; k < p->nvary; k++) { fputc(',', f); cli_csv_cell(f, p->vary_key[k]); }
     fprintf(f, ",status,end_reason,message,inputs_fingerprint");
-    for (int i = 0; i < t->nkey; i++) fprintf(f, ",%s", t->key[i]);
+    for (int i = 0; i < t->nkey; i++) { fputc(',', f); cli_csv_cell(f, t->key[i]); } /* read from the folders: quoted */
     fprintf(f, "\n");
     for (int r = 0; r < p->nruns; r++) {
         const plan_run *it = &p->runs[r];
@@ -235,11 +235,14 @@ static void write_csv(FILE *f, const ih_batch_table *t) {
         fputc(',', f);
         cli_csv_cell(f, it->name);
         for (int k = 0; k < p->nvary; k++) { fputc(',', f); cli_csv_cell(f, p->vary_val[k][it->value[k]]); }
-        fprintf(f, ",%s,", w->status);
+        fputc(',', f);
+        cli_csv_cell(f, w->status);
+        fputc(',', f);
         cli_csv_cell(f, w->end_reason);
         fputc(',', f);
         cli_csv_cell(f, w->message);
-        fprintf(f, ",%s", w->fingerprint);
+        fputc(',', f);
+        cli_csv_cell(f, w->fingerprint);
         for (int i = 0; i < t->nkey; i++)
             if (w->has[i]) fprintf(f, ",%.9g", w->v[i]);
             else fprintf(f, ",");

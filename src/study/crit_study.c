@@ -274,7 +274,8 @@ static void csv_row(FILE *f, const ih_critical_study *s, int i) {
     cli_csv_cell(f, item_scenario(s, i));
     fputc(',', f);
     cli_csv_cell(f, item_run(s, i));
-    fprintf(f, ",%s,%s", crit_names[s->def.criterion], b->status);
+    fprintf(f, ",%s,", crit_names[s->def.criterion]);
+    cli_csv_cell(f, b->status); /* a failing run's, from its folder: quoted */
     csv_num(f, crit_speed(b));
     csv_num(f, b->below.dir ? b->below.v_kmh : NAN);
     csv_num(f, b->above.dir ? b->above.v_kmh : NAN);
