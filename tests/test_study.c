@@ -760,3 +760,37 @@ void test_study_batch_hostile_summary(void) {
     ih_critical_study_free(s);
     ih_plan_free(p);
 }
+
+/* critical.md's differences refer to the --baseline the CLI accepts, a suspension's folder name,
+ * also when --vary gives its runs longer names (C1__body.mass_kg=6000): its first run, not
+ * silently the scenario's first run; a run's full name still selects that run. */
+void test_study_critical_baseline_vary(void) {
+    char out[600], path[700];
+    snprintf(out, sizeof out, "%s", th_tmp("critical_baseline_vary"));
+    const char *scen[] = { "scenarios/fishhook.ini" }, *susp[] = { "models/suspensions/U1.ini", "models/suspensions/C1.ini" };
+    const char *vals[] = { "6000", "7000" };
+    ih_plan_vary v = { sizeof v, "body.mass_kg", vals, 2 };
+    ih_plan_def d = ih_plan_default_def();
+    d.outdir = out;
+    d.scenarios = scen, d.nscenarios = 1;
+    d.suspensions = susp, d.nsuspensions = 2;
+    d.vary = &v, d.nvary = 1;
+    ih_plan *p = NULL;
+    CHECK(ih_plan_create(&d, &p) == IH_OK && ih_plan_count(p) == 4);
+    CHECK(ih_mkdirs(out) == IH_OK);
+    if (!p) return;
+    static const char *const cases[][2] = { { "C1", "run C1__body.mass_kg=6000;" }, { "C1__body.mass_kg=7000", "run C1__body.mass_kg=7000;" },
+                                            { "U1", "run U1__body.mass_kg=6000;" } };
+    for (int c = 0; c < 3; c++) {
+        ih_critical_study_def cd = ih_critical_study_default_def();
+        cd.lo_kmh = 40, cd.hi_kmh = 80, cd.resolution_kmh = 10, cd.baseline = cases[c][0];
+        ih_critical_study *s = NULL;
+        CHECK(ih_critical_study_create(p, &cd, &s) == IH_OK && ih_critical_study_write(s, NULL) == IH_OK);
+        snprintf(path, sizeof path, "%s/critical.md", out);
+        char *md = th_slurp(path);
+        CHECK_MSG(md && strstr(md, cases[c][1]), "baseline %s: %s", cases[c][0], md ? md : "(no critical.md)");
+        free(md);
+        ih_critical_study_free(s);
+    }
+    ih_plan_free(p);
+}

@@ -513,7 +513,8 @@ typedef struct ih_critical_study_def {
     double lo_kmh, hi_kmh;       /* the speed range, km/h (0 <= lo < hi <= 360) */
     double resolution_kmh;       /* the bracket's end width, km/h (default 0.5; at least 1e-3 and 1e-9 of the range) */
     ih_criterion criterion;      /* default IH_CRITERION_LIFT */
-    const char *baseline;        /* the run name critical.md's differences refer to (NULL: each scenario's first) */
+    const char *baseline;        /* the run critical.md's differences refer to, by its name or (as ih_batch_table_write's) its
+                                    suspension's folder name, the first such run (NULL or no match: each scenario's first) */
 } ih_critical_study_def;
 /* The defaults (no range), size set. */
 IH_API ih_critical_study_def ih_critical_study_default_def(void);

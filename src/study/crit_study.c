@@ -301,6 +301,17 @@ static void write_csv(FILE *f, const ih_critical_study *s) {
     for (int i = 0; i < s->plan->nruns; i++) csv_row(f, s, i);
 }
 
+/* The item of i0..i1-1 the differences refer to: the one the baseline names (a run's name, else,
+ * as summary.md's --baseline, the first of the suspension's folder name), else i0. */
+static int base_item(const ih_critical_study *s, int i0, int i1) {
+    const char *b = s->def.baseline;
+    for (int i = i0; b && i < i1; i++)
+        if (!strcmp(item_run(s, i), b)) return i;
+    for (int i = i0; b && i < i1; i++)
+        if (!strcmp(ih_plan_suspension_name(s->plan, s->plan->runs[i].susp), b)) return i;
+    return i0;
+}
+
 /* The table of one scenario, items i0..i1-1 (md: markdown, else the console's aligned text). */
 static void write_table(FILE *f, const ih_critical_study *s, int i0, int i1, int md) {
     enum { NC = 6 };
@@ -322,9 +333,7 @@ static void write_table(FILE *f, const ih_critical_study *s, int i0, int i1, int
         notes[(size_t)i * NC] = crit_note(b->status);
     }
     /* differences beside the baseline run (baseline, else the first): "(=)" within the floor, as summary.md */
-    int base = n > 0 ? 0 : -1;
-    for (int i = 0; s->def.baseline && i < n; i++)
-        if (!strcmp(item_run(s, i0 + i), s->def.baseline)) base = i;
+    int base = n > 0 ? base_item(s, i0, i1) - i0 : -1;
     tab_spec t = { all, NC, n, v, labels, 2, (const char *[]){ "run", "status" }, md, base, NULL, notes };
     tab_write(f, &t);
     free(notes);
@@ -338,9 +347,7 @@ static void md_heading(FILE *f, const ih_critical_study *s, int i0, int i1) {
     fprintf(f, " (");
     cli_md_text(f, item_file(s, i0));
     fprintf(f, ")\n\n");
-    const char *base = item_run(s, i0);
-    for (int i = i0; s->def.baseline && i < i1; i++)
-        if (!strcmp(item_run(s, i), s->def.baseline)) base = item_run(s, i);
+    const char *base = item_run(s, base_item(s, i0, i1));
     fprintf(f, "Percentages relative to run ");
     cli_md_text(f, base);
     fprintf(f, "; \"(=)\": within the metric's floor of it (the resolution for the speeds).\n\n");
