@@ -142,7 +142,7 @@ static void *bind_axle(ihini_ctx *ctx, void *def, const char *name) {
     if (!strcmp(name, "axle.front")) return &v->axle[0];
     if (!strcmp(name, "axle.rear")) return &v->axle[1];
     for (int a = 0; a < IH_MAX_AXLE; a++) {
-        char sec[16];
+        char sec[24];
         snprintf(sec, sizeof sec, "axle.%d", a + 1);
         if (!strcmp(name, sec)) return &v->axle[a];
     }
@@ -617,7 +617,7 @@ static int require_body_key(ihini_ctx *ctx, const char *key) {
 /* The numbered axles [axle.1] .. [axle.n]: no gap, each with its x_m, front to rear, the CG
  * between the first and the last; [body] without lf_m, lr_m (they follow from the x_m). */
 static int numbered_axles(ihini_ctx *ctx, def_vehicle *v, int n) {
-    char sec[16], prev[16] = "";
+    char sec[24], prev[24] = "";
     for (int a = 0; a < n; a++) {
         snprintf(sec, sizeof sec, "axle.%d", a + 1);
         if (ihini_line_of(ctx, sec, NULL) == 0)
@@ -651,7 +651,7 @@ static int numbered_axles(ihini_ctx *ctx, def_vehicle *v, int n) {
  * axles), or [axle.1] .. [axle.N] (numbered_axles); the two forms do not mix. */
 static int vehicle_axles(ihini_ctx *ctx, def_vehicle *v) {
     int n = 0, named = ihini_line_of(ctx, "axle.front", NULL) || ihini_line_of(ctx, "axle.rear", NULL);
-    char sec[16];
+    char sec[24];
     for (int a = 0; a < IH_MAX_AXLE; a++) {
         snprintf(sec, sizeof sec, "axle.%d", a + 1);
         if (ihini_line_of(ctx, sec, NULL) != 0) n = a + 1;
