@@ -277,6 +277,7 @@ int th_failures;
     X(test_study_batch_baseline)              \
     X(test_study_batch_hostile_summary)       \
     X(test_study_critical_baseline_vary)      \
+    X(test_study_plan_shared_folder)          \
     X(test_study_synth_files)                 \
     X(test_study_synth_chunk_damaged)         \
     X(test_study_sweep_args)

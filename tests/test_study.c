@@ -794,3 +794,36 @@ void test_study_critical_baseline_vary(void) {
     }
     ih_plan_free(p);
 }
+
+/* A plan whose runs would share a folder is refused, naming the cause: a --vary value given twice
+ * (the two runs wrote one folder: one failed as "in use" or, one after the other, overwrote the
+ * other, the exit status depending on -j), a file listed twice under two spellings; distinct
+ * files of one stem still get folders of their own. */
+void test_study_plan_shared_folder(void) {
+    const char *scen[] = { "scenarios/bump.ini" }, *two[] = { "scenarios/bump.ini", "scenarios/../scenarios/bump.ini" };
+    const char *susp[] = { "models/suspensions/C1.ini", "models/suspensions/../suspensions/C1.ini" };
+    const char *vals[] = { "6000", "7000", "6000" };
+    ih_plan_vary v = { sizeof v, "body.mass_kg", vals, 3 };
+    ih_plan_def d = ih_plan_default_def();
+    d.outdir = th_tmp("plan_shared_folder");
+    d.scenarios = scen, d.nscenarios = 1;
+    d.vary = &v, d.nvary = 1;
+    ih_plan *p = (ih_plan *)1;
+    CHECK_MSG(ih_plan_create(&d, &p) == IH_ERR_INPUT && !p && strstr(ih_last_error(), "vary body.mass_kg: the value '6000' is given twice"),
+              "%s", ih_last_error());
+    d.nvary = 0;
+    d.suspensions = susp, d.nsuspensions = 2;
+    CHECK_MSG(ih_plan_create(&d, &p) == IH_ERR_INPUT && strstr(ih_last_error(), "suspensions 1 and 2 are one file"), "%s", ih_last_error());
+    d.nsuspensions = 0;
+    d.scenarios = two, d.nscenarios = 2;
+    CHECK_MSG(ih_plan_create(&d, &p) == IH_ERR_INPUT && strstr(ih_last_error(), "scenarios 1 and 2 are one file"), "%s", ih_last_error());
+    /* C1 of two folders: two names, two folders */
+    const char *c1s[] = { "models/suspensions/C1.ini", "models/suspensions/realistic/C1.ini" };
+    d.scenarios = scen, d.nscenarios = 1;
+    d.suspensions = c1s, d.nsuspensions = 2;
+    CHECK_MSG(ih_plan_create(&d, &p) == IH_OK && ih_plan_count(p) == 2, "%s", ih_last_error());
+    ih_plan_free(p);
+    char err[2048];
+    snprintf(err, sizeof err, "batch --scenarios scenarios/bump.ini --vary body.mass_kg=6000,6000 -o %s", th_tmp("plan_shared_folder_cli"));
+    CHECK_MSG(th_run(err, err, sizeof err) == 2 && strstr(err, "the value '6000' is given twice"), "%s", err);
+}

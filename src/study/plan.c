@@ -302,6 +302,35 @@ static ih_status check_def(const ih_plan_def *def, size_t def_size) {
     return IH_OK;
 }
 
+/* Two runs of the plan would share a folder (a file listed twice, a --vary value given twice):
+ * IH_ERR_INPUT naming them (their runs would overwrite each other, or one fail as "in use"). */
+static ih_status check_unique(const ih_plan *p) {
+    char eb[IH_ECHO_LEN];
+    for (int i = 0; i < p->nscen; i++)
+        for (int j = i + 1; j < p->nscen; j++)
+            if (!strcmp(p->scen_name[i], p->scen_name[j])) {
+                ih_set_error("scenarios %d and %d are one file (%s): their runs would share the folders %s/%s/... (valid: each file once)",
+                             i + 1, j + 1, ih_echo(p->scen[j], eb, sizeof eb), p->outdir, p->scen_name[i]);
+                return IH_ERR_INPUT;
+            }
+    for (int i = 0; i < p->nsusp; i++)
+        for (int j = i + 1; j < p->nsusp; j++)
+            if (!strcmp(p->susp_name[i], p->susp_name[j])) {
+                ih_set_error("suspensions %d and %d are one file (%s): their runs would share the folders .../%s (valid: each file once)",
+                             i + 1, j + 1, ih_echo(p->susp[j], eb, sizeof eb), p->susp_name[i]);
+                return IH_ERR_INPUT;
+            }
+    for (int k = 0; k < p->nvary; k++)
+        for (int i = 0; i < p->nval[k]; i++)
+            for (int j = i + 1; j < p->nval[k]; j++)
+                if (!strcmp(p->vary_val[k][i], p->vary_val[k][j])) {
+                    ih_set_error("vary %s: the value '%s' is given twice (values %d and %d): their runs would share a folder "
+                                 "(valid: each value once)", p->vary_key[k], ih_echo(p->vary_val[k][j], eb, sizeof eb), i + 1, j + 1);
+                    return IH_ERR_INPUT;
+                }
+    return IH_OK;
+}
+
 ih_status ih_plan_create_sized(const ih_plan_def *def, size_t def_size, ih_plan **out) {
     if (!out) { ih_set_error("ih_plan_create: out is NULL"); return IH_ERR_INPUT; }
     *out = NULL;
@@ -314,6 +343,7 @@ ih_status ih_plan_create_sized(const ih_plan_def *def, size_t def_size, ih_plan 
         ih_set_error("ih_plan_create: out of memory");
         return IH_ERR_IO;
     }
+    if ((st = check_unique(p)) != IH_OK) { ih_plan_free(p); return st; }
     int ns = p->nsusp ? p->nsusp : 1;
     for (long i = 0; i < total; i++) {
         if (def->shard_n > 0 && i % def->shard_n != def->shard_k - 1) continue;
