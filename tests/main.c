@@ -280,6 +280,7 @@ int th_failures;
     X(test_study_plan_shared_folder)          \
     X(test_study_synth_files)                 \
     X(test_study_synth_chunk_damaged)         \
+    X(test_study_synth_plan_id_files)         \
     X(test_study_sweep_args)
 
 #define DECLARE(name) void name(void);

@@ -282,3 +282,43 @@ void test_study_synth_chunk_damaged(void) {
     ih_synth_free(y);
     ih_suspension_def_release(&d);
 }
+
+/* The plan id hashes the bytes of the vehicle file (the load cases' vehicle), not its path: a copy
+ * gives the same id (its chunks are reused), an edited copy another (its chunks are not); so do
+ * the design file's bytes. (A mutant leaving the vehicle out of the id survived every test.) */
+void test_study_synth_plan_id_files(void) {
+    ih_suspension_def d;
+    CHECK(ih_suspension_load_design("models/designs/C1.ini", &d) == IH_OK);
+    const char *bb[] = { "BBBB" };
+    ih_synth *y = make_synth(&d, bb, 1, 1);
+    if (!y) { ih_suspension_def_release(&d); return; }
+    char veh[PATH_MAX], veh2[PATH_MAX], des[PATH_MAX], des2[PATH_MAX];
+    snprintf(veh, sizeof veh, "%s.ini", th_tmp("plan_id_vehicle_copy"));
+    snprintf(veh2, sizeof veh2, "%s.ini", th_tmp("plan_id_vehicle_edit"));
+    snprintf(des, sizeof des, "%s.ini", th_tmp("plan_id_design_copy"));
+    snprintf(des2, sizeof des2, "%s.ini", th_tmp("plan_id_design_edit"));
+    CHECK(th_copy_edit("models/vehicles/truck_2axle.ini", veh, NULL, NULL) == 0);
+    CHECK(th_copy_edit("models/vehicles/truck_2axle.ini", veh2, NULL, NULL) == 0);
+    FILE *f = fopen(veh2, "a");
+    CHECK(f && fputs("\n; an edit\n", f) >= 0 && fclose(f) == 0);
+    CHECK(th_copy_edit("models/designs/C1.ini", des, NULL, NULL) == 0 && th_copy_edit("models/designs/C1.ini", des2, NULL, NULL) == 0);
+    f = fopen(des2, "a");
+    CHECK(f && fputs("\n; an edit\n", f) >= 0 && fclose(f) == 0);
+    const char *vehicles[] = { "models/vehicles/truck_2axle.ini", veh, veh2, NULL, "models/vehicles/truck_2axle.ini", "models/vehicles/truck_2axle.ini" };
+    const char *designs[] = { "models/designs/C1.ini", "models/designs/C1.ini", "models/designs/C1.ini", "models/designs/C1.ini", des, des2 };
+    char id[6][20];
+    for (int i = 0; i < 6; i++) {
+        ih_synth_files_def fd = ih_synth_files_default_def();
+        fd.design_path = designs[i];
+        fd.vehicle_path = vehicles[i];
+        fd.outdir = th_tmp("plan_id_files");
+        ih_synth_files *sf = NULL;
+        CHECK_MSG(ih_synth_files_create(y, &fd, &sf) == IH_OK, "%d: %s", i, ih_last_error());
+        snprintf(id[i], sizeof id[i], "%s", sf ? ih_synth_files_plan_id(sf) : "");
+        ih_synth_files_free(sf);
+    }
+    CHECK_MSG(!strcmp(id[0], id[1]) && strcmp(id[0], id[2]) && strcmp(id[0], id[3]), "vehicle: %s %s %s %s", id[0], id[1], id[2], id[3]);
+    CHECK_MSG(!strcmp(id[0], id[4]) && strcmp(id[0], id[5]), "design: %s %s %s", id[0], id[4], id[5]);
+    ih_synth_free(y);
+    ih_suspension_def_release(&d);
+}
