@@ -201,6 +201,15 @@ void test_study_sweep_args(void) {
     CHECK(ih_sweep_create(&d, &s2) == IH_OK); /* the lock released by the free */
     ih_sweep_free(s2);
     ih_sweep_free(NULL);
+    /* the bisection's last points can be just over half the resolution apart: with 0.015 km/h,
+     * 30.0051 and 30.0149 (0.0098 apart, both "30.01" at two decimals) need three */
+    d.resolution_kmh = 0.015;
+    CHECK_MSG(ih_sweep_create(&d, &s) == IH_OK, "%s", ih_last_error());
+    if (!s) return;
+    CHECK(ih_sweep_result_get(s, &r) == IH_OK && r.decimals == 3);
+    CHECK(ih_sweep_point_dir(s, 30.0051, a, sizeof a) == IH_OK && ih_sweep_point_dir(s, 30.0149, b, sizeof b) == IH_OK);
+    CHECK_MSG(strcmp(a, b) != 0, "%s and %s", a, b);
+    ih_sweep_free(s);
 }
 
 /* ------------------------------------------------------------------ damaged chunks */
