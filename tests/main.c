@@ -278,6 +278,7 @@ int th_failures;
     X(test_study_batch_hostile_summary)       \
     X(test_study_critical_baseline_vary)      \
     X(test_study_plan_shared_folder)          \
+    X(test_study_batch_table_io_error)        \
     X(test_study_synth_files)                 \
     X(test_study_synth_chunk_damaged)         \
     X(test_study_synth_plan_id_files)         \

@@ -827,3 +827,25 @@ void test_study_plan_shared_folder(void) {
     snprintf(err, sizeof err, "batch --scenarios scenarios/bump.ini --vary body.mass_kg=6000,6000 -o %s", th_tmp("plan_shared_folder_cli"));
     CHECK_MSG(th_run(err, err, sizeof err) == 2 && strstr(err, "the value '6000' is given twice"), "%s", err);
 }
+
+/* A run without a summary is "io_error" exactly when its worker's exit status says it could not
+ * write its folder (3), else "missing" (a mutant reading another status survived every test). */
+void test_study_batch_table_io_error(void) {
+    char out[600];
+    snprintf(out, sizeof out, "%s", th_tmp("batch_table_io_error"));
+    char cmd[700];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", out);
+    CHECK(system(cmd) == 0);
+    ih_plan *p = small_plan(out, "scenarios/bump.ini", NULL, 0);
+    if (!p) return;
+    static const int codes[] = { 0, 1, 2, 3, 130 };
+    for (int i = 0; i < 5; i++) {
+        ih_batch_table *t = NULL;
+        CHECK(ih_batch_table_read(p, &codes[i], &t) == IH_OK && ih_batch_table_not_ok(t) == 1);
+        const char *st = t ? ih_batch_table_status(t, 0) : "";
+        CHECK_MSG(!strcmp(st, codes[i] == 3 ? "io_error" : "missing"), "exit %d: %s", codes[i], st);
+        CHECK(codes[i] != 3 || strstr(ih_batch_table_message(t, 0), "could not write its folder"));
+        ih_batch_table_free(t);
+    }
+    ih_plan_free(p);
+}
