@@ -277,7 +277,14 @@ int th_failures;
     X(test_study_batch_checks)                \
     X(test_study_sis_groups)                  \
     X(test_study_evaluate_rank)               \
+    X(test_study_batch_baseline)              \
+    X(test_study_batch_hostile_summary)       \
+    X(test_study_critical_baseline_vary)      \
+    X(test_study_plan_shared_folder)          \
+    X(test_study_batch_table_io_error)        \
     X(test_study_synth_files)                 \
+    X(test_study_synth_chunk_damaged)         \
+    X(test_study_synth_plan_id_files)         \
     X(test_study_sweep_args)
 
 #define DECLARE(name) void name(void);

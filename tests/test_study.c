@@ -685,4 +685,250 @@ void test_study_evaluate_rank(void) {
     CHECK_MSG(!strcmp(line[1], "C10,\"\",,,az_wk_rms_mps2,1.005,1,1\n"), "%s", line[1]);
     CHECK_MSG(!strcmp(line[2], "U1,\"\",,,az_wk_rms_mps2,2,3,3\n"), "%s", line[2]);
     CHECK_MSG(!strcmp(line[3], "U2,\"\",,,,,,\n"), "%s", line[3]);
+/* The summary.md line of run name (a table row "| name |"), into line; 1 if found. */
+static int md_row(const char *path, const char *name, char *line, size_t len) {
+    char want[64];
+    snprintf(want, sizeof want, "| %s |", name);
+    FILE *f = fopen(path, "r");
+    int found = 0;
+    while (f && !found && fgets(line, (int)len, f)) found = !strncmp(line, want, strlen(want));
+    if (f) fclose(f);
+    return found;
+}
+
+/* summary.md's percentages refer to the baseline named (a suspension's folder name), not to the
+ * scenario's first run: the baseline's row carries no comparison and names it in the heading,
+ * the other run's cells compare with it ("(=)": within the floor); a baseline run that is not ok
+ * is no reference (no comparison on any row) rather than a row of empty numbers. */
+void test_study_batch_baseline(void) {
+    char out[600];
+    snprintf(out, sizeof out, "%s", th_tmp("batch_baseline"));
+    char cmd[700], path[700], line[4096];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", out);
+    CHECK(system(cmd) == 0);
+    const char *scen[] = { "scenarios/bump.ini" }, *susp[] = { "models/suspensions/U1.ini", "models/suspensions/C1.ini" };
+    const char *sets[] = { "scenario.duration_s=0.3" };
+    ih_plan_def d = ih_plan_default_def();
+    d.outdir = out;
+    d.scenarios = scen, d.nscenarios = 1;
+    d.suspensions = susp, d.nsuspensions = 2;
+    d.sets = sets, d.nsets = 1;
+    ih_plan *p = NULL;
+    CHECK(ih_plan_create(&d, &p) == IH_OK && ih_plan_count(p) == 2);
+    if (!p) return;
+    int iu = -1, ic = -1;
+    for (int i = 0; i < 2; i++) {
+        ih_plan_run r;
+        CHECK(ih_plan_get(p, i, &r) == IH_OK && ih_batch_run(p, i, NULL, NAN) == IH_OK);
+        if (!strcmp(r.suspension_name, "U1")) iu = i;
+        if (!strcmp(r.suspension_name, "C1")) ic = i;
+    }
+    CHECK(iu == 0 && ic == 1);
+    snprintf(path, sizeof path, "%s/summary.md", out);
+    ih_batch_table *t = NULL;
+    CHECK(ih_batch_table_read(p, NULL, &t) == IH_OK && ih_batch_table_not_ok(t) == 0);
+    CHECK(ih_batch_table_write(t, "C1", NULL) == IH_OK);
+    ih_batch_table_free(t);
+    char *md = th_slurp(path);
+    CHECK_MSG(md && strstr(md, "Percentages relative to run C1 ("), "%s", md ? md : "(no summary.md)");
+    free(md);
+    CHECK_MSG(md_row(path, "C1", line, sizeof line) && !strstr(line, "(=)") && !strstr(line, "%"), "C1: %s", line);
+    CHECK_MSG(md_row(path, "U1", line, sizeof line) && strstr(line, "(=)"), "U1: %s", line);
+    /* the baseline's run recorded as failed: no row compares with it */
+    CHECK(ih_batch_run_failed(p, ic, "crash", "the run crashed with signal 9", NULL) == IH_OK);
+    CHECK(ih_batch_table_read(p, NULL, &t) == IH_OK && ih_batch_table_not_ok(t) == 1);
+    CHECK(ih_batch_table_write(t, "C1", NULL) == IH_OK);
+    ih_batch_table_free(t);
+    CHECK_MSG(md_row(path, "U1", line, sizeof line) && !strstr(line, "(=)") && !strstr(line, "%"), "U1: %s", line);
+    ih_plan_free(p);
+}
+
+/* Run i's summary.json rewritten with from replaced by to, committed as a run's (its MANIFEST
+ * then vouches for it: a folder copied in from elsewhere, a merged shard). */
+static int forge_summary(const ih_plan *p, int i, const char *from, const char *to) {
+    ih_plan_run r;
+    char src[700], tmp[720];
+    if (ih_plan_get(p, i, &r) != IH_OK) return -1;
+    snprintf(src, sizeof src, "%s/summary.json", r.dir);
+    snprintf(tmp, sizeof tmp, "%s.forged", src);
+    if (th_copy_edit(src, tmp, from, to) != 0) return -1;
+    char *text = th_slurp(tmp);
+    ih_file_set *set = NULL;
+    static const ih_io_hooks none = { sizeof(ih_io_hooks), NULL, NULL, 0 };
+    FILE *f = text && ih_file_set_new(r.dir, &none, &set) == IH_OK ? ih_file_set_open(set, "summary.json") : NULL;
+    if (f) fputs(text, f);
+    free(text);
+    remove(tmp);
+    return f && ih_file_set_commit(set, NULL) == IH_OK ? 0 : -1;
+}
+
+/* The fields of each RFC 4180 record of text into counts (at most max records); the count of
+ * records, or -1 when a field starts with a formula character outside quotes-and-apostrophe. */
+static int csv_records(const char *text, int *counts, int max) {
+    int n = 0, fields = 1, quoted = 0, start = 1;
+    for (const char *c = text; *c; c++) {
+        if (start && !quoted && strchr("=+@", *c)) return -1;
+        start = 0;
+        if (quoted) {
+            if (*c == '"' && c[1] == '"') c++;
+            else if (*c == '"') quoted = 0;
+        } else if (*c == '"') quoted = 1;
+        else if (*c == ',') fields++, start = 1;
+        else if (*c == '\n') {
+            if (n < max) counts[n] = fields;
+            n++, fields = 1, start = 1;
+        }
+    }
+    return n;
+}
+
+/* summary.csv from folders whose committed summary.json holds hostile text (a status, a metric
+ * name, an inputs fingerprint with commas, quotes, line breaks and a leading '='): every cell
+ * quoted as RFC 4180 and formula-neutralised, so the table keeps one record per run, each of the
+ * header's width (the status, fingerprint and metric names were written raw: a forged folder
+ * could add rows and shift columns). critical.csv's status likewise. */
+void test_study_batch_hostile_summary(void) {
+    char out[600];
+    snprintf(out, sizeof out, "%s", th_tmp("batch_hostile_summary"));
+    char cmd[700];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", out);
+    CHECK(system(cmd) == 0);
+    const char *scen[] = { "scenarios/bump.ini" }, *susp[] = { "models/suspensions/U1.ini", "models/suspensions/C1.ini" };
+    const char *sets[] = { "scenario.duration_s=0.3" };
+    ih_plan_def d = ih_plan_default_def();
+    d.outdir = out;
+    d.scenarios = scen, d.nscenarios = 1;
+    d.suspensions = susp, d.nsuspensions = 2;
+    d.sets = sets, d.nsets = 1;
+    ih_plan *p = NULL;
+    CHECK(ih_plan_create(&d, &p) == IH_OK && ih_plan_count(p) == 2);
+    if (!p) return;
+    for (int i = 0; i < 2; i++) CHECK(ih_batch_run(p, i, NULL, NAN) == IH_OK);
+    ih_plan_run r1;
+    CHECK(ih_plan_get(p, 1, &r1) == IH_OK);
+    char fp[64], bad_fp[96];
+    snprintf(fp, sizeof fp, "\"inputs_fingerprint\": \"%s\"", r1.fingerprint);
+    snprintf(bad_fp, sizeof bad_fp, "\"inputs_fingerprint\": \"=1+1,\\\"x\\n|y\"");
+    CHECK(forge_summary(p, 0, "\"status\": \"ok\"", "\"status\": \"ok\\n=cmd|x,y\\\"\", \"a,b\\n=c\": 1") == 0);
+    CHECK(forge_summary(p, 1, fp, bad_fp) == 0);
+    ih_batch_table *t = NULL;
+    char *text = NULL;
+    CHECK(ih_batch_table_read(p, NULL, &t) == IH_OK && ih_batch_table_csv(t, &text) == IH_OK);
+    int counts[8] = { 0 }, n = text ? csv_records(text, counts, 8) : -2;
+    CHECK_MSG(n == 3 && counts[1] == counts[0] && counts[2] == counts[0], "%d records (%d %d %d fields): %s", n, counts[0], counts[1],
+              counts[2], text ? text : "");
+    CHECK(t && !strcmp(ih_batch_table_status(t, 1), "stale"));
+    ih_free(text);
+    ih_batch_table_free(t);
+    ih_plan_free(p);
+    /* a critical-speed round's run whose folder says a hostile status: the bisection ends with it, quoted */
+    const char *fh[] = { "scenarios/fishhook.ini" };
+    d.scenarios = fh, d.nsuspensions = 1, d.nsets = 0;
+    p = NULL;
+    CHECK(ih_plan_create(&d, &p) == IH_OK);
+    ih_critical_study_def cd = ih_critical_study_default_def();
+    cd.lo_kmh = 40, cd.hi_kmh = 80, cd.resolution_kmh = 10;
+    ih_critical_study *s = NULL;
+    const ih_plan *round = NULL;
+    CHECK(p && ih_critical_study_create(p, &cd, &s) == IH_OK && ih_critical_study_next(s, &round) == IH_OK && round);
+    if (!round) { ih_critical_study_free(s); ih_plan_free(p); return; }
+    CHECK(ih_batch_run(round, 0, NULL, NAN) == IH_OK);
+    CHECK(forge_summary(round, 0, "\"status\": \"ok\"", "\"status\": \"=cmd,x\\n\\\"\"") == 0);
+    CHECK(ih_critical_study_take(s, NULL) == IH_OK && ih_critical_study_not_found(s) == 1);
+    text = NULL;
+    CHECK(ih_critical_study_text(s, 1, &text) == IH_OK);
+    n = text ? csv_records(text, counts, 8) : -2;
+    CHECK_MSG(n == 2 && counts[1] == counts[0], "critical.csv: %d records (%d %d fields): %s", n, counts[0], counts[1], text ? text : "");
+    ih_free(text);
+    ih_critical_study_free(s);
+    ih_plan_free(p);
+}
+
+/* critical.md's differences refer to the --baseline the CLI accepts, a suspension's folder name,
+ * also when --vary gives its runs longer names (C1__body.mass_kg=6000): its first run, not
+ * silently the scenario's first run; a run's full name still selects that run. */
+void test_study_critical_baseline_vary(void) {
+    char out[600], path[700];
+    snprintf(out, sizeof out, "%s", th_tmp("critical_baseline_vary"));
+    const char *scen[] = { "scenarios/fishhook.ini" }, *susp[] = { "models/suspensions/U1.ini", "models/suspensions/C1.ini" };
+    const char *vals[] = { "6000", "7000" };
+    ih_plan_vary v = { sizeof v, "body.mass_kg", vals, 2 };
+    ih_plan_def d = ih_plan_default_def();
+    d.outdir = out;
+    d.scenarios = scen, d.nscenarios = 1;
+    d.suspensions = susp, d.nsuspensions = 2;
+    d.vary = &v, d.nvary = 1;
+    ih_plan *p = NULL;
+    CHECK(ih_plan_create(&d, &p) == IH_OK && ih_plan_count(p) == 4);
+    CHECK(ih_mkdirs(out) == IH_OK);
+    if (!p) return;
+    static const char *const cases[][2] = { { "C1", "run C1__body.mass_kg=6000;" }, { "C1__body.mass_kg=7000", "run C1__body.mass_kg=7000;" },
+                                            { "U1", "run U1__body.mass_kg=6000;" } };
+    for (int c = 0; c < 3; c++) {
+        ih_critical_study_def cd = ih_critical_study_default_def();
+        cd.lo_kmh = 40, cd.hi_kmh = 80, cd.resolution_kmh = 10, cd.baseline = cases[c][0];
+        ih_critical_study *s = NULL;
+        CHECK(ih_critical_study_create(p, &cd, &s) == IH_OK && ih_critical_study_write(s, NULL) == IH_OK);
+        snprintf(path, sizeof path, "%s/critical.md", out);
+        char *md = th_slurp(path);
+        CHECK_MSG(md && strstr(md, cases[c][1]), "baseline %s: %s", cases[c][0], md ? md : "(no critical.md)");
+        free(md);
+        ih_critical_study_free(s);
+    }
+    ih_plan_free(p);
+}
+
+/* A plan whose runs would share a folder is refused, naming the cause: a --vary value given twice
+ * (the two runs wrote one folder: one failed as "in use" or, one after the other, overwrote the
+ * other, the exit status depending on -j), a file listed twice under two spellings; distinct
+ * files of one stem still get folders of their own. */
+void test_study_plan_shared_folder(void) {
+    const char *scen[] = { "scenarios/bump.ini" }, *two[] = { "scenarios/bump.ini", "scenarios/../scenarios/bump.ini" };
+    const char *susp[] = { "models/suspensions/C1.ini", "models/suspensions/../suspensions/C1.ini" };
+    const char *vals[] = { "6000", "7000", "6000" };
+    ih_plan_vary v = { sizeof v, "body.mass_kg", vals, 3 };
+    ih_plan_def d = ih_plan_default_def();
+    d.outdir = th_tmp("plan_shared_folder");
+    d.scenarios = scen, d.nscenarios = 1;
+    d.vary = &v, d.nvary = 1;
+    ih_plan *p = (ih_plan *)1;
+    CHECK_MSG(ih_plan_create(&d, &p) == IH_ERR_INPUT && !p && strstr(ih_last_error(), "vary body.mass_kg: the value '6000' is given twice"),
+              "%s", ih_last_error());
+    d.nvary = 0;
+    d.suspensions = susp, d.nsuspensions = 2;
+    CHECK_MSG(ih_plan_create(&d, &p) == IH_ERR_INPUT && strstr(ih_last_error(), "suspensions 1 and 2 are one file"), "%s", ih_last_error());
+    d.nsuspensions = 0;
+    d.scenarios = two, d.nscenarios = 2;
+    CHECK_MSG(ih_plan_create(&d, &p) == IH_ERR_INPUT && strstr(ih_last_error(), "scenarios 1 and 2 are one file"), "%s", ih_last_error());
+    /* C1 of two folders: two names, two folders */
+    const char *c1s[] = { "models/suspensions/C1.ini", "models/suspensions/realistic/C1.ini" };
+    d.scenarios = scen, d.nscenarios = 1;
+    d.suspensions = c1s, d.nsuspensions = 2;
+    CHECK_MSG(ih_plan_create(&d, &p) == IH_OK && ih_plan_count(p) == 2, "%s", ih_last_error());
+    ih_plan_free(p);
+    char err[2048];
+    snprintf(err, sizeof err, "batch --scenarios scenarios/bump.ini --vary body.mass_kg=6000,6000 -o %s", th_tmp("plan_shared_folder_cli"));
+    CHECK_MSG(th_run(err, err, sizeof err) == 2 && strstr(err, "the value '6000' is given twice"), "%s", err);
+}
+
+/* A run without a summary is "io_error" exactly when its worker's exit status says it could not
+ * write its folder (3), else "missing" (a mutant reading another status survived every test). */
+void test_study_batch_table_io_error(void) {
+    char out[600];
+    snprintf(out, sizeof out, "%s", th_tmp("batch_table_io_error"));
+    char cmd[700];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", out);
+    CHECK(system(cmd) == 0);
+    ih_plan *p = small_plan(out, "scenarios/bump.ini", NULL, 0);
+    if (!p) return;
+    static const int codes[] = { 0, 1, 2, 3, 130 };
+    for (int i = 0; i < 5; i++) {
+        ih_batch_table *t = NULL;
+        CHECK(ih_batch_table_read(p, &codes[i], &t) == IH_OK && ih_batch_table_not_ok(t) == 1);
+        const char *st = t ? ih_batch_table_status(t, 0) : "";
+        CHECK_MSG(!strcmp(st, codes[i] == 3 ? "io_error" : "missing"), "exit %d: %s", codes[i], st);
+        CHECK(codes[i] != 3 || strstr(ih_batch_table_message(t, 0), "could not write its folder"));
+        ih_batch_table_free(t);
+    }
+    ih_plan_free(p);
 }

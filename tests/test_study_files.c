@@ -201,4 +201,133 @@ void test_study_sweep_args(void) {
     CHECK(ih_sweep_create(&d, &s2) == IH_OK); /* the lock released by the free */
     ih_sweep_free(s2);
     ih_sweep_free(NULL);
+    /* the bisection's last points can be just over half the resolution apart: with 0.015 km/h,
+     * 30.0051 and 30.0149 (0.0098 apart, both "30.01" at two decimals) need three */
+    d.resolution_kmh = 0.015;
+    CHECK_MSG(ih_sweep_create(&d, &s) == IH_OK, "%s", ih_last_error());
+    if (!s) return;
+    CHECK(ih_sweep_result_get(s, &r) == IH_OK && r.decimals == 3);
+    CHECK(ih_sweep_point_dir(s, 30.0051, a, sizeof a) == IH_OK && ih_sweep_point_dir(s, 30.0149, b, sizeof b) == IH_OK);
+    CHECK_MSG(strcmp(a, b) != 0, "%s and %s", a, b);
+    ih_sweep_free(s);
+}
+
+/* ------------------------------------------------------------------ damaged chunks */
+
+/* Copy src to dst, keeping its first keep bytes (-1: all) and appending extra. */
+static int copy_cut(const char *src, const char *dst, long keep, const char *extra) {
+    FILE *in = fopen(src, "rb"), *out = in ? fopen(dst, "wb") : NULL;
+    long n = 0;
+    int c;
+    while (out && (c = fgetc(in)) != EOF && (keep < 0 || n < keep)) fputc(c, out), n++;
+    if (out && extra) fputs(extra, out);
+    int ok = out && fclose(out) == 0;
+    if (in) fclose(in);
+    return ok;
+}
+
+/* A chunk file that is not what ih_synth_chunk_write committed (a line cut short, one lost at the
+ * end or in the middle, a foreign line added) makes the catalogue step refuse it, naming the file,
+ * instead of cataloguing what is left (a rerun skips a chunk on disk: the catalogue would silently
+ * lose those wirings for good); the intact file gives back the same catalogue. */
+void test_study_synth_chunk_damaged(void) {
+    ih_suspension_def d;
+    CHECK(ih_suspension_load_design("models/designs/C1.ini", &d) == IH_OK);
+    const char *bb[] = { "BBBB" };
+    ih_synth *y = make_synth(&d, bb, 1, 2);
+    ih_synth_files_def fd = ih_synth_files_default_def();
+    fd.design_path = "models/designs/C1.ini";
+    fd.outdir = th_tmp("study_synth_chunk_damaged");
+    fd.top = 0;
+    ih_synth_files *f = NULL;
+    CHECK(y && ih_synth_files_create(y, &fd, &f) == IH_OK);
+    if (!f) { ih_synth_free(y); ih_suspension_def_release(&d); return; }
+    long nc = ih_synth_chunk_count(f), big = -1, lines_big = 0;
+    char path[PATH_MAX + 32], keep[PATH_MAX + 40];
+    for (long k = 0; k < nc; k++) {
+        if (!ih_synth_chunk_in_plan(f, k)) continue;
+        CHECK(ih_synth_chunk_write(f, k) == IH_OK);
+        static long idx[IH_SYNTH_CHUNK + 1];
+        snprintf(path, sizeof path, "%s/chunk_%06ld.csv", ih_synth_files_parts_dir(f), k);
+        long n = chunk_indices(path, idx, IH_SYNTH_CHUNK + 1);
+        if (n > lines_big) lines_big = n, big = k;
+    }
+    ih_synth_catalogue_info good, info;
+    CHECK_MSG(ih_synth_catalogue(f, &good) == IH_OK && good.configurations > 0, "%s", ih_last_error());
+    CHECK_MSG(big >= 0 && lines_big >= 3, "the largest chunk has %ld lines", lines_big);
+    if (big < 0 || lines_big < 3) { ih_synth_files_free(f); ih_synth_free(y); ih_suspension_def_release(&d); return; }
+    snprintf(path, sizeof path, "%s/chunk_%06ld.csv", ih_synth_files_parts_dir(f), big);
+    snprintf(keep, sizeof keep, "%s.keep", path);
+    CHECK(copy_cut(path, keep, -1, NULL));
+    FILE *kf = fopen(keep, "rb");
+    char first[8192] = "";
+    CHECK(kf && fgets(first, sizeof first, kf));
+    if (kf) fclose(kf);
+    long len1 = (long)strlen(first);
+    struct { long cut; const char *extra; const char *why; } dmg[] = {
+        { len1 / 2, NULL, "cut short" },                      /* the first line cut in the middle */
+        { len1, NULL, "ends before wiring" },                 /* only the first line */
+        { -1, "garbage\n", "not the chunk columns" },         /* a foreign line after the rows */
+        { -1, first, "not the next wiring" },                 /* a row twice */
+        { 0, NULL, "ends before wiring" },                    /* empty */
+    };
+    for (size_t i = 0; i < sizeof dmg / sizeof *dmg; i++) {
+        CHECK(copy_cut(keep, path, dmg[i].cut, dmg[i].extra));
+        ih_status st = ih_synth_catalogue(f, &info);
+        CHECK_MSG(st == IH_ERR_INPUT && has("is damaged", dmg[i].why) && strstr(ih_last_error(), path), "case %zu: %d %s", i, (int)st,
+                  ih_last_error());
+    }
+    /* a middle row lost: the rows before and after it are each the plan's, one is missing between */
+    FILE *in = fopen(keep, "rb"), *out = fopen(path, "wb");
+    char line[8192];
+    for (int n = 0; in && out && fgets(line, sizeof line, in); n++)
+        if (n != 1) fputs(line, out);
+    if (in) fclose(in);
+    if (out) fclose(out);
+    CHECK(ih_synth_catalogue(f, &info) == IH_ERR_INPUT && has("is damaged", "not the next wiring"));
+    CHECK(copy_cut(keep, path, -1, NULL));
+    CHECK(ih_synth_catalogue(f, &info) == IH_OK && info.configurations == good.configurations && info.feasible == good.feasible);
+    ih_synth_files_free(f);
+    ih_synth_free(y);
+    ih_suspension_def_release(&d);
+}
+
+/* The plan id hashes the bytes of the vehicle file (the load cases' vehicle), not its path: a copy
+ * gives the same id (its chunks are reused), an edited copy another (its chunks are not); so do
+ * the design file's bytes. (A mutant leaving the vehicle out of the id survived every test.) */
+void test_study_synth_plan_id_files(void) {
+    ih_suspension_def d;
+    CHECK(ih_suspension_load_design("models/designs/C1.ini", &d) == IH_OK);
+    const char *bb[] = { "BBBB" };
+    ih_synth *y = make_synth(&d, bb, 1, 1);
+    if (!y) { ih_suspension_def_release(&d); return; }
+    char veh[PATH_MAX], veh2[PATH_MAX], des[PATH_MAX], des2[PATH_MAX];
+    snprintf(veh, sizeof veh, "%s.ini", th_tmp("plan_id_vehicle_copy"));
+    snprintf(veh2, sizeof veh2, "%s.ini", th_tmp("plan_id_vehicle_edit"));
+    snprintf(des, sizeof des, "%s.ini", th_tmp("plan_id_design_copy"));
+    snprintf(des2, sizeof des2, "%s.ini", th_tmp("plan_id_design_edit"));
+    CHECK(th_copy_edit("models/vehicles/truck_2axle.ini", veh, NULL, NULL) == 0);
+    CHECK(th_copy_edit("models/vehicles/truck_2axle.ini", veh2, NULL, NULL) == 0);
+    FILE *f = fopen(veh2, "a");
+    CHECK(f && fputs("\n; an edit\n", f) >= 0 && fclose(f) == 0);
+    CHECK(th_copy_edit("models/designs/C1.ini", des, NULL, NULL) == 0 && th_copy_edit("models/designs/C1.ini", des2, NULL, NULL) == 0);
+    f = fopen(des2, "a");
+    CHECK(f && fputs("\n; an edit\n", f) >= 0 && fclose(f) == 0);
+    const char *vehicles[] = { "models/vehicles/truck_2axle.ini", veh, veh2, NULL, "models/vehicles/truck_2axle.ini", "models/vehicles/truck_2axle.ini" };
+    const char *designs[] = { "models/designs/C1.ini", "models/designs/C1.ini", "models/designs/C1.ini", "models/designs/C1.ini", des, des2 };
+    char id[6][20];
+    for (int i = 0; i < 6; i++) {
+        ih_synth_files_def fd = ih_synth_files_default_def();
+        fd.design_path = designs[i];
+        fd.vehicle_path = vehicles[i];
+        fd.outdir = th_tmp("plan_id_files");
+        ih_synth_files *sf = NULL;
+        CHECK_MSG(ih_synth_files_create(y, &fd, &sf) == IH_OK, "%d: %s", i, ih_last_error());
+        snprintf(id[i], sizeof id[i], "%s", sf ? ih_synth_files_plan_id(sf) : "");
+        ih_synth_files_free(sf);
+    }
+    CHECK_MSG(!strcmp(id[0], id[1]) && strcmp(id[0], id[2]) && strcmp(id[0], id[3]), "vehicle: %s %s %s %s", id[0], id[1], id[2], id[3]);
+    CHECK_MSG(!strcmp(id[0], id[4]) && strcmp(id[0], id[5]), "design: %s %s %s", id[0], id[4], id[5]);
+    ih_synth_free(y);
+    ih_suspension_def_release(&d);
 }

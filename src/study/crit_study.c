@@ -19,7 +19,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "ihsim/ihsim_study.h"
 #include "core/core.h"
 #include "study/plan.h"
 
@@ -274,7 +273,8 @@ static void csv_row(FILE *f, const ih_critical_study *s, int i) {
     ih_csv_cell(f, item_scenario(s, i));
     fputc(',', f);
     ih_csv_cell(f, item_run(s, i));
-    fprintf(f, ",%s,%s", crit_names[s->def.criterion], b->status);
+    fprintf(f, ",%s,", crit_names[s->def.criterion]);
+    ih_csv_cell(f, b->status); /* a failing run's, from its folder: quoted */
     csv_num(f, crit_speed(b));
     csv_num(f, b->below.dir ? b->below.v_kmh : NAN);
     csv_num(f, b->above.dir ? b->above.v_kmh : NAN);
@@ -300,6 +300,17 @@ static void write_csv(FILE *f, const ih_critical_study *s) {
     for (int i = 0; i < s->plan->nruns; i++) csv_row(f, s, i);
 }
 
+/* The item of i0..i1-1 the differences refer to: the one the baseline names (a run's name, else,
+ * as summary.md's --baseline, the first of the suspension's folder name), else i0. */
+static int base_item(const ih_critical_study *s, int i0, int i1) {
+    const char *b = s->def.baseline;
+    for (int i = i0; b && i < i1; i++)
+        if (!strcmp(item_run(s, i), b)) return i;
+    for (int i = i0; b && i < i1; i++)
+        if (!strcmp(ih_plan_suspension_name(s->plan, s->plan->runs[i].susp), b)) return i;
+    return i0;
+}
+
 /* The table of one scenario, items i0..i1-1 (md: markdown, else the console's aligned text). */
 static void write_table(FILE *f, const ih_critical_study *s, int i0, int i1, int md) {
     enum { NC = 6 };
@@ -321,9 +332,7 @@ static void write_table(FILE *f, const ih_critical_study *s, int i0, int i1, int
         notes[(size_t)i * NC] = ih_table_critical_note(b->status);
     }
     /* differences beside the baseline run (baseline, else the first): "(=)" within the floor, as summary.md */
-    int base = n > 0 ? 0 : -1;
-    for (int i = 0; s->def.baseline && i < n; i++)
-        if (!strcmp(item_run(s, i0 + i), s->def.baseline)) base = i;
+    int base = n > 0 ? base_item(s, i0, i1) - i0 : -1;
     ih_table_spec t = { all, NC, n, v, labels, 2, (const char *[]){ "run", "status" }, md, base, NULL, notes };
     ih_table_write(f, &t);
     free(notes);
@@ -337,9 +346,7 @@ static void md_heading(FILE *f, const ih_critical_study *s, int i0, int i1) {
     fprintf(f, " (");
     ih_md_text(f, item_file(s, i0));
     fprintf(f, ")\n\n");
-    const char *base = item_run(s, i0);
-    for (int i = i0; s->def.baseline && i < i1; i++)
-        if (!strcmp(item_run(s, i), s->def.baseline)) base = item_run(s, i);
+    const char *base = item_run(s, base_item(s, i0, i1));
     fprintf(f, "Percentages relative to run ");
     ih_md_text(f, base);
     fprintf(f, "; \"(=)\": within the metric's floor of it (the resolution for the speeds).\n\n");
