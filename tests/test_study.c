@@ -685,6 +685,8 @@ void test_study_evaluate_rank(void) {
     CHECK_MSG(!strcmp(line[1], "C10,\"\",,,az_wk_rms_mps2,1.005,1,1\n"), "%s", line[1]);
     CHECK_MSG(!strcmp(line[2], "U1,\"\",,,az_wk_rms_mps2,2,3,3\n"), "%s", line[2]);
     CHECK_MSG(!strcmp(line[3], "U2,\"\",,,,,,\n"), "%s", line[3]);
+}
+
 /* The summary.md line of run name (a table row "| name |"), into line; 1 if found. */
 static int md_row(const char *path, const char *name, char *line, size_t len) {
     char want[64];
