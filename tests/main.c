@@ -82,9 +82,12 @@ int th_failures;
     X(test_three_axle_static_loads)           \
     X(test_three_axle_compliance_symmetry)    \
     X(test_multiaxle_files)                   \
+    X(test_multiaxle_refusals)                \
     X(test_three_axle_bounce_pitch)           \
     X(test_three_axle_bump)                   \
     X(test_three_axle_bogie_equalisation)     \
+    X(test_three_axle_asym_compliance)        \
+    X(test_three_axle_jacobian)               \
     X(test_roll_gradient_compliant_tyres)     \
     X(test_damping_from_physics)              \
     X(test_stop_force_closed_form)            \

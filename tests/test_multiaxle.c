@@ -8,6 +8,7 @@
 
 #include "harness.h"
 #include "io/model_files.h"
+#include "analysis/linear.h"
 #include "analysis/modes.h"
 #include "solver/sim.h"
 
@@ -135,6 +136,21 @@ void test_multiaxle_files(void) {
     free(num);
 }
 
+/* What stays two-axle refuses more axles, naming the file and what is valid, and x_m strictly
+ * decreasing (two axles at one position are refused). */
+void test_multiaxle_refusals(void) {
+    refused("tests/fixtures/rigid_3axle.ini", "x_m = -1.0", "x_m = 2.5", "[axle.2] x_m = 2.5 m is not behind [axle.1] x_m = 2.5 m");
+    char err[2048], cmd[512];
+    snprintf(cmd, sizeof cmd, "run %s -o %s --set scenario.model=handling", RIGID3, th_tmp("rigid3_handling"));
+    CHECK_MSG(th_run(cmd, err, sizeof err) == 2 && strstr(err, "rigid_3axle.ini: the handling model has two axles; this vehicle has 3"),
+              "%s", err);
+    CHECK_MSG(th_run("props tests/fixtures/rigid_3axle_susp.ini --mode roll", err, sizeof err) == 2 &&
+              strstr(err, "rigid_3axle_susp.ini: the fixed-body properties have the paper's four-strut mode shapes; this "
+                     "suspension has 6 struts (valid: 4)"), "%s", err);
+    CHECK_MSG(th_run("analyze tests/fixtures/rigid_3axle_susp.ini", err, sizeof err) == 2 && strstr(err, "has 6 struts (valid: 4)"),
+              "%s", err);
+}
+
 /* Lower natural frequency (Hz) of the two-DOF system M = diag(m1, m2), K = [k11 k12; k12 k22]:
  * w^2 = (k11/m1 + k22/m2 - sqrt((k11/m1 - k22/m2)^2 + 4 k12^2 / (m1 m2))) / 2. */
 static double lower_f(double m1, double m2, double k11, double k12, double k22) {
@@ -237,4 +253,168 @@ void test_three_axle_bogie_equalisation(void) {
     CHECK_REL(Fb[0], W / 3, 1e-6);
     CHECK_REL(Fb[0] + Fb[1] + Fb[2], W, 1e-9);
     CHECK_MSG(Fu[2] / Fu[1] - 1 > 0.05, "unconnected: bogie axles %.6g and %.6g N", Fu[1], Fu[2]);
+}
+
+/* The asymmetric three-axle scenario with the sprung mass scaled by k, trimmed; its sample. */
+static int trim_asym(double k, sim *S, double **y, sim_sample *smp) {
+    static def_scenario scn;
+    static def_vehicle v;
+    static def_suspension s;
+    if (ih_scenario_load_src("tests/fixtures/asym_3axle_flat.ini", NULL, 0, NULL, 0, &scn) != IH_OK ||
+        ih_vehicle_load_src(scn.vehicle_path, NULL, NULL, 0, &v) != IH_OK ||
+        ih_suspension_load_src(scn.suspension_path, NULL, NULL, 0, &s) != IH_OK)
+        return -1;
+    v.mass_kg *= k;
+    if (sim_init(S, &v, &s, &scn) != 0) return -1;
+    *y = calloc((size_t)S->L.n, sizeof **y);
+    double *f = calloc((size_t)S->L.n, sizeof *f);
+    int rc = *y && f && sim_trim(S, *y) == 0 && sim_eval(S, 0.0, *y, f, smp) == 0 ? 0 : -1;
+    free(f);
+    return rc;
+}
+
+/* Every per-axle quantity read from its own axle: a three-axle vehicle whose axles differ in
+ * position, track, strut spacing, tyre rate and unsprung mass, the CG 5 cm left of the centre line,
+ * bars of different rates on axles 1 and 3. (1) The trim is an equilibrium of the whole vehicle:
+ * the tyre loads carry its weight (body and wheels), their moments about the CG balance the
+ * wheels' weights (pitch) and the body's offset weight (roll). (2) The trimmed compliance C (9
+ * ride coordinates) inverts a stiffness built here from the kinematics of MODEL.md, Vehicle: strut
+ * i at y_i = +-ts_a - e, x_a on the rigid beam of axle a (it moves (1/2 + ts/T) of its own wheel's
+ * height and (1/2 - ts/T) of the other's), defl_i = g_i . q with
+ * g_i = (1/2 + ts/T) e_own + (1/2 - ts/T) e_other - e_z - y_i e_phi + x_a e_theta, so
+ * K = sum_i k_i g_i g_i^T + sum_a k_bar,a r_a r_a^T (r_a = (g_l - g_r) / (2 ts_a)) + kt_a on each
+ * wheel; k_i each strut's static rate from two trims with the sprung mass 0.5 % lighter and heavier
+ * (its gas force against its compression: the strut's law alone). (3) The linear model's road
+ * inputs lag by the axles' distances behind the first, 3.5 and 5 m. */
+void test_three_axle_asym_compliance(void) {
+    static sim S, Sm, Sp;
+    double *y = NULL, *ym = NULL, *yp = NULL;
+    sim_sample smp, sm, sp;
+    int ok = trim_asym(1.0, &S, &y, &smp) == 0 && trim_asym(0.995, &Sm, &ym, &sm) == 0 && trim_asym(1.005, &Sp, &yp, &sp) == 0;
+    CHECK_MSG(ok, "%s", ih_last_error());
+    const double x[3] = { 2.6, -0.9, -2.4 }, T[3] = { 2.1, 1.9, 2.0 }, ts[3] = { 0.9, 0.75, 0.85 };
+    const double kt[3] = { 6e5, 8e5, 1e6 }, mu[3] = { 80, 60, 70 }, kbar[3] = { 3e5, 0, 1e5 }, ms = 18000, e = 0.05, g = 9.80665;
+    if (ok) {
+        double Fz = 0, My = 0, Mx = 0, Wu = 0, Mu = 0;
+        for (int c = 0; c < 6; c++) {
+            int a = c / 2;
+            double yt = (c % 2 ? -0.5 : 0.5) * T[a];
+            Fz += smp.corner[c].fz;
+            My += smp.corner[c].fz * x[a];
+            Mx += smp.corner[c].fz * yt;
+            Wu += mu[a] * g;
+            Mu += mu[a] * g * x[a];
+        }
+        CHECK_REL(Fz, ms * g + Wu, 1e-9);
+        CHECK_NEAR(My, Mu, 1e-9 * ms * g);
+        CHECK_NEAR(Mx, ms * g * e, 1e-9 * ms * g);
+        double ks[6];
+        for (int c = 0; c < 6; c++) {
+            double fm = sm.fstrut[c] - sm.corner[c].fstop - sm.corner[c].fbar, fp = sp.fstrut[c] - sp.corner[c].fstop - sp.corner[c].fbar;
+            ks[c] = (fp - fm) / (sp.corner[c].defl - sm.corner[c].defl);
+            CHECK(ks[c] > 1e5 && ks[c] < 1e6);
+        }
+        enum { N = 9 };
+        double K[N][N] = { { 0 } }, G[6][N] = { { 0 } }, C[N * N];
+        for (int c = 0; c < 6; c++) {
+            int a = c / 2, side = c % 2 ? -1 : 1;
+            G[c][3 + c] += 0.5 + ts[a] / T[a];
+            G[c][3 + (c ^ 1)] += 0.5 - ts[a] / T[a];
+            G[c][0] -= 1.0;
+            G[c][1] -= side * ts[a] - e;
+            G[c][2] += x[a];
+            K[3 + c][3 + c] += kt[a];
+        }
+        for (int i = 0; i < N; i++)
+            for (int j = 0; j < N; j++) {
+                for (int c = 0; c < 6; c++) K[i][j] += ks[c] * G[c][i] * G[c][j];
+                for (int a = 0; a < 3; a++) {
+                    double ri = (G[2 * a][i] - G[2 * a + 1][i]) / (2 * ts[a]), rj = (G[2 * a][j] - G[2 * a + 1][j]) / (2 * ts[a]);
+                    K[i][j] += kbar[a] * ri * rj;
+                }
+            }
+        CHECK_MSG(sim_compliance(&S, y, C) == 0, "%s", ih_last_error());
+        double worst = 0.0;
+        for (int i = 0; i < N; i++)
+            for (int j = 0; j < N; j++) {
+                double ck = 0.0;
+                for (int k = 0; k < N; k++) ck += C[i * N + k] * K[k][j];
+                worst = fmax(worst, fabs(ck - (i == j)));
+            }
+        CHECK_MSG(worst < 2e-4, "C K - I: %.3g", worst); /* measured 1.9e-5 */
+        ln_model M;
+        CHECK(ln_linearize(&S, y, &M) == 0);
+        const double lag[6] = { 0, 0, 3.5, 3.5, 5.0, 5.0 };
+        for (int c = 0; c < 6; c++) CHECK_NEAR(M.lag_m[c], lag[c], 1e-12);
+        ln_free(&M);
+    }
+    free(y);
+    free(ym);
+    free(yp);
+    sim_free(&S);
+    sim_free(&Sm);
+    sim_free(&Sp);
+}
+
+/* The analytic ride Jacobian of three axles against central differences of the right-hand side,
+ * on the ride core's rows and columns (positions and velocities): the asymmetric vehicle with
+ * damped tyres of different rates per axle and seal friction on every strut, its rear axle on the 5 cm bump (t = 1.05 s: the road's
+ * rate reaches the last stations' tyre damping), the body and wheels moving. Each entry is scaled
+ * by its column's typical change (1 cm, 0.1 m/s) against its row's largest. */
+void test_three_axle_jacobian(void) {
+    static def_scenario scn;
+    static def_vehicle v;
+    static def_suspension s;
+    static sim S;
+    if (ih_scenario_load_src("tests/fixtures/sym_3axle_bump.ini", NULL, 0, NULL, 0, &scn) != IH_OK ||
+        ih_vehicle_load_src("tests/fixtures/asym_3axle.ini", NULL, NULL, 0, &v) != IH_OK ||
+        ih_suspension_load_src("tests/fixtures/asym_3axle_susp.ini", NULL, NULL, 0, &s) != IH_OK) {
+        CHECK_MSG(0, "%s", ih_last_error());
+        return;
+    }
+    for (int a = 0; a < 3; a++) v.axle[a].tyre_c_Ns_per_m = 1000.0 * (a + 1);
+    for (int c = 0; c < 6; c++) { /* seal friction as test_analytic_jacobian's, heavier towards the rear */
+        ih_strut_def *st = &s.strut[c];
+        st->friction_coulomb_N = 100.0 * (c + 1);
+        st->friction_pressure_m2 = 4e-5;
+        st->friction_static_ratio = 1.5;
+        st->friction_stribeck_mps = 0.05;
+        st->friction_viscous_Ns_per_m = 800;
+        st->friction_smoothing_mps = 0.003;
+    }
+    if (sim_init(&S, &v, &s, &scn) != 0) { CHECK_MSG(0, "%s", ih_last_error()); return; }
+    int n = S.L.n, np = S.vm.npos;
+    double *y = calloc((size_t)n, sizeof *y), *f = calloc((size_t)n, sizeof *f), *fp = calloc((size_t)n, sizeof *fp);
+    double *fm = calloc((size_t)n, sizeof *fm), *J = calloc((size_t)n * (size_t)n, sizeof *J);
+    CHECK(sim_trim(&S, y) == 0);
+    for (int i = 0; i < np; i++) y[S.L.vel + i] = 0.05 * sin(1.0 + 2.0 * i); /* every coordinate moving */
+    const double t = 1.05;
+    CHECK(sim_eval(&S, t, y, f, NULL) == 0 && sim_jacobian(&S, t, y, f, J) == 0);
+    double worst = 0.0;
+    for (int r = 0; r < np; r++) {
+        int i = S.L.vel + r;
+        double Jd[2 * VH_NPOS_MAX], rs = 0.0;
+        for (int k = 0; k < 2 * np; k++) {
+            int j = k < np ? S.L.pos + k : S.L.vel + k - np;
+            double sc = k < np ? 0.01 : 0.1, h = (k < np ? 1e-8 : 1e-6), y0 = y[j];
+            y[j] = y0 + h;
+            sim_eval(&S, t, y, fp, NULL);
+            y[j] = y0 - h;
+            sim_eval(&S, t, y, fm, NULL);
+            y[j] = y0;
+            Jd[k] = (fp[i] - fm[i]) / (2 * h);
+            rs = fmax(rs, fabs(Jd[k]) * sc);
+        }
+        for (int k = 0; k < 2 * np; k++) {
+            int j = k < np ? S.L.pos + k : S.L.vel + k - np;
+            worst = fmax(worst, fabs(J[i + (size_t)j * n] - Jd[k]) * (k < np ? 0.01 : 0.1) / rs);
+        }
+    }
+    CHECK_MSG(worst < 1e-6, "scaled error %.3g", worst); /* measured 1.6e-9 */
+    free(y);
+    free(f);
+    free(fp);
+    free(fm);
+    free(J);
+    sim_free(&S);
 }
