@@ -140,6 +140,11 @@ void test_multiaxle_files(void) {
  * decreasing (two axles at one position are refused). */
 void test_multiaxle_refusals(void) {
     refused("tests/fixtures/rigid_3axle.ini", "x_m = -1.0", "x_m = 2.5", "[axle.2] x_m = 2.5 m is not behind [axle.1] x_m = 2.5 m");
+    /* [bar.front] is [bar.1], [bar.rear] [bar.2]: one axle's bar under both names is refused (the last read won) */
+    refused("models/suspensions/U1.ini", "[strut.fl]", "[bar.front]\nk_Nm_per_rad = 1e5\n\n[bar.1]\nk_Nm_per_rad = 9e5\n\n[strut.fl]",
+            "multi_susp.ini:46: [bar.1] and [bar.front] are both the bar of axle 1 (valid: one of them)");
+    refused("models/suspensions/U1.ini", "[strut.fl]", "[bar.2]\nk_Nm_per_rad = 1e5\n\n[bar.rear]\nk_Nm_per_rad = 9e5\n\n[strut.fl]",
+            "[bar.rear] and [bar.2] are both the bar of axle 2");
     char err[2048], cmd[512];
     snprintf(cmd, sizeof cmd, "run %s -o %s --set scenario.model=handling", RIGID3, th_tmp("rigid3_handling"));
     CHECK_MSG(th_run(cmd, err, sizeof err) == 2 && strstr(err, "rigid_3axle.ini: the handling model has two axles; this vehicle has 3"),

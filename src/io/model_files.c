@@ -248,12 +248,22 @@ static void *bind_pipe(ihini_ctx *ctx, void *def, const char *name) {
 }
 static void *bind_bar(ihini_ctx *ctx, void *def, const char *name) {
     susp_stage *st = def;
-    if (!strcmp(name, "bar.front")) return &st->def.bar_Nm_per_rad[0];
-    if (!strcmp(name, "bar.rear")) { st->bar_rear = 1; return &st->def.bar_Nm_per_rad[1]; }
-    if (name[4] >= '1' && name[4] <= '0' + IH_MAX_AXLE && name[5] == '\0') return &st->def.bar_Nm_per_rad[name[4] - '1'];
-    ihini_fail(ctx, ctx->line, "unknown section [%s] (valid: [bar.front], [bar.rear] for two axles, or [bar.1] .. [bar.%d] "
-               "by axle from the front)", name, IH_MAX_AXLE);
-    return NULL;
+    int a = -1;
+    if (!strcmp(name, "bar.front")) a = 0;
+    else if (!strcmp(name, "bar.rear")) { st->bar_rear = 1; a = 1; }
+    else if (name[4] >= '1' && name[4] <= '0' + IH_MAX_AXLE && name[5] == '\0') a = name[4] - '1';
+    if (a < 0) {
+        ihini_fail(ctx, ctx->line, "unknown section [%s] (valid: [bar.front], [bar.rear] for two axles, or [bar.1] .. [bar.%d] "
+                   "by axle from the front)", name, IH_MAX_AXLE);
+        return NULL;
+    }
+    /* [bar.front] is [bar.1] and [bar.rear] [bar.2]: one axle's bar under two names would be set by the last one read */
+    if (st->bar_section[a][0] && strcmp(st->bar_section[a], name)) {
+        ihini_fail(ctx, ctx->line, "[%s] and [%s] are both the bar of axle %d (valid: one of them)", name, st->bar_section[a], a + 1);
+        return NULL;
+    }
+    snprintf(st->bar_section[a], sizeof st->bar_section[a], "%s", name);
+    return &st->def.bar_Nm_per_rad[a];
 }
 
 static void *bind_design(ihini_ctx *ctx, void *def, const char *name) {

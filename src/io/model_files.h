@@ -22,6 +22,7 @@ typedef struct {
     int named, numbered;   /* strut or port names seen: fl fr rl rr, and 1l 1r 2l ... */
     int nstation;          /* one past the highest station named (numbered form), before the checks */
     int bar_rear;          /* [bar.rear] given (two axles only) */
+    char bar_section[IH_MAX_AXLE][12]; /* the section that set each axle's bar ([bar.front] and [bar.1] name one) */
 } susp_stage;
 typedef struct {
     def_scenario def;
