@@ -154,6 +154,26 @@ void test_multiaxle_refusals(void) {
                      "suspension has 6 struts (valid: 4)"), "%s", err);
     CHECK_MSG(th_run("analyze tests/fixtures/rigid_3axle_susp.ini", err, sizeof err) == 2 && strstr(err, "has 6 struts (valid: 4)"),
               "%s", err);
+    /* the synthesis and the sizing are four-strut: a three-axle vehicle for the load cases, or a design of six struts,
+     * refused before any wiring is evaluated (they were run through, every wiring infeasible) */
+    snprintf(cmd, sizeof cmd, "synth --vehicle tests/fixtures/rigid_3axle.ini --types BBBB --max-pipes 0 -o %s", th_tmp("synth3"));
+    CHECK_MSG(th_run(cmd, err, sizeof err) == 2 && strstr(err, "rigid_3axle.ini has 3 axles: the synthesis wires four struts on "
+              "two axles (valid: a two-axle vehicle)"), "%s", err);
+    char *d = th_slurp("models/designs/C1.ini"), *fl = d ? strstr(d, "[strut.fl]") : NULL;
+    FILE *f = fl ? fopen(th_tmp("design6.ini"), "w") : NULL;
+    if (f) {
+        fprintf(f, "%.*s", (int)(fl - d), d);
+        for (int c = 0; c < 6; c++) fprintf(f, "[strut.%d%c]\ntype = B\n\n", c / 2 + 1, c % 2 ? 'r' : 'l');
+        fclose(f);
+        static def_suspension ds;
+        ih_status st = ih_suspension_load_design_src(th_tmp("design6.ini"), NULL, &ds);
+        CHECK_MSG(st == IH_ERR_INPUT && strstr(ih_last_error(), "design6.ini:") &&
+                  strstr(ih_last_error(), ": a design input has four struts (the sizing and the synthesis are two-axle); this one "
+                         "has 6 (valid: [strut.fl] .. [strut.rr])"), "%s", ih_last_error());
+        snprintf(cmd, sizeof cmd, "size %s -o %s", th_tmp("design6.ini"), th_tmp("sized6.ini"));
+        CHECK_MSG(th_run(cmd, err, sizeof err) == 2 && strstr(err, "a design input has four struts"), "%s", err);
+    } else CHECK_MSG(0, "models/designs/C1.ini changed: update this test");
+    free(d);
 }
 
 /* Lower natural frequency (Hz) of the two-DOF system M = diag(m1, m2), K = [k11 k12; k12 k22]:

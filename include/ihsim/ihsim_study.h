@@ -159,8 +159,8 @@ typedef struct ih_synth ih_synth;
 typedef struct ih_synth_def {
     size_t size;                       /* sizeof(ih_synth_def), set by ih_synth_default_def(); checked */
     const ih_suspension_def *design;   /* the design template (ih_suspension_load_design); required */
-    const ih_vehicle_def *vehicle;     /* the vehicle of the load cases (tyres, unsprung masses); required
-                                          when load_cases is 1. Both are copied by ih_synth_create */
+    const ih_vehicle_def *vehicle;     /* the vehicle of the load cases (tyres, unsprung masses): two axles;
+                                          required when load_cases is 1. Both are copied by ih_synth_create */
     int load_cases;                    /* 1 (default): each feasible wiring's four load cases; 0: none */
     const char *const *types;          /* the plan's type strings ("ABBA", four of A or B), ntypes of them;
                                           NULL / 0 (default): all. A canonical wiring's types are the smaller

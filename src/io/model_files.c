@@ -947,6 +947,10 @@ ih_status ih_suspension_load_design_src(const char *path, const char *text, def_
             rc = ihini_fail(&ctx, where(&ctx, st.pipe_name[i], NULL), "[%s] missing required key 'length_m'", st.pipe_name[i]);
     }
     if (rc == 0) rc = suspension_stations(&ctx, &st);
+    /* the sizing and the synthesis are four-strut ([design] gives front and rear loads) */
+    if (rc == 0 && st.def.nstrut != 4)
+        rc = ihini_fail(&ctx, where(&ctx, "strut.1l", NULL), "a design input has four struts (the sizing and the synthesis "
+                        "are two-axle); this one has %d (valid: [strut.fl] .. [strut.rr])", st.def.nstrut);
     if (rc == 0) rc = check_pipes(&ctx, &st, port3_piped);
     for (int c = 0; rc == 0 && c < st.def.nstrut; c++) {
         char sec[32];
