@@ -154,6 +154,11 @@ void test_multiaxle_refusals(void) {
                      "suspension has 6 struts (valid: 4)"), "%s", err);
     CHECK_MSG(th_run("analyze tests/fixtures/rigid_3axle_susp.ini", err, sizeof err) == 2 && strstr(err, "has 6 struts (valid: 4)"),
               "%s", err);
+    /* a four-strut suspension with a three-axle vehicle: the vehicle is what does not fit (it said "this suspension has 4
+     * struts (valid: 4)") */
+    CHECK_MSG(th_run("props models/suspensions/U1.ini --mode roll --vehicle tests/fixtures/rigid_3axle.ini", err, sizeof err) == 2 &&
+              strstr(err, "rigid_3axle.ini: the fixed-body properties have the paper's four-strut mode shapes; this vehicle has 3 "
+                     "axles (valid: 2)"), "%s", err);
     /* the synthesis and the sizing are four-strut: a three-axle vehicle for the load cases, or a design of six struts,
      * refused before any wiring is evaluated (they were run through, every wiring infeasible) */
     snprintf(cmd, sizeof cmd, "synth --vehicle tests/fixtures/rigid_3axle.ini --types BBBB --max-pipes 0 -o %s", th_tmp("synth3"));

@@ -25,9 +25,14 @@ int pm_model_init(pm_model *m, const def_suspension *s, const def_vehicle *veh) 
     m->susp = *s;
     char err[512];
     int line;
-    if (s->nstrut != PM_NSTRUT || (veh && veh->naxle != PM_NSTRUT / 2)) {
+    if (s->nstrut != PM_NSTRUT) {
         ih_set_error("%s: the fixed-body properties have the paper's four-strut mode shapes; this suspension has %d "
                      "struts (valid: 4)", s->path, s->nstrut);
+        return -1;
+    }
+    if (veh && veh->naxle != PM_NSTRUT / 2) {
+        ih_set_error("%s: the fixed-body properties have the paper's four-strut mode shapes; this vehicle has %d axles "
+                     "(valid: 2)", veh->path, veh->naxle);
         return -1;
     }
     if (fl_network_build(s, &m->net, err, sizeof err, &line) != 0) {
