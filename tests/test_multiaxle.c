@@ -448,3 +448,54 @@ void test_three_axle_jacobian(void) {
     free(J);
     sim_free(&S);
 }
+
+/* Six axles (the most the engine takes): unequal spacings, tyres and wheels, two circuits (the
+ * front pair and the rear tandem piped per side). The trimmed compliance (15 ride coordinates) is
+ * symmetric (Maxwell-Betti); over a bump under the left track each axle meets it its distance
+ * behind the first / speed later and every circuit keeps its oil; a second run is byte-identical. */
+void test_six_axle(void) {
+    static sim S;
+    if (load3(&S, "tests/fixtures/six_axle_bump.ini") != 0) { CHECK_MSG(0, "%s", ih_last_error()); return; }
+    int n = S.vm.npos;
+    CHECK(S.vm.na == 6 && S.vm.ns == 12 && n == 15);
+    double *y0 = calloc((size_t)S.L.n, sizeof *y0), *C = calloc((size_t)(n * n), sizeof *C);
+    CHECK(sim_trim(&S, y0) == 0);
+    CHECK_MSG(sim_compliance(&S, y0, C) == 0, "%s", ih_last_error());
+    double worst = 0.0;
+    for (int i = 0; i < n; i++) {
+        CHECK(C[i * n + i] > 0);
+        for (int j = 0; j < n; j++) worst = fmax(worst, fabs(C[i * n + j] - C[j * n + i]) / sqrt(fabs(C[i * n + i] * C[j * n + j])));
+    }
+    CHECK_MSG(worst < 1e-7, "compliance asymmetry %.3g", worst);
+    free(y0);
+    free(C);
+    sim_free(&S);
+    char err[2048], cmd[512];
+    for (int k = 0; k < 2; k++) {
+        snprintf(cmd, sizeof cmd, "run tests/fixtures/six_axle_bump.ini -o %s", th_tmp(k ? "six_bump2" : "six_bump"));
+        CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+    }
+    char *t1 = th_slurp(th_tmp("six_bump/trace.csv")), *t2 = th_slurp(th_tmp("six_bump2/trace.csv"));
+    CHECK(t1 && t2 && !strcmp(t1, t2));
+    free(t1);
+    free(t2);
+    th_csv c;
+    if (th_csv_read(th_tmp("six_bump/trace.csv"), &c) != 0) { CHECK(0); return; }
+    const double x[6] = { 4.0, 2.6, 1.2, -0.8, -2.2, -3.6 };
+    int tc = th_csv_col(&c, "t_s");
+    for (int a = 0; a < 6; a++) {
+        char name[32];
+        double first = NAN;
+        snprintf(name, sizeof name, "road_%dl_m", a + 1);
+        int k = th_csv_col(&c, name);
+        for (long r = 0; k >= 0 && r < c.nrow && isnan(first); r++)
+            if (th_csv_at(&c, r, k) > 0) first = th_csv_at(&c, r, tc);
+        CHECK_NEAR(first, 0.5 + (x[0] - x[a]) / 10.0, 0.0021); /* 5 m, then the axle's distance, at 10 m/s */
+        snprintf(name, sizeof name, "road_%dr_m", a + 1);
+        k = th_csv_col(&c, name);
+        for (long r = 0; k >= 0 && r < c.nrow; r++) CHECK(th_csv_at(&c, r, k) == 0.0);
+    }
+    th_csv_free(&c);
+    snprintf(cmd, sizeof cmd, "%s", th_tmp("six_bump/summary.json"));
+    CHECK(th_json_number(cmd, "oil_mass_error_rel_max") < 1e-9 && th_json_number(cmd, "roll_max_deg") > 0.1);
+}
