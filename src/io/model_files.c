@@ -142,7 +142,7 @@ static void *bind_axle(ihini_ctx *ctx, void *def, const char *name) {
     if (!strcmp(name, "axle.front")) return &v->axle[0];
     if (!strcmp(name, "axle.rear")) return &v->axle[1];
     for (int a = 0; a < IH_MAX_AXLE; a++) {
-        char sec[16];
+        char sec[24];
         snprintf(sec, sizeof sec, "axle.%d", a + 1);
         if (!strcmp(name, sec)) return &v->axle[a];
     }
@@ -627,7 +627,7 @@ static int require_body_key(ihini_ctx *ctx, const char *key) {
 /* The numbered axles [axle.1] .. [axle.n]: no gap, each with its x_m, front to rear, the CG
  * between the first and the last; [body] without lf_m, lr_m (they follow from the x_m). */
 static int numbered_axles(ihini_ctx *ctx, def_vehicle *v, int n) {
-    char sec[16], prev[16] = "";
+    char sec[24], prev[24] = "";
     for (int a = 0; a < n; a++) {
         snprintf(sec, sizeof sec, "axle.%d", a + 1);
         if (ihini_line_of(ctx, sec, NULL) == 0)
@@ -661,7 +661,7 @@ static int numbered_axles(ihini_ctx *ctx, def_vehicle *v, int n) {
  * axles), or [axle.1] .. [axle.N] (numbered_axles); the two forms do not mix. */
 static int vehicle_axles(ihini_ctx *ctx, def_vehicle *v) {
     int n = 0, named = ihini_line_of(ctx, "axle.front", NULL) || ihini_line_of(ctx, "axle.rear", NULL);
-    char sec[16];
+    char sec[24];
     for (int a = 0; a < IH_MAX_AXLE; a++) {
         snprintf(sec, sizeof sec, "axle.%d", a + 1);
         if (ihini_line_of(ctx, sec, NULL) != 0) n = a + 1;
@@ -693,7 +693,7 @@ ih_status ih_vehicle_load_src(const char *path, const char *text, const char *co
     if (rc == 0) rc = ihini_check_required(&ctx);
     if (rc == 0 && ihini_line_of(&ctx, "body", NULL) == 0) rc = ihini_fail(&ctx, ctx.line, "missing section [body]");
     if (rc == 0) rc = vehicle_axles(&ctx, out);
-    char sec[16];
+    char sec[24];
     for (int a = 0; rc == 0 && a < out->naxle; a++) {
         const def_axle *ax = &out->axle[a];
         axle_section(out, a, sec, sizeof sec);
@@ -753,7 +753,7 @@ static int suspension_stations(ihini_ctx *ctx, susp_stage *st) {
                           "[strut.Nr])", IH_MAX_AXLE);
     for (int a = d->nstrut / 2; a < IH_MAX_AXLE; a++)
         if (d->bar_Nm_per_rad[a] != 0.0) {
-            char sec[16];
+            char sec[24];
             snprintf(sec, sizeof sec, "bar.%d", a + 1);
             return ihini_fail(ctx, where(ctx, sec, NULL), "[%s]: this suspension has %d axles (valid: [bar.1] .. [bar.%d])",
                               sec, d->nstrut / 2, d->nstrut / 2);

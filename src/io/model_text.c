@@ -135,7 +135,7 @@ ih_status ih_vehicle_text_of(const def_vehicle *v, char **text) {
     if (w.naxle > 2) w.lf_m = d0.lf_m, w.lr_m = d0.lr_m;
     section(&t, "vehicle", &w, &d0);
     section(&t, "body", &w, &d0);
-    char sec[16];
+    char sec[24];
     for (int a = 0; a < w.naxle && a < IH_MAX_AXLE; a++) {
         axle_section(&w, a, sec, sizeof sec);
         if (absolute(&t, sec, "tyre_file", w.axle[a].tyre_file, sizeof w.axle[a].tyre_file) == 0)
