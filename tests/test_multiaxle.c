@@ -140,6 +140,19 @@ void test_multiaxle_files(void) {
  * decreasing (two axles at one position are refused). */
 void test_multiaxle_refusals(void) {
     refused("tests/fixtures/rigid_3axle.ini", "x_m = -1.0", "x_m = 2.5", "[axle.2] x_m = 2.5 m is not behind [axle.1] x_m = 2.5 m");
+    /* a fourth axle's left strut on a three-axle suspension makes it four axles, its right one missing (it is not
+     * dropped) */
+    refused("tests/fixtures/rigid_3axle_susp.ini", "[strut.3r]", "[strut.4l]\ntype = B\nA1_m2 = 0.02\nA3_m2 = 0.003\nV10_m3 = 0.003\n"
+            "V20_m3 = 0.003\nV30_m3 = 0.0005\nV40_m3 = 4.5e-6\np0_Pa = 2e6\na12_bleed_m2 = 2e-5\n\n[strut.3r]", "missing section [strut.4r]");
+    /* station i of a numbered suspension is axle i / 2, side i % 2 (0 left): each strut where its name puts it */
+    {
+        static def_suspension s;
+        const char *p = th_tmp("multi_stations.ini");
+        CHECK(th_copy_edit("tests/fixtures/rigid_3axle_susp.ini", p, "[strut.2r]\ntype = B\nA1_m2 = 0.02", "[strut.2r]\ntype = B\nA1_m2 = 0.021") == 0);
+        CHECK(th_copy_edit(p, p, "[strut.3l]\ntype = B\nA1_m2 = 0.02", "[strut.3l]\ntype = B\nA1_m2 = 0.022") == 0);
+        CHECK_MSG(ih_suspension_load_src(p, NULL, NULL, 0, &s) == IH_OK, "%s", ih_last_error());
+        for (int c = 0; c < 6; c++) CHECK_MSG(s.strut[c].A1_m2 == (c == 3 ? 0.021 : c == 4 ? 0.022 : 0.02), "station %d A1 %g", c, s.strut[c].A1_m2);
+    }
     /* [bar.front] is [bar.1], [bar.rear] [bar.2]: one axle's bar under both names is refused (the last read won) */
     refused("models/suspensions/U1.ini", "[strut.fl]", "[bar.front]\nk_Nm_per_rad = 1e5\n\n[bar.1]\nk_Nm_per_rad = 9e5\n\n[strut.fl]",
             "multi_susp.ini:46: [bar.1] and [bar.front] are both the bar of axle 1 (valid: one of them)");
