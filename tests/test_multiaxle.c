@@ -10,6 +10,7 @@
 #include "io/model_files.h"
 #include "analysis/linear.h"
 #include "analysis/modes.h"
+#include "run/run_internal.h"
 #include "solver/sim.h"
 
 #define RIGID3 "tests/fixtures/rigid_3axle_flat.ini"
@@ -511,4 +512,21 @@ void test_six_axle(void) {
     th_csv_free(&c);
     snprintf(cmd, sizeof cmd, "%s", th_tmp("six_bump/summary.json"));
     CHECK(th_json_number(cmd, "oil_mass_error_rel_max") < 1e-9 && th_json_number(cmd, "roll_max_deg") > 0.1);
+}
+
+/* CVODE stops where each axle's wheels meet a kink of the road: the symmetric three-axle vehicle's
+ * bump (5 to 6 m, 10 m/s) gives its edges for every axle, 0.2 s apart (axles 2 m apart). */
+void test_three_axle_breaks(void) {
+    run_ctx *R = calloc(1, sizeof *R);
+    if (!R || load3(&R->S, "tests/fixtures/sym_3axle_bump.ini") != 0) { CHECK_MSG(0, "%s", ih_last_error()); free(R); return; }
+    run_find_breaks(R);
+    for (int a = 0; a < 3; a++)
+        for (int e = 0; e < 2; e++) {
+            double t = 0.5 + 0.1 * e + 0.2 * a;
+            int found = 0;
+            for (int i = 0; i < R->nbreak; i++) found |= fabs(R->breaks[i] - t) < 1e-12;
+            CHECK_MSG(found, "no stop at %g s (axle %d)", t, a + 1);
+        }
+    sim_free(&R->S);
+    free(R);
 }
