@@ -530,3 +530,37 @@ void test_three_axle_breaks(void) {
     sim_free(&R->S);
     free(R);
 }
+
+/* The tyre damping's reference compression ds (F = delta (kt + ct / ds delta')) of a wheel that
+ * hangs free at the trim keeps its first estimate, which must stay a compression: six axles with
+ * the sprung CG 0.3 m behind the first, where the rigid-beam estimate gives the last axle a negative
+ * share (-12 %). A negative ds would turn that tyre's damping into a source when it touches down. */
+void test_six_axle_lifted_tyre_damping(void) {
+    static def_scenario scn;
+    static def_vehicle v;
+    static def_suspension s;
+    static sim S;
+    if (ih_scenario_load_src("tests/fixtures/six_axle_bump.ini", NULL, 0, NULL, 0, &scn) != IH_OK ||
+        ih_vehicle_load_src(scn.vehicle_path, NULL, NULL, 0, &v) != IH_OK ||
+        ih_suspension_load_src(scn.suspension_path, NULL, NULL, 0, &s) != IH_OK) {
+        CHECK_MSG(0, "%s", ih_last_error());
+        return;
+    }
+    const double x[6] = { 0.3, -0.2, -2, -4, -6, -8 };
+    for (int a = 0; a < 6; a++) v.axle[a].x_m = x[a];
+    v.lf_m = x[0], v.lr_m = -x[5];
+    double share[IH_MAX_AXLE];
+    vh_static_shares(&v, share);
+    CHECK(share[5] < 0); /* the case this test is about */
+    if (sim_init(&S, &v, &s, &scn) != 0) { CHECK_MSG(0, "%s", ih_last_error()); return; }
+    double *y = calloc((size_t)S.L.n, sizeof *y);
+    CHECK(sim_trim(&S, y) == 0);
+    for (int c = 0; c < S.vm.ns; c++) CHECK_MSG(S.vm.tyre_ds[c] > 0, "station %d: ds %g m", c, S.vm.tyre_ds[c]);
+    /* the last axle hangs free at the trim (its share is its weight's alone) */
+    double *f = calloc((size_t)S.L.n, sizeof *f);
+    sim_sample smp;
+    CHECK(sim_eval(&S, 0.0, y, f, &smp) == 0 && smp.corner[10].fz == 0.0);
+    free(y);
+    free(f);
+    sim_free(&S);
+}

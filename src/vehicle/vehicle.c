@@ -1,6 +1,8 @@
 /* Ride-core vehicle equations (MODEL.md 5; Gillespie, Fundamentals of Vehicle Dynamics, ch. 5).
  * Invariants: small-angle kinematics z_b = z + y phi - x theta; strut forces act up on the body
  * and down on the wheel; gravity acts on every mass; the tyre force is never negative. */
+#include <math.h>
+
 #include "vehicle/vehicle.h"
 
 double vh_axle_x(const def_vehicle *v, int a) {
@@ -51,7 +53,10 @@ void vh_model_init(vh_model *vm, const def_vehicle *v, const def_suspension *s) 
         vm->stop_w[c] = s->strut[c].stop_ramp_m;
         /* front axle at road distance 0 at t = 0; two axles: the rear at -(lf + lr) */
         vm->s0[c] = a == 0 ? 0.0 : v->naxle == 2 ? -(v->lf_m + v->lr_m) : ax->x_m - v->axle[0].x_m;
-        vm->tyre_ds[c] = (0.5 * v->mass_kg * share[a] + ax->unsprung_kg) * IH_G_MPS2 / ax->tyre_k_N_per_m;
+        /* the first estimate of the tyre's static compression (the trim sets it where the tyre
+         * carries load): of three or more axles the rigid-beam share can be negative (the CG close
+         * to an end axle): that tyre hangs free at first and ds stays a compression, its wheel's */
+        vm->tyre_ds[c] = (0.5 * v->mass_kg * fmax(share[a], 0.0) + ax->unsprung_kg) * IH_G_MPS2 / ax->tyre_k_N_per_m;
     }
     for (int a = 0; a < vm->na; a++) {
         vm->ts[a] = v->axle[a].strut_half_m;
