@@ -375,7 +375,7 @@ static const ihini_section susp_sections[] = {
     { "fluid", fluid_keys, bind_fluid, "oil and gas properties, orifice model" },
     { "strut.", strut_keys, bind_strut, "one per wheel station: [strut.fl] [strut.fr] [strut.rl] [strut.rr] for two axles, or [strut.1l] [strut.1r] [strut.2l] .. [strut.Nr] (axle from the front, left or right; N 2 to 6, the vehicle's axle count; fl fr rl rr are 1l 1r 2l 2r)" },
     { "pipe.", pipe_keys, bind_pipe, "any number of pipes ([pipe.NAME]) joining two ports" },
-    { "bar.", bar_keys, bind_bar, "optional anti-roll bars: [bar.front], [bar.rear] (two axles), or [bar.1] .. [bar.N] by axle" },
+    { "bar.", bar_keys, bind_bar, "optional anti-roll bars: [bar.front], [bar.rear] (two axles), or [bar.1] .. [bar.N] by axle (one name per axle: [bar.front] is [bar.1], [bar.rear] [bar.2])" },
     { "design", design_keys, bind_design, "the design the file was sized for (written by `ihsim size`)" },
     { "vpi", vpi_keys, bind_vpi, "the paper's Table 1 qualitative stiffness scales" },
     { NULL, NULL, NULL, NULL } };
