@@ -497,6 +497,24 @@ void test_six_axle(void) {
     if (th_csv_read(th_tmp("six_bump/trace.csv"), &c) != 0) { CHECK(0); return; }
     const double x[6] = { 4.0, 2.6, 1.2, -0.8, -2.2, -3.6 };
     int tc = th_csv_col(&c, "t_s");
+    /* the summary's extremes are over all twelve stations (here the largest compression is the last axle's) */
+    double dmax = -INFINITY, fmin = INFINITY;
+    int amax = -1;
+    for (int k = 0; k < 12; k++) {
+        char name[32];
+        snprintf(name, sizeof name, "defl_%d%c_m", k / 2 + 1, k % 2 ? 'r' : 'l');
+        int jd = th_csv_col(&c, name);
+        snprintf(name, sizeof name, "fz_%d%c_N", k / 2 + 1, k % 2 ? 'r' : 'l');
+        int jf = th_csv_col(&c, name);
+        CHECK(jd >= 0 && jf >= 0);
+        for (long r = 0; jd >= 0 && jf >= 0 && r < c.nrow; r++) {
+            if (th_csv_at(&c, r, jd) > dmax) dmax = th_csv_at(&c, r, jd), amax = k / 2;
+            fmin = fmin < th_csv_at(&c, r, jf) ? fmin : th_csv_at(&c, r, jf);
+        }
+    }
+    CHECK(amax == 5);
+    CHECK_REL(th_json_number(th_tmp("six_bump/summary.json"), "defl_max_m"), dmax, 1e-8);
+    CHECK_REL(th_json_number(th_tmp("six_bump/summary.json"), "fz_min_N"), fmin, 1e-8);
     for (int a = 0; a < 6; a++) {
         char name[32];
         double first = NAN;
