@@ -91,6 +91,7 @@ int th_failures;
     X(test_six_axle)                          \
     X(test_three_axle_breaks)                 \
     X(test_six_axle_lifted_tyre_damping)      \
+    X(test_three_axle_frf)                    \
     X(test_roll_gradient_compliant_tyres)     \
     X(test_damping_from_physics)              \
     X(test_stop_force_closed_form)            \

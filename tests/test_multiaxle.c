@@ -377,6 +377,7 @@ void test_three_axle_asym_compliance(void) {
                     K[i][j] += kbar[a] * ri * rj;
                 }
             }
+        for (int c = 0; c < 6; c++) CHECK(S.vm.tyre_ds[c] == smp.corner[c].tyre_defl); /* the trim's, every station */
         CHECK_MSG(sim_compliance(&S, y, C) == 0, "%s", ih_last_error());
         double worst = 0.0;
         for (int i = 0; i < N; i++)
@@ -581,4 +582,71 @@ void test_six_axle_lifted_tyre_damping(void) {
     free(y);
     free(f);
     sim_free(&S);
+}
+
+/* The linear model's road inputs reach every axle: at 0.001 Hz (quasi-static) the symmetric
+ * three-axle vehicle's body follows a rise of the left track by half of it and rolls by it over
+ * the track (2 m); the road met by both tracks independently gives |H| = sqrt(0.5^2 + 0.5^2); and
+ * the response of the three-axle rigid body to a class C road (independent tracks of one spectrum)
+ * is left-right symmetric at every axle and the road's spectrum through the frequency responses. */
+void test_three_axle_frf(void) {
+    char err[2048], cmd[512];
+    const char *F = "tests/fixtures/sym_3axle_bump.ini";
+    snprintf(cmd, sizeof cmd, "frf %s --in track_left_m --out z_m,roll_rad --f 0.001:0.001:1 -o %s", F, th_tmp("sym3_frf_left.csv"));
+    CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+    snprintf(cmd, sizeof cmd, "frf %s --in road_m --out z_m --f 0.001:0.001:1 -o %s", F, th_tmp("sym3_frf_road.csv"));
+    CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+    th_csv c;
+    if (th_csv_read(th_tmp("sym3_frf_left.csv"), &c) == 0) {
+        CHECK_REL(th_csv_at(&c, 0, th_csv_col(&c, "z_m_per_m_mag")), 0.5, 1e-5);
+        CHECK_REL(th_csv_at(&c, 0, th_csv_col(&c, "roll_rad_per_m_mag")), 0.5, 1e-5);
+        th_csv_free(&c);
+    } else CHECK(0);
+    if (th_csv_read(th_tmp("sym3_frf_road.csv"), &c) == 0) {
+        CHECK_REL(th_csv_at(&c, 0, th_csv_col(&c, "z_m_per_m_mag")), sqrt(0.5), 1e-5);
+        th_csv_free(&c);
+    } else CHECK(0);
+    /* the road: the three-axle rigid body on its damped tyres (the symmetric vehicle's modes are all but undamped: its
+     * resonances are narrower than any frequency grid) */
+    snprintf(cmd, sizeof cmd, "frf %s --road-class C --tangent -o %s", RIGID3, th_tmp("sym3_frf_C.json"));
+    CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+    char *j = th_slurp(th_tmp("sym3_frf_C.json"));
+    for (int a = 0; j && a < 3; a++) { /* "travel_rms_m": { "1l": v, "1r": v, ... } */
+        char key[16];
+        double v[2] = { NAN, NAN };
+        for (int side = 0; side < 2; side++) {
+            snprintf(key, sizeof key, "\"%d%c\":", a + 1, side ? 'r' : 'l');
+            const char *p = strstr(strstr(j, "\"travel_rms_m\"") ? strstr(j, "\"travel_rms_m\"") : j, key);
+            if (p) v[side] = atof(p + strlen(key));
+        }
+        CHECK_MSG(v[0] > 1e-6 && fabs(v[1] / v[0] - 1) < 1e-4, "axle %d travel RMS %g and %g m", a + 1, v[0], v[1]);
+    }
+    CHECK(j != NULL);
+    /* and its travel RMS is the road's spectrum through each axle's frequency response: Gd(n) =
+     * Gd(n0) (n / n0)^-2 (class C: 256e-6 m^3, n0 = 0.1 cycles/m) over the generator's band 0.011 to
+     * 2.83 cycles/m, G(f) = Gd(f / u) / u, integrated over |H|^2 of road_m (the two tracks' powers
+     * summed), here by trapezoids on 1500 log-spaced frequencies */
+    snprintf(cmd, sizeof cmd, "frf %s --in road_m --out defl_1l_m,defl_2l_m,defl_3l_m --f %.17g:%.17g:1500 -o %s", RIGID3,
+             0.011 * 30 / 3.6, 2.83 * 30 / 3.6, th_tmp("sym3_frf_band.csv"));
+    CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+    if (j && th_csv_read(th_tmp("sym3_frf_band.csv"), &c) == 0) {
+        const double u = 30 / 3.6;
+        for (int a = 0; a < 3; a++) {
+            char col[32], key[16];
+            snprintf(col, sizeof col, "defl_%dl_m_per_m_mag", a + 1);
+            int k = th_csv_col(&c, col), fc = th_csv_col(&c, "f_Hz");
+            double var = 0.0, prev = 0.0, prev_f = 0.0;
+            for (long r = 0; k >= 0 && r < c.nrow; r++) {
+                double f = th_csv_at(&c, r, fc), h = th_csv_at(&c, r, k), g = 256e-6 * pow(f / u / 0.1, -2.0) / u, v = h * h * g;
+                if (r > 0) var += 0.5 * (v + prev) * (f - prev_f);
+                prev = v, prev_f = f;
+            }
+            snprintf(key, sizeof key, "\"%dl\":", a + 1);
+            const char *p = strstr(strstr(j, "\"travel_rms_m\""), key);
+            CHECK_MSG(k >= 0 && p && fabs(sqrt(var) / atof(p + strlen(key)) - 1) < 2e-3, "axle %d: travel RMS %g m from the FRF, %g m",
+                      a + 1, sqrt(var), p ? atof(p + strlen(key)) : NAN);
+        }
+        th_csv_free(&c);
+    } else CHECK(0);
+    free(j);
 }
