@@ -248,12 +248,22 @@ static void *bind_pipe(ihini_ctx *ctx, void *def, const char *name) {
 }
 static void *bind_bar(ihini_ctx *ctx, void *def, const char *name) {
     susp_stage *st = def;
-    if (!strcmp(name, "bar.front")) return &st->def.bar_Nm_per_rad[0];
-    if (!strcmp(name, "bar.rear")) { st->bar_rear = 1; return &st->def.bar_Nm_per_rad[1]; }
-    if (name[4] >= '1' && name[4] <= '0' + IH_MAX_AXLE && name[5] == '\0') return &st->def.bar_Nm_per_rad[name[4] - '1'];
-    ihini_fail(ctx, ctx->line, "unknown section [%s] (valid: [bar.front], [bar.rear] for two axles, or [bar.1] .. [bar.%d] "
-               "by axle from the front)", name, IH_MAX_AXLE);
-    return NULL;
+    int a = -1;
+    if (!strcmp(name, "bar.front")) a = 0;
+    else if (!strcmp(name, "bar.rear")) { st->bar_rear = 1; a = 1; }
+    else if (name[4] >= '1' && name[4] <= '0' + IH_MAX_AXLE && name[5] == '\0') a = name[4] - '1';
+    if (a < 0) {
+        ihini_fail(ctx, ctx->line, "unknown section [%s] (valid: [bar.front], [bar.rear] for two axles, or [bar.1] .. [bar.%d] "
+                   "by axle from the front)", name, IH_MAX_AXLE);
+        return NULL;
+    }
+    /* [bar.front] is [bar.1] and [bar.rear] [bar.2]: one axle's bar under two names would be set by the last one read */
+    if (st->bar_section[a][0] && strcmp(st->bar_section[a], name)) {
+        ihini_fail(ctx, ctx->line, "[%s] and [%s] are both the bar of axle %d (valid: one of them)", name, st->bar_section[a], a + 1);
+        return NULL;
+    }
+    snprintf(st->bar_section[a], sizeof st->bar_section[a], "%s", name);
+    return &st->def.bar_Nm_per_rad[a];
 }
 
 static void *bind_design(ihini_ctx *ctx, void *def, const char *name) {
@@ -365,7 +375,7 @@ static const ihini_section susp_sections[] = {
     { "fluid", fluid_keys, bind_fluid, "oil and gas properties, orifice model" },
     { "strut.", strut_keys, bind_strut, "one per wheel station: [strut.fl] [strut.fr] [strut.rl] [strut.rr] for two axles, or [strut.1l] [strut.1r] [strut.2l] .. [strut.Nr] (axle from the front, left or right; N 2 to 6, the vehicle's axle count; fl fr rl rr are 1l 1r 2l 2r)" },
     { "pipe.", pipe_keys, bind_pipe, "any number of pipes ([pipe.NAME]) joining two ports" },
-    { "bar.", bar_keys, bind_bar, "optional anti-roll bars: [bar.front], [bar.rear] (two axles), or [bar.1] .. [bar.N] by axle" },
+    { "bar.", bar_keys, bind_bar, "optional anti-roll bars: [bar.front], [bar.rear] (two axles), or [bar.1] .. [bar.N] by axle (one name per axle: [bar.front] is [bar.1], [bar.rear] [bar.2])" },
     { "design", design_keys, bind_design, "the design the file was sized for (written by `ihsim size`)" },
     { "vpi", vpi_keys, bind_vpi, "the paper's Table 1 qualitative stiffness scales" },
     { NULL, NULL, NULL, NULL } };
@@ -937,6 +947,10 @@ ih_status ih_suspension_load_design_src(const char *path, const char *text, def_
             rc = ihini_fail(&ctx, where(&ctx, st.pipe_name[i], NULL), "[%s] missing required key 'length_m'", st.pipe_name[i]);
     }
     if (rc == 0) rc = suspension_stations(&ctx, &st);
+    /* the sizing and the synthesis are four-strut ([design] gives front and rear loads) */
+    if (rc == 0 && st.def.nstrut != 4)
+        rc = ihini_fail(&ctx, where(&ctx, "strut.1l", NULL), "a design input has four struts (the sizing and the synthesis "
+                        "are two-axle); this one has %d (valid: [strut.fl] .. [strut.rr])", st.def.nstrut);
     if (rc == 0) rc = check_pipes(&ctx, &st, port3_piped);
     for (int c = 0; rc == 0 && c < st.def.nstrut; c++) {
         char sec[32];
