@@ -490,7 +490,7 @@ IH_API ih_status ih_batch_run(const ih_plan *p, int i, const ih_run_options *opt
  * lead[g] (NULL, or one int per run) the run whose model pre-run g is for. IH_ERR_INPUT for NULLs. */
 IH_API ih_status ih_batch_sis_groups(const ih_plan *p, int resume, int *group, int *lead, int *ngroups);
 /* Record in run i's folder that it produced no summary: summary.json with status (e.g. "crash")
- * and message, under the folder's lock (a no-op while another process holds it). IH_OK,
+ * and message, under the folder's lock (while another process holds it nothing is written: IH_ERR_IO). IH_OK,
  * IH_ERR_INPUT for bad arguments, IH_ERR_IO when it cannot be written. */
 IH_API ih_status ih_batch_run_failed(const ih_plan *p, int i, const char *status, const char *message,
                                      const ih_io_hooks *hooks);
