@@ -191,6 +191,7 @@ void test_study_sweep_args(void) {
     CHECK(ih_sweep_run(s, 0, &p) == IH_ERR_INPUT && has("point 0", "valid")); /* no round yet */
     CHECK(ih_sweep_report(s, 0, &p) == IH_ERR_INPUT);
     CHECK(ih_sweep_finish(s) == IH_ERR_INPUT && has("not ended", ""));
+    CHECK(ih_sweep_finish(NULL) == IH_ERR_INPUT && has("sweep is NULL", "") && ih_sweep_run(s, 0, NULL) == IH_ERR_INPUT && has("out is NULL", ""));
     ih_sweep_result r;
     CHECK(ih_sweep_result_sized(s, &r, sizeof r - 4) == IH_ERR_INPUT);
     CHECK(ih_sweep_result_get(s, &r) == IH_OK && r.state == IH_BRACKET_RUNNING && r.runs == 0 && isnan(r.below_kmh) && r.decimals >= 4);

@@ -209,7 +209,8 @@ int ih_sweep_round(ih_sweep *s) {
 double ih_sweep_speed(const ih_sweep *s, int i) { return s && i >= 0 && i < s->n ? s->pts[i] : NAN; }
 
 ih_status ih_sweep_run_sized(const ih_sweep *s, int i, ih_sweep_point *out, size_t out_size) {
-    if (!s || !out || i < 0 || i >= s->n) { ih_set_error("ih_sweep_run: point %d (valid: 0 .. %d of the round)", i, s ? s->n - 1 : -1); return IH_ERR_INPUT; }
+    if (!s || !out) { ih_set_error("ih_sweep_run: %s is NULL", !s ? "the sweep" : "out"); return IH_ERR_INPUT; }
+    if (i < 0 || i >= s->n) { ih_set_error("ih_sweep_run: point %d (valid: 0 .. %d of the round)", i, s->n - 1); return IH_ERR_INPUT; }
     if (ih_check_size("ih_sweep_run", "out_size", out_size, sizeof *out) != IH_OK) return IH_ERR_INPUT;
     char speed[64], dir[4096];
     const char *sets[SWEEP_MAX_SETS + 2];
@@ -307,7 +308,11 @@ static void drop_ahead(ih_sweep *s) {
 }
 
 ih_status ih_sweep_finish(ih_sweep *s) {
-    if (!s || !s->set || s->b.state == IH_BRACKET_RUNNING) { ih_set_error("ih_sweep_finish: the search has not ended"); return IH_ERR_INPUT; }
+    if (!s) { ih_set_error("ih_sweep_finish: the sweep is NULL"); return IH_ERR_INPUT; }
+    if (!s->set || s->b.state == IH_BRACKET_RUNNING) {
+        ih_set_error("ih_sweep_finish: %s", s->set ? "the search has not ended" : "the sweep is finished already");
+        return IH_ERR_INPUT;
+    }
     drop_ahead(s);
     ih_status st = ih_file_set_commit(s->set, NULL);
     s->set = NULL;
