@@ -49,6 +49,7 @@ int th_failures;
     X(test_table_decades)                     \
     X(test_table_floors)                      \
     X(test_natural_order)                     \
+    X(test_table_hostile_arguments)           \
     X(test_demo_table)                        \
     X(test_synth_ranking_floor)               \
     X(test_number_format)                     \

@@ -318,3 +318,46 @@ void test_natural_order(void) {
     CHECK(p && fgets(line, sizeof line, p) && !strcmp(line, "U1,U1bar,U2bar,U4,C1,C2,C10\n"));
     if (p) pclose(p);
 }
+
+/* The public table functions given hostile arguments (review r3): NULL names and tables, negative
+ * sizes and a baseline past the last row do not crash or read beyond v; ih_md_escape fills its
+ * buffer to len - 1 bytes. */
+void test_table_hostile_arguments(void) {
+    CHECK(ih_table_metric_find(NULL) == NULL && ih_table_critical_note(NULL) == NULL);
+    CHECK(ih_natcmp(NULL, NULL) == 0 && ih_natcmp(NULL, "C1") > 0 && ih_natcmp("C1", NULL) < 0);
+    CHECK(!strcmp(ih_csv_uncell(NULL), "") && ih_table_critical_columns(NULL, 6, 1.0) == 0);
+    char buf[16] = "x";
+    ih_table_header(buf, sizeof buf, NULL);
+    CHECK(buf[0] == '\0');
+    ih_md_escape(buf, 3, "ab");
+    CHECK_MSG(!strcmp(buf, "ab"), "'ab' in 3 bytes: '%s'", buf);
+    ih_md_escape(buf, 3, "a|b");
+    CHECK_MSG(!strcmp(buf, "a"), "'a|b' in 3 bytes: '%s' (no half escape)", buf);
+    ih_md_escape(buf, 1, "a");
+    CHECK(buf[0] == '\0');
+    const ih_table_metric *m = ih_table_metric_find("az_wk_rms_mps2");
+    CHECK(m != NULL);
+    if (!m) return;
+    /* two rows; v holds two more values past them, which a baseline of row 2 must not reach */
+    double v[4] = { 1.0, 2.0, 4.0, 4.0 };
+    const char *lab[2] = { "x", "y" }, *heads[1] = { "run" };
+    ih_table_spec t = { m, 1, 2, v, lab, 1, heads, 1, 2, NULL, NULL };
+    ih_table_cell(&t, 0, 0, (ih_table_fmt){ 0, 3 }, buf, sizeof buf);
+    CHECK_MSG(!strcmp(buf, "1.000"), "baseline 2 of 2 rows: '%s'", buf);
+    char *s = table_text(&t);
+    CHECK_MSG(s && !strstr(s, "%"), "baseline 2 of 2 rows: %s", s ? s : "(null)");
+    free(s);
+    ih_table_write(stdout, NULL);
+    t.nrows = -3;
+    s = table_text(&t);
+    CHECK_MSG(s && !*s, "nrows -3: '%s'", s ? s : "(null)");
+    free(s);
+    t.nrows = 2, t.cols = NULL;
+    s = table_text(&t);
+    CHECK_MSG(s && !*s, "cols NULL: '%s'", s ? s : "(null)");
+    free(s);
+    t.cols = m, t.nrows = 0, t.v = NULL, t.labels = NULL, t.baseline = -1; /* an empty table: its header */
+    s = table_text(&t);
+    CHECK_MSG(s && strstr(s, "| run |"), "no rows: '%s'", s ? s : "(null)");
+    free(s);
+}

@@ -564,7 +564,11 @@ IH_API void ih_critical_study_free(ih_critical_study *s);
  * number has 4 significant digits, in one notation per column. Also the text cells every output
  * table uses: CSV cells guarded against formula injection, Markdown escaping, the natural order of
  * names. Thread safety: every function may be called from any thread (the metric table is built
- * once, under pthread_once); FILE * are the caller's. */
+ * once, under pthread_once); FILE * are the caller's. NULL arguments: ih_table_metric_find and
+ * ih_table_critical_note give NULL, ih_natcmp orders NULL after every name, ih_csv_uncell gives "",
+ * ih_table_header an empty text, ih_table_critical_columns 0; ih_table_write writes nothing for a
+ * table it cannot read (no stream, negative sizes, a NULL array it needs); a baseline that is no row
+ * (< 0 or >= nrows) is none. */
 
 typedef struct ih_table_metric {
     const char *key;    /* summary.json's */

@@ -55,6 +55,7 @@ const char *const *ih_table_deciding(int handling) {
 }
 
 const ih_table_metric *ih_table_metric_find(const char *key) {
+    if (!key) return NULL;
     for (const ih_table_metric *m = ih_table_metrics(); m->key; m++)
         if (!strcmp(m->key, key)) return m;
     return NULL;
@@ -92,7 +93,9 @@ void ih_table_number(char *buf, size_t len, ih_table_fmt f, double v) {
 }
 
 void ih_table_header(char *buf, size_t len, const ih_table_metric *m) {
-    if (m->unit[0]) snprintf(buf, len, "%s (%s)", m->label, m->unit);
+    if (!buf || !len) return;
+    if (!m || !m->label) snprintf(buf, len, "%s", "");
+    else if (m->unit && m->unit[0]) snprintf(buf, len, "%s (%s)", m->label, m->unit);
     else snprintf(buf, len, "%s", m->label);
 }
 
@@ -119,7 +122,7 @@ void ih_table_cell(const ih_table_spec *t, int r, int c, ih_table_fmt f, char *b
     char num[48];
     if (!m->unit[0]) snprintf(num, sizeof num, "%s", v != 0 ? "yes" : "no");
     else ih_table_number(num, sizeof num, f, v);
-    double b = t->baseline >= 0 && t->baseline != r ? at(t, t->baseline, c) : NAN;
+    double b = t->baseline >= 0 && t->baseline < t->nrows && t->baseline != r ? /* a baseline of no row: none */ at(t, t->baseline, c) : NAN;
     if (!isfinite(b) || !m->unit[0]) snprintf(buf, len, "%s", num);
     else if (!ih_table_differ(m, v, b)) snprintf(buf, len, "%s (=)", num);
     else if (fabs(b) > ih_table_floor(m, b, b)) snprintf(buf, len, "%s (%+.1f %%)", num, 100.0 * (v / b - 1.0));
@@ -148,6 +151,11 @@ static void text(const ih_table_spec *t, const ih_table_fmt *fmt, int r, int c, 
 }
 
 void ih_table_write(FILE *f, const ih_table_spec *t) {
+    /* a table that cannot be read (no stream, no columns, negative sizes, labels missing)
+     * writes nothing */
+    if (!f || !t || t->nrows < 0 || t->ncols < 0 || t->nlabels < 0 || (t->ncols > 0 && !t->cols) ||
+        (t->ncols > 0 && t->nrows > 0 && !t->v) || (t->nlabels > 0 && (!t->label_heads || (t->nrows > 0 && !t->labels))))
+        return;
     int nc = t->nlabels + t->ncols;
     ih_table_fmt *fmt = calloc((size_t)(t->ncols > 0 ? t->ncols : 1), sizeof *fmt);
     int *w = calloc((size_t)(nc > 0 ? nc : 1), sizeof *w);
@@ -225,14 +233,16 @@ void ih_csv_cell(FILE *f, const char *s) {
     fputc('"', f);
 }
 
-const char *ih_csv_uncell(const char *s) { return s[0] == '\'' && s[1] && strchr("=+-@\t\r'", s[1]) ? s + 1 : s; }
+const char *ih_csv_uncell(const char *s) { return !s ? "" : s[0] == '\'' && s[1] && strchr("=+-@\t\r'", s[1]) ? s + 1 : s; }
 
 void ih_md_escape(char *out, size_t len, const char *s) {
     size_t k = 0;
     if (!len) return;
     if (!s) s = "";
-    for (const char *c = s; *c && k + 2 < len; c++) {
-        if ((c == s && strchr("=+-@", *c)) || *c == '|') out[k++] = '\\';
+    for (const char *c = s; *c; c++) {
+        int esc = (c == s && strchr("=+-@", *c)) || *c == '|';
+        if (k + (size_t)esc + 1 >= len) break; /* the character (and its backslash) and the '\0' */
+        if (esc) out[k++] = '\\';
         out[k++] = *c == '\n' || *c == '\r' || *c == '\t' ? ' ' : *c;
     }
     out[k] = '\0';
@@ -276,6 +286,7 @@ static int nat_names(const char *a, const char *b) {
 }
 
 int ih_natcmp(const char *a, const char *b) {
+    if (!a || !b) return !a - !b; /* NULL after every name, equal to itself */
     const char *sa = strrchr(a, '/'), *sb = strrchr(b, '/');
     int c = nat_names(sa ? sa + 1 : a, sb ? sb + 1 : b);
     return c ? c : strcmp(a, b);
@@ -289,6 +300,7 @@ int ih_table_critical_columns(ih_table_metric *out, int max, double res_kmh) {
         { "ltr_below", "LTR below", "-", 0, 1e-3 }, { "ltr_above", "LTR above", "-", 0, 1e-3 },
         { "roll_max_below_deg", "peak roll below", "deg", 0, 0.01 }, { "roll_max_above_deg", "peak roll above", "deg", 0, 0.01 } };
     int n = 0;
+    if (!out) return 0;
     for (; n < max && n < (int)(sizeof cols / sizeof cols[0]); n++) out[n] = cols[n];
     for (int i = 0; i < n; i++) /* the speeds are resolved to the bisection's resolution: their floor */
         if (!strcmp(out[i].unit, "km/h")) out[i].floor_abs = res_kmh;
@@ -296,5 +308,5 @@ int ih_table_critical_columns(ih_table_metric *out, int max, double res_kmh) {
 }
 
 const char *ih_table_critical_note(const char *status) {
-    return !strcmp(status, "met_at_lo") ? "below LO" : !strcmp(status, "not_met_up_to_hi") ? "above HI" : NULL;
+    return !status ? NULL : !strcmp(status, "met_at_lo") ? "below LO" : !strcmp(status, "not_met_up_to_hi") ? "above HI" : NULL;
 }
