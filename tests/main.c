@@ -285,6 +285,7 @@ int th_failures;
     X(test_study_batch_checks)                \
     X(test_study_sis_groups)                  \
     X(test_study_evaluate_rank)               \
+    X(test_study_evaluate_rank_text)          \
     X(test_study_batch_baseline)              \
     X(test_study_batch_hostile_summary)       \
     X(test_study_critical_baseline_vary)      \

@@ -687,6 +687,46 @@ void test_study_evaluate_rank(void) {
     CHECK_MSG(!strcmp(line[3], "U2,\"\",,,,,,\n"), "%s", line[3]);
 }
 
+/* ranking.md's cells hold the folders' text (review r3): a run or scenario name with '|' and a
+ * failed run's status with '|' and a line break stay in their cell (every row has the header's
+ * cells), and ranking.csv's wiring cell doubles a quote of the top file's wiring. */
+void test_study_evaluate_rank_text(void) {
+    char out[600], d[800];
+    snprintf(out, sizeof out, "%s", th_tmp("evaluate_rank_text"));
+    snprintf(d, sizeof d, "rm -rf '%s'", out);
+    CHECK(system(d) == 0);
+    const char *runs[] = { "a|b", "top9", "c" }, *scen[] = { "s|t" };
+    snprintf(d, sizeof d, "%s/evaluate/s|t/a|b", out);
+    put_file(d, "summary.json", "{\"status\": \"ok\", \"model\": \"ride\", \"az_wk_rms_mps2\": 1.0}\n");
+    snprintf(d, sizeof d, "%s/evaluate/s|t/top9", out);
+    put_file(d, "summary.json", "{\"status\": \"ok\", \"model\": \"ride\", \"az_wk_rms_mps2\": 2.0}\n");
+    snprintf(d, sizeof d, "%s/evaluate/s|t/c", out);
+    put_file(d, "summary.json", "{\"status\": \"crash|x\\ny\", \"model\": \"ride\"}\n");
+    snprintf(d, sizeof d, "%s/top", out);
+    put_file(d, "top9.ini", "; top 9\n; wiring BBBB:fl1-rr3|\"q\"\n");
+    CHECK(ih_synth_evaluate_rank(out, scen, 1, runs, 3, NULL) == IH_OK);
+    snprintf(d, sizeof d, "%s/evaluate/ranking.md", out);
+    FILE *f = fopen(d, "r");
+    char line[1024];
+    int rows = 0, want = -1;
+    while (f && fgets(line, sizeof line, f)) {
+        if (line[0] != '|') continue;
+        int cells = 0; /* the unescaped '|' of the line */
+        for (char *c = line; *c; c++) cells += *c == '|' && (c == line || c[-1] != '\\');
+        if (want < 0) want = cells;
+        CHECK_MSG(cells == want, "%d cells, the header's %d: %s", cells, want, line);
+        rows++;
+    }
+    if (f) fclose(f);
+    CHECK_MSG(rows == 5, "%d table lines (header, rule, 3 runs)", rows);
+    snprintf(d, sizeof d, "%s/evaluate/ranking.csv", out);
+    f = fopen(d, "r");
+    int quoted = 0;
+    while (f && fgets(line, sizeof line, f)) quoted |= strstr(line, "top9,\"BBBB:fl1-rr3|\"\"q\"\"\",") != NULL;
+    if (f) fclose(f);
+    CHECK_MSG(quoted, "ranking.csv's wiring cell of top9 with its quotes doubled");
+}
+
 /* The summary.md line of run name (a table row "| name |"), into line; 1 if found. */
 static int md_row(const char *path, const char *name, char *line, size_t len) {
     char want[64];

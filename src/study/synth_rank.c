@@ -189,7 +189,7 @@ static ih_status rank_evaluation(const char *outdir, const char *const *scen, in
     fprintf(cs.f, "run,wiring,static_score,static_rank");
     for (int s = 0; s < nscen; s++) { /* header cells from the scenarios' names: user text (ih_csv_cell) */
         static const char *const part[] = { "metric", "value", "rank" };
-        fprintf(md.f, " %s |", scen[s]);
+        fputc(' ', md.f), ih_md_text(md.f, scen[s]), fputs(" |", md.f); /* names and texts of the folders: ih_md_text */
         for (int k = 0; k < 3; k++) {
             char h[96];
             snprintf(h, sizeof h, "%.63s_%s", scen[s], part[k]);
@@ -203,16 +203,22 @@ static ih_status rank_evaluation(const char *outdir, const char *const *scen, in
     fprintf(md.f, "\n");
     for (int r = 0; r < nrun; r++) {
         const ev_run *e = &ev[r];
-        fprintf(md.f, "| %s | %s%s%s | ", e->name, e->wiring[0] ? "`" : "", e->wiring[0] ? e->wiring : "paper", e->wiring[0] ? "`" : "");
+        fputs("| ", md.f), ih_md_text(md.f, e->name), fputs(" | ", md.f);
+        if (e->wiring[0]) fputc('`', md.f), ih_md_text(md.f, e->wiring), fputs("` | ", md.f);
+        else fputs("paper | ", md.f);
         if (isfinite(e->score)) fprintf(md.f, "%.3f (%ld) |", e->score, e->static_rank);
         else fprintf(md.f, "- |");
         ih_csv_cell(cs.f, e->name);
-        fprintf(cs.f, ",\"%s\",", e->wiring); /* a wiring string: always quoted (it holds commas) */
+        fputs(",\"", cs.f); /* a wiring string: always quoted (it holds commas), a quote in it doubled */
+        for (const char *c = e->wiring; *c; c++) { if (*c == '"') fputc('"', cs.f); fputc(*c, cs.f); }
+        fputs("\",", cs.f);
         if (isfinite(e->score)) fprintf(cs.f, "%.6g,%ld", e->score, e->static_rank);
         else fprintf(cs.f, ",");
         for (int s = 0; s < nscen; s++) {
-            if (e->rank[s]) { ev_shown(ev, nrun, r, s); fprintf(md.f, " %s (%d) |", e->shown[s], e->rank[s]); }
-            else fprintf(md.f, " %s (not ranked) |", e->shown[s]);
+            if (e->rank[s]) ev_shown(ev, nrun, r, s);
+            fputc(' ', md.f), ih_md_text(md.f, e->shown[s]); /* a failed run's status: the folder's text */
+            if (e->rank[s]) fprintf(md.f, " (%d) |", e->rank[s]);
+            else fputs(" (not ranked) |", md.f);
             if (isfinite(e->val[s]) && e->rank[s]) fprintf(cs.f, ",%s,%.6g,%d", e->what[s], e->val[s], e->rank[s]);
             else fprintf(cs.f, ",,,");
         }
