@@ -136,6 +136,7 @@ int th_failures;
     X(test_thermal_pipe_line)                 \
     X(test_linear_friction_messages)          \
     X(test_linear_validity)                   \
+    X(test_linear_validity_branches)          \
     X(test_floor_law)                         \
     X(test_orifice_asymptotes)                \
     X(test_tyre_damping_at_trim)              \
@@ -286,6 +287,7 @@ int th_failures;
     X(test_study_sis_groups)                  \
     X(test_study_evaluate_rank)               \
     X(test_study_evaluate_rank_text)          \
+    X(test_study_evaluate_rank_mean)          \
     X(test_study_batch_baseline)              \
     X(test_study_batch_hostile_summary)       \
     X(test_study_critical_baseline_vary)      \

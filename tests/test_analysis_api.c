@@ -448,3 +448,57 @@ void test_linear_validity(void) {
     ih_linear_free(L);
     ih_model_free(m);
 }
+
+/* ih_linear_validity's branches one station each (review r3): a heavy body on fl's lowered bump
+ * stop (the trim on it, "bump"), fr 1 mm short of its bump stop at 3 x its travel RMS (nothing), rl
+ * 1 mm past it with a rebound stop farther than the bump stop (the stroke reaches the bump stop),
+ * rr past its close rebound stop at 3 sigma but not its bump stop; a light body on rl's rebound
+ * stop ("rebound"). Each station's own RMS (fl's 0: the trim's warning does not need it). */
+static int d0_of(const ih_linear *L, const char *sn, double *d0) {
+    char n[32];
+    snprintf(n, sizeof n, "defl_%s_m", sn);
+    for (int i = 0; i < L->ny; i++) if (!strcmp(L->output_names[i], n)) return *d0 = L->y0[i], 1;
+    return 0;
+}
+
+void test_linear_validity_branches(void) {
+    const char *heavy[] = { "body.mass_kg=20000", "strut.fl.bump_stop_m=0.04", "strut.rl.rebound_stop_m=0.2",
+                            "strut.rr.rebound_stop_m=0.03" };
+    ih_model *m = NULL;
+    ih_linear *L = NULL;
+    CHECK_MSG(ih_model_load("scenarios/bump.ini", heavy, 4, &m) == IH_OK && ih_linearize(m, 0, &L) == IH_OK, "%s", ih_last_error());
+    if (!L) { ih_model_free(m); return; }
+    double d0[4] = { 0 }, travel[4];
+    const char *sn[4] = { "fl", "fr", "rl", "rr" };
+    for (int c = 0; c < 4; c++) CHECK(d0_of(L, sn[c], &d0[c]));
+    travel[0] = 0;
+    travel[1] = (0.12 - d0[1]) / 3 - 1e-3 / 3;
+    travel[2] = (0.12 - d0[2]) / 3 + 1e-3 / 3;
+    travel[3] = (0.12 - d0[3]) / 3 - 1e-3 / 3; /* 1 mm short of the bump stop; past the rebound stop at 0.03 */
+    CHECK_MSG(d0[3] - 3 * travel[3] < -0.03 && d0[3] - 2 * travel[3] > -0.03, "rr: d0 %g, travel %g", d0[3], travel[3]);
+    char *t = NULL;
+    CHECK(ih_linear_validity(L, m, travel, NULL, &t) == IH_OK && t);
+    char want[3][64] = { "", "", "" };
+    snprintf(want[0], sizeof want[0], "the trim rests on strut fl's bump stop (deflection ");
+    snprintf(want[1], sizeof want[1], "strut rl: 3 x travel RMS");
+    snprintf(want[2], sizeof want[2], "strut rr: 3 x travel RMS");
+    const char *p = t;
+    for (int k = 0; k < 3 && p; k++) {
+        CHECK_MSG(!strncmp(p, want[k], strlen(want[k])), "line %d: %s", k, p);
+        p = strchr(p, '\n');
+        if (p) p++;
+    }
+    CHECK_MSG(p && *p == '\0' && !strstr(t, "strut fr"), "three lines, none of fr: %s", t);
+    ih_free(t);
+    ih_linear_free(L), L = NULL;
+    ih_model_free(m), m = NULL;
+    const char *light[] = { "body.mass_kg=6000", "strut.rl.rebound_stop_m=0.11" };
+    CHECK_MSG(ih_model_load("scenarios/bump.ini", light, 2, &m) == IH_OK && ih_linearize(m, 0, &L) == IH_OK, "%s", ih_last_error());
+    if (L) {
+        CHECK(ih_linear_validity(L, m, NULL, NULL, &t) == IH_OK && t);
+        CHECK_MSG(t && !strncmp(t, "the trim rests on strut rl's rebound stop (deflection -0.", 56) && strchr(t, '\n')[1] == '\0', "%s", t);
+        ih_free(t);
+    }
+    ih_linear_free(L);
+    ih_model_free(m);
+}

@@ -628,6 +628,14 @@ void test_study_sis_groups(void) {
     for (int i = 0; i < 12; i++) same &= group[i] == want[i];
     CHECK_MSG(same && lead[0] == 0 && lead[1] == 3, "%d groups, leads %d %d", ng, lead[0], lead[1]);
     CHECK(ih_batch_sis_groups(p, 0, group, NULL, &ng) == IH_OK && ng == 2); /* lead may be NULL */
+    /* resume: U1's first fishhook done (its folder reused), its other two still share one pre-run,
+     * led by the second; without resume the done run still counts */
+    ih_run_options opt = ih_run_default_options();
+    CHECK_MSG(ih_batch_run(p, 0, &opt, 60.0) == IH_OK && ih_plan_run_done(p, 0), "%s", ih_last_error());
+    CHECK(ih_batch_sis_groups(p, 1, group, lead, &ng) == IH_OK);
+    CHECK_MSG(ng == 2 && group[0] == -1 && group[1] == 0 && group[2] == 0 && group[3] == 1 && lead[0] == 1 && lead[1] == 3,
+              "resume: %d groups, group[0] %d, leads %d %d", ng, group[0], lead[0], lead[1]);
+    CHECK(ih_batch_sis_groups(p, 0, group, lead, &ng) == IH_OK && ng == 2 && group[0] == 0 && lead[0] == 0);
     ih_plan_free(p);
     /* one speed: every group has one run, nothing is shared */
     v.nvalues = 1;
@@ -725,6 +733,44 @@ void test_study_evaluate_rank_text(void) {
     while (f && fgets(line, sizeof line, f)) quoted |= strstr(line, "top9,\"BBBB:fl1-rr3|\"\"q\"\"\",") != NULL;
     if (f) fclose(f);
     CHECK_MSG(quoted, "ranking.csv's wiring cell of top9 with its quotes doubled");
+}
+
+/* ih_synth_evaluate_rank over two scenarios (review r3): a handling scenario ranks no rollover
+ * first, then the later rollover; a run that failed one scenario has the mean of the one it ran;
+ * the catalogue's static rank is competition ranking of the scores, lower better (ties share it). */
+void test_study_evaluate_rank_mean(void) {
+    char out[600], d[800];
+    snprintf(out, sizeof out, "%s", th_tmp("evaluate_rank_mean"));
+    snprintf(d, sizeof d, "rm -rf '%s'", out);
+    CHECK(system(d) == 0);
+    static const struct { const char *scen, *run, *json; } r[] = {
+        { "ride", "top1", "{\"status\": \"ok\", \"model\": \"ride\", \"az_wk_rms_mps2\": 1.0}\n" },
+        { "ride", "C1", "{\"status\": \"ok\", \"model\": \"ride\", \"az_wk_rms_mps2\": 1.5}\n" },
+        { "ride", "U2", "{\"status\": \"solver_failure\", \"model\": \"ride\"}\n" },
+        { "hand", "top1", "{\"status\": \"ok\", \"model\": \"handling\", \"rollover\": true, \"rollover_time_s\": 2.0, \"ltr_max\": 1.0}\n" },
+        { "hand", "C1", "{\"status\": \"ok\", \"model\": \"handling\", \"rollover\": true, \"rollover_time_s\": 3.0, \"ltr_max\": 1.0}\n" },
+        { "hand", "U2", "{\"status\": \"ok\", \"model\": \"handling\", \"rollover\": false, \"ltr_max\": 0.5}\n" },
+    };
+    for (int i = 0; i < 6; i++) {
+        snprintf(d, sizeof d, "%s/evaluate/%s/%s", out, r[i].scen, r[i].run);
+        put_file(d, "summary.json", r[i].json);
+    }
+    snprintf(d, sizeof d, "%s/top", out);
+    put_file(d, "top1.ini", "; top 1\n; wiring W:b\n");
+    put_file(out, "catalogue.csv", "index,wiring,score,paper_name\n1,\"W:a\",0.5,\n2,\"W:b\",0.5,\n3,\"W:c\",0.7,C1\n"
+                                   "4,\"W:d\",0.7,\nodd line\n\n5,\"W:e\",0.9,C2/C3\n");
+    const char *runs[] = { "top1", "C1", "U2" }, *scen[] = { "ride", "hand" };
+    CHECK(ih_synth_evaluate_rank(out, scen, 2, runs, 3, NULL) == IH_OK);
+    snprintf(d, sizeof d, "%s/evaluate/ranking.csv", out);
+    FILE *f = fopen(d, "r");
+    char line[4][512] = { "", "", "", "" };
+    for (int i = 0; f && i < 4; i++) CHECK(fgets(line[i], sizeof line[i], f) != NULL);
+    if (f) fclose(f);
+    CHECK_MSG(!strcmp(line[0], "run,wiring,static_score,static_rank,ride_metric,ride_value,ride_rank,hand_metric,hand_value,hand_rank,"
+                               "mean_rank\n"), "%s", line[0]);
+    CHECK_MSG(!strcmp(line[1], "U2,\"\",,,,,,ltr_max,0.5,1,1\n"), "%s", line[1]);
+    CHECK_MSG(!strcmp(line[2], "C1,\"\",0.7,3,az_wk_rms_mps2,1.5,2,rollover_time_s,3,2,2\n"), "%s", line[2]);
+    CHECK_MSG(!strcmp(line[3], "top1,\"W:b\",0.5,1,az_wk_rms_mps2,1,1,rollover_time_s,2,3,2\n"), "%s", line[3]);
 }
 
 /* The summary.md line of run name (a table row "| name |"), into line; 1 if found. */
