@@ -1654,9 +1654,13 @@ def _sweep_rounds(h, jobs, taken):
 def evaluate_rank(outdir, scenarios, runs):
     """synth --evaluate's ranking (ih_synth_evaluate_rank): outdir/evaluate/ranking.md and
     ranking.csv from the runs batch wrote to outdir/evaluate/SCENARIO/RUN/ (scenarios, runs: folder
-    names; e.g. ihsim.batch(scenarios, top files and paper designs, outdir=outdir + "/evaluate")),
-    each run's static score and rank from outdir/catalogue.csv. Returns ranking.csv's rows (a
-    DataFrame with pandas, else a dict of lists); bad input raises Error with the library's message."""
+    names, or one name; e.g. ihsim.batch(scenarios, top files and paper designs, outdir=outdir +
+    "/evaluate")), each run's static score and rank from outdir/catalogue.csv. Returns ranking.csv's
+    rows (a DataFrame with pandas, else a dict of lists); bad input raises Error with the library's
+    message."""
+    one = (str, bytes, os.PathLike)  # one name, not its characters
+    scenarios = [scenarios] if isinstance(scenarios, one) else list(scenarios)
+    runs = [runs] if isinstance(runs, one) else list(runs)
     sc, ru = _cstrings(scenarios, "scenarios"), _cstrings(runs, "runs")
     _check(_lib.ih_synth_evaluate_rank(_text(outdir, "outdir"), sc, len(scenarios), ru, len(runs), None))
     with open(os.path.join(os.fspath(outdir), "evaluate", "ranking.csv"), newline="") as f:

@@ -83,6 +83,11 @@ class SynthTest(unittest.TestCase):
         with self.assertRaises(ihsim.Error) as e:
             ihsim.evaluate_rank(ev, ["../bump"], runs)
         self.assertIn("without '/'", str(e.exception))
+        # one scenario as a string is that scenario, not one scenario per character (review r3)
+        one = ihsim.evaluate_rank(ev, "bump", runs)
+        for n in ref:
+            self.assertEqual(read(n), ref[n], n)
+        self.assertEqual(list(one["run"]), list(rows["run"]))
 
     def test_cli_shard_and_python_shard_merge(self):
         out = os.path.join(self.tmp, "shards")
