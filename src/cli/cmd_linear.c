@@ -180,7 +180,7 @@ static const char usage_frf[] =
     "  -h, --help         this text\n"
     "exit: 0 ok, 2 bad input, 3 I/O error\n";
 
-/* Unit of a signal from its name's suffix ("az_mps2" -> "mps2"). */
+/* --f MIN:MAX:N into *lo, *hi, *n (the frequencies of the table); 0, or cli_error's exit status. */
 static int parse_freqs(const char *spec, double *lo, double *hi, long *n) {
     char buf[128];
     if (spec && strlen(spec) >= sizeof buf) return cli_error("frf", "--f: at most %zu characters", sizeof buf - 1);
