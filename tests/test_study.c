@@ -737,7 +737,8 @@ void test_study_evaluate_rank_text(void) {
 
 /* ih_synth_evaluate_rank over two scenarios (review r3): a handling scenario ranks no rollover
  * first, then the later rollover; a run that failed one scenario has the mean of the one it ran;
- * the catalogue's static rank is competition ranking of the scores, lower better (ties share it). */
+ * the catalogue's static rank is competition ranking of the scores, lower better (ties share it),
+ * a paper name matched whole (C1 is not C10). */
 void test_study_evaluate_rank_mean(void) {
     char out[600], d[800];
     snprintf(out, sizeof out, "%s", th_tmp("evaluate_rank_mean"));
@@ -758,7 +759,7 @@ void test_study_evaluate_rank_mean(void) {
     snprintf(d, sizeof d, "%s/top", out);
     put_file(d, "top1.ini", "; top 1\n; wiring W:b\n");
     put_file(out, "catalogue.csv", "index,wiring,score,paper_name\n1,\"W:a\",0.5,\n2,\"W:b\",0.5,\n3,\"W:c\",0.7,C1\n"
-                                   "4,\"W:d\",0.7,\nodd line\n\n5,\"W:e\",0.9,C2/C3\n");
+                                   "4,\"W:d\",0.7,\nodd line\n\n5,\"W:e\",0.9,C2/C3\n6,\"W:f\",0.1,C10\n"); /* C10 is not C1 */
     const char *runs[] = { "top1", "C1", "U2" }, *scen[] = { "ride", "hand" };
     CHECK(ih_synth_evaluate_rank(out, scen, 2, runs, 3, NULL) == IH_OK);
     snprintf(d, sizeof d, "%s/evaluate/ranking.csv", out);
@@ -769,8 +770,8 @@ void test_study_evaluate_rank_mean(void) {
     CHECK_MSG(!strcmp(line[0], "run,wiring,static_score,static_rank,ride_metric,ride_value,ride_rank,hand_metric,hand_value,hand_rank,"
                                "mean_rank\n"), "%s", line[0]);
     CHECK_MSG(!strcmp(line[1], "U2,\"\",,,,,,ltr_max,0.5,1,1\n"), "%s", line[1]);
-    CHECK_MSG(!strcmp(line[2], "C1,\"\",0.7,3,az_wk_rms_mps2,1.5,2,rollover_time_s,3,2,2\n"), "%s", line[2]);
-    CHECK_MSG(!strcmp(line[3], "top1,\"W:b\",0.5,1,az_wk_rms_mps2,1,1,rollover_time_s,2,3,2\n"), "%s", line[3]);
+    CHECK_MSG(!strcmp(line[2], "C1,\"\",0.7,4,az_wk_rms_mps2,1.5,2,rollover_time_s,3,2,2\n"), "%s", line[2]);
+    CHECK_MSG(!strcmp(line[3], "top1,\"W:b\",0.5,2,az_wk_rms_mps2,1,1,rollover_time_s,2,3,2\n"), "%s", line[3]);
 }
 
 /* The summary.md line of run name (a table row "| name |"), into line; 1 if found. */

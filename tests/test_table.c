@@ -335,6 +335,8 @@ void test_table_hostile_arguments(void) {
     CHECK_MSG(!strcmp(buf, "a"), "'a|b' in 3 bytes: '%s' (no half escape)", buf);
     ih_md_escape(buf, 1, "a");
     CHECK(buf[0] == '\0');
+    ih_md_escape(buf, sizeof buf, "-a=b+c@d-e");
+    CHECK_MSG(!strcmp(buf, "\\-a=b+c@d-e"), "only a leading - = + @ escaped: '%s'", buf);
     const ih_table_metric *m = ih_table_metric_find("az_wk_rms_mps2");
     CHECK(m != NULL);
     if (!m) return;
