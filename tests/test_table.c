@@ -326,6 +326,7 @@ void test_table_hostile_arguments(void) {
     CHECK(ih_table_metric_find(NULL) == NULL && ih_table_critical_note(NULL) == NULL);
     CHECK(ih_natcmp(NULL, NULL) == 0 && ih_natcmp(NULL, "C1") > 0 && ih_natcmp("C1", NULL) < 0);
     CHECK(!strcmp(ih_csv_uncell(NULL), "") && ih_table_critical_columns(NULL, 6, 1.0) == 0);
+    CHECK(!strcmp(ih_csv_uncell("'"), "'") && !strcmp(ih_csv_uncell("'=x"), "=x") && !strcmp(ih_csv_uncell("'a"), "'a"));
     char buf[16] = "x";
     ih_table_header(buf, sizeof buf, NULL);
     CHECK(buf[0] == '\0');
