@@ -57,6 +57,17 @@ void test_three_axle_static_loads(void) {
     sim_free(&S);
 }
 
+/* Maxwell-Betti: the n x n compliance C (row-major) is symmetric, |C_ij - C_ji| below 1e-7 of
+ * sqrt(C_ii C_jj), with a positive diagonal. */
+static void check_maxwell_betti(const double *C, int n) {
+    double worst = 0.0;
+    for (int i = 0; i < n; i++) {
+        CHECK(C[i * n + i] > 0);
+        for (int j = 0; j < n; j++) worst = fmax(worst, fabs(C[i * n + j] - C[j * n + i]) / sqrt(fabs(C[i * n + i] * C[j * n + j])));
+    }
+    CHECK_MSG(worst < 1e-7, "compliance asymmetry %.3g", worst);
+}
+
 /* Maxwell-Betti for three axles: the trimmed compliance (9 ride coordinates) is symmetric, as for
  * two (test_compliance_symmetry). */
 void test_three_axle_compliance_symmetry(void) {
@@ -66,12 +77,7 @@ void test_three_axle_compliance_symmetry(void) {
     double *y0 = calloc((size_t)S.L.n, sizeof *y0), C[9 * 9];
     CHECK(n == 9 && sim_trim(&S, y0) == 0);
     CHECK_MSG(sim_compliance(&S, y0, C) == 0, "%s", ih_last_error());
-    double worst = 0.0;
-    for (int i = 0; i < n; i++) {
-        CHECK(C[i * n + i] > 0);
-        for (int j = 0; j < n; j++) worst = fmax(worst, fabs(C[i * n + j] - C[j * n + i]) / sqrt(fabs(C[i * n + i] * C[j * n + j])));
-    }
-    CHECK_MSG(worst < 1e-7, "compliance asymmetry %.3g", worst);
+    check_maxwell_betti(C, n);
     /* a load on the middle axle's wheels lifts the outer axles' (the body pivots on it) */
     CHECK(C[(VH_ZU + 2) * n + VH_ZU] < C[(VH_ZU + 2) * n + VH_ZU + 2]);
     free(y0);
@@ -476,12 +482,7 @@ void test_six_axle(void) {
     double *y0 = calloc((size_t)S.L.n, sizeof *y0), *C = calloc((size_t)(n * n), sizeof *C);
     CHECK(sim_trim(&S, y0) == 0);
     CHECK_MSG(sim_compliance(&S, y0, C) == 0, "%s", ih_last_error());
-    double worst = 0.0;
-    for (int i = 0; i < n; i++) {
-        CHECK(C[i * n + i] > 0);
-        for (int j = 0; j < n; j++) worst = fmax(worst, fabs(C[i * n + j] - C[j * n + i]) / sqrt(fabs(C[i * n + i] * C[j * n + j])));
-    }
-    CHECK_MSG(worst < 1e-7, "compliance asymmetry %.3g", worst);
+    check_maxwell_betti(C, n);
     free(y0);
     free(C);
     sim_free(&S);

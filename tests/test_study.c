@@ -785,14 +785,11 @@ static int md_row(const char *path, const char *name, char *line, size_t len) {
     return found;
 }
 
-/* summary.md's percentages refer to the baseline named (a suspension's folder name), not to the
- * scenario's first run: the baseline's row carries no comparison and names it in the heading,
- * the other run's cells compare with it ("(=)": within the floor); a baseline run that is not ok
- * is no reference (no comparison on any row) rather than a row of empty numbers. */
-void test_study_batch_baseline(void) {
-    char out[600];
-    snprintf(out, sizeof out, "%s", th_tmp("batch_baseline"));
-    char cmd[700], path[700], line[4096];
+/* A fresh folder th_tmp(name) into out, and the plan of a 0.3 s bump on U1 and C1 in it (NULL, a
+ * failed check, when it cannot be made). */
+static ih_plan *bump_u1_c1_plan(const char *name, char *out, size_t len) {
+    char cmd[700];
+    snprintf(out, len, "%s", th_tmp(name));
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", out);
     CHECK(system(cmd) == 0);
     const char *scen[] = { "scenarios/bump.ini" }, *susp[] = { "models/suspensions/U1.ini", "models/suspensions/C1.ini" };
@@ -804,6 +801,16 @@ void test_study_batch_baseline(void) {
     d.sets = sets, d.nsets = 1;
     ih_plan *p = NULL;
     CHECK(ih_plan_create(&d, &p) == IH_OK && ih_plan_count(p) == 2);
+    return p;
+}
+
+/* summary.md's percentages refer to the baseline named (a suspension's folder name), not to the
+ * scenario's first run: the baseline's row carries no comparison and names it in the heading,
+ * the other run's cells compare with it ("(=)": within the floor); a baseline run that is not ok
+ * is no reference (no comparison on any row) rather than a row of empty numbers. */
+void test_study_batch_baseline(void) {
+    char out[600], path[700], line[4096];
+    ih_plan *p = bump_u1_c1_plan("batch_baseline", out, sizeof out);
     if (!p) return;
     int iu = -1, ic = -1;
     for (int i = 0; i < 2; i++) {
@@ -878,19 +885,7 @@ static int csv_records(const char *text, int *counts, int max) {
  * could add rows and shift columns). critical.csv's status likewise. */
 void test_study_batch_hostile_summary(void) {
     char out[600];
-    snprintf(out, sizeof out, "%s", th_tmp("batch_hostile_summary"));
-    char cmd[700];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", out);
-    CHECK(system(cmd) == 0);
-    const char *scen[] = { "scenarios/bump.ini" }, *susp[] = { "models/suspensions/U1.ini", "models/suspensions/C1.ini" };
-    const char *sets[] = { "scenario.duration_s=0.3" };
-    ih_plan_def d = ih_plan_default_def();
-    d.outdir = out;
-    d.scenarios = scen, d.nscenarios = 1;
-    d.suspensions = susp, d.nsuspensions = 2;
-    d.sets = sets, d.nsets = 1;
-    ih_plan *p = NULL;
-    CHECK(ih_plan_create(&d, &p) == IH_OK && ih_plan_count(p) == 2);
+    ih_plan *p = bump_u1_c1_plan("batch_hostile_summary", out, sizeof out);
     if (!p) return;
     for (int i = 0; i < 2; i++) CHECK(ih_batch_run(p, i, NULL, NAN) == IH_OK);
     ih_plan_run r1;
@@ -911,8 +906,11 @@ void test_study_batch_hostile_summary(void) {
     ih_batch_table_free(t);
     ih_plan_free(p);
     /* a critical-speed round's run whose folder says a hostile status: the bisection ends with it, quoted */
-    const char *fh[] = { "scenarios/fishhook.ini" };
-    d.scenarios = fh, d.nsuspensions = 1, d.nsets = 0;
+    const char *fh[] = { "scenarios/fishhook.ini" }, *u1[] = { "models/suspensions/U1.ini" };
+    ih_plan_def d = ih_plan_default_def();
+    d.outdir = out;
+    d.scenarios = fh, d.nscenarios = 1;
+    d.suspensions = u1, d.nsuspensions = 1;
     p = NULL;
     CHECK(ih_plan_create(&d, &p) == IH_OK);
     ih_critical_study_def cd = ih_critical_study_default_def();
