@@ -572,12 +572,17 @@ static void critical_study_checks(ih_plan *ride, ih_plan *handling) {
     ih_critical_study_free(NULL);
 }
 
-void test_study_batch_checks(void) {
-    char out[600];
-    snprintf(out, sizeof out, "%s", th_tmp("batch_checks"));
+/* th_tmp(name) into out, emptied (removed; the runs make it again). */
+static void fresh_dir(const char *name, char *out, size_t len) {
     char cmd[700];
+    snprintf(out, len, "%s", th_tmp(name));
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", out);
     CHECK(system(cmd) == 0);
+}
+
+void test_study_batch_checks(void) {
+    char out[600];
+    fresh_dir("batch_checks", out, sizeof out);
     const char *bad[] = { "body.mass_kg=-1" };
     ih_plan *p = small_plan(out, "scenarios/bump.ini", bad, 1), *h = small_plan(out, "scenarios/fishhook.ini", NULL, 0);
     ih_plan *ride = small_plan(out, "scenarios/bump.ini", NULL, 0);
@@ -788,10 +793,7 @@ static int md_row(const char *path, const char *name, char *line, size_t len) {
 /* A fresh folder th_tmp(name) into out, and the plan of a 0.3 s bump on U1 and C1 in it (NULL, a
  * failed check, when it cannot be made). */
 static ih_plan *bump_u1_c1_plan(const char *name, char *out, size_t len) {
-    char cmd[700];
-    snprintf(out, len, "%s", th_tmp(name));
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", out);
-    CHECK(system(cmd) == 0);
+    fresh_dir(name, out, len);
     const char *scen[] = { "scenarios/bump.ini" }, *susp[] = { "models/suspensions/U1.ini", "models/suspensions/C1.ini" };
     const char *sets[] = { "scenario.duration_s=0.3" };
     ih_plan_def d = ih_plan_default_def();
@@ -1002,10 +1004,7 @@ void test_study_plan_shared_folder(void) {
  * write its folder (3), else "missing" (a mutant reading another status survived every test). */
 void test_study_batch_table_io_error(void) {
     char out[600];
-    snprintf(out, sizeof out, "%s", th_tmp("batch_table_io_error"));
-    char cmd[700];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", out);
-    CHECK(system(cmd) == 0);
+    fresh_dir("batch_table_io_error", out, sizeof out);
     ih_plan *p = small_plan(out, "scenarios/bump.ini", NULL, 0);
     if (!p) return;
     static const int codes[] = { 0, 1, 2, 3, 130 };
