@@ -47,6 +47,8 @@ typedef struct th_csv { int ncol; long nrow; char **names; double *v; } th_csv;
 int th_run(const char *args, char *err, size_t errlen);
 /* Directory for test outputs (IHSIM_TMP or build/test_tmp) joined with name. */
 const char *th_tmp(const char *name);
+/* th_tmp(name) removed first: a test's own empty folder (the runs make it again); a failed check if it cannot be. */
+const char *th_fresh_tmp(const char *name);
 int th_csv_read(const char *path, th_csv *out);
 int th_csv_col(const th_csv *c, const char *name);   /* -1 if absent */
 double th_csv_at(const th_csv *c, long row, int col);

@@ -192,9 +192,7 @@ static int crash_records(const char *dir) {
  * nothing written", no summary.json saying "crash", no temporary. */
 void test_pool_evaluate_wall_no_crash(void) {
     char d[600], cmd[4096], err[16384], ev[700];
-    snprintf(d, sizeof d, "%s", th_tmp("pool_eval_wall"));
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", d);
-    CHECK(system(cmd) == 0);
+    snprintf(d, sizeof d, "%s", th_fresh_tmp("pool_eval_wall"));
     snprintf(cmd, sizeof cmd, "synth --types BBBB --max-pipes 2 --top 1 -j 2 -o '%s'", d);
     CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
     snprintf(cmd, sizeof cmd, "synth --evaluate scenarios/random_road.ini --top 1 -j 2 --max-wall-s 1.0 -o '%s'", d);

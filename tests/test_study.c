@@ -572,17 +572,9 @@ static void critical_study_checks(ih_plan *ride, ih_plan *handling) {
     ih_critical_study_free(NULL);
 }
 
-/* th_tmp(name) into out, emptied (removed; the runs make it again). */
-static void fresh_dir(const char *name, char *out, size_t len) {
-    char cmd[700];
-    snprintf(out, len, "%s", th_tmp(name));
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", out);
-    CHECK(system(cmd) == 0);
-}
-
 void test_study_batch_checks(void) {
     char out[600];
-    fresh_dir("batch_checks", out, sizeof out);
+    snprintf(out, sizeof out, "%s", th_fresh_tmp("batch_checks"));
     const char *bad[] = { "body.mass_kg=-1" };
     ih_plan *p = small_plan(out, "scenarios/bump.ini", bad, 1), *h = small_plan(out, "scenarios/fishhook.ini", NULL, 0);
     ih_plan *ride = small_plan(out, "scenarios/bump.ini", NULL, 0);
@@ -666,9 +658,7 @@ static void put_file(const char *dir, const char *name, const char *text) {
  * mean rank, equal means in the names' natural order (C2 before C10). Bad arguments name themselves. */
 void test_study_evaluate_rank(void) {
     char out[600], d[800];
-    snprintf(out, sizeof out, "%s", th_tmp("evaluate_rank"));
-    snprintf(d, sizeof d, "rm -rf '%s'", out);
-    CHECK(system(d) == 0);
+    snprintf(out, sizeof out, "%s", th_fresh_tmp("evaluate_rank"));
     static const struct { const char *run, *json; } r[] = {
         { "C10", "{\"status\": \"ok\", \"model\": \"ride\", \"az_wk_rms_mps2\": 1.005}\n" },
         { "C2", "{\"status\": \"ok\", \"model\": \"ride\", \"az_wk_rms_mps2\": 1.0}\n" },
@@ -705,9 +695,7 @@ void test_study_evaluate_rank(void) {
  * cells), and ranking.csv's wiring cell doubles a quote of the top file's wiring. */
 void test_study_evaluate_rank_text(void) {
     char out[600], d[800];
-    snprintf(out, sizeof out, "%s", th_tmp("evaluate_rank_text"));
-    snprintf(d, sizeof d, "rm -rf '%s'", out);
-    CHECK(system(d) == 0);
+    snprintf(out, sizeof out, "%s", th_fresh_tmp("evaluate_rank_text"));
     const char *runs[] = { "a|b", "top9", "c" }, *scen[] = { "s|t" };
     snprintf(d, sizeof d, "%s/evaluate/s|t/a|b", out);
     put_file(d, "summary.json", "{\"status\": \"ok\", \"model\": \"ride\", \"az_wk_rms_mps2\": 1.0}\n");
@@ -746,9 +734,7 @@ void test_study_evaluate_rank_text(void) {
  * a paper name matched whole (C1 is not C10). */
 void test_study_evaluate_rank_mean(void) {
     char out[600], d[800];
-    snprintf(out, sizeof out, "%s", th_tmp("evaluate_rank_mean"));
-    snprintf(d, sizeof d, "rm -rf '%s'", out);
-    CHECK(system(d) == 0);
+    snprintf(out, sizeof out, "%s", th_fresh_tmp("evaluate_rank_mean"));
     static const struct { const char *scen, *run, *json; } r[] = {
         { "ride", "top1", "{\"status\": \"ok\", \"model\": \"ride\", \"az_wk_rms_mps2\": 1.0}\n" },
         { "ride", "C1", "{\"status\": \"ok\", \"model\": \"ride\", \"az_wk_rms_mps2\": 1.5}\n" },
@@ -793,7 +779,7 @@ static int md_row(const char *path, const char *name, char *line, size_t len) {
 /* A fresh folder th_tmp(name) into out, and the plan of a 0.3 s bump on U1 and C1 in it (NULL, a
  * failed check, when it cannot be made). */
 static ih_plan *bump_u1_c1_plan(const char *name, char *out, size_t len) {
-    fresh_dir(name, out, len);
+    snprintf(out, len, "%s", th_fresh_tmp(name));
     const char *scen[] = { "scenarios/bump.ini" }, *susp[] = { "models/suspensions/U1.ini", "models/suspensions/C1.ini" };
     const char *sets[] = { "scenario.duration_s=0.3" };
     ih_plan_def d = ih_plan_default_def();
@@ -1004,7 +990,7 @@ void test_study_plan_shared_folder(void) {
  * write its folder (3), else "missing" (a mutant reading another status survived every test). */
 void test_study_batch_table_io_error(void) {
     char out[600];
-    fresh_dir("batch_table_io_error", out, sizeof out);
+    snprintf(out, sizeof out, "%s", th_fresh_tmp("batch_table_io_error"));
     ih_plan *p = small_plan(out, "scenarios/bump.ini", NULL, 0);
     if (!p) return;
     static const int codes[] = { 0, 1, 2, 3, 130 };

@@ -34,6 +34,14 @@ const char *th_tmp(const char *name) {
     return buf[k];
 }
 
+const char *th_fresh_tmp(const char *name) {
+    const char *p = th_tmp(name);
+    char cmd[1100];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", p);
+    CHECK(system(cmd) == 0);
+    return p;
+}
+
 int th_run(const char *args, char *err, size_t errlen) {
     const char *errfile = th_tmp("last_stderr.txt");
     size_t len = strlen(bin()) + strlen(args) + 2 * strlen(errfile) + 16;
