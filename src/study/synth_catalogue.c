@@ -30,7 +30,7 @@ typedef struct cat_row {
 
 typedef struct catalogue { cat_row *r; long n, cap; } catalogue;
 
-static int field(const char *line, int k, char *out, size_t len) {
+int sc_field(const char *line, int k, char *out, size_t len) {
     const char *p = line;
     for (int i = 0; i < k; i++) {
         if (*p == '"') { p = strchr(p + 1, '"'); if (!p) return -1; }
@@ -46,7 +46,7 @@ static int field(const char *line, int k, char *out, size_t len) {
 }
 
 /* The start of each field of line (quoted fields skipped whole), at most max: the count. Then
- * field(f[k], 0, ...) reads field k without scanning the line again. */
+ * sc_field(f[k], 0, ...) reads field k without scanning the line again. */
 static int split_fields(const char *line, const char **f, int max) {
     const char *p = line;
     int n = 0;
@@ -63,7 +63,7 @@ static int split_fields(const char *line, const char **f, int max) {
 static double fnum(const char *line, int k) {
     char b[64];
     double v;
-    if (field(line, k, b, sizeof b) != 0 || ih_parse_double(b, &v) != 0) return NAN;
+    if (sc_field(line, k, b, sizeof b) != 0 || ih_parse_double(b, &v) != 0) return NAN;
     return v;
 }
 
@@ -127,8 +127,8 @@ static ih_status read_chunks(const sc_opts *y, catalogue *cat) {
             int nf = split_fields(line, fl, C_ESIS + 1);
 #define F(k) ((k) < nf ? fl[k] : "")
             r->index = (long)fnum(F(C_INDEX), 0);
-            field(F(C_WIRING), 0, r->wiring, sizeof r->wiring);
-            field(F(C_ESIS), 0, r->esis, sizeof r->esis);
+            sc_field(F(C_WIRING), 0, r->wiring, sizeof r->wiring);
+            sc_field(F(C_ESIS), 0, r->esis, sizeof r->esis);
             r->pipes = (int)fnum(F(C_PIPES), 0);
             r->dof = (int)fnum(F(C_DOF), 0);
             r->feasible = (int)fnum(F(C_FEAS), 0);

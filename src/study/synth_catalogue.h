@@ -15,6 +15,10 @@ typedef struct sc_opts {
     long nchunks;
 } sc_opts;
 
+/* Field k (0-based) of a catalogue or chunk CSV line into out (len bytes, cut to fit): a quoted
+ * field without its quotes. 0, or -1 when the line has fewer fields. */
+int sc_field(const char *line, int k, char *out, size_t len);
+
 /* Read the chunks, derive the columns, write the set; info's counts filled (top -1 on a write
  * error). IH_OK, IH_ERR_INPUT (a chunk missing) or IH_ERR_IO, the message set. */
 ih_status sc_build(const sc_opts *y, ih_synth_catalogue_info *info);

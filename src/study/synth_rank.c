@@ -17,12 +17,7 @@
 #include "core/core.h"
 #include "ihsim/ihsim_io.h"
 #include "ihsim/ihsim_study.h"
-
-/* The wiring of a catalogue line (index,"WIRING",...: its first quoted field) into out. */
-static void line_wiring(const char *line, char *out, size_t len) {
-    const char *a = strchr(line, '"'), *b = a ? strchr(a + 1, '"') : NULL;
-    snprintf(out, len, "%.*s", b ? (int)(b - a - 1) : 0, b ? a + 1 : "");
-}
+#include "study/synth_catalogue.h"
 
 #define EV_MAX_RUNS IH_SYNTH_EVAL_MAX_RUNS
 #define EV_MAX_SCEN IH_SYNTH_EVAL_MAX_SCENARIOS
@@ -92,7 +87,7 @@ static void static_ranks(const char *outdir, ev_run *ev, int nrun) {
         if (prev && prev[1]) ih_parse_double(prev + 1, &sc);
         if (n == cap2) { cap2 = cap2 ? 2 * cap2 : 4096; double *t = realloc(all, sizeof *all * (size_t)cap2); if (!t) break; all = t; }
         all[n++] = isfinite(sc) ? sc : INFINITY;
-        line_wiring(line, w, sizeof w);
+        if (sc_field(line, 1, w, sizeof w) != 0) w[0] = '\0'; /* index,"WIRING",...: the catalogue's wiring */
         for (int r = 0; r < nrun; r++)
             if ((ev[r].wiring[0] && !strcmp(w, ev[r].wiring)) || (!ev[r].wiring[0] && name[0] && name_in(ev[r].name, name))) ev[r].score = sc;
     }
