@@ -64,6 +64,7 @@ IH_API int ih_bracket_max_runs(const ih_bracket *b);
 
 #define IH_CRITICAL_MAX_MPS 100.0          /* the scenario's speed range: 0 .. 100 m/s (360 km/h) */
 #define IH_CRITICAL_MIN_RES_MPS (1e-6 / 3.6) /* step and resolution at least 1e-6 km/h (ihsim sweep's floor) */
+#define IH_CRITICAL_STUDY_MIN_RES_KMH 1e-3 /* a study's resolution at least this: its runs' speeds are named "%.4f" */
 
 typedef enum {
     IH_CRITERION_LIFT = 0,       /* both tyres of one side unloaded (summary two_wheel_lift) */

@@ -399,14 +399,13 @@ static int bisect_all(batch *b, ih_critical_study *s) {
     return rc;
 }
 
-/* The bounds of --critical-speed, before any run (a ride scenario, too many runs, --list). */
+/* The bounds of --critical-speed, before any run (too many runs, --list; a ride scenario is refused
+ * when the study is created). */
 static int critical_check(batch *b) {
     if (crit_check(&b->crit, plan_size(b), MAX_RUNS) != 0) return -1;
     if (!b->crit.on) return 0;
     if (b->list) return cli_error("batch", "--list with --critical-speed: a bisection's speeds depend on its runs "
                                   "(valid: --shard K/N, then --merge)");
-    for (int i = 0; i < b->nscen; i++)
-        if (crit_check_scenario(b->scen[i], b->sets, b->nset) != 0) return -1;
     return 0;
 }
 
@@ -424,17 +423,22 @@ static int crit_report(const batch *b, const ih_critical_study *s, int ended) {
     return ended == -1 ? 130 : io || ended == -3 ? 3 : bad ? 1 : 0;
 }
 
-/* Every run of the plan bisected; the exit status. */
-static int critical(batch *b) {
+/* The study of --critical-speed over the plan (the library refuses a ride scenario), before OUTDIR is
+ * touched: 0, or the exit status after a message. */
+static int crit_create(const batch *b, ih_critical_study **s) {
     ih_critical_study_def d = ih_critical_study_default_def();
     d.lo_kmh = b->crit.lo_kmh;
     d.hi_kmh = b->crit.hi_kmh;
     d.resolution_kmh = b->crit.res_kmh;
-    d.criterion = (ih_criterion)b->crit.criterion; /* lift, height, rollover: the same order */
+    d.criterion = b->crit.criterion;
     d.baseline = b->crit.baseline;
-    ih_critical_study *s = NULL;
-    ih_status st = ih_critical_study_create(b->plan, &d, &s);
+    ih_status st = ih_critical_study_create(b->plan, &d, s);
     if (st != IH_OK) { cli_error("batch", "%s", ih_last_error()); return st == IH_ERR_IO ? 3 : 2; }
+    return 0;
+}
+
+/* Every run of the plan bisected (s is freed here); the exit status. */
+static int critical(batch *b, ih_critical_study *s) {
     fprintf(stderr, "batch: %d critical-speed bisections of up to %d runs, %d workers, into %s/\n", b->nruns,
             crit_runs_per_item(&b->crit), b->jobs, b->outdir);
     int rc = crit_report(b, s, bisect_all(b, s));
@@ -563,10 +567,12 @@ static void batch_release(batch *b) {
 /* The plan's runs and tables, after its options: the exit status. */
 static int batch_main(batch *b) {
     if (plan(b) != 0 || check_baseline(b) != 0) return 2;
-    if (cli_dry_run) return 0; /* the options fuzzer: parsing and validation only */
+    ih_critical_study *cs = NULL;
+    int rc = b->crit.on ? crit_create(b, &cs) : 0;
+    if (rc != 0 || cli_dry_run) { ih_critical_study_free(cs); return rc; } /* dry run: the options fuzzer */
     if (b->list) return list_commands(b) == 0 ? 0 : 2;
-    if (lock_outdir(b) != 0) return 3;
-    if (b->crit.on) return critical(b);
+    if (lock_outdir(b) != 0) { ih_critical_study_free(cs); return 3; }
+    if (cs) return critical(b, cs);
     if (!b->merge) {
         fprintf(stderr, "batch: %d runs (%d scenarios x %d suspensions", b->nruns, b->nscen, b->nsusp ? b->nsusp : 1);
         for (int k = 0; k < b->nvary; k++) fprintf(stderr, " x %d %s", b->vary[k].nvalues, b->vary[k].key);

@@ -1,9 +1,9 @@
 /* `ihsim sweep`: the lowest entrance speed of a scenario (the fishhook) that lifts both wheels of
  * one side: argument parsing, the worker pool and printing over the library's ih_sweep
  * (ihsim_study.h: the points of each round, their folders, the search's order, sweep.csv).
- * Invariants: the options are checked here with the CLI's wording before the library checks the
- * same bounds (at most SWEEP_MAX_RUNS on the grid, a step and a resolution of at least 1e-9 of the
- * range and SWEEP_MIN_KMH, a handling scenario); each round's points run on the pool (-j 1 in this
+ * Invariants: the options are checked here in the CLI's wording, from the library's bounds (at most
+ * IH_BRACKET_MAX_GRID on the grid, a step and a resolution of at least IH_BRACKET_MIN_REL of the
+ * range and IH_SWEEP_MIN_KMH); a ride scenario is refused by ih_sweep_create; each round's points run on the pool (-j 1 in this
  * process), each worker hands its run back through its shared slot, and the round is taken in the
  * search's order in the parent; one sweep at a time writes OUTDIR (the library holds its lock). */
 #include <math.h>
@@ -19,9 +19,6 @@
 #include "ihsim/ihsim_study.h"
 
 #define MAX_SETS 64
-#define SWEEP_MAX_RUNS 10000
-#define SWEEP_MIN_REL 1e-9
-#define SWEEP_MIN_KMH 1e-6 /* the finest step and resolution: folder names need at most 8 decimals */
 
 typedef struct sweep {
     const char *scenario, *outdir;
@@ -124,7 +121,7 @@ static int on_opt(void *user, int c, const char *arg) {
  * below an integer counts that integer; ih_bracket's scan is the same). */
 static double sweep_grid(const sweep *w) { return floor((w->hi - w->lo) / w->step + 1e-9) + 1; }
 
-/* 0, 1 (help shown) or -1; a ride scenario is refused (it has no entrance speed to find). */
+/* 0, 1 (help shown) or -1. */
 static int parse(sweep *w, int argc, char **argv) {
     static const struct option lo[] = { { "out", required_argument, NULL, 'o' }, { "jobs", required_argument, NULL, 'j' }, { "speed", required_argument, NULL, OPT_SPEED },
                                          { "resolution", required_argument, NULL, OPT_RESOLUTION },
@@ -140,20 +137,13 @@ static int parse(sweep *w, int argc, char **argv) {
     if (rc != 0) return rc;
     w->scenario = pos[0];
     double range = w->hi - w->lo, grid = sweep_grid(w);
-    if (w->step < SWEEP_MIN_REL * range || w->step < SWEEP_MIN_KMH || grid > SWEEP_MAX_RUNS)
+    if (w->step < IH_BRACKET_MIN_REL * range || w->step < IH_SWEEP_MIN_KMH || grid > IH_BRACKET_MAX_GRID)
         return cli_error("sweep", "--speed %g:%g:%g gives %.0f runs (valid: STEP at least %g of the range and %g km/h, at most %d runs)",
-                         w->lo, w->hi, w->step, grid, SWEEP_MIN_REL, SWEEP_MIN_KMH, SWEEP_MAX_RUNS);
-    if (w->tol < SWEEP_MIN_REL * range || w->tol < SWEEP_MIN_KMH)
+                         w->lo, w->hi, w->step, grid, IH_BRACKET_MIN_REL, IH_SWEEP_MIN_KMH, IH_BRACKET_MAX_GRID);
+    if (w->tol < IH_BRACKET_MIN_REL * range || w->tol < IH_SWEEP_MIN_KMH)
         return cli_error("sweep", "--resolution %g km/h (valid: at least %g of the --speed range, %g km/h, and %g km/h)", w->tol,
-                         SWEEP_MIN_REL, SWEEP_MIN_REL * range, SWEEP_MIN_KMH);
-    ih_model *m = NULL;
-    if (ih_model_load(w->scenario, w->sets, w->nset, &m) != IH_OK) { fprintf(stderr, "ihsim: %s\n", ih_last_error()); return -1; }
-    int ride = ih_model_scenario(m)->model != IH_MODEL_HANDLING;
-    ih_model_free(m);
-    if (ride)
-        return cli_error("sweep", "%s is a ride scenario: sweep looks for the entrance speed of a handling manoeuvre "
-                         "that lifts two wheels (use ihsim batch --vary scenario.speed_kmh=... for ride speeds)", w->scenario);
-    return 0;
+                         IH_BRACKET_MIN_REL, IH_BRACKET_MIN_REL * range, IH_SWEEP_MIN_KMH);
+    return 0; /* a ride scenario is the library's refusal (ih_sweep_create) */
 }
 
 /* The library's sweep of the parsed options: 0, or the exit status after a message. */

@@ -2,8 +2,9 @@
  * bookkeeping and the tables are the library's (ih_critical_study, src/study/crit_study.c);
  * cmd_batch.c runs each round on its worker pool.
  * Invariants: the bounds are checked before any run starts (a range 0 <= LO < HI <= 360, a
- * resolution below the range and at least CRIT_MIN_REL of it, at most max_runs runs, handling
- * scenarios only), each refusal one line naming the option and its valid range. */
+ * resolution below the range and at least IH_BRACKET_MIN_REL of it, at most max_runs runs), each
+ * refusal one line naming the option and its valid range, from the library's bounds (ihsim_study.h);
+ * a ride scenario is the library's refusal (ih_critical_study_create), before any run. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -33,15 +34,15 @@ bad:
 
 int crit_parse_criterion(crit_opts *o, const char *arg) {
     for (int c = 0; c < 3; c++)
-        if (!strcmp(arg, crit_names[c])) { o->criterion = (crit_criterion)c; o->criterion_set = 1; return 0; }
-    if (!strcmp(arg, "load")) { o->criterion = CRIT_LIFT; o->criterion_set = 1; return 0; } /* sweep's name */
+        if (!strcmp(arg, crit_names[c])) { o->criterion = (ih_criterion)c; o->criterion_set = 1; return 0; }
+    if (!strcmp(arg, "load")) { o->criterion = IH_CRITERION_LIFT; o->criterion_set = 1; return 0; } /* sweep's name */
     return cli_error("batch", "--criterion '%.40s' (valid: lift, height, rollover)", arg);
 }
 
 int crit_parse_resolution(crit_opts *o, const char *arg) {
-    if (ih_parse_double(arg, &o->res_kmh) || !(o->res_kmh >= CRIT_MIN_RES_KMH) || !isfinite(o->res_kmh))
+    if (ih_parse_double(arg, &o->res_kmh) || !(o->res_kmh >= IH_CRITICAL_STUDY_MIN_RES_KMH) || !isfinite(o->res_kmh))
         return cli_error("batch", "--resolution '%.40s': a speed in km/h (valid: a finite number >= %g; the runs' speeds "
-                         "are named to 4 decimals)", arg, CRIT_MIN_RES_KMH);
+                         "are named to 4 decimals)", arg, IH_CRITICAL_STUDY_MIN_RES_KMH);
     o->res_set = 1;
     return 0;
 }
@@ -61,24 +62,13 @@ int crit_check(const crit_opts *o, long long items, long long max_runs) {
     double range = o->hi_kmh - o->lo_kmh;
     if (!(o->res_kmh < range)) /* one bracket, LO and HI only: no bisection at all */
         return cli_error("batch", "--resolution %g km/h (valid: %g <= resolution < HI - LO = %g km/h of --critical-speed %g:%g)", o->res_kmh,
-                         fmax(CRIT_MIN_RES_KMH, CRIT_MIN_REL * range), range, o->lo_kmh, o->hi_kmh);
-    if (o->res_kmh < CRIT_MIN_REL * range)
+                         fmax(IH_CRITICAL_STUDY_MIN_RES_KMH, IH_BRACKET_MIN_REL * range), range, o->lo_kmh, o->hi_kmh);
+    if (o->res_kmh < IH_BRACKET_MIN_REL * range)
         return cli_error("batch", "--resolution %g km/h (valid: at least %g of the --critical-speed range, %g km/h)", o->res_kmh,
-                         CRIT_MIN_REL, CRIT_MIN_REL * range);
+                         IH_BRACKET_MIN_REL, IH_BRACKET_MIN_REL * range);
     long long runs = items * crit_runs_per_item(o);
     if (runs > max_runs)
         return cli_error("batch", "--critical-speed: %lld bisections of up to %d runs are %lld runs (valid: at most %lld): "
                          "fewer files or values, or a coarser --resolution", items, crit_runs_per_item(o), runs, max_runs);
-    return 0;
-}
-
-int crit_check_scenario(const char *path, const char *const *sets, int nset) {
-    ih_model *m = NULL;
-    if (ih_model_load(path, sets, nset, &m) != IH_OK) return cli_error("batch", "%s", ih_last_error());
-    int ride = ih_model_scenario(m)->model != IH_MODEL_HANDLING;
-    ih_model_free(m);
-    if (ride)
-        return cli_error("batch", "--critical-speed: %s is a ride scenario (valid: a handling scenario, e.g. "
-                         "scenarios/fishhook.ini)", path);
     return 0;
 }

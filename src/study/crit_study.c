@@ -22,8 +22,6 @@
 #include "core/core.h"
 #include "study/plan.h"
 
-#define MIN_RES_KMH 1e-3 /* the runs' speeds are named "%.4f": the last midpoints stay apart */
-#define MIN_REL 1e-9     /* resolution at least this fraction of HI - LO: at most 30 halvings */
 
 static const char *const crit_names[] = { "lift", "height", "rollover" };
 static const char *const crit_keys[] = { "two_wheel_lift", "two_wheel_lift_height", "rollover" };
@@ -142,9 +140,9 @@ static ih_status check_def(const ih_plan *p, const ih_critical_study_def *d) {
         ih_set_error("critical speed: lo_kmh %g, hi_kmh %g (valid: 0 <= lo < hi <= 360)", d->lo_kmh, d->hi_kmh);
         return IH_ERR_INPUT;
     }
-    if (!isfinite(res) || !(res >= MIN_RES_KMH) || !(res < range) || res < MIN_REL * range) {
+    if (!isfinite(res) || !(res >= IH_CRITICAL_STUDY_MIN_RES_KMH) || !(res < range) || res < IH_BRACKET_MIN_REL * range) {
         ih_set_error("critical speed: resolution_kmh %g (valid: %g <= resolution < hi - lo = %g km/h)", res,
-                     fmax(MIN_RES_KMH, MIN_REL * range), range);
+                     fmax(IH_CRITICAL_STUDY_MIN_RES_KMH, IH_BRACKET_MIN_REL * range), range);
         return IH_ERR_INPUT;
     }
     if ((unsigned)d->criterion > IH_CRITERION_ROLLOVER) {

@@ -85,7 +85,7 @@ static ih_status handling_ok(const ih_sweep_def *d) {
     int ride = ih_model_scenario(m)->model != IH_MODEL_HANDLING;
     ih_model_free(m);
     if (!ride) return IH_OK;
-    ih_set_error("ih_sweep_create: %s is a ride scenario: sweep looks for the entrance speed of a handling manoeuvre that lifts two "
+    ih_set_error("sweep: %s is a ride scenario: sweep looks for the entrance speed of a handling manoeuvre that lifts two "
                  "wheels (use ihsim batch --vary scenario.speed_kmh=... for ride speeds)", d->scenario);
     return IH_ERR_INPUT;
 }
