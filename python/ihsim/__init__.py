@@ -376,10 +376,11 @@ def _library_text(call):
         _lib.ih_free(ctypes.cast(buf, ctypes.c_void_p))
 
 
-def _csv_columns(text, numeric_after):
-    """A CSV table of the library (summary.csv, critical.csv) as a DataFrame when pandas is
-    installed, else a dict of lists: each column after numeric_after whose cells are numbers as
-    floats (an empty cell NaN), every other column as the text of its cells (as ih_csv_uncell)."""
+def _csv_columns(text, numeric_after=None):
+    """A CSV table of the library (summary.csv, critical.csv, catalogue.csv) as a DataFrame when
+    pandas is installed, else a dict of lists: each column after numeric_after (None: every column)
+    whose cells are numbers as floats (an empty cell NaN), every other column as the text of its
+    cells (as ih_csv_uncell)."""
     def number(c):
         try:
             return float(c) if c != "" else math.nan
@@ -388,7 +389,7 @@ def _csv_columns(text, numeric_after):
 
     rows = list(csv.reader(io.StringIO(text)))
     head, body = rows[0], rows[1:]
-    first = head.index(numeric_after) + 1
+    first = head.index(numeric_after) + 1 if numeric_after is not None else 0
     cols = {}
     for j, name in enumerate(head):
         cells = [r[j] for r in body]
@@ -404,18 +405,17 @@ def _csv_columns(text, numeric_after):
         return cols
 
 
+def _csv_file(path, numeric_after=None):
+    """_csv_columns of a file the library wrote."""
+    with open(path, newline="") as f:
+        return _csv_columns(f.read(), numeric_after)
+
+
 def _lock_outdir(outdir, shard, merge):
-    """The CLI's lock on OUTDIR (a shard takes only its own): its descriptor, ihsim.Error (the
-    library's message naming the holder) when another batch writes there."""
+    """batch's lock on OUTDIR, made if missing (a shard takes only its own), as _locked."""
     os.makedirs(outdir, exist_ok=True)
-    out = _text(outdir, "outdir")
-    if shard is not None and not merge:
-        fd = _lib.ih_dir_lock_named(out, b".ihsim.shard%d-%d.lock" % (int(shard[0]), int(shard[1])))
-    else:
-        fd = _lib.ih_dir_lock(out)
-    if fd < 0:
-        raise Error(_abi.IH_ERR_IO, "batch: " + _lib.ih_last_error().decode(errors="replace"))
-    return fd
+    name = f".ihsim.shard{int(shard[0])}-{int(shard[1])}.lock" if shard is not None and not merge else None
+    return _locked(outdir, name, "batch: ")
 
 
 def _run_plan(h, jobs, resume, keep_sis):
@@ -496,24 +496,19 @@ def _critical_def(critical_speed, criterion, resolution, baseline):
     return d, keep
 
 
-def _critical(plan, d, jobs, resume, merge, keep_sis, write):
-    """batch --critical-speed: the library's rounds (ih_critical_study), each run on threads;
-    OUTDIR/critical.csv and critical.md (write); critical.csv's rows."""
-    s = ctypes.c_void_p()
-    _check(_lib.ih_critical_study_create(plan._h, ctypes.byref(d), ctypes.byref(s)))
-    try:
-        while True:
-            r = ctypes.c_void_p()
-            _check(_lib.ih_critical_study_next(s, ctypes.byref(r)))
-            if not r.value:
-                break
-            status = None if merge else _run_plan(r, jobs, resume, keep_sis)
-            _check(_lib.ih_critical_study_take(s, status))
-        if write:
-            _check(_lib.ih_critical_study_write(s, None))
-        text = _library_text(lambda buf: _lib.ih_critical_study_text(s, 1, buf))
-    finally:
-        _lib.ih_critical_study_free(s)
+def _critical(s, jobs, resume, merge, keep_sis, write):
+    """batch --critical-speed: the rounds of the library's study s (ih_critical_study), each run
+    on threads; OUTDIR/critical.csv and critical.md (write); critical.csv's rows."""
+    while True:
+        r = ctypes.c_void_p()
+        _check(_lib.ih_critical_study_next(s, ctypes.byref(r)))
+        if not r.value:
+            break
+        status = None if merge else _run_plan(r, jobs, resume, keep_sis)
+        _check(_lib.ih_critical_study_take(s, status))
+    if write:
+        _check(_lib.ih_critical_study_write(s, None))
+    text = _library_text(lambda buf: _lib.ih_critical_study_text(s, 1, buf))
     return _csv_columns(text, "status")
 
 
@@ -540,19 +535,20 @@ def batch(scenarios, suspensions=None, set=None, vary=None, jobs=2, outdir="out/
     with Plan(scenarios, suspensions, set=set, vary=vary, outdir=outdir, shard=shard) as plan:
         _check_baseline(plan, baseline)
         crit = _critical_def(critical_speed, criterion, resolution, baseline) if critical_speed is not None else None
+        study = ctypes.c_void_p()
         if crit is not None:  # a bad range or a ride scenario refused before OUTDIR is made, as the CLI
-            s = ctypes.c_void_p()
-            _check(_lib.ih_critical_study_create(plan._h, ctypes.byref(crit[0]), ctypes.byref(s)))
-            _lib.ih_critical_study_free(s)
-        fd = _lock_outdir(outdir, shard, merge)
+            _check(_lib.ih_critical_study_create(plan._h, ctypes.byref(crit[0]), ctypes.byref(study)))
+        fd = -1
         try:
+            fd = _lock_outdir(outdir, shard, merge)
             write = shard is None or merge
             if crit is not None:
-                return _critical(plan, crit[0], jobs, resume, merge, keep_sis, write)
+                return _critical(study, jobs, resume, merge, keep_sis, write)
             status = None if merge else _run_plan(plan._h, jobs, resume, keep_sis)
             return _tables(plan, status, baseline, write)
         finally:
             _lib.ih_dir_unlock(fd)
+            _lib.ih_critical_study_free(study)
 
 
 def table(rows, metrics=("status", "pitch_max_deg", "roll_max_deg", "az_wk_rms_mps2")):
@@ -1525,19 +1521,6 @@ def wiring_of_suspension(suspension):
     return out.value.decode()
 
 
-def _table(path):
-    """A CSV file of the library's as a pandas DataFrame when pandas is installed, else a dict of
-    lists of str (the file's own text of each cell)."""
-    import csv
-    try:
-        import pandas as pd
-        return pd.read_csv(path, keep_default_na=False, na_values=[""])
-    except ImportError:
-        with open(path, newline="") as f:
-            rows = list(csv.reader(f))
-        return {name: [r[i] for r in rows[1:]] for i, name in enumerate(rows[0])}
-
-
 def _type_key(t):
     """A type string as the plan files it: upper case, the smaller of it and its mirror's (as --types)."""
     u = str(t).upper()
@@ -1555,11 +1538,13 @@ def _map_threads(fn, items, jobs):
         return list(pool.map(fn, items))
 
 
-def _locked(outdir, name=None):
-    """Take outdir's lock as the CLI does (ih_dir_lock; name: a lock of its own): the descriptor."""
-    fd = _lib.ih_dir_lock_named(_text(outdir, "outdir"), name.encode()) if name else _lib.ih_dir_lock(_text(outdir, "outdir"))
+def _locked(outdir, name=None, prefix=""):
+    """Take outdir's lock as the CLI does (ih_dir_lock; name: a lock of its own): the descriptor;
+    ihsim.Error (IH_ERR_IO, prefix and the library's message naming the holder) when it is held."""
+    out = _text(outdir, "outdir")
+    fd = _lib.ih_dir_lock_named(out, name.encode()) if name else _lib.ih_dir_lock(out)
     if fd < 0:
-        raise Error(3, _lib.ih_last_error().decode(errors="replace"))
+        raise Error(_abi.IH_ERR_IO, prefix + _lib.ih_last_error().decode(errors="replace"))
     return fd
 
 
@@ -1616,7 +1601,7 @@ def synth(types=None, max_pipes=-1, design="models/designs/C1.ini", vehicle="mod
                 info = _abi.ih_synth_catalogue_info()
                 _check(_lib.ih_synth_catalogue_sized(files, ctypes.byref(info), ctypes.sizeof(info)))
                 out.update(configurations=info.configurations, feasible=info.feasible, pareto=info.pareto, top=info.top,
-                           catalogue=_table(os.path.join(outdir, "catalogue.csv")))
+                           catalogue=_csv_file(os.path.join(outdir, "catalogue.csv")))
             return out
         finally:
             _lib.ih_dir_unlock(lock)
@@ -1663,8 +1648,7 @@ def evaluate_rank(outdir, scenarios, runs):
     runs = [runs] if isinstance(runs, one) else list(runs)
     sc, ru = _cstrings(scenarios, "scenarios"), _cstrings(runs, "runs")
     _check(_lib.ih_synth_evaluate_rank(_text(outdir, "outdir"), sc, len(scenarios), ru, len(runs), None))
-    with open(os.path.join(os.fspath(outdir), "evaluate", "ranking.csv"), newline="") as f:
-        return _csv_columns(f.read(), "wiring")
+    return _csv_file(os.path.join(os.fspath(outdir), "evaluate", "ranking.csv"), "wiring")
 
 
 def sweep(scenario, speed=(30, 100, 5), resolution=0.5, criterion="load", set=None, jobs=1, outdir="out/sweep"):
