@@ -420,6 +420,14 @@ void test_linear_validity(void) {
     CHECK(ih_linear_validity(L, m, small, small, &t) == IH_OK && t && t[0] == '\0');
     ih_free(t);
     CHECK(ih_linear_validity(NULL, m, NULL, NULL, &t) == IH_ERR_INPUT && ih_linear_validity(L, m, NULL, NULL, NULL) == IH_ERR_INPUT);
+    small[2] = -1e-4; /* an r.m.s. below zero is refused, naming the station */
+    CHECK_MSG(ih_linear_validity(L, m, small, NULL, &t) == IH_ERR_INPUT && strstr(ih_last_error(), "travel_rms_m[2] (station rl)"),
+              "%s", ih_last_error());
+    small[2] = 1e-4, small[3] = -1e-4;
+    CHECK(ih_linear_validity(L, m, NULL, small, &t) == IH_ERR_INPUT && strstr(ih_last_error(), "fz_rms_N[3] (station rr)"));
+    small[3] = NAN; /* not given: no warning for that station */
+    CHECK(ih_linear_validity(L, m, small, small, &t) == IH_OK && t && t[0] == '\0');
+    ih_free(t);
     double d0[12], fz0[12], weight = 0;
     for (int c = 0; c < ns; c++) {
         char n[32];

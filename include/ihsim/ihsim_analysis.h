@@ -99,7 +99,8 @@ IH_API ih_status ih_road_rms(const ih_linear *L, int road_class, const char *con
 /* Where L stops describing m, the model it was made of (as `ihsim linearize` and `frf` warn): the
  * trim on a strut's stop; with travel_rms_m / fz_rms_N (NULL, or one per wheel station, e.g. from
  * ih_road_rms of defl_STATION_m and fz_STATION_N) a 3 x RMS stroke that reaches a stop, or a 3 x RMS
- * dynamic tyre load above the static one. *text: one line per warning ("" none), malloc'd (ih_free). */
+ * dynamic tyre load above the static one (a negative r.m.s. is IH_ERR_INPUT; NAN skips that station).
+ * *text: one line per warning ("" none), malloc'd (ih_free). */
 IH_API ih_status ih_linear_validity(const ih_linear *L, const ih_model *m, const double *travel_rms_m, const double *fz_rms_N,
                                     char **text);
 /* Write L as `ihsim linearize` does: format "json" (names, units, matrices, operating point) or

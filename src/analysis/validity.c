@@ -46,6 +46,13 @@ ih_status ih_linear_validity(const ih_linear *L, const ih_model *m, const double
     if (!L || !m || !text) { ih_set_error("ih_linear_validity: %s is NULL", !L ? "L" : !m ? "m" : "text"); return IH_ERR_INPUT; }
     const ih_suspension_def *s = ih_model_suspension(m);
     int naxle = ih_model_vehicle(m)->naxle;
+    for (int c = 0; c < s->nstrut; c++) /* an r.m.s. is >= 0; NAN means "not given" for that station */
+        if ((travel_rms_m && travel_rms_m[c] < 0) || (fz_rms_N && fz_rms_N[c] < 0)) {
+            ih_set_error("ih_linear_validity: %s[%d] (station %s) = %g (valid: an r.m.s. >= 0, or NAN)",
+                         travel_rms_m && travel_rms_m[c] < 0 ? "travel_rms_m" : "fz_rms_N", c, ih_station_name(naxle, c),
+                         travel_rms_m && travel_rms_m[c] < 0 ? travel_rms_m[c] : fz_rms_N[c]);
+            return IH_ERR_INPUT;
+        }
     size_t cap = 1, n = 0;
     char *out = calloc(1, 1), msg[400];
     for (int c = 0; out && c < s->nstrut; c++) {
