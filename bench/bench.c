@@ -62,6 +62,7 @@ typedef struct bcfg {
 } bcfg;
 
 typedef struct bresult {
+    int missing;                /* the case's scenario is not in this configuration's tree (an older revision) */
     double minstr, sim_s;       /* callgrind: millions of instructions of the whole process, simulated s */
     double rtf[REPS], rtft[REPS];
     long steps, rhs, rhs_jac, jacs, rss_kb;
@@ -122,6 +123,13 @@ static void run_argv(const bcase *c, const bcfg *g, char *out, char sets[][160],
     argv[k++] = "-o";
     argv[k++] = out;
     argv[k] = NULL;
+}
+
+/* 1 if case c's scenario file is in configuration g's tree (a baseline revision may predate it). */
+static int case_in_tree(const bcase *c, const bcfg *g) {
+    char path[1300];
+    snprintf(path, sizeof path, "%s/%s", g->root, c->scenario);
+    return access(path, R_OK) == 0;
 }
 
 /* One run of case c with configuration g; 0 and the figures into res (repetition r). */
@@ -340,9 +348,13 @@ static int configs(bcfg *g) {
 }
 
 static void print_case(FILE *js, const bcase *c, const bcfg *g, int ncfg, bresult *res, double us, int *first) {
-    double rtf0 = median(res[0].rtf, REPS);
+    double rtf0 = res[0].missing ? NAN : median(res[0].rtf, REPS);
     for (int k = 0; k < ncfg; k++) {
         const bresult *b = &res[k];
+        if (b->missing) {
+            printf("%-13s %-9s not in this tree (%s)\n", k ? "" : c->name, g[k].label, c->scenario);
+            continue;
+        }
         double rtf = median(b->rtf, REPS), lo = b->rtf[0], hi = b->rtf[0];
         for (int r = 1; r < REPS; r++) { lo = fmin(lo, b->rtf[r]); hi = fmax(hi, b->rtf[r]); }
         char range[32];
@@ -368,15 +380,19 @@ int main(void) {
     int ncfg = configs(g);
     if (ncfg < 1) return 2;
     static bresult res[NCASE][MAX_CFG];
+    for (int i = 0; i < NCASE; i++)
+        for (int k = 0; k < ncfg; k++)
+            if ((res[i][k].missing = !case_in_tree(&cases[i], &g[k]))) res[i][k].minstr = NAN;
     for (int r = 0; r < REPS; r++)
         for (int i = 0; i < NCASE; i++)
             for (int k = 0; k < ncfg; k++)
-                if (run_case(&cases[i], &g[k], r, &res[i][k]) != 0) {
+                if (!res[i][k].missing && run_case(&cases[i], &g[k], r, &res[i][k]) != 0) {
                     fprintf(stderr, "bench: %s with %s (%s) failed (build/bench_stderr.log)\n", cases[i].name, g[k].label, g[k].bin);
                     return 1;
                 }
     for (int i = 0; i < NCASE; i++) /* deterministic: once per case and configuration */
-        for (int k = 0; k < ncfg; k++) res[i][k].minstr = instructions(&cases[i], &g[k], &res[i][k].sim_s);
+        for (int k = 0; k < ncfg; k++)
+            if (!res[i][k].missing) res[i][k].minstr = instructions(&cases[i], &g[k], &res[i][k].sim_s);
     double bt[MAX_CFG][BATCH_REPS];
     for (int r = 0; r < BATCH_REPS; r++)
         for (int k = 0; k < ncfg; k++) bt[k][r] = run_batch(&g[k]);
