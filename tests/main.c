@@ -137,6 +137,7 @@ int th_failures;
     X(test_linear_friction_messages)          \
     X(test_linear_validity)                   \
     X(test_linear_validity_branches)          \
+    X(test_linear_json_station_lags)          \
     X(test_floor_law)                         \
     X(test_orifice_asymptotes)                \
     X(test_tyre_damping_at_trim)              \

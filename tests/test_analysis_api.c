@@ -510,3 +510,31 @@ void test_linear_validity_branches(void) {
     ih_linear_free(L);
     ih_model_free(m);
 }
+
+/* linearize's JSON for three axles or more names where each wheel station meets the road,
+ * x_1 - x_a behind the front axle (the asymmetric fixture: axles at 2.6, -0.9, -2.4 m, so 0, 3.5
+ * and 5.0 m, two stations each); for two axles wheelbase_m says it and the key is absent. */
+void test_linear_json_station_lags(void) {
+    const char *scen[2] = { "tests/fixtures/asym_3axle_flat.ini", "scenarios/bump.ini" };
+    const double want[6] = { 0, 0, 3.5, 3.5, 5.0, 5.0 };
+    for (int k = 0; k < 2; k++) {
+        ih_model *m = NULL;
+        ih_linear *L = NULL;
+        CHECK_MSG(ih_model_load(scen[k], NULL, 0, &m) == IH_OK && ih_linearize(m, 0, &L) == IH_OK, "%s", ih_last_error());
+        char path[256];
+        snprintf(path, sizeof path, "%s", th_tmp("lin_lags.json"));
+        FILE *f = fopen(path, "w");
+        CHECK(f && L && ih_linear_write(L, "json", f) == IH_OK);
+        if (f) fclose(f);
+        json_error_t je;
+        json_t *o = json_load_file(path, 0, &je), *lags = json_object_get(o, "station_lag_m");
+        if (k == 0) {
+            CHECK_MSG(json_array_size(lags) == 6, "%s", path);
+            for (size_t i = 0; i < json_array_size(lags) && i < 6; i++) CHECK_NEAR(json_real_value(json_array_get(lags, i)), want[i], 1e-12);
+            CHECK_NEAR(json_real_value(json_object_get(o, "wheelbase_m")), 5.0, 1e-12);
+        } else CHECK(o && !lags);
+        json_decref(o);
+        ih_linear_free(L);
+        ih_model_free(m);
+    }
+}

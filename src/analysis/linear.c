@@ -612,7 +612,14 @@ static json_t *vector_json(const double *v, int n) {
     return a;
 }
 
+/* The stations' road distances behind the front axle into lag (the front's 0 written as 0, not -0). */
+static const double *station_lags(const ln_model *M, double *lag) {
+    for (int c = 0; c < M->ns; c++) lag[c] = M->lag_m[c] + 0.0;
+    return lag;
+}
+
 void ln_write_json(const ln_model *M, FILE *f) {
+    double lag[IH_MAX_STATION];
     json_t *o = json_object();
     json_object_set_new(o, "ihsim_version", json_string(IH_VERSION));
     json_object_set_new(o, "scenario", json_string(M->scenario));
@@ -625,6 +632,8 @@ void ln_write_json(const ln_model *M, FILE *f) {
     }
     json_object_set_new(o, "speed_mps", json_real(M->speed_mps));
     json_object_set_new(o, "wheelbase_m", json_real(M->wheelbase_m));
+    if (M->ns > 4) /* three axles or more: where each station meets the road (two: wheelbase_m says it) */
+        json_object_set_new(o, "station_lag_m", vector_json(station_lags(M, lag), M->ns));
     json_object_set_new(o, "same_tracks", json_boolean(M->same_tracks));
     json_object_set_new(o, "states", names_json(M->xname, M->nx));
     json_object_set_new(o, "inputs", names_json(M->uname, M->nu));
@@ -671,4 +680,6 @@ void ln_write_octave(const ln_model *M, FILE *f) {
     octave_names(f, "input_names", M->uname, M->nu);
     octave_names(f, "output_names", M->yname, M->ny);
     fprintf(f, "speed_mps = %.17g;\nwheelbase_m = %.17g;\n", M->speed_mps, M->wheelbase_m);
+    double lag[IH_MAX_STATION];
+    if (M->ns > 4) octave_matrix(f, "station_lag_m", station_lags(M, lag), 1, M->ns);
 }
