@@ -22,7 +22,7 @@
  * content of the files they name (a hit gives the bytes the run would). */
 
 #define IH_VERSION "0.1.0"
-#define IH_SOVERSION 4   /* libihsim.so.4: bumped whenever a public struct or signature changes */
+#define IH_SOVERSION 5   /* libihsim.so.5: bumped whenever a public struct or signature changes */
 #define IH_PATM_PA 101325.0 /* atmospheric pressure used to turn gauge into absolute, Pa */
 #define IH_G_MPS2 9.80665   /* standard gravity, m/s^2 */
 
@@ -179,6 +179,11 @@ typedef struct ih_axle_def {
     int tyre_limits;          /* ih_tyre_limits: inputs outside the .tir validity ranges */
     double x_m;               /* axle position ahead of the sprung CG (m; behind it negative): vehicles of
                                  3 or more axles; two-axle ones are placed by lf_m, lr_m (x_m unused) */
+    double steering_ratio;    /* handwheel / road-wheel angle of a steered axle after the first (< 0: steers
+                                 against the first; 0: not steered; else |ratio| >= 1); axle[0]: 0 (its ratio is
+                                 ih_vehicle_def.steering_ratio) */
+    double drive_share;       /* share of the drive force on this axle, 0 to 1 (every axle 0: drive_axle alone;
+                                 else the shares sum to 1) */
 } ih_axle_def;
 /* Slips and loads outside a .tir file's ranges: evaluated at the limit (as MF tools do) or by the
  * formula as it is. Either way the time spent there is reported (summary tyre_out_of_range_s). */
@@ -196,7 +201,7 @@ typedef struct ih_vehicle_def {
     double pitch_centre_m;   /* pitch-centre height: longitudinal forces reach the body there */
     double steering_ratio;   /* handwheel angle / road-wheel angle */
     double brake_lag_s;      /* first-order lag of the (air) brake torque */
-    int drive_axle;          /* index into axle[] of the driven axle */
+    int drive_axle;          /* 0 front, 1 rear (the last axle): the driven axle while every axle's drive_share is 0 */
     int naxle;               /* axles (2 to 6), front to rear */
     ih_axle_def *axle;
     void *alloc;             /* the library's block behind a definition it filled; NULL in yours */

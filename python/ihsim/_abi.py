@@ -55,7 +55,7 @@ IH_NEWTON_CHORD = 1
 IH_OK = 0
 IH_PATM_PA = 101325.0
 IH_PLAN_MAX_RUNS = 8192
-IH_SOVERSION = 4
+IH_SOVERSION = 5
 IH_SPEED_COAST = 1
 IH_SPEED_HOLD = 0
 IH_STEER_CSV = 2
@@ -234,6 +234,8 @@ class ih_axle_def(Structure):
         ('brake_gain_Nm_per_Pa', c_double),
         ('tyre_limits', c_int),
         ('x_m', c_double),
+        ('steering_ratio', c_double),
+        ('drive_share', c_double),
     ]
 
 

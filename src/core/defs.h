@@ -69,6 +69,9 @@ typedef struct def_axle {
     double brake_gain_Nm_per_Pa; /* wheel brake torque per unit brake pressure */
     int tyre_limits;          /* ih_tyre_limits: inputs outside the .tir validity ranges */
     double x_m;               /* position ahead of the sprung CG (3 or more axles; two: lf_m, -lr_m) */
+    double steering_ratio;    /* handwheel / road-wheel angle of a steered axle after the first (< 0: against
+                                 the first; 0: not steered); the first axle's is def_vehicle.steering_ratio */
+    double drive_share;       /* share of the drive force on this axle (all 0: drive_axle alone) */
 } def_axle;
 
 typedef struct def_vehicle {
@@ -82,7 +85,7 @@ typedef struct def_vehicle {
     double pitch_centre_m;   /* pitch-centre height: longitudinal forces reach the body there */
     double steering_ratio;   /* handwheel angle / road-wheel angle */
     double brake_lag_s;      /* first-order lag of the (air) brake torque */
-    int drive_axle;          /* 0 front, 1 rear */
+    int drive_axle;          /* 0 front, 1 rear (the last axle); used while every axle's drive_share is 0 */
     int naxle;               /* axles, front to rear */
     def_axle axle[IH_MAX_AXLE]; /* 0 front, 1 rear for two axles */
 } def_vehicle;

@@ -114,6 +114,8 @@ static ih_status axle_in(const char *fn, int a, const ih_axle_def *p, def_axle *
     o->brake_gain_Nm_per_Pa = p->brake_gain_Nm_per_Pa;
     o->tyre_limits = p->tyre_limits;
     o->x_m = p->x_m;
+    o->steering_ratio = p->steering_ratio;
+    o->drive_share = p->drive_share;
     char field[48];
     snprintf(field, sizeof field, "vehicle.axle[%d].tyre_file", a);
     return str_in(fn, field, p->tyre_file, o->tyre_file, sizeof o->tyre_file);
@@ -310,6 +312,8 @@ static void axle_out(const def_axle *d, ih_axle_def *o, blk *b) {
     o->wheel_inertia_kg_m2 = d->wheel_inertia_kg_m2;
     o->relax_long_m = d->relax_long_m;
     o->x_m = d->x_m;
+    o->steering_ratio = d->steering_ratio;
+    o->drive_share = d->drive_share;
     o->relax_lat_m = d->relax_lat_m;
     o->brake_gain_Nm_per_Pa = d->brake_gain_Nm_per_Pa;
     o->tyre_limits = d->tyre_limits;

@@ -155,9 +155,9 @@ static const char *const axle_names[] = { "front", "rear", NULL };
 static const char *const tyre_limit_names[] = { "clamp", "extrapolate", NULL };
 static const ihini_key vehicle_keys[] = {
     STR("name", def_vehicle, name, "vehicle name shown in outputs"),
-    NUMK("steering_ratio", def_vehicle, steering_ratio, 1, 100, 0, "-", "handwheel angle / road-wheel angle (default 20)"),
+    NUMK("steering_ratio", def_vehicle, steering_ratio, 1, 100, 0, "-", "handwheel angle / road-wheel angle of the first axle (default 20; further steered axles: [axle.N] steering_ratio)"),
     NUMK("brake_lag_s", def_vehicle, brake_lag_s, 0, 5, POS, "s", "first-order lag of the air brakes (default 0.3)"),
-    { "drive_axle", IHINI_ENUM, offsetof(def_vehicle, drive_axle), 0, 0, 0, "-", "driven axle for speed control (default rear)", axle_names, 0 },
+    { "drive_axle", IHINI_ENUM, offsetof(def_vehicle, drive_axle), 0, 0, 0, "-", "driven axle for speed control (default rear; numbered axles: front is [axle.1], rear the last); not with [axle.N] drive_share", axle_names, 0 },
     END };
 static const ihini_key body_keys[] = {
     NUMK("mass_kg", def_vehicle, mass_kg, 0, 1e6, POS | REQ, "kg", "sprung mass"),
@@ -185,6 +185,8 @@ static const ihini_key axle_keys[] = {
     NUMK("relax_lat_m", def_axle, relax_lat_m, 0, 10, 0, "m", "lateral relaxation length (0: none, default)"),
     NUMK("brake_gain_Nm_per_Pa", def_axle, brake_gain_Nm_per_Pa, 0, 1, 0, "N m/Pa", "wheel brake torque per unit brake pressure (pressure demand)"),
     NUMK("x_m", def_axle, x_m, -20, 20, 0, "m", "axle position ahead of the sprung CG (behind it negative): required in [axle.1] .. [axle.N], decreasing front to rear; not in [axle.front], [axle.rear] (placed by lf_m, lr_m)"),
+    NUMK("steering_ratio", def_axle, steering_ratio, -100, 100, 0, "-", "handwheel angle / this axle's road-wheel angle, for a steered axle after the first (whose ratio is [vehicle] steering_ratio): a second front axle (e.g. 26), a rear steer (negative: against the first axle); at least 1 in size, or 0: not steered (default)"),
+    NUMK("drive_share", def_axle, drive_share, 0, 1, 0, "-", "share of the speed control's drive force on this axle, on its two wheels equally (inter-axle and axle differentials; a 6x4's bogie: 0.5 each); given on any axle, the shares sum to 1 and [vehicle] drive_axle is left out (default: [vehicle] drive_axle takes it all)"),
     { "tyre_limits", IHINI_ENUM, offsetof(def_axle, tyre_limits), 0, 0, 0, "-", "slips and loads outside the tyre file's KPUMIN/KPUMAX, ALPMIN/ALPMAX, FZMAX: clamp (evaluate at the limit, as MF tools do; default) or extrapolate; either way summary.json reports tyre_out_of_range_s", tyre_limit_names, 0 },
     END };
 static const ihini_section vehicle_sections[] = {
@@ -684,6 +686,43 @@ static int vehicle_axles(ihini_ctx *ctx, def_vehicle *v) {
     return rc ? rc : require_body_key(ctx, "lr_m");
 }
 
+/* Per-axle steer: the first axle's ratio is [vehicle] steering_ratio; another's is 0 (not
+ * steered) or at least 1 in size (negative: against the first). */
+static int axle_steer(ihini_ctx *ctx, const def_vehicle *v) {
+    char sec[32];
+    for (int a = 0; a < v->naxle; a++) {
+        double r = v->axle[a].steering_ratio;
+        axle_section(v, a, sec, sizeof sec);
+        if (a == 0 && ihini_line_of(ctx, sec, "steering_ratio") != 0)
+            return ihini_fail(ctx, where(ctx, sec, "steering_ratio"), "[%s] steering_ratio: the first axle's ratio is "
+                              "[vehicle] steering_ratio (valid: [axle.2] .. [axle.N] steering_ratio for further steered axles)", sec);
+        if (r != 0.0 && !(fabs(r) >= 1.0))
+            return ihini_fail(ctx, where(ctx, sec, "steering_ratio"), "[%s] steering_ratio = %g (valid: 0 for an unsteered "
+                              "axle, or 1 to 100 in size; negative steers against the first axle)", sec, r);
+    }
+    return 0;
+}
+
+/* Per-axle drive shares: none given ([vehicle] drive_axle drives), or shares summing to 1
+ * without [vehicle] drive_axle. */
+static int axle_drive(ihini_ctx *ctx, const def_vehicle *v) {
+    char sec[32], last[32] = "";
+    double sum = 0.0;
+    for (int a = 0; a < v->naxle; a++) {
+        axle_section(v, a, sec, sizeof sec);
+        if (ihini_line_of(ctx, sec, "drive_share") != 0) snprintf(last, sizeof last, "%s", sec);
+        sum += v->axle[a].drive_share;
+    }
+    if (!last[0]) return 0;
+    if (ihini_line_of(ctx, "vehicle", "drive_axle") != 0)
+        return ihini_fail(ctx, where(ctx, "vehicle", "drive_axle"), "[vehicle] drive_axle and [%s] drive_share both say "
+                          "which axles drive (valid: one of them)", last);
+    if (!(fabs(sum - 1.0) <= 1e-9))
+        return ihini_fail(ctx, where(ctx, last, "drive_share"), "[%s] drive_share: the axles' drive shares sum to %.12g "
+                          "(valid: shares 0 to 1 summing to 1)", last, sum);
+    return 0;
+}
+
 ih_status ih_vehicle_load_src(const char *path, const char *text, const char *const *ov, int nov, def_vehicle *out) {
     if (src_name_bad(path)) return IH_ERR_INPUT;
     ihini_ctx ctx;
@@ -693,6 +732,8 @@ ih_status ih_vehicle_load_src(const char *path, const char *text, const char *co
     if (rc == 0) rc = ihini_check_required(&ctx);
     if (rc == 0 && ihini_line_of(&ctx, "body", NULL) == 0) rc = ihini_fail(&ctx, ctx.line, "missing section [body]");
     if (rc == 0) rc = vehicle_axles(&ctx, out);
+    if (rc == 0) rc = axle_steer(&ctx, out);
+    if (rc == 0) rc = axle_drive(&ctx, out);
     char sec[32];
     for (int a = 0; rc == 0 && a < out->naxle; a++) {
         const def_axle *ax = &out->axle[a];
