@@ -268,10 +268,10 @@ static double hstate_scale(const sim *S, int i) {
     const sim_layout *L = &S->L;
     if (i < L->vel) return 0.01;
     if (i < L->vel + L->npos) return 0.1;
-    if (i < L->w + T_NS) return 1.0;
-    if (i < L->brk + 2) return 100.0;
+    if (i < L->w + S->vm.ns) return 1.0;
+    if (i < L->brk + S->vm.na) return 100.0;
     if (i == L->pi) return 0.01;
-    if (L->rel >= 0 && i < L->rel + 2 * T_NS) return 1e-3;
+    if (L->rel >= 0 && i < L->rel + 2 * S->vm.ns) return 1e-3;
     if (i < L->q) return 1e5 * trim_cap[i - L->p];
     return 1e-4;
 }
@@ -306,7 +306,7 @@ static double handling_error(sim *S, double t, const double *y, const char *labe
     for (int k = 0; k < n * n; k++)
         if (J[k] != 0.0 && !mask[k]) { CHECK_MSG(0, "%s: d f_%d / d y_%d outside sim_jacobian_pattern", label, k % n, k / n); break; }
     for (int j = 0; j < n; j++) {
-        double h = (j < S->L.pos + T_NPOS ? 1e-8 : 1e-6) * hstate_scale(S, j); /* as jac_error's steps */
+        double h = (j < S->L.pos + S->vm.npos ? 1e-8 : 1e-6) * hstate_scale(S, j); /* as jac_error's steps */
         memcpy(yp, y, sizeof(double) * (size_t)n);
         yp[j] = y[j] + h;
         sim_eval(S, t, yp, fp, NULL);
@@ -350,11 +350,11 @@ static void check_handling(const char *scenario, const char *const *sets, int ns
     double *y0 = calloc((size_t)n, sizeof(double)), *y = calloc((size_t)n, sizeof(double));
     CHECK_MSG(sim_trim(S, y0) == 0, "%s: %s", label, ih_last_error());
     double defl0[IH_MAX_STATION], dd;
-    for (int c = 0; c < T_NS; c++) vh_corner_kinematics(&S->vm, y0 + S->L.pos, y0 + S->L.vel, c, &defl0[c], &dd);
+    for (int c = 0; c < S->vm.ns; c++) vh_corner_kinematics(&S->vm, y0 + S->L.pos, y0 + S->L.vel, c, &defl0[c], &dd);
     for (int i = 0; i < S->net.nnode; i++) trim_cap[i] = fl_node_capacitance(&S->net, i, y0 + S->L.p, defl0);
     sim_start_rolling(S, y0, S->speed_mps);
     if (mutate)
-        for (int a = 0; a < 2; a++) {
+        for (int a = 0; a < S->hd.na; a++) {
             mutate_tyre(&S->hd.tyre[a], 0.2);
             S->hd.tyre[a].combined = mutate == 2 ? MF_COMBINED_ELLIPSE : MF_COMBINED_WEIGHTING;
         }
@@ -369,14 +369,14 @@ static void check_handling(const char *scenario, const char *const *sets, int ns
         y[L->vel + VH_PHI] += 0.05 * urand();
         y[L->pos + VH_PHI] += 0.01 * urand();
         y[L->pos + L->ipsi] += 0.3 * urand();
-        for (int c = 0; c < T_NS; c++) {
+        for (int c = 0; c < S->vm.ns; c++) {
             y[L->w + c] *= 1.0 + (variant ? 0.15 : 0.03) * urand(); /* variant 1: past the slip peak */
             y[L->vel + VH_ZU + c] += 0.2 * urand();
         }
-        for (int a = 0; a < 2; a++) y[L->brk + a] = 3000.0 * fabs(urand());
+        for (int a = 0; a < S->vm.na; a++) y[L->brk + a] = 3000.0 * fabs(urand());
         y[L->pi] = 0.3 + 0.1 * urand(); /* a drive force, away from the anti-windup kink */
         if (L->rel >= 0)
-            for (int k = 0; k < 2 * T_NS; k++) y[L->rel + k] = 0.02 * urand();
+            for (int k = 0; k < 2 * S->vm.ns; k++) y[L->rel + k] = 0.02 * urand();
         char where[200];
         double e = handling_error(S, t, y, label, where, sizeof where);
         CHECK_MSG(e < 1e-5, "%s variant %d: scaled error %.3g at %s", label, variant, e, where);
@@ -407,5 +407,18 @@ void test_handling_jacobian(void) {
         check_handling(scn[k], NULL, 0, 1, label);
         snprintf(label, sizeof label, "%s, mutated tyres (friction ellipse), relaxation", scn[k]);
         check_handling(scn[k], relax, 4, 2, label);
+    }
+    /* three axles (a 6x4: steer axle, tandem bogie driven half each), a rear steer on the last
+     * axle with the relaxation lengths set */
+    static const char *const scn3[] = { "tests/fixtures/truck_6x4_step.ini", "tests/fixtures/truck_6x4_fishhook.ini",
+                                        "tests/fixtures/truck_6x4_brake_turn.ini" };
+    static const char *const relax3[] = { "axle.1.relax_long_m=0.4", "axle.1.relax_lat_m=0.6", "axle.2.relax_long_m=0.5",
+                                          "axle.3.relax_lat_m=0.7", "axle.3.steering_ratio=-60" };
+    for (size_t k = 0; k < sizeof scn3 / sizeof *scn3; k++) {
+        check_handling(scn3[k], NULL, 0, 0, scn3[k]);
+        snprintf(label, sizeof label, "%s, relaxation lengths, rear steer", scn3[k]);
+        check_handling(scn3[k], relax3, 5, 0, label);
+        snprintf(label, sizeof label, "%s, mutated tyres (friction ellipse), relaxation, rear steer", scn3[k]);
+        check_handling(scn3[k], relax3, 5, 2, label);
     }
 }

@@ -607,10 +607,7 @@ ih_status ih_vehicle_load_sized(const char *path, const char *const *ov, int nov
     PUBLIC_LOAD(vehicle, st, ih_vehicle_load_src(path, NULL, ov, nov, d));
 }
 
-void axle_section(const def_vehicle *v, int a, char *sec, size_t len) {
-    if (v->naxle == 2 && v->axle[0].x_m == 0.0) snprintf(sec, len, "axle.%s", a ? "rear" : "front"); /* numbered: x_1 > 0 */
-    else snprintf(sec, len, "axle.%d", a + 1);
-}
+void axle_section(const def_vehicle *v, int a, char *sec, size_t len) { vh_axle_section(v, a, sec, len); }
 
 /* [body] lf_m or lr_m (key) of the two-axle form: required, as ihini_check_required says it. */
 static int require_body_key(ihini_ctx *ctx, const char *key) {

@@ -45,8 +45,11 @@ void run_name_columns(run_ctx *R) {
         for (size_t k = 0; k < sizeof hand / sizeof *hand; k++) col(R, "%s", hand[k]);
         corner_cols(R, wheel, sizeof wheel / sizeof *wheel);
         col(R, "%s", "drive_Nm");
-        col(R, "%s", "brake_front_Nm");
-        col(R, "%s", "brake_rear_Nm");
+        for (int a = 0; a < S->vm.na; a++) {
+            char name[32];
+            sim_brake_name(S->vm.na, a, name, sizeof name);
+            col(R, "%s", name);
+        }
     }
     for (int i = 0; i < S->net.nnode; i++) col(R, "p_%s_Pa", S->net.node[i].name);
     for (int k = 0; k < S->net.nedge; k++)

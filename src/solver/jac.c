@@ -204,13 +204,12 @@ static void handling_jacobian(sim *S, double t, const double *y, double *J) {
     const double *pos = y + L->pos, *vel = y + L->vel;
     double u = vel[L->ix], v = vel[L->iy], r = vel[L->ipsi], psi = pos[L->ipsi];
     double dsw = dr_handwheel_deg(&S->dr, t) + (S->lin_u ? S->lin_u[SIM_U_STEER(S->vm.ns)] * 180.0 / M_PI : 0.0);
-    double delta = dsw * M_PI / 180.0 / h->steer_ratio;
     double dFx[SIM_JAC_MAXN] = { 0 }, dFy[SIM_JAC_MAXN] = { 0 }, dMz[SIM_JAC_MAXN] = { 0 };
     int cols[IH_MAX_STATION][HJ_NC];
     double dW[IH_MAX_STATION][HJ_NO][HJ_NC], fz[IH_MAX_STATION], d[IH_MAX_STATION];
     hd_wheel w[IH_MAX_STATION];
     for (int c = 0; c < S->vm.ns; c++) {
-        wheel_slopes(S, t, y, c, c < 2 ? delta : 0.0, cols[c], dW[c], &w[c], &fz[c], &d[c]);
+        wheel_slopes(S, t, y, c, hd_road_steer(h, c / 2, dsw), cols[c], dW[c], &w[c], &fz[c], &d[c]);
         for (int m = 0; m < HJ_NC; m++) {
             int j = cols[c][m];
             if (j < 0) continue;
@@ -254,16 +253,20 @@ static void handling_jacobian(sim *S, double t, const double *y, double *J) {
     /* the loads on the ride core (sim.c handling_terms; vh_ride_accel adds Mx / Ixx, My / Iyy
      * and fw_c / m_u,c): Mx = kmx ay + ms g (h_cg - h_ra)(phi - phi0),
      * My = -ms (h_cg - h_pc) ax + ms g (h_cg - h_pc)(theta - theta0), fw from ay and ax */
-    double kmx = h->ms_axle[0] * (h->h_cg - h->h_rc[0]) + h->ms_axle[1] * (h->h_cg - h->h_rc[1]);
+    double kmx = 0.0, mur = 0.0; /* sums over the axles, in sim.c's order */
+    for (int a = 0; a < h->na; a++) {
+        kmx += h->ms_axle[a] * (h->h_cg - h->h_rc[a]);
+        mur += h->mu_axle[a] * h->R0[2 * a];
+    }
     double kmy = -h->ms * (h->h_cg - h->h_pc);
-    double kfx = -(h->ms * h->h_pc + 2 * (h->mu_axle[0] * h->R0[0] + h->mu_axle[1] * h->R0[2])) / h->L;
+    double kfx = -(h->ms * h->h_pc + 2 * mur) / h->L;
     int rPhi = L->vel + VH_PHI, rTh = L->vel + VH_THETA;
     for (int j = 0; j < n; j++) {
         JA(rPhi, j) += kmx * day[j] / vm->Ixx;
         JA(rTh, j) += kmy * dax[j] / vm->Iyy;
         for (int a = 0; a < h->na; a++) {
             double kfy = (h->ms_axle[a] * h->h_rc[a] + 2 * h->mu_axle[a] * h->R0[2 * a]) / h->track[a];
-            double sx = a == 0 ? -0.5 : 0.5;
+            double sx = h->fx_wheel[a];
             JA(L->vel + VH_ZU + 2 * a, j) += (kfy * day[j] + sx * kfx * dax[j]) / vm->mu[2 * a];
             JA(L->vel + VH_ZU + 2 * a + 1, j) += (-kfy * day[j] + sx * kfx * dax[j]) / vm->mu[2 * a + 1];
         }
@@ -285,21 +288,28 @@ static void handling_jacobian(sim *S, double t, const double *y, double *J) {
             JA(L->vel + VH_ZU + c, j) += (fzp - fz[c]) / hh / vm->mu[c];
         }
     }
-    /* wheel spin: Iw omega' = Td - Tb - fx Re, Tb = T_brake tanh(omega / 0.5); the drive torque
-     * (the PI speed control, piecewise) by difference quotients of sim_drive_torque in u and I */
-    double dI0, Td0 = sim_drive_torque(S, t, y, &dI0), dTd_du, dTd_dI, ddI_du, ddI_dI;
+    /* wheel spin: Iw omega' = Td_a - Tb - fx Re, Tb = T_brake tanh(omega / 0.5); the drive torque
+     * Td_a = hd_drive_torque(F) (the PI speed control, piecewise) by difference quotients of it in
+     * u and I, axle by axle */
+    double dTd_du[IH_MAX_AXLE], dTd_dI[IH_MAX_AXLE], ddI_du, ddI_dI;
     {
-        double yt[SIM_JAC_MAXN], dIp;
+        double yt[SIM_JAC_MAXN], dI0, dIu, dII;
+        double F0 = sim_drive_force(S, t, y, &dI0);
         memcpy(yt, y, sizeof(double) * (size_t)n);
         double hu = wheel_step(u, Z_U);
         yt[vX] = u + hu;
-        dTd_du = (sim_drive_torque(S, t, yt, &dIp) - Td0) / hu;
-        ddI_du = (dIp - dI0) / hu;
+        double Fu = sim_drive_force(S, t, yt, &dIu);
         yt[vX] = u;
         double I0 = y[L->pi], hI = wheel_step(I0, Z_U);
         yt[L->pi] = I0 + hI;
-        dTd_dI = (sim_drive_torque(S, t, yt, &dIp) - Td0) / hI;
-        ddI_dI = (dIp - dI0) / hI;
+        double FI = sim_drive_force(S, t, yt, &dII);
+        ddI_du = (dIu - dI0) / hu;
+        ddI_dI = (dII - dI0) / hI;
+        for (int a = 0; a < h->na; a++) {
+            double T0 = hd_drive_torque(h, a, F0);
+            dTd_du[a] = (hd_drive_torque(h, a, Fu) - T0) / hu;
+            dTd_dI[a] = (hd_drive_torque(h, a, FI) - T0) / hI;
+        }
     }
     for (int c = 0; c < S->vm.ns; c++) {
         int a = c / 2, row = L->w + c;
@@ -311,9 +321,9 @@ static void handling_jacobian(sim *S, double t, const double *y, double *J) {
         }
         JA(row, L->brk + a) -= th / Iw;
         JA(row, L->w + c) -= Tbk * (1.0 - th * th) / 0.5 / Iw;
-        if (a == h->drive_axle) {
-            JA(row, vX) += dTd_du / Iw;
-            JA(row, L->pi) += dTd_dI / Iw;
+        if (h->drive_share[a] != 0.0) {
+            JA(row, vX) += dTd_du[a] / Iw;
+            JA(row, L->pi) += dTd_dI[a] / Iw;
         }
         if (L->rel < 0) continue;
         /* relaxation (Pacejka 7.2): kappa' = vt / sigma (kappa_ss - kappa), vt = sqrt(vcx^2 + VXLOW^2) */

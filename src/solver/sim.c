@@ -39,13 +39,14 @@ static void set_layout(sim *S) {
 }
 
 /* Brake torque per wheel of each axle while braking (N m): the demanded deceleration shared by
- * axle as the static loads are (or as front_share says), or pressure times the brake gain. */
+ * axle as the static loads are (two axles: or as front_share says), or pressure times the brake
+ * gain. */
 static void brake_torques(sim *S) {
     const ih_brake_def *b = &S->scn.brake;
     const hd_model *h = &S->hd;
     double share_f = b->front_share >= 0 ? b->front_share : (h->ms_axle[0] + 2 * h->mu_axle[0]) / h->M;
     for (int a = 0; a < h->na; a++) {
-        double share = a == 0 ? share_f : 1.0 - share_f;
+        double share = h->na == 2 ? (a == 0 ? share_f : 1.0 - share_f) : (h->ms_axle[a] + 2 * h->mu_axle[a]) / h->M;
         if (b->kind == IH_BRAKE_DECEL) S->brake_T[a] = 0.5 * share * h->M * b->decel_mps2 * h->R0[2 * a];
         else if (b->kind == IH_BRAKE_PRESSURE) S->brake_T[a] = S->veh.axle[a].brake_gain_Nm_per_Pa * b->pressure_Pa;
         else S->brake_T[a] = 0.0;
@@ -130,6 +131,13 @@ int sim_init(sim *S, const def_vehicle *v, const def_suspension *s, const def_sc
     for (int c = 0; c < S->vm.ns; c++) S->seal[c] = fl_seal_on(&s->strut[c]);
     if (S->handling) {
         if (hd_model_init(&S->hd, v) != 0 || dr_init(&S->dr, scn) != 0) return -1;
+        if (v->naxle != 2 && scn->brake.front_share >= 0) {
+            char at[IH_PATH_MAX + 64];
+            key_at(scn->path, "brake", "front_share", at, sizeof at);
+            ih_set_error("%s: [brake] front_share = %g is a two-axle share and %s has %d axles (valid: leave it out: "
+                         "the brake force is shared by the static axle loads)", at, scn->brake.front_share, v->path, v->naxle);
+            return -1;
+        }
         brake_torques(S);
     }
     set_layout(S);
@@ -165,8 +173,9 @@ double sim_road_under(const sim *S, double t, const double *y, int c, double *ra
     return road_at(S, c, x, dx, rate);
 }
 
-/* Drive torque per driven wheel (N m) from the PI speed control, and the integral's rate. */
-double sim_drive_torque(const sim *S, double t, const double *y, double *dI) {
+/* Drive force of the PI speed control (N; hd_drive_torque shares it out to the wheels), and the
+ * integral's rate. */
+double sim_drive_force(const sim *S, double t, const double *y, double *dI) {
     const ih_speed_def *sp = &S->scn.speed;
     *dI = 0.0;
     if (sp->kind == IH_SPEED_COAST || dr_braking(&S->dr, t)) return 0.0;
@@ -175,7 +184,7 @@ double sim_drive_torque(const sim *S, double t, const double *y, double *dI) {
     /* a drive cannot brake: below zero the torque is zero and the integral holds (anti-windup) */
     if (F <= 0.0) { *dI = e > 0 ? e : 0.0; return 0.0; }
     *dI = e;
-    return 0.5 * F * S->hd.R0[2 * S->hd.drive_axle];
+    return F;
 }
 
 /* Tyre forces, planar motion, wheel spin and the loads the handling model puts on the ride core. */
@@ -186,12 +195,12 @@ static void handling_terms(sim *S, double t, const double *y, double *ydot, sim_
     double u = vel[L->ix], v = vel[L->iy], r = vel[L->ipsi], psi = pos[L->ipsi];
     int ns = h->ns;
     smp->delta_sw_deg = dr_handwheel_deg(&S->dr, t) + (S->lin_u ? S->lin_u[SIM_U_STEER(ns)] * 180.0 / M_PI : 0.0);
-    double delta = smp->delta_sw_deg * M_PI / 180.0 / h->steer_ratio;
     double Fx = 0, Fy = 0, Mz = 0;
     for (int c = 0; c < ns; c++) {
         const double *kr = L->rel >= 0 ? &y[L->rel + c] : NULL, *ar = L->rel >= 0 ? &y[L->rel + ns + c] : NULL;
         hd_wheel *w = &smp->wheel[c];
-        hd_wheel_eval(h, c, u, v, r, y[L->w + c], c < 2 ? delta : 0.0, smp->corner[c].fz, smp->corner[c].tyre_defl,
+        double delta = hd_road_steer(h, c / 2, smp->delta_sw_deg);
+        hd_wheel_eval(h, c, u, v, r, y[L->w + c], delta, smp->corner[c].fz, smp->corner[c].tyre_defl,
                       S->scn.friction, kr, ar, w);
         Fx += w->fxv;
         Fy += w->fyv;
@@ -207,19 +216,26 @@ static void handling_terms(sim *S, double t, const double *y, double *ydot, sim_
     smp->ay = ay;
     smp->yaw_acc = rdot;
     /* lateral forces reach the body at the roll centres, longitudinal ones at the pitch centre; the
-     * struts carry the rest; gravity acts on the displaced CG (Gillespie, ch. 8 and 9) */
-    ext->Mx = (h->ms_axle[0] * (h->h_cg - h->h_rc[0]) + h->ms_axle[1] * (h->h_cg - h->h_rc[1])) * ay +
-              h->ms * IH_G_MPS2 * (h->h_cg - h->h_ra) * (pos[VH_PHI] - S->phi0);
+     * struts carry the rest; gravity acts on the displaced CG (Gillespie, ch. 8 and 9); sums over
+     * the axles */
+    double kmx = 0.0, mur = 0.0;
+    for (int a = 0; a < h->na; a++) {
+        kmx += h->ms_axle[a] * (h->h_cg - h->h_rc[a]);
+        mur += h->mu_axle[a] * h->R0[2 * a];
+    }
+    ext->Mx = kmx * ay + h->ms * IH_G_MPS2 * (h->h_cg - h->h_ra) * (pos[VH_PHI] - S->phi0);
     ext->My = -h->ms * ax * (h->h_cg - h->h_pc) + h->ms * IH_G_MPS2 * (h->h_cg - h->h_pc) * (pos[VH_THETA] - S->theta0);
-    double dfx = -(h->ms * ax * h->h_pc + 2 * (h->mu_axle[0] * h->R0[0] + h->mu_axle[1] * h->R0[2]) * ax) / h->L;
+    /* the longitudinal transfer (m_s h_pc + sum m_u R) a_x shared as hd_model.fx_wheel says */
+    double dfx = -(h->ms * ax * h->h_pc + 2 * mur * ax) / h->L;
     for (int a = 0; a < h->na; a++) {
         /* geometric transfer: the roll-centre couple and the wheels' own inertia go straight to the tyres */
         double dfy = (h->ms_axle[a] * ay * h->h_rc[a] + 2 * h->mu_axle[a] * ay * h->R0[2 * a]) / h->track[a];
-        ext->fw[2 * a] = dfy + (a == 0 ? -0.5 : 0.5) * dfx;
-        ext->fw[2 * a + 1] = -dfy + (a == 0 ? -0.5 : 0.5) * dfx;
+        ext->fw[2 * a] = dfy + h->fx_wheel[a] * dfx;
+        ext->fw[2 * a + 1] = -dfy + h->fx_wheel[a] * dfx;
     }
-    double dI, Td = sim_drive_torque(S, t, y, &dI);
-    smp->drive_Nm = Td;
+    double dI, Fd = sim_drive_force(S, t, y, &dI), Td[IH_MAX_AXLE] = { 0 };
+    for (int a = 0; a < h->na; a++) Td[a] = hd_drive_torque(h, a, Fd);
+    smp->drive_Nm = Td[h->drive_ref];
     for (int a = 0; a < h->na; a++) smp->brake_Nm[a] = y[L->brk + a];
     if (!ydot) return;
     ydot[L->pos + L->ix] = u * cos(psi) - v * sin(psi);
@@ -231,7 +247,7 @@ static void handling_terms(sim *S, double t, const double *y, double *ydot, sim_
     for (int c = 0; c < ns; c++) {
         const hd_wheel *w = &smp->wheel[c];
         double om = y[L->w + c], Tb = y[L->brk + c / 2] * tanh(om / 0.5); /* smooth Coulomb brake */
-        double T = (c / 2 == h->drive_axle ? Td : 0.0) - Tb - w->fx * w->Re;
+        double T = Td[c / 2] - Tb - w->fx * w->Re;
         ydot[L->w + c] = T / h->Iw[c];
         if (L->rel >= 0) { /* first-order relaxation, Pacejka section 7.2 */
             int a = c / 2;
@@ -362,6 +378,11 @@ void sim_roots(sim *S, double t, const double *y, double *g) {
     if (S->handling) handling_roots(S, t, y, g);
 }
 
+void sim_brake_name(int na, int a, char *buf, size_t len) {
+    if (na == 2) snprintf(buf, len, "brake_%s_Nm", a == 0 ? "front" : "rear");
+    else snprintf(buf, len, "brake_%d_Nm", a + 1);
+}
+
 /* Name of position or velocity coordinate i (vel: of the velocity block). */
 static void coord_name(const sim *S, int i, int vel, char *buf, size_t len) {
     static const char *const body[2][3] = { { "z_m", "roll_rad", "pitch_rad" }, { "vz_mps", "roll_rate_radps", "pitch_rate_radps" } };
@@ -377,7 +398,7 @@ void sim_state_name(const sim *S, int i, char *buf, size_t len) {
     if (i < L->vel) coord_name(S, i - L->pos, 0, buf, len);
     else if (i < L->vel + L->npos) coord_name(S, i - L->vel, 1, buf, len);
     else if (L->w >= 0 && i < L->w + ns) snprintf(buf, len, "omega_%s_radps", ih_station_name(S->vm.na, i - L->w));
-    else if (L->brk >= 0 && i < L->brk + S->vm.na) snprintf(buf, len, "brake_%s_Nm", i == L->brk ? "front" : "rear");
+    else if (L->brk >= 0 && i < L->brk + S->vm.na) sim_brake_name(S->vm.na, i - L->brk, buf, len);
     else if (i == L->pi) snprintf(buf, len, "speed_error_integral_m");
     else if (L->rel >= 0 && i < L->rel + 2 * ns)
         snprintf(buf, len, "%s_%s", i < L->rel + ns ? "kappa_relaxed" : "alpha_relaxed_rad",

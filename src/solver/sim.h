@@ -108,9 +108,12 @@ int sim_eval(sim *S, double t, const double *y, double *ydot, sim_sample *sample
 double sim_lateral_accel(sim *S, double t, const double *y);
 /* Road height (m) under wheel c at (t, y) and its time rate (m/s). */
 double sim_road_under(const sim *S, double t, const double *y, int c, double *rate);
-/* Drive torque per driven wheel (N m) of a handling model's PI speed control at (t, y), and the
- * rate of its integral into *dI. */
-double sim_drive_torque(const sim *S, double t, const double *y, double *dI);
+/* Drive force (N, >= 0) of a handling model's PI speed control at (t, y), and the rate of its
+ * integral into *dI; hd_drive_torque shares it out to the wheels. */
+double sim_drive_force(const sim *S, double t, const double *y, double *dI);
+/* The name of axle a's brake torque (state and trace column): brake_front_Nm, brake_rear_Nm for
+ * two axles, brake_1_Nm .. brake_N_Nm for more. */
+void sim_brake_name(int na, int a, char *buf, size_t len);
 /* Jacobian d ydot / d y at (t, y), where sim_eval gave ydot, into the dense column-major J
  * (n x n, J[row + col n]): analytic for the ride model; a handling model adds its tyre and planar
  * terms by the chain rule through each wheel's tyre, whose slopes are local difference quotients

@@ -2,7 +2,8 @@
  * Invariants: slips are regularised at low speed with the tyre file's VXLOW (the denominators
  * never vanish); right-side tyres are the mirror image of the left (the usual mounting), so the
  * files' ply-steer and conicity offsets cancel on a symmetric vehicle; duals carry the equivalent
- * of two tyres each at half the load. */
+ * of two tyres each at half the load; every axle's data are its own (2 to 6 axles), the two-axle
+ * case kept in its exact spelling so that its outputs stay byte-identical. */
 #include "vehicle/handling.h"
 
 #include <math.h>
@@ -10,19 +11,14 @@
 
 #include "core/core.h"
 
-int hd_model_init(hd_model *h, const def_vehicle *v) {
-    memset(h, 0, sizeof *h);
-    char err[512];
-    if (v->naxle != 2) {
-        ih_set_error("%s: the handling model has two axles; this vehicle has %d (valid: [scenario] model = ride)", v->path, v->naxle);
-        return -1;
-    }
-    h->na = v->naxle;
-    h->ns = 2 * v->naxle;
+/* The tyres of each axle and its per-axle data. */
+static int init_axles(hd_model *h, const def_vehicle *v) {
+    char err[512], sec[32];
     for (int a = 0; a < h->na; a++) {
         const def_axle *ax = &v->axle[a];
         if (!ax->tyre_file[0]) {
-            ih_set_error("%s: [axle.%s] tyre_file is needed for a handling run", v->path, a ? "rear" : "front");
+            vh_axle_section(v, a, sec, sizeof sec);
+            ih_set_error("%s: [%s] tyre_file is needed for a handling run", v->path, sec);
             return -1;
         }
         if (mf_read_tir(ax->tyre_file, &h->tyre[a], err, sizeof err) != 0) {
@@ -36,16 +32,55 @@ int hd_model_init(hd_model *h, const def_vehicle *v) {
         h->track[a] = ax->track_m;
         h->h_rc[a] = ax->roll_centre_m;
         h->mu_axle[a] = ax->unsprung_kg;
+        h->steer_ratio[a] = a == 0 ? v->steering_ratio : ax->steering_ratio;
     }
+    return 0;
+}
+
+/* Drive shares: the file's (summing to 1), or drive_axle's alone (front: the first, rear: the last). */
+static void init_drive(hd_model *h, const def_vehicle *v) {
+    double sum = 0.0;
+    for (int a = 0; a < h->na; a++) sum += h->drive_share[a] = v->axle[a].drive_share;
+    if (sum == 0.0) h->drive_share[v->drive_axle == 0 ? 0 : h->na - 1] = 1.0;
+    h->drive_ref = 0;
+    for (int a = 1; a < h->na; a++)
+        if (h->drive_share[a] > h->drive_share[h->drive_ref]) h->drive_ref = a;
+}
+
+/* The sprung mass per axle and the longitudinal transfer's shares: statically determinate for two
+ * axles (the lever rule, kept in its exact two-axle spelling); for more, the rigid body on the
+ * axles' tyre springs (vehicle.c) that the trim starts from. */
+static void init_split(hd_model *h, const def_vehicle *v) {
     h->L = v->lf_m + v->lr_m;
+    if (h->na == 2) {
+        h->ms_axle[0] = v->mass_kg * v->lr_m / h->L;
+        h->ms_axle[1] = v->mass_kg * v->lf_m / h->L;
+        h->fx_wheel[0] = -0.5;
+        h->fx_wheel[1] = 0.5;
+        return;
+    }
+    double share[IH_MAX_AXLE], g[IH_MAX_AXLE];
+    vh_static_shares(v, share);
+    vh_moment_shares(v, g);
+    for (int a = 0; a < h->na; a++) {
+        h->ms_axle[a] = v->mass_kg * share[a];
+        h->fx_wheel[a] = -0.5 * g[a] * h->L;
+    }
+}
+
+int hd_model_init(hd_model *h, const def_vehicle *v) {
+    memset(h, 0, sizeof *h);
+    h->na = v->naxle;
+    h->ns = 2 * v->naxle;
+    if (init_axles(h, v) != 0) return -1;
+    init_drive(h, v);
+    init_split(h, v);
     h->ms = v->mass_kg;
-    h->ms_axle[0] = v->mass_kg * v->lr_m / h->L;
-    h->ms_axle[1] = v->mass_kg * v->lf_m / h->L;
     h->M = v->mass_kg;
     h->Izz = v->Izz_kg_m2;
     for (int c = 0; c < h->ns; c++) {
         int a = c / 2;
-        h->xw[c] = a == 0 ? v->lf_m : -v->lr_m;
+        h->xw[c] = vh_axle_x(v, a);
         h->yw[c] = (c % 2 == 0 ? 0.5 : -0.5) * v->axle[a].track_m - v->cg_lateral_m;
         h->Iw[c] = v->axle[a].wheel_inertia_kg_m2;
         h->R0[c] = h->tyre[a].R0;
@@ -55,11 +90,20 @@ int hd_model_init(hd_model *h, const def_vehicle *v) {
     }
     h->xc /= h->M;
     h->h_cg = v->cg_height_m;
-    h->h_ra = (h->h_rc[0] * h->ms_axle[0] + h->h_rc[1] * h->ms_axle[1]) / h->ms;
+    for (int a = 0; a < h->na; a++) h->h_ra += h->h_rc[a] * h->ms_axle[a];
+    h->h_ra /= h->ms;
     h->h_pc = v->pitch_centre_m;
-    h->steer_ratio = v->steering_ratio;
-    h->drive_axle = v->drive_axle;
     return 0;
+}
+
+/* road wheel = handwheel / ratio (the ratio signed: a rear steer turns against the front) */
+double hd_road_steer(const hd_model *h, int a, double sw_deg) {
+    return h->steer_ratio[a] != 0.0 ? sw_deg * M_PI / 180.0 / h->steer_ratio[a] : 0.0;
+}
+
+/* each axle's share of the drive force, equally on its two wheels (open differentials) */
+double hd_drive_torque(const hd_model *h, int a, double F) {
+    return 0.5 * h->drive_share[a] * F * h->R0[2 * a];
 }
 
 /* Loaded radius R0 - d; the effective rolling radius of a radial tyre is close to R0 - d/3

@@ -2,12 +2,27 @@
  * Invariants: small-angle kinematics z_b = z + y phi - x theta; strut forces act up on the body
  * and down on the wheel; gravity acts on every mass; the tyre force is never negative. */
 #include <math.h>
+#include <stdio.h>
 
 #include "vehicle/vehicle.h"
 
 double vh_axle_x(const def_vehicle *v, int a) {
     if (v->naxle == 2) return a == 0 ? v->lf_m : -v->lr_m;
     return v->axle[a].x_m;
+}
+
+void vh_axle_section(const def_vehicle *v, int a, char *sec, size_t len) {
+    if (v->naxle == 2 && v->axle[0].x_m == 0.0) snprintf(sec, len, "axle.%s", a ? "rear" : "front"); /* numbered: x_1 > 0 */
+    else snprintf(sec, len, "axle.%d", a + 1);
+}
+
+/* S_k = sum_a K_a x_a^k, k = 0, 1, 2, of the axles' tyre springs K_a = 2 kt_a. */
+static void tyre_spring_moments(const def_vehicle *v, double S[3]) {
+    S[0] = S[1] = S[2] = 0.0;
+    for (int a = 0; a < v->naxle; a++) {
+        double K = 2.0 * v->axle[a].tyre_k_N_per_m, x = v->axle[a].x_m;
+        S[0] += K, S[1] += K * x, S[2] += K * x * x;
+    }
 }
 
 /* Two axles: the lever rule. More: loads F_a = K_a (z - x_a theta) on springs K_a = 2 kt_a (the
@@ -21,13 +36,25 @@ void vh_static_shares(const def_vehicle *v, double share[IH_MAX_AXLE]) {
         share[1] = v->lf_m / L;
         return;
     }
-    double S0 = 0.0, S1 = 0.0, S2 = 0.0;
-    for (int a = 0; a < v->naxle; a++) {
-        double K = 2.0 * v->axle[a].tyre_k_N_per_m, x = v->axle[a].x_m;
-        S0 += K, S1 += K * x, S2 += K * x * x;
-    }
+    double S[3];
+    tyre_spring_moments(v, S);
     for (int a = 0; a < v->naxle; a++)
-        share[a] = 2.0 * v->axle[a].tyre_k_N_per_m * (S2 - v->axle[a].x_m * S1) / (S0 * S2 - S1 * S1);
+        share[a] = 2.0 * v->axle[a].tyre_k_N_per_m * (S[2] - v->axle[a].x_m * S[1]) / (S[0] * S[2] - S[1] * S[1]);
+}
+
+/* The same rigid body under a pure pitch moment M (sum F_a = 0, sum F_a x_a = M): F_a / M =
+ * K_a (S0 x_a - S1) / (S0 S2 - S1^2); two axles: 1 / L and -1 / L. */
+void vh_moment_shares(const def_vehicle *v, double g[IH_MAX_AXLE]) {
+    if (v->naxle == 2) {
+        double L = v->lf_m + v->lr_m;
+        g[0] = 1.0 / L;
+        g[1] = -1.0 / L;
+        return;
+    }
+    double S[3];
+    tyre_spring_moments(v, S);
+    for (int a = 0; a < v->naxle; a++)
+        g[a] = 2.0 * v->axle[a].tyre_k_N_per_m * (S[0] * v->axle[a].x_m - S[1]) / (S[0] * S[2] - S[1] * S[1]);
 }
 
 void vh_model_init(vh_model *vm, const def_vehicle *v, const def_suspension *s) {

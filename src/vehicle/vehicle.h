@@ -6,6 +6,8 @@
 #define IH_VEHICLE_VEHICLE_H
 
 #include "ihsim/ihsim.h"
+#include <stddef.h>
+
 #include "core/defs.h"
 
 /* Position block of the state; the velocity block follows with the same order. The ride core has
@@ -44,11 +46,16 @@ typedef struct vh_corner {
 void vh_model_init(vh_model *vm, const def_vehicle *v, const def_suspension *s);
 /* Position of axle a ahead of the sprung CG (m): lf_m and -lr_m for two axles, else its x_m. */
 double vh_axle_x(const def_vehicle *v, int a);
+/* Axle a's section name in the vehicle file: "axle.front", "axle.rear" or "axle.K" (K from 1). */
+void vh_axle_section(const def_vehicle *v, int a, char *sec, size_t len);
 /* Share of the sprung weight each axle carries at rest, as a first estimate (the trim then solves
  * the load split through the suspension and tyre compliances): lr / L and lf / L for two axles
  * (statically determinate); for more, the rigid body on the axles' tyre springs (a statically
  * indeterminate beam: force and moment balance plus compatibility). */
 void vh_static_shares(const def_vehicle *v, double share[IH_MAX_AXLE]);
+/* The axle loads (N, up on the axles) per unit pitch moment (N m, nose down positive as sum F_a
+ * x_a) on the same rigid body: zero sum, unit moment; 1/L, -1/L for two axles (1/m). */
+void vh_moment_shares(const def_vehicle *v, double g[IH_MAX_AXLE]);
 /* Strut compression and rate of corner c from the position and velocity blocks. The wheel
  * coordinates zu are the heights of the tyre contact points (at +-track/2) of a rigid axle beam;
  * its strut points (at +-ts) move by lever_self zu_c + lever_other zu_other. */
