@@ -84,6 +84,9 @@ int th_failures;
     X(test_three_axle_compliance_symmetry)    \
     X(test_multiaxle_files)                   \
     X(test_multiaxle_refusals)                \
+    X(test_six_by_four_understeer)            \
+    X(test_six_by_four_manoeuvres)            \
+    X(test_six_by_four_refusals)              \
     X(test_three_axle_bounce_pitch)           \
     X(test_three_axle_bump)                   \
     X(test_three_axle_bogie_equalisation)     \

@@ -167,8 +167,8 @@ void test_multiaxle_refusals(void) {
             "[bar.rear] and [bar.2] are both the bar of axle 2");
     char err[2048], cmd[512];
     snprintf(cmd, sizeof cmd, "run %s -o %s --set scenario.model=handling", RIGID3, th_tmp("rigid3_handling"));
-    CHECK_MSG(th_run(cmd, err, sizeof err) == 2 && strstr(err, "rigid_3axle.ini: the handling model has two axles; this vehicle has 3"),
-              "%s", err);
+    CHECK_MSG(th_run(cmd, err, sizeof err) == 2 && strstr(err, "rigid_3axle.ini: [axle.1] tyre_file is needed for a handling run"),
+              "%s", err); /* a handling model of any axle count needs its tyres */
     CHECK_MSG(th_run("props tests/fixtures/rigid_3axle_susp.ini --mode roll", err, sizeof err) == 2 &&
               strstr(err, "rigid_3axle_susp.ini: the fixed-body properties have the paper's four-strut mode shapes; this "
                      "suspension has 6 struts (valid: 4)"), "%s", err);

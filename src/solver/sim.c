@@ -311,8 +311,23 @@ int sim_eval(sim *S, double t, const double *y, double *ydot, sim_sample *out) {
     return 0;
 }
 
+/* Three or more axles: the sprung mass each axle carries from the trimmed tyre loads (the
+ * statically indeterminate split through the struts' and tyres' compliances), and the brake
+ * shares that follow from it; two axles keep the lever rule. */
+static void static_split(sim *S, const double *y) {
+    if (S->hd.na == 2) return;
+    double W[IH_MAX_AXLE] = { 0 }, dx, x = travel(S, 0.0, y, &dx);
+    for (int c = 0; c < S->vm.ns; c++) {
+        double rate, d = road_at(S, c, x, dx, &rate) - y[S->L.pos + VH_ZU + c];
+        W[c / 2] += vh_tyre_force(&S->vm, c, d, rate - y[S->L.vel + VH_ZU + c]);
+    }
+    hd_set_static_loads(&S->hd, W);
+    brake_torques(S);
+}
+
 void sim_start_rolling(sim *S, double *y, double u) {
     if (!S->handling) return;
+    static_split(S, y);
     const sim_layout *L = &S->L;
     S->phi0 = y[L->pos + VH_PHI];
     S->theta0 = y[L->pos + VH_THETA];

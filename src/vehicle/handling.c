@@ -49,7 +49,8 @@ static void init_drive(hd_model *h, const def_vehicle *v) {
 
 /* The sprung mass per axle and the longitudinal transfer's shares: statically determinate for two
  * axles (the lever rule, kept in its exact two-axle spelling); for more, the rigid body on the
- * axles' tyre springs (vehicle.c) that the trim starts from. */
+ * axles' tyre springs (vehicle.c) that the trim starts from, the sprung masses replaced by the
+ * trim's once it has run (hd_set_static_loads). */
 static void init_split(hd_model *h, const def_vehicle *v) {
     h->L = v->lf_m + v->lr_m;
     if (h->na == 2) {
@@ -66,6 +67,13 @@ static void init_split(hd_model *h, const def_vehicle *v) {
         h->ms_axle[a] = v->mass_kg * share[a];
         h->fx_wheel[a] = -0.5 * g[a] * h->L;
     }
+}
+
+/* The roll-axis height at the CG: the axles' roll centres weighted by their sprung mass. */
+static void roll_axis(hd_model *h) {
+    h->h_ra = 0.0;
+    for (int a = 0; a < h->na; a++) h->h_ra += h->h_rc[a] * h->ms_axle[a];
+    h->h_ra /= h->ms;
 }
 
 int hd_model_init(hd_model *h, const def_vehicle *v) {
@@ -90,10 +98,14 @@ int hd_model_init(hd_model *h, const def_vehicle *v) {
     }
     h->xc /= h->M;
     h->h_cg = v->cg_height_m;
-    for (int a = 0; a < h->na; a++) h->h_ra += h->h_rc[a] * h->ms_axle[a];
-    h->h_ra /= h->ms;
+    roll_axis(h);
     h->h_pc = v->pitch_centre_m;
     return 0;
+}
+
+void hd_set_static_loads(hd_model *h, const double W[IH_MAX_AXLE]) {
+    for (int a = 0; a < h->na; a++) h->ms_axle[a] = W[a] / IH_G_MPS2 - 2 * h->mu_axle[a];
+    roll_axis(h);
 }
 
 /* road wheel = handwheel / ratio (the ratio signed: a rear steer turns against the front) */

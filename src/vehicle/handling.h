@@ -15,7 +15,7 @@ typedef struct hd_model {
     double ntyre[IH_MAX_AXLE];  /* tyres per wheel (duals: 2) */
     double M, Izz;              /* total mass, yaw inertia about the sprung CG (body + wheels) */
     double xc;                  /* mass centre of the whole vehicle ahead of the sprung CG */
-    double ms, ms_axle[IH_MAX_AXLE];      /* sprung mass and its static share per axle (vh_static_shares) */
+    double ms, ms_axle[IH_MAX_AXLE];      /* sprung mass and its static share per axle (two: lever rule; more: the trim's) */
     double mu_axle[IH_MAX_AXLE];          /* unsprung mass per corner of each axle */
     double xw[IH_MAX_STATION], yw[IH_MAX_STATION]; /* tyre contact positions from the CG */
     double Iw[IH_MAX_STATION], R0[IH_MAX_STATION];
@@ -43,6 +43,9 @@ typedef struct hd_wheel {
 
 /* Build from the vehicle (2 to 6 axles); reads the .tir files. 0 or -1 with ih_last_error. */
 int hd_model_init(hd_model *h, const def_vehicle *v);
+/* The static tyre load of each axle W (N, the trim's): the sprung mass each carries, W_a / g less
+ * its unsprung masses, and the roll-axis height weighted by them. */
+void hd_set_static_loads(hd_model *h, const double W[IH_MAX_AXLE]);
 /* Road-wheel steer angle of axle a (rad) at the handwheel angle sw_deg (deg); 0 if unsteered. */
 double hd_road_steer(const hd_model *h, int a, double sw_deg);
 /* Drive torque on each wheel of axle a (N m) for the drive force F (N) of the speed control. */

@@ -1,0 +1,213 @@
+/* The handling model with more than two axles (issue 22): a 6x4 rigid truck (steer axle and a
+ * tandem drive bogie, tests/fixtures/truck_6x4*.ini) against the three-axle linear bicycle model,
+ * its manoeuvres end to end (step steer, fishhook with its SIS pre-run, braking in a turn,
+ * linearisation), oil conservation, byte-identical reruns, and the per-axle steer and drive keys'
+ * refusals. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "harness.h"
+#include "ihsim/ihsim.h"
+#include "io/model_files.h"
+#include "core/defs.h"
+#include "tyre/mf.h"
+
+#define G 9.80665
+#define D2R (M_PI / 180.0)
+#define T6X4 "tests/fixtures/truck_6x4.ini"
+
+static double last(const th_csv *c, const char *col) { return th_csv_at(c, c->nrow - 1, th_csv_col(c, col)); }
+
+/* The linear bicycle model of a vehicle of n axles, the first steered by delta (Winkler, "Simplified
+ * analysis of the steady-state turning of complex vehicles", Vehicle System Dynamics 29, 1998;
+ * Gillespie, Fundamentals of Vehicle Dynamics, sec. 6 on tandem axles): axle i at x_i ahead of the
+ * mass centre with cornering stiffness C_i has the slip angle alpha_i = delta_i - (v + x_i r)/u, so
+ * the force balance sum C_i alpha_i = M a_y and the moment balance sum C_i x_i alpha_i = 0 give, with
+ * S_k = sum C_i x_i^k, delta = L_eff r/u + K a_y: the effective wheelbase L_eff = (S0 S2 - S1^2) /
+ * (C_1 (x_1 S0 - S1)) (the tandem's scrub: its axles' slip angles differ by their spread, a yaw
+ * moment resisting the turn) and the understeer gradient K = -M S1 / (C_1 (x_1 S0 - S1)). For two
+ * axles L_eff = L and K = W_f/(g C_f) - W_r/(g C_r). */
+static void bicycle(int n, const double *x, const double *C, double M, double *Leff, double *K) {
+    double S0 = 0, S1 = 0, S2 = 0;
+    for (int i = 0; i < n; i++) S0 += C[i], S1 += C[i] * x[i], S2 += C[i] * x[i] * x[i];
+    double den = C[0] * (x[0] * S0 - S1);
+    *Leff = (S0 * S2 - S1 * S1) / den;
+    *K = -M * S1 / den;
+}
+
+/* The steady state of the 6x4's step steer at speed_kmh to the handwheel angle sw_deg: speed,
+ * yaw rate, road-wheel steer (the handwheel over the ratio 20), lateral acceleration at the end of
+ * 10 s, and the axles' static loads (the trimmed tyre loads of the first row, N). */
+typedef struct steady { double u, r, delta, ay, W[3]; } steady;
+
+static int steady_turn(double speed_kmh, double sw_deg, const char *dir, steady *st) {
+    char cmd[512], err[2048], path[600];
+    snprintf(cmd, sizeof cmd, "run tests/fixtures/truck_6x4_step.ini -o %s --set scenario.speed_kmh=%g --set steer.amplitude_deg=%g "
+             "--set scenario.duration_s=10", th_tmp(dir), speed_kmh, sw_deg);
+    CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+    snprintf(path, sizeof path, "%s/trace.csv", th_tmp(dir));
+    th_csv c;
+    if (th_csv_read(path, &c) != 0) { CHECK(!"trace readable"); return -1; }
+    static const char *const fz[3] = { "fz_1l_N", "fz_2l_N", "fz_3l_N" };
+    for (int a = 0; a < 3; a++) st->W[a] = 2 * th_csv_at(&c, 0, th_csv_col(&c, fz[a]));
+    st->u = last(&c, "u_mps");
+    st->r = last(&c, "yaw_rate_dps") * D2R;
+    st->ay = last(&c, "ay_mps2");
+    st->delta = last(&c, "delta_sw_deg") * D2R / 20.0;
+    th_csv_free(&c);
+    return 0;
+}
+
+/* The 6x4's steady-state yaw-rate gain and understeer gradient at low lateral acceleration against
+ * the three-axle bicycle model with each axle's cornering stiffness from its .tir file at its static
+ * load (the trimmed tyre loads, as the two-axle test_bicycle_model takes them), at 80 and 25 km/h:
+ * one speed fixes only L_eff + K u^2, two separate the tandem's effective wheelbase from the
+ * understeer gradient. Tolerance 2 %: the linear model leaves out the lateral load transfer (the
+ * cornering stiffness is concave in the load), the drive slip of the bogie (combined slip), the
+ * wheels' lateral offsets in the slip kinematics and the steer's cosine, each below 0.5 % at
+ * a_y < 0.05 g. */
+void test_six_by_four_understeer(void) {
+    steady hi, lo;
+    if (steady_turn(80, 4, "bicycle3_80", &hi) != 0 || steady_turn(25, 40, "bicycle3_25", &lo) != 0) return;
+    mf_tyre ts, td;
+    char e2[256];
+    CHECK(mf_read_tir("models/tyres/ihsim_steer_315_80R22_5.tir", &ts, e2, sizeof e2) == 0);
+    CHECK(mf_read_tir("models/tyres/ihsim_drive_315_80R22_5.tir", &td, e2, sizeof e2) == 0);
+    /* the fixture's data: axle positions from the sprung CG, unsprung masses per wheel, tyres per wheel */
+    static const double xs[3] = { 3.5, -1.0, -2.4 }, mu[3] = { 500, 800, 800 }, nt[3] = { 1, 2, 2 };
+    double M = 20000, xc = 0;
+    for (int a = 0; a < 3; a++) M += 2 * mu[a], xc += 2 * mu[a] * xs[a];
+    xc /= M;
+    double x[3], C[3], x2[2], C2[2];
+    for (int a = 0; a < 3; a++) {
+        x[a] = xs[a] - xc;
+        C[a] = 2 * nt[a] * mf_cornering_stiffness(a ? &td : &ts, hi.W[a] / (2 * nt[a]));
+    }
+    double Leff, K, L2, K2;
+    bicycle(3, x, C, M, &Leff, &K);
+    /* the bogie lumped into one axle at its centre (no scrub): the two-axle model of the same tyres */
+    x2[0] = x[0], C2[0] = C[0], x2[1] = 0.5 * (x[1] + x[2]), C2[1] = C[1] + C[2];
+    bicycle(2, x2, C2, M, &L2, &K2);
+    const steady *run[2] = { &hi, &lo };
+    for (int k = 0; k < 2; k++) {
+        const steady *s = run[k];
+        double gain = s->r / s->delta, g3 = s->u / (Leff + K * s->u * s->u), g2 = s->u / (L2 + K2 * s->u * s->u);
+        printf("  6x4 at %.1f m/s: a_y %.3f m/s^2, r/delta %.5f 1/s; three-axle bicycle %.5f (L_eff %.4f m, K %.5f "
+               "rad/(m/s^2)), bogie lumped %.5f (L %.4f m, K %.5f)\n", s->u, s->ay, gain, g3, Leff, K, g2, L2, K2);
+        CHECK(s->ay > 0.1 && s->ay < 0.05 * G);
+        CHECK_REL(gain, g3, 0.02);
+        if (k == 1) CHECK(fabs(g2 / gain - 1) > 0.04); /* the test tells the tandem's scrub at low speed */
+    }
+    /* the understeer gradient from the two speeds: delta u / r = L_eff + K u^2 */
+    double q_hi = hi.delta * hi.u / hi.r, q_lo = lo.delta * lo.u / lo.r;
+    double Kr = (q_hi - q_lo) / (hi.u * hi.u - lo.u * lo.u), Lr = q_lo - Kr * lo.u * lo.u;
+    printf("  6x4 from the runs: L_eff %.4f m, K %.5f rad/(m/s^2)\n", Lr, Kr);
+    CHECK_REL(Lr, Leff, 0.02);
+    CHECK_REL(Kr, K, 0.05); /* a difference of two runs: their 0.1-0.5 % errors count twice, over a smaller K u^2 */
+}
+
+/* The run folder dir's summary.json figure key. */
+static double figure(const char *dir, const char *key) {
+    char path[600];
+    snprintf(path, sizeof path, "%s/summary.json", th_tmp(dir));
+    return th_json_number(path, key);
+}
+
+/* The trace of run folder dir read into c (0), a check failed if it cannot be. */
+static int trace_of(const char *dir, th_csv *c) {
+    char path[600];
+    snprintf(path, sizeof path, "%s/trace.csv", th_tmp(dir));
+    int rc = th_csv_read(path, c);
+    CHECK_MSG(rc == 0, "%s unreadable", path);
+    return rc;
+}
+
+/* The 6x4's manoeuvres end to end (`ihsim run`): the fishhook with its SIS pre-run (A = 6.5 x the
+ * SIS's 0.3 g angle), byte-identical when run again, oil kept; a 30 deg step steer whose bogie axles
+ * share the drive equally (equal torque on equal radii: equal forces once the spins are steady, the
+ * undriven steer axle near zero); braking in a turn whose brake torques are the demand shared by the
+ * axles' static loads, 0.5 W_a / W M a R0 per wheel (M the whole mass); `ihsim linearize` of a
+ * three-axle handling scenario names every station's spin and every axle's brake. */
+void test_six_by_four_manoeuvres(void) {
+    char cmd[640], err[2048];
+    const char *dirs[2] = { "fishhook3_a", "fishhook3_b" };
+    for (int k = 0; k < 2; k++) {
+        snprintf(cmd, sizeof cmd, "run tests/fixtures/truck_6x4_fishhook.ini -o %s", th_tmp(dirs[k]));
+        CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+    }
+    double sis = figure(dirs[0], "fishhook_sis_delta_sw_0p3g_deg");
+    CHECK_MSG(sis > 10 && sis < 200, "SIS 0.3 g angle %g deg", sis);
+    CHECK_REL(figure(dirs[0], "fishhook_amplitude_deg"), 6.5 * sis, 1e-6);
+    CHECK(figure(dirs[0], "oil_mass_error_rel_max") < 1e-9);
+    char pa[600], pb[600];
+    snprintf(pa, sizeof pa, "%s/trace.csv", th_tmp(dirs[0]));
+    snprintf(pb, sizeof pb, "%s/trace.csv", th_tmp(dirs[1]));
+    CHECK_MSG(th_file_hash(pa) == th_file_hash(pb), "the fishhook's rerun differs");
+    snprintf(cmd, sizeof cmd, "run tests/fixtures/truck_6x4_step.ini -o %s", th_tmp("step3"));
+    CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+    CHECK(figure("step3", "oil_mass_error_rel_max") < 1e-9);
+    th_csv c;
+    if (trace_of("step3", &c) == 0) {
+        double f1 = last(&c, "fx_1l_N") + last(&c, "fx_1r_N"), f2 = last(&c, "fx_2l_N") + last(&c, "fx_2r_N");
+        double f3 = last(&c, "fx_3l_N") + last(&c, "fx_3r_N");
+        CHECK_MSG(f2 > 100 && fabs(f3 / f2 - 1) < 0.02 && fabs(f1) < 0.02 * f2, "fx per axle %g %g %g N", f1, f2, f3);
+        CHECK(th_csv_col(&c, "brake_3_Nm") >= 0 && th_csv_col(&c, "brake_front_Nm") < 0);
+        th_csv_free(&c);
+    }
+    snprintf(cmd, sizeof cmd, "run tests/fixtures/truck_6x4_brake_turn.ini -o %s", th_tmp("brake3"));
+    CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+    if (trace_of("brake3", &c) == 0) {
+        static const char *const fz[3] = { "fz_1l_N", "fz_2l_N", "fz_3l_N" }, *const bk[3] = { "brake_1_Nm", "brake_2_Nm", "brake_3_Nm" };
+        double W[3], Wt = 0, M = 20000 + 2 * (500 + 800 + 800), R0[3];
+        mf_tyre t;
+        char e2[256];
+        for (int a = 0; a < 3; a++) {
+            CHECK(mf_read_tir(a ? "models/tyres/ihsim_drive_315_80R22_5.tir" : "models/tyres/ihsim_steer_315_80R22_5.tir", &t, e2, sizeof e2) == 0);
+            R0[a] = t.R0;
+            Wt += W[a] = 2 * th_csv_at(&c, 0, th_csv_col(&c, fz[a]));
+        }
+        for (int a = 0; a < 3; a++) /* 4 s after the demand: 13 brake lags of 0.3 s */
+            CHECK_REL(last(&c, bk[a]), 0.5 * W[a] / Wt * M * 2.942 * R0[a], 1e-4);
+        th_csv_free(&c);
+    }
+    snprintf(cmd, sizeof cmd, "linearize tests/fixtures/truck_6x4_step.ini -o %s", th_tmp("lin3.json"));
+    CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+    char *j = th_slurp(th_tmp("lin3.json"));
+    CHECK(j && strstr(j, "\"omega_3r_radps\"") && strstr(j, "\"brake_3_Nm\"") && strstr(j, "\"zu_3r_m\""));
+    free(j);
+}
+
+/* The per-axle steer and drive keys' refusals, each naming the file, line, key and valid range; a
+ * two-axle brake share on three axles. */
+void test_six_by_four_refusals(void) {
+    static def_vehicle v;
+    static const struct { const char *from, *to, *want; } bad[] = {
+        { "x_m = 3.5\n", "x_m = 3.5\nsteering_ratio = 20\n", "truck_6x4.ini:21: [axle.1] steering_ratio: the first axle's ratio is [vehicle] steering_ratio" },
+        { "x_m = -1.0\n", "x_m = -1.0\nsteering_ratio = 0.5\n", "[axle.2] steering_ratio = 0.5 (valid: 0 for an unsteered axle, or 1 to 100 in size" },
+        { "x_m = -2.4\n", "x_m = -2.4\nsteering_ratio = -300\n", "[axle.3] steering_ratio = -300 is out of range (valid: >= -100 and <= 100" },
+        { "brake_lag_s = 0.3\n", "brake_lag_s = 0.3\ndrive_axle = rear\n", "truck_6x4.ini:10: [vehicle] drive_axle and [axle.3] drive_share both say which axles drive (valid: one of them)" },
+        { "x_m = 3.5\n", "x_m = 3.5\ndrive_share = -0.5\n", "[axle.1] drive_share = -0.5 is out of range (valid: >= 0 and <= 1" },
+    };
+    const char *p = th_tmp("truck_6x4.ini");
+    for (size_t k = 0; k < sizeof bad / sizeof *bad; k++) {
+        CHECK(th_copy_edit(T6X4, p, bad[k].from, bad[k].to) == 0);
+        ih_status st = ih_vehicle_load_src(p, NULL, NULL, 0, &v);
+        CHECK_MSG(st == IH_ERR_INPUT && strstr(ih_last_error(), bad[k].want), "%s: %s (want '%s')", bad[k].to, ih_last_error(), bad[k].want);
+    }
+    /* shares not summing to 1: the last axle's share is 0.4 */
+    char *src = th_slurp(T6X4), *last_share = src ? strstr(strstr(src, "[axle.3]"), "drive_share = 0.5") : NULL;
+    if (last_share) {
+        last_share[strlen("drive_share = 0.")] = '4';
+        FILE *f = fopen(p, "w");
+        if (f) { fputs(src, f); fclose(f); }
+        ih_status st = ih_vehicle_load_src(p, NULL, NULL, 0, &v);
+        CHECK_MSG(st == IH_ERR_INPUT && strstr(ih_last_error(), "truck_6x4.ini:60: [axle.3] drive_share: the axles' drive shares sum to 0.9 "
+                  "(valid: shares 0 to 1 summing to 1)"), "%s", ih_last_error());
+    }
+    free(src);
+    char cmd[640], err[2048];
+    snprintf(cmd, sizeof cmd, "run tests/fixtures/truck_6x4_brake_turn.ini -o %s --set brake.front_share=0.4", th_tmp("brake3_share"));
+    CHECK_MSG(th_run(cmd, err, sizeof err) == 2 && strstr(err, "[brake] front_share = 0.4 is a two-axle share and") &&
+              strstr(err, "truck_6x4.ini has 3 axles (valid: leave it out"), "%s", err);
+}
