@@ -392,33 +392,33 @@ static void check_handling(const char *scenario, const char *const *sets, int ns
     free(S);
 }
 
+/* check_handling of each scenario as it is, with the relaxation sets, with mutated tyres (the cosine
+ * weighting if cosine) and with mutated tyres, the friction ellipse and the sets; what names the sets. */
+static void check_scenarios(const char *const *scn, size_t n, const char *const *sets, int nsets, int cosine, const char *what) {
+    char label[200];
+    for (size_t k = 0; k < n; k++) {
+        check_handling(scn[k], NULL, 0, 0, scn[k]);
+        snprintf(label, sizeof label, "%s, %s", scn[k], what);
+        check_handling(scn[k], sets, nsets, 0, label);
+        snprintf(label, sizeof label, "%s, mutated tyres (cosine weighting)", scn[k]);
+        if (cosine) check_handling(scn[k], NULL, 0, 1, label);
+        snprintf(label, sizeof label, "%s, mutated tyres (friction ellipse), %s", scn[k], what);
+        check_handling(scn[k], sets, nsets, 2, label);
+    }
+}
+
 void test_handling_jacobian(void) {
     rng = RNG_SEED;
     static const char *const scn[] = { "scenarios/step_steer.ini", "scenarios/fishhook.ini", "scenarios/sis.ini",
                                        "scenarios/braking.ini", "scenarios/brake_in_turn.ini" };
     static const char *const relax[] = { "axle.front.relax_long_m=0.4", "axle.front.relax_lat_m=0.6",
                                          "axle.rear.relax_long_m=0.5", "axle.rear.relax_lat_m=0.7" };
-    char label[160];
-    for (size_t k = 0; k < sizeof scn / sizeof *scn; k++) {
-        check_handling(scn[k], NULL, 0, 0, scn[k]);
-        snprintf(label, sizeof label, "%s, relaxation lengths", scn[k]);
-        check_handling(scn[k], relax, 4, 0, label);
-        snprintf(label, sizeof label, "%s, mutated tyres (cosine weighting)", scn[k]);
-        check_handling(scn[k], NULL, 0, 1, label);
-        snprintf(label, sizeof label, "%s, mutated tyres (friction ellipse), relaxation", scn[k]);
-        check_handling(scn[k], relax, 4, 2, label);
-    }
+    check_scenarios(scn, sizeof scn / sizeof *scn, relax, 4, 1, "relaxation lengths");
     /* three axles (a 6x4: steer axle, tandem bogie driven half each), a rear steer on the last
      * axle with the relaxation lengths set */
     static const char *const scn3[] = { "tests/fixtures/truck_6x4_step.ini", "tests/fixtures/truck_6x4_fishhook.ini",
                                         "tests/fixtures/truck_6x4_brake_turn.ini" };
     static const char *const relax3[] = { "axle.1.relax_long_m=0.4", "axle.1.relax_lat_m=0.6", "axle.2.relax_long_m=0.5",
                                           "axle.3.relax_lat_m=0.7", "axle.3.steering_ratio=-60" };
-    for (size_t k = 0; k < sizeof scn3 / sizeof *scn3; k++) {
-        check_handling(scn3[k], NULL, 0, 0, scn3[k]);
-        snprintf(label, sizeof label, "%s, relaxation lengths, rear steer", scn3[k]);
-        check_handling(scn3[k], relax3, 5, 0, label);
-        snprintf(label, sizeof label, "%s, mutated tyres (friction ellipse), relaxation, rear steer", scn3[k]);
-        check_handling(scn3[k], relax3, 5, 2, label);
-    }
+    check_scenarios(scn3, sizeof scn3 / sizeof *scn3, relax3, 5, 0, "relaxation lengths, rear steer");
 }
