@@ -19,19 +19,23 @@
 
 static double last(const th_csv *c, const char *col) { return th_csv_at(c, c->nrow - 1, th_csv_col(c, col)); }
 
-/* The linear bicycle model of a vehicle of n axles, the first steered by delta (Winkler, "Simplified
- * analysis of the steady-state turning of complex vehicles", Vehicle System Dynamics 29, 1998;
- * Gillespie, Fundamentals of Vehicle Dynamics, sec. 6 on tandem axles): axle i at x_i ahead of the
- * mass centre with cornering stiffness C_i has the slip angle alpha_i = delta_i - (v + x_i r)/u, so
- * the force balance sum C_i alpha_i = M a_y and the moment balance sum C_i x_i alpha_i = 0 give, with
- * S_k = sum C_i x_i^k, delta = L_eff r/u + K a_y: the effective wheelbase L_eff = (S0 S2 - S1^2) /
- * (C_1 (x_1 S0 - S1)) (the tandem's scrub: its axles' slip angles differ by their spread, a yaw
- * moment resisting the turn) and the understeer gradient K = -M S1 / (C_1 (x_1 S0 - S1)). For two
- * axles L_eff = L and K = W_f/(g C_f) - W_r/(g C_r). */
-static void bicycle(int n, const double *x, const double *C, double M, double *Leff, double *K) {
-    double S0 = 0, S1 = 0, S2 = 0;
-    for (int i = 0; i < n; i++) S0 += C[i], S1 += C[i] * x[i], S2 += C[i] * x[i] * x[i];
-    double den = C[0] * (x[0] * S0 - S1);
+/* The linear bicycle model of a vehicle of n axles, axle i steered by g_i delta (g_0 = 1: delta is the
+ * first axle's angle; a rear steer g_i < 0) (Winkler, "Simplified analysis of the steady-state turning
+ * of complex vehicles", Vehicle System Dynamics 29, 1998; Gillespie, Fundamentals of Vehicle
+ * Dynamics, sec. 6 on tandem axles): axle i at x_i ahead of the mass centre with cornering stiffness
+ * C_i has the slip angle alpha_i = g_i delta - (v + x_i r)/u, so the force balance sum C_i alpha_i =
+ * M a_y and the moment balance sum C_i x_i alpha_i = 0 give, with S_k = sum C_i x_i^k and D_k = sum
+ * C_i g_i x_i^k, delta = L_eff r/u + K a_y: L_eff = (S0 S2 - S1^2) / (D1 S0 - D0 S1) (the effective
+ * wheelbase: with the first axle alone steered, a tandem's scrub, its axles' slip angles differing
+ * by their spread, lengthens it) and the understeer gradient K = -M S1 / (D1 S0 - D0 S1). For two
+ * axles, the first steered, L_eff = L and K = W_f/(g C_f) - W_r/(g C_r). */
+static void bicycle(int n, const double *x, const double *C, const double *g, double M, double *Leff, double *K) {
+    double S0 = 0, S1 = 0, S2 = 0, D0 = 0, D1 = 0;
+    for (int i = 0; i < n; i++) {
+        S0 += C[i], S1 += C[i] * x[i], S2 += C[i] * x[i] * x[i];
+        D0 += C[i] * g[i], D1 += C[i] * g[i] * x[i];
+    }
+    double den = D1 * S0 - D0 * S1;
     *Leff = (S0 * S2 - S1 * S1) / den;
     *K = -M * S1 / den;
 }
@@ -41,10 +45,10 @@ static void bicycle(int n, const double *x, const double *C, double M, double *L
  * 10 s, and the axles' static loads (the trimmed tyre loads of the first row, N). */
 typedef struct steady { double u, r, delta, ay, W[3]; } steady;
 
-static int steady_turn(double speed_kmh, double sw_deg, const char *dir, steady *st) {
-    char cmd[512], err[2048], path[600];
+static int steady_turn(double speed_kmh, double sw_deg, const char *set, const char *dir, steady *st) {
+    char cmd[600], err[2048], path[600];
     snprintf(cmd, sizeof cmd, "run tests/fixtures/truck_6x4_step.ini -o %s --set scenario.speed_kmh=%g --set steer.amplitude_deg=%g "
-             "--set scenario.duration_s=10", th_tmp(dir), speed_kmh, sw_deg);
+             "--set scenario.duration_s=10 %s", th_tmp(dir), speed_kmh, sw_deg, set);
     CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
     snprintf(path, sizeof path, "%s/trace.csv", th_tmp(dir));
     th_csv c;
@@ -68,8 +72,10 @@ static int steady_turn(double speed_kmh, double sw_deg, const char *dir, steady 
  * wheels' lateral offsets in the slip kinematics and the steer's cosine, each below 0.5 % at
  * a_y < 0.05 g. */
 void test_six_by_four_understeer(void) {
-    steady hi, lo;
-    if (steady_turn(80, 4, "bicycle3_80", &hi) != 0 || steady_turn(25, 40, "bicycle3_25", &lo) != 0) return;
+    steady hi, lo, rs;
+    if (steady_turn(80, 4, "", "bicycle3_80", &hi) != 0 || steady_turn(25, 40, "", "bicycle3_25", &lo) != 0 ||
+        steady_turn(80, 4, "--set axle.3.steering_ratio=-60", "bicycle3_rear", &rs) != 0)
+        return;
     mf_tyre ts, td;
     char e2[256];
     CHECK(mf_read_tir("models/tyres/ihsim_steer_315_80R22_5.tir", &ts, e2, sizeof e2) == 0);
@@ -84,11 +90,13 @@ void test_six_by_four_understeer(void) {
         x[a] = xs[a] - xc;
         C[a] = 2 * nt[a] * mf_cornering_stiffness(a ? &td : &ts, hi.W[a] / (2 * nt[a]));
     }
-    double Leff, K, L2, K2;
-    bicycle(3, x, C, M, &Leff, &K);
+    double Leff, K, L2, K2, Lrs, Krs;
+    static const double front[3] = { 1, 0, 0 }, rear[3] = { 1, 0, 20.0 / -60.0 };
+    bicycle(3, x, C, front, M, &Leff, &K);
+    bicycle(3, x, C, rear, M, &Lrs, &Krs);
     /* the bogie lumped into one axle at its centre (no scrub): the two-axle model of the same tyres */
     x2[0] = x[0], C2[0] = C[0], x2[1] = 0.5 * (x[1] + x[2]), C2[1] = C[1] + C[2];
-    bicycle(2, x2, C2, M, &L2, &K2);
+    bicycle(2, x2, C2, front, M, &L2, &K2);
     const steady *run[2] = { &hi, &lo };
     for (int k = 0; k < 2; k++) {
         const steady *s = run[k];
@@ -105,6 +113,12 @@ void test_six_by_four_understeer(void) {
     printf("  6x4 from the runs: L_eff %.4f m, K %.5f rad/(m/s^2)\n", Lr, Kr);
     CHECK_REL(Lr, Leff, 0.02);
     CHECK_REL(Kr, K, 0.05); /* a difference of two runs: their 0.1-0.5 % errors count twice, over a smaller K u^2 */
+    /* the last axle steered against the first at a third of its angle ([axle.3] steering_ratio = -60) */
+    double grs = rs.r / rs.delta, g3 = rs.u / (Lrs + Krs * rs.u * rs.u);
+    printf("  6x4 with rear steer: r/delta %.5f 1/s, bicycle %.5f (L_eff %.4f m, K %.5f); without it %.5f\n", grs, g3, Lrs, Krs,
+           hi.r / hi.delta);
+    CHECK_REL(grs, g3, 0.02);
+    CHECK(grs > 1.1 * hi.r / hi.delta); /* the counter-phase rear steer turns the truck more */
 }
 
 /* The run folder dir's summary.json figure key. */

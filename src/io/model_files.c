@@ -455,7 +455,7 @@ static const ihini_key brake_keys[] = {
     NUMK("start_s", scen_stage, def.brake.start_s, 0, 3600, 0, "s", "brake application time (default 1)"),
     NUMK("decel_mps2", scen_stage, def.brake.decel_mps2, 0, 30, 0, "m/s^2", "demand = decel: demanded deceleration"),
     NUMK("pressure_Pa", scen_stage, def.brake.pressure_Pa, 0, 2e6, 0, "Pa", "demand = pressure: brake pressure (torque = brake_gain_Nm_per_Pa x p)"),
-    NUMK("front_share", scen_stage, def.brake.front_share, -1, 1, 0, "-", "brake force share of the front axle (default: static axle load share)"),
+    NUMK("front_share", scen_stage, def.brake.front_share, -1, 1, 0, "-", "brake force share of the front axle, two-axle vehicles only (default: static axle load share, also for more axles)"),
     END };
 static const ihini_key speed_keys[] = {
     { "control", IHINI_ENUM, offsetof(scen_stage, def.speed.kind), 0, 0, 0, "-", "hold the speed with a PI drive torque, or coast (default hold)", speed_kinds, 0 },
