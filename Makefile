@@ -99,7 +99,7 @@ TEST_SRC := $(sort $(wildcard tests/*.c))
 LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/obj/%.o)
 CLI_OBJ  := $(CLI_SRC:%.c=$(BUILD)/obj/%.o)
 TEST_OBJ := $(TEST_SRC:%.c=$(BUILD)/obj/%.o)
-# the soname's number, from the header (IH_SOVERSION): libihsim.so.4; tools/install.sh reads it there too
+# the soname's number, from the header (IH_SOVERSION): libihsim.so.5; tools/install.sh reads it there too
 SOVERSION := $(shell sed -n 's/^\#define IH_SOVERSION \([0-9]*\).*/\1/p' include/ihsim/ihsim.h)
 EXCLUDE_LIBS := -Wl,--exclude-libs,ALL
 SUN_ARCHIVES := $(filter %.a,$(SUN_LIBS))   # a rebuilt private SUNDIALS relinks everything

@@ -91,6 +91,11 @@ int th_failures;
     X(test_three_axle_jacobian)               \
     X(test_six_axle)                          \
     X(test_three_axle_breaks)                 \
+    X(test_props_n_shapes)                    \
+    X(test_props_n_unconnected)               \
+    X(test_props_n_bogie)                     \
+    X(test_props_n_maxwell_betti)             \
+    X(test_props_n_feasibility_cli)           \
     X(test_six_axle_lifted_tyre_damping)      \
     X(test_three_axle_frf)                    \
     X(test_roll_gradient_compliant_tyres)     \

@@ -169,16 +169,16 @@ void test_multiaxle_refusals(void) {
     snprintf(cmd, sizeof cmd, "run %s -o %s --set scenario.model=handling", RIGID3, th_tmp("rigid3_handling"));
     CHECK_MSG(th_run(cmd, err, sizeof err) == 2 && strstr(err, "rigid_3axle.ini: the handling model has two axles; this vehicle has 3"),
               "%s", err);
+    /* the fixed-body properties of three axles (tests/test_props_n.c): roll needs the geometry (a vehicle) */
     CHECK_MSG(th_run("props tests/fixtures/rigid_3axle_susp.ini --mode roll", err, sizeof err) == 2 &&
-              strstr(err, "rigid_3axle_susp.ini: the fixed-body properties have the paper's four-strut mode shapes; this "
-                     "suspension has 6 struts (valid: 4)"), "%s", err);
-    CHECK_MSG(th_run("analyze tests/fixtures/rigid_3axle_susp.ini", err, sizeof err) == 2 && strstr(err, "has 6 struts (valid: 4)"),
-              "%s", err);
-    /* a four-strut suspension with a three-axle vehicle: the vehicle is what does not fit (it said "this suspension has 4
-     * struts (valid: 4)") */
+              strstr(err, "rigid_3axle_susp.ini has no [design] geometry: give --vehicle FILE"), "%s", err);
+    snprintf(cmd, sizeof cmd, "props tests/fixtures/rigid_3axle_susp.ini --mode roll --vehicle tests/fixtures/rigid_3axle.ini -o %s",
+             th_tmp("rigid3_roll.csv"));
+    CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+    /* a four-strut suspension with a three-axle vehicle: the counts that do not fit, both named */
     CHECK_MSG(th_run("props models/suspensions/U1.ini --mode roll --vehicle tests/fixtures/rigid_3axle.ini", err, sizeof err) == 2 &&
-              strstr(err, "rigid_3axle.ini: the fixed-body properties have the paper's four-strut mode shapes; this vehicle has 3 "
-                     "axles (valid: 2)"), "%s", err);
+              strstr(err, "rigid_3axle.ini: this vehicle has 3 axles, the suspension models/suspensions/U1.ini 4 struts (valid: "
+                     "two struts per axle)"), "%s", err);
     /* the synthesis and the sizing are four-strut: a three-axle vehicle for the load cases, or a design of six struts,
      * refused before any wiring is evaluated (they were run through, every wiring infeasible) */
     snprintf(cmd, sizeof cmd, "synth --vehicle tests/fixtures/rigid_3axle.ini --types BBBB --max-pipes 0 -o %s", th_tmp("synth3"));

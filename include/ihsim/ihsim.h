@@ -22,7 +22,7 @@
  * content of the files they name (a hit gives the bytes the run would). */
 
 #define IH_VERSION "0.1.0"
-#define IH_SOVERSION 4   /* libihsim.so.4: bumped whenever a public struct or signature changes */
+#define IH_SOVERSION 5   /* libihsim.so.5: bumped whenever a public struct or signature changes */
 #define IH_PATM_PA 101325.0 /* atmospheric pressure used to turn gauge into absolute, Pa */
 #define IH_G_MPS2 9.80665   /* standard gravity, m/s^2 */
 

@@ -20,7 +20,7 @@
 /* The ride coordinates of the static compliance and of a mode's kinetic-energy shares for a
  * vehicle of naxle axles: body heave, roll and pitch, then a wheel hop per station (z_m, roll_rad,
  * pitch_rad, zu_fl_m, zu_fr_m, zu_rl_m, zu_rr_m for two axles). Their count, 3 + 2 naxle; 0 for
- * an axle count this library does not model (it models 2). */
+ * an axle count this library does not model (it models 2 to 6). */
 IH_API int ih_ride_coord_count(int naxle);
 /* Coordinate i's name (a static string); NULL when i or naxle is out of range. */
 IH_API const char *ih_ride_coord(int naxle, int i);
@@ -131,12 +131,17 @@ IH_API ih_status ih_modes_of_defs(const ih_scenario_def *scenario, const ih_vehi
 
 /* ------------------------------------------------------------------ fixed-body properties */
 
+#define IH_PROPS_MAX_AXLE 6               /* axles of ih_props's per-axle arrays */
+#define IH_PROPS_MAX_MODE 12              /* fixed-body modes: 2 per axle */
+
 /* A suspension's fixed-body properties at design height (docs/ANALYSIS.md, `ihsim analyze`).
- * Fields that need the geometry (masses, levers) are NAN without it. */
+ * Fields that need the geometry (masses, levers) are NAN without it. The paper's fields (front,
+ * rear, warp, RSDR, VPI) are of two axles: NAN for more, whose modes and axles the arrays after
+ * nmode hold (for two axles too: mode 3 is the warp). */
 typedef struct ih_props {
     size_t size;                         /* sizeof(ih_props), set by the library */
     int dof;                             /* static groups of the fluid network */
-    int lesis_order;                     /* 8 - dof */
+    int lesis_order;                     /* 2 nstrut - dof (the paper's 8 - dof for four struts) */
     int feasible;                        /* 1: DOF >= 4 and positive mode stiffnesses */
     char reason[256];                    /* why (not) feasible, in words */
     double k_bounce_front_N_per_m, k_bounce_rear_N_per_m;      /* per axle */
@@ -150,6 +155,14 @@ typedef struct ih_props {
     double damping_bounce_crack_N[2], damping_bounce_open_N[2]; /* front, rear: at crack and full-open speed */
     double vpi_quantitative;                                   /* paper Eq. 1 on the quantitative scales */
     double vpi_scale[4];                                       /* bounce, roll, pitch, warp (1..5) */
+    int naxle, nmode;                    /* axles; fixed-body modes (2 naxle, ih_fixed_body_mode_name's order) */
+    int nfree;                           /* articulation combinations of no stiffness (equalised, body free) */
+    char mode_name[IH_PROPS_MAX_MODE][12];   /* bounce, roll, pitch, then warp (two axles) or twist1, bend2, twist2, ... */
+    double k_mode[IH_PROPS_MAX_MODE];    /* at design height: bounce N/m, roll and pitch N m/rad; warp N m/rad,
+                                            body free; articulations of 3+ axles N/m of modal amplitude, body free */
+    double k_bounce_axle_N_per_m[IH_PROPS_MAX_AXLE], k_roll_axle_Nm_per_rad[IH_PROPS_MAX_AXLE];
+    double f_bounce_axle_Hz[IH_PROPS_MAX_AXLE];                /* sqrt(k_axle / (2 m_corner)) / 2 pi */
+    double damping_bounce_crack_axle_N[IH_PROPS_MAX_AXLE], damping_bounce_open_axle_N[IH_PROPS_MAX_AXLE];
 } ih_props;
 
 /* Fixed-body properties of s with the geometry of v (NULL: s's [design]) into *out (the caller's,
@@ -160,8 +173,8 @@ IH_API ih_status ih_suspension_props_sized(const ih_suspension_def *s, const ih_
 /* The same for the model's suspension and vehicle. */
 IH_API ih_status ih_props_sized(const ih_model *m, ih_props *out, size_t out_size);
 #define ih_props_of(m, out) ih_props_sized((m), (out), sizeof *(out))
-/* Stiffness of one mode ("bounce", "roll", "pitch", "warp") at strut amplitude x_m (m, compression
- * positive at fl) as `ihsim props --defl`: k[0] front, k[1] rear (bounce N/m per axle, roll and warp
+/* Two axles: stiffness of one mode ("bounce", "roll", "pitch", "warp") at strut amplitude x_m (m, compression
+ * positive at fl) as `ihsim props --defl` (more axles: IH_ERR_INPUT, ih_fixed_body_mode_stiffness): k[0] front, k[1] rear (bounce N/m per axle, roll and warp
  * N m/rad), k[2] total (pitch: the only one; warp body free). IH_ERR_SOLVER where a gas volume vanishes. */
 IH_API ih_status ih_mode_stiffness(const ih_suspension_def *s, const ih_vehicle_def *v, const char *mode, double x_m,
                                    double k[3]);
@@ -192,7 +205,7 @@ IH_API int ih_fixed_body_edges(const ih_fixed_body *b);
 /* Node i's name ("fl.1", "line_front", ...; the body's string) and its static group (0 .. groups - 1,
  * into *group, may be NULL); NULL for an i out of range. */
 IH_API const char *ih_fixed_body_node(const ih_fixed_body *b, int i, int *group);
-/* 1 if port 3 of the strut at corner (IH_FL .. IH_RR) is piped, 0 if not, -1 out of range. */
+/* 1 if port 3 of the strut at corner (IH_FL .. IH_RR, or any station index) is piped, 0 if not, -1 out of range. */
 IH_API int ih_fixed_body_port3_piped(const ih_fixed_body *b, int corner);
 
 /* A mode's stiffness at one amplitude (paper Eq. 5-8). */
@@ -203,15 +216,37 @@ typedef struct ih_body_stiffness {
     double k_series;             /* warp: Eq. 8 taken literally, k_front k_rear / (k_front + k_rear) */
     double rsdr;                 /* roll: (k_front / m_front) / (k_rear / m_rear), NAN without geometry */
 } ih_body_stiffness;
-/* Stiffness of mode at strut amplitude x_m (m, |x_m| <= 10) into *out (the caller's, out_size =
- * sizeof *out: the macro passes it). IH_ERR_SOLVER where a gas volume vanishes. */
+/* Two axles: stiffness of mode at strut amplitude x_m (m, |x_m| <= 10) into *out (the caller's, out_size =
+ * sizeof *out: the macro passes it). IH_ERR_SOLVER where a gas volume vanishes; IH_ERR_INPUT for
+ * more axles (ih_fixed_body_mode_stiffness). */
 IH_API ih_status ih_fixed_body_stiffness_sized(const ih_fixed_body *b, ih_body_mode mode, double x_m, ih_body_stiffness *out,
                                                size_t out_size);
 #define ih_fixed_body_stiffness(b, mode, x_m, out) ih_fixed_body_stiffness_sized((b), (mode), (x_m), (out), sizeof *(out))
-/* Dissipative force or moment of mode at strut speed v_mps (m/s, |v| <= 10): out[0] front, out[1]
+/* Two axles (more: ih_fixed_body_mode_damping): dissipative force or moment of mode at strut speed v_mps (m/s, |v| <= 10): out[0] front, out[1]
  * rear (the caller's, 2 doubles); bounce N per axle, roll and warp N m per axle, pitch the moment
  * (N m) in out[0] and NAN in out[1]. IH_ERR_SOLVER where the network has no flow solution. */
 IH_API ih_status ih_fixed_body_damping(const ih_fixed_body *b, ih_body_mode mode, double v_mps, double *out);
+
+/* Any axle count (docs/ANALYSIS.md "Any number of axles"): the body's axles and its fixed-body modes,
+ * 2 per axle: 0 bounce, 1 roll, 2 pitch, then the wheel set's articulations (two axles: 3 warp;
+ * more: twist1, bend2, twist2, ..., the discrete orthogonal polynomials in the axle position). */
+IH_API int ih_fixed_body_axles(const ih_fixed_body *b);
+IH_API int ih_fixed_body_mode_count(const ih_fixed_body *b);
+/* Mode i's name (a static string), NULL out of range. */
+IH_API const char *ih_fixed_body_mode_name(const ih_fixed_body *b, int mode);
+/* Mode i's shape: the strut deflections (m, compression positive) per unit amplitude, one per
+ * station (the caller's, 2 naxle doubles). IH_ERR_INPUT for a mode out of range. */
+IH_API ih_status ih_fixed_body_mode_shape(const ih_fixed_body *b, int mode, double *defl);
+/* Stiffness of mode at strut amplitude x_m (m, |x_m| <= 10): k_axle (NULL, or naxle doubles: bounce
+ * N/m, roll and pitch N m/rad per axle, NAN for articulations), *k_total (as ih_props's k_mode),
+ * k_fixed (NULL, or the articulation's with the body held, N/m; NAN otherwise and for two axles).
+ * IH_ERR_SOLVER where a gas volume vanishes or the body is not held. */
+IH_API ih_status ih_fixed_body_mode_stiffness(const ih_fixed_body *b, int mode, double x_m, double *k_axle, double *k_total,
+                                              double *k_fixed);
+/* Dissipative force of mode at strut speed v_mps (m/s, |v| <= 10): f_axle (NULL, or naxle doubles:
+ * bounce N, roll N m per axle, else NAN), *f_total (bounce N, roll and pitch N m, articulation the
+ * generalised force sum s_i F_i in N). IH_ERR_SOLVER where the network has no flow solution. */
+IH_API ih_status ih_fixed_body_mode_damping(const ih_fixed_body *b, int mode, double v_mps, double *f_axle, double *f_total);
 
 /* A sensitivity change of s in place, as `ihsim analyze --vary`: "fl.A3,fr.A3=+20%" (A1, A3 or V40
  * of the named corners by a percentage above -100), load capacity and static pressures kept (a

@@ -51,7 +51,7 @@ class Error(RuntimeError):
         self.status = status
 
 
-_SOVERSION = 4  # IH_SOVERSION of include/ihsim/ihsim.h: the library this mirror of its structs matches
+_SOVERSION = 5  # IH_SOVERSION of include/ihsim/ihsim.h: the library this mirror of its structs matches
 
 
 def _pkgconfig_var(name):

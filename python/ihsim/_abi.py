@@ -55,7 +55,9 @@ IH_NEWTON_CHORD = 1
 IH_OK = 0
 IH_PATM_PA = 101325.0
 IH_PLAN_MAX_RUNS = 8192
-IH_SOVERSION = 4
+IH_PROPS_MAX_AXLE = 6
+IH_PROPS_MAX_MODE = 12
+IH_SOVERSION = 5
 IH_SPEED_COAST = 1
 IH_SPEED_HOLD = 0
 IH_STEER_CSV = 2
@@ -581,6 +583,16 @@ class ih_props(Structure):
         ('damping_bounce_open_N', (c_double) * 2),
         ('vpi_quantitative', c_double),
         ('vpi_scale', (c_double) * 4),
+        ('naxle', c_int),
+        ('nmode', c_int),
+        ('nfree', c_int),
+        ('mode_name', ((c_char) * 12) * 12),
+        ('k_mode', (c_double) * 12),
+        ('k_bounce_axle_N_per_m', (c_double) * 6),
+        ('k_roll_axle_Nm_per_rad', (c_double) * 6),
+        ('f_bounce_axle_Hz', (c_double) * 6),
+        ('damping_bounce_crack_axle_N', (c_double) * 6),
+        ('damping_bounce_open_axle_N', (c_double) * 6),
     ]
 
 
@@ -947,6 +959,12 @@ FUNCTIONS = {
     'ih_fixed_body_port3_piped': (c_int, [c_void_p, c_int]),
     'ih_fixed_body_stiffness_sized': (c_int, [c_void_p, c_int, c_double, POINTER(ih_body_stiffness), c_size_t]),
     'ih_fixed_body_damping': (c_int, [c_void_p, c_int, c_double, POINTER(c_double)]),
+    'ih_fixed_body_axles': (c_int, [c_void_p]),
+    'ih_fixed_body_mode_count': (c_int, [c_void_p]),
+    'ih_fixed_body_mode_name': (c_char_p, [c_void_p, c_int]),
+    'ih_fixed_body_mode_shape': (c_int, [c_void_p, c_int, POINTER(c_double)]),
+    'ih_fixed_body_mode_stiffness': (c_int, [c_void_p, c_int, c_double, POINTER(c_double), POINTER(c_double), POINTER(c_double)]),
+    'ih_fixed_body_mode_damping': (c_int, [c_void_p, c_int, c_double, POINTER(c_double), POINTER(c_double)]),
     'ih_suspension_vary': (c_int, [POINTER(ih_suspension_def), c_char_p]),
     'ih_vpi': (c_double, [c_double, c_double, c_double, c_double]),
     'ih_size': (c_int, [POINTER(ih_suspension_def), POINTER(ih_suspension_def), c_char_p, c_size_t]),

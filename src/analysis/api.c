@@ -421,47 +421,110 @@ ih_status ih_suspension_props_sized(const ih_suspension_def *s, const ih_vehicle
     return st;
 }
 
+_Static_assert(IH_PROPS_MAX_AXLE == IH_MAX_AXLE && IH_PROPS_MAX_MODE == PM_MAX_MODE, "ih_props's arrays hold every axle and mode");
+
+/* The paper's two-axle fields of *p from the four mode stiffnesses k (at design height). */
+static void props_two_axle(const pm_model *m, const pm_stiffness k[4], ih_props *p) {
+    p->k_bounce_front_N_per_m = k[PM_BOUNCE].k_front, p->k_bounce_rear_N_per_m = k[PM_BOUNCE].k_rear;
+    p->k_roll_front_Nm_per_rad = k[PM_ROLL].k_front, p->k_roll_rear_Nm_per_rad = k[PM_ROLL].k_rear;
+    p->rsdr = k[PM_ROLL].rsdr;
+    p->k_pitch_Nm_per_rad = k[PM_PITCH].k_total;
+    p->k_warp_front_Nm_per_rad = k[PM_WARP].k_front, p->k_warp_rear_Nm_per_rad = k[PM_WARP].k_rear;
+    p->k_warp_Nm_per_rad = k[PM_WARP].k_total, p->k_warp_series_Nm_per_rad = k[PM_WARP].k_series;
+    const def_design *d = &m->susp.design;
+    double vc = d->present ? d->v_crack_mps : 0.08, vo = d->present ? d->v_open_mps : 1.5;
+    if (pm_damping_at(m, PM_BOUNCE, vc, p->damping_bounce_crack_N) != 0 || pm_damping_at(m, PM_BOUNCE, vo, p->damping_bounce_open_N) != 0)
+        p->damping_bounce_crack_N[0] = p->damping_bounce_crack_N[1] = p->damping_bounce_open_N[0] = p->damping_bounce_open_N[1] = NAN;
+    p->f_bounce_front_Hz = m->has_geometry ? sqrt(k[PM_BOUNCE].k_front / (2 * m->m_corner[0])) / (2 * M_PI) : NAN;
+    p->f_bounce_rear_Hz = m->has_geometry ? sqrt(k[PM_BOUNCE].k_rear / (2 * m->m_corner[1])) / (2 * M_PI) : NAN;
+    if (m->has_geometry) {
+        pm_vpi_scales(m, k, d->present ? d->f_bounce_Hz : 1.5, p->vpi_scale);
+        p->vpi_quantitative = pm_vpi(p->vpi_scale[0], p->vpi_scale[1], p->vpi_scale[2], p->vpi_scale[3]);
+    } else {
+        p->vpi_quantitative = NAN;
+        for (int i = 0; i < 4; i++) p->vpi_scale[i] = NAN;
+    }
+    p->feasible = pm_feasible(m, k, p->reason, sizeof p->reason);
+}
+
+/* The fields of two-axle meaning for 3+ axles: NAN (pitch keeps its meaning: about the CG). */
+static void props_not_two_axle(ih_props *p, double k_pitch) {
+    double *f[] = { &p->k_bounce_front_N_per_m, &p->k_bounce_rear_N_per_m, &p->k_roll_front_Nm_per_rad, &p->k_roll_rear_Nm_per_rad,
+                    &p->k_warp_front_Nm_per_rad, &p->k_warp_rear_Nm_per_rad, &p->k_warp_Nm_per_rad, &p->k_warp_series_Nm_per_rad,
+                    &p->rsdr, &p->f_bounce_front_Hz, &p->f_bounce_rear_Hz, &p->vpi_quantitative, &p->damping_bounce_crack_N[0],
+                    &p->damping_bounce_crack_N[1], &p->damping_bounce_open_N[0], &p->damping_bounce_open_N[1] };
+    for (size_t i = 0; i < sizeof f / sizeof *f; i++) *f[i] = NAN;
+    for (int i = 0; i < 4; i++) p->vpi_scale[i] = NAN;
+    p->k_pitch_Nm_per_rad = k_pitch;
+}
+
+/* The any-axle fields of *p: modes, per-axle rates, frequencies and damping, free articulations. */
+static void props_axles(const pm_model *m, const pm_modek *k, ih_props *p) {
+    const def_design *d = &m->susp.design;
+    double vc = d->present ? d->v_crack_mps : 0.08, vo = d->present ? d->v_open_mps : 1.5, tot, fa[IH_MAX_AXLE];
+    p->naxle = m->naxle, p->nmode = pm_mode_count(m);
+    for (int i = 0; i < p->nmode; i++) {
+        snprintf(p->mode_name[i], sizeof p->mode_name[i], "%s", pm_mode_label(m, i));
+        p->k_mode[i] = k[i].k_total;
+    }
+    for (int a = 0; a < m->naxle; a++) {
+        p->k_bounce_axle_N_per_m[a] = k[PM_BOUNCE].k_axle[a];
+        p->k_roll_axle_Nm_per_rad[a] = k[PM_ROLL].k_axle[a];
+        p->f_bounce_axle_Hz[a] = m->has_geometry && m->m_corner[a] > 0 ? sqrt(k[PM_BOUNCE].k_axle[a] / (2 * m->m_corner[a])) / (2 * M_PI) : NAN;
+    }
+    int ok = pm_mode_damping(m, PM_BOUNCE, vc, fa, &tot) == 0;
+    for (int a = 0; a < m->naxle; a++) p->damping_bounce_crack_axle_N[a] = ok ? fa[a] : NAN;
+    ok = pm_mode_damping(m, PM_BOUNCE, vo, fa, &tot) == 0;
+    for (int a = 0; a < m->naxle; a++) p->damping_bounce_open_axle_N[a] = ok ? fa[a] : NAN;
+}
+
+static ih_status props_no_solution(const pm_model *m) {
+    ih_set_error("%s: the quasi-static network has no solution at design height: a static group without gas "
+                 "(hydraulic lock) or a gas volume that vanishes", m->susp.path);
+    return IH_ERR_SOLVER;
+}
+
+/* The fixed-body properties of a model into *p: two axles the paper's (as before issue 22), more
+ * the generalised ones (docs/ANALYSIS.md "Any number of axles"). */
+static ih_status props_of_model(const pm_model *m, ih_props *p) {
+    pm_stiffness k4[4];
+    pm_modek k[PM_MAX_MODE];
+    if (m->naxle == 2)
+        for (int mode = 0; mode < 4; mode++)
+            if (pm_stiffness_at(m, (pm_mode)mode, 0.0, &k4[mode]) != 0) return props_no_solution(m);
+    /* the body modes solved, an articulation fails only where the body is not held (a singular
+     * heave-roll-pitch stiffness): NAN, and the feasibility names the body mode */
+    for (int mode = 0; mode < pm_mode_count(m); mode++)
+        if (pm_mode_stiffness(m, mode, 0.0, &k[mode]) != 0) {
+            if (mode < 3 || m->naxle == 2) return props_no_solution(m);
+            k[mode].k_total = k[mode].k_fixed = NAN;
+        }
+    int nfree = -1, negative = 0, rank_ok = pm_articulation_rank(m, &nfree, &negative) == 0;
+    if (!rank_ok) nfree = -1, negative = 0;
+    p->size = sizeof *p;
+    p->dof = m->net.ngroup;
+    p->lesis_order = pm_lesis_order(m);
+    p->nfree = rank_ok ? nfree : -1;
+    if (m->naxle == 2) props_two_axle(m, k4, p);
+    else {
+        props_not_two_axle(p, k[PM_PITCH].k_total);
+        p->feasible = pm_feasible_n(m, k, nfree, negative, p->reason, sizeof p->reason);
+    }
+    props_axles(m, k, p);
+    return IH_OK;
+}
+
 /* The fixed-body properties of checked definitions into *out. */
 ih_status an_props_of(const def_suspension *s, const def_vehicle *v, ih_props *out) {
     pm_model *m = calloc(1, sizeof *m);
-    if (!m) { ih_set_error("ih_suspension_props: out of memory"); return IH_ERR_INPUT; }
-    if (pm_model_init(m, s, v) != 0) { free(m); return IH_ERR_INPUT; }
-    pm_stiffness k[4];
-    for (int mode = 0; mode < 4; mode++)
-        if (pm_stiffness_at(m, (pm_mode)mode, 0.0, &k[mode]) != 0) {
-            ih_set_error("%s: the quasi-static network has no solution at design height: a static group without gas "
-                         "(hydraulic lock) or a gas volume that vanishes", m->susp.path);
-            free(m);
-            return IH_ERR_SOLVER;
-        }
-    ih_props p;
-    memset(&p, 0, sizeof p);
-    p.size = sizeof p;
-    p.dof = m->net.ngroup;
-    p.lesis_order = 8 - p.dof;
-    p.k_bounce_front_N_per_m = k[PM_BOUNCE].k_front, p.k_bounce_rear_N_per_m = k[PM_BOUNCE].k_rear;
-    p.k_roll_front_Nm_per_rad = k[PM_ROLL].k_front, p.k_roll_rear_Nm_per_rad = k[PM_ROLL].k_rear;
-    p.rsdr = k[PM_ROLL].rsdr;
-    p.k_pitch_Nm_per_rad = k[PM_PITCH].k_total;
-    p.k_warp_front_Nm_per_rad = k[PM_WARP].k_front, p.k_warp_rear_Nm_per_rad = k[PM_WARP].k_rear;
-    p.k_warp_Nm_per_rad = k[PM_WARP].k_total, p.k_warp_series_Nm_per_rad = k[PM_WARP].k_series;
-    const def_design *d = &m->susp.design;
-    double vc = d->present ? d->v_crack_mps : 0.08, vo = d->present ? d->v_open_mps : 1.5;
-    if (pm_damping_at(m, PM_BOUNCE, vc, p.damping_bounce_crack_N) != 0 || pm_damping_at(m, PM_BOUNCE, vo, p.damping_bounce_open_N) != 0)
-        p.damping_bounce_crack_N[0] = p.damping_bounce_crack_N[1] = p.damping_bounce_open_N[0] = p.damping_bounce_open_N[1] = NAN;
-    p.f_bounce_front_Hz = m->has_geometry ? sqrt(k[PM_BOUNCE].k_front / (2 * m->m_corner[0])) / (2 * M_PI) : NAN;
-    p.f_bounce_rear_Hz = m->has_geometry ? sqrt(k[PM_BOUNCE].k_rear / (2 * m->m_corner[1])) / (2 * M_PI) : NAN;
-    if (m->has_geometry) {
-        pm_vpi_scales(m, k, d->present ? d->f_bounce_Hz : 1.5, p.vpi_scale);
-        p.vpi_quantitative = pm_vpi(p.vpi_scale[0], p.vpi_scale[1], p.vpi_scale[2], p.vpi_scale[3]);
-    } else {
-        p.vpi_quantitative = NAN;
-        for (int i = 0; i < 4; i++) p.vpi_scale[i] = NAN;
-    }
-    p.feasible = pm_feasible(m, k, p.reason, sizeof p.reason);
+    ih_props *p = calloc(1, sizeof *p);
+    ih_status st = m && p ? IH_OK : IH_ERR_INPUT;
+    if (st != IH_OK) ih_set_error("ih_suspension_props: out of memory");
+    else if (pm_model_init(m, s, v) != 0) st = IH_ERR_INPUT;
+    else if ((st = props_of_model(m, p)) == IH_OK) *out = *p;
     free(m);
-    *out = p;
-    return IH_OK;
+    free(p);
+    return st;
 }
 
 ih_status ih_props_sized(const ih_model *m, ih_props *out, size_t out_size) {
@@ -487,6 +550,12 @@ ih_status ih_mode_stiffness(const ih_suspension_def *sp, const ih_vehicle_def *v
     if (!m) { free(d); ih_set_error("ih_mode_stiffness: out of memory"); return IH_ERR_IO; }
     if (pm_model_init(m, &d->s, vp ? &d->v : NULL) != 0) { free(m); free(d); return IH_ERR_INPUT; }
     free(d);
+    if (m->naxle != 2) {
+        ih_set_error("ih_mode_stiffness: front/rear mode stiffness is of two axles; this suspension has %d "
+                     "(ih_fixed_body_mode_stiffness)", m->naxle);
+        free(m);
+        return IH_ERR_INPUT;
+    }
     pm_stiffness st;
     int rc = pm_stiffness_at(m, (pm_mode)md, x_m, &st);
     free(m);
@@ -535,6 +604,11 @@ int ih_fixed_body_port3_piped(const ih_fixed_body *b, int corner) {
 static ih_status body_args(const char *fn, const ih_fixed_body *b, ih_body_mode mode, double x, const void *out) {
     if (!b || !out) { ih_set_error("%s: b or out is NULL", fn); return IH_ERR_INPUT; }
     if ((int)mode < 0 || (int)mode > 3) { ih_set_error("%s: mode %d (valid: IH_BODY_BOUNCE .. IH_BODY_WARP)", fn, (int)mode); return IH_ERR_INPUT; }
+    if (b->m.naxle != 2) {
+        ih_set_error("%s: the front/rear mode properties are of two axles; this suspension has %d (the %d modes: "
+                     "ih_fixed_body_mode_*)", fn, b->m.naxle, b->m.ns);
+        return IH_ERR_INPUT;
+    }
     if (!isfinite(x) || fabs(x) > 10) { ih_set_error("%s: %g (valid: |x| <= 10)", fn, x); return IH_ERR_INPUT; }
     return IH_OK;
 }
@@ -561,6 +635,53 @@ ih_status ih_fixed_body_damping(const ih_fixed_body *b, ih_body_mode mode, doubl
         return IH_ERR_SOLVER;
     }
     out[0] = d[0], out[1] = d[1];
+    return IH_OK;
+}
+
+int ih_fixed_body_axles(const ih_fixed_body *b) { return b ? b->m.naxle : 0; }
+int ih_fixed_body_mode_count(const ih_fixed_body *b) { return b ? pm_mode_count(&b->m) : 0; }
+const char *ih_fixed_body_mode_name(const ih_fixed_body *b, int mode) { return b ? pm_mode_label(&b->m, mode) : NULL; }
+
+/* b, a mode of its and an amplitude or speed |x| <= 10: IH_OK or IH_ERR_INPUT. */
+static ih_status mode_args(const char *fn, const ih_fixed_body *b, int mode, double x) {
+    if (!b) { ih_set_error("%s: b is NULL", fn); return IH_ERR_INPUT; }
+    if (mode < 0 || mode >= b->m.ns) { ih_set_error("%s: mode %d (valid: 0 .. %d)", fn, mode, b->m.ns - 1); return IH_ERR_INPUT; }
+    if (!isfinite(x) || fabs(x) > 10) { ih_set_error("%s: %g (valid: |x| <= 10)", fn, x); return IH_ERR_INPUT; }
+    return IH_OK;
+}
+
+ih_status ih_fixed_body_mode_shape(const ih_fixed_body *b, int mode, double *defl) {
+    if (mode_args("ih_fixed_body_mode_shape", b, mode, 0.0) != IH_OK) return IH_ERR_INPUT;
+    if (!defl) { ih_set_error("ih_fixed_body_mode_shape: defl is NULL"); return IH_ERR_INPUT; }
+    for (int c = 0; c < b->m.ns; c++) defl[c] = b->m.shape[mode][c];
+    return IH_OK;
+}
+
+ih_status ih_fixed_body_mode_stiffness(const ih_fixed_body *b, int mode, double x_m, double *k_axle, double *k_total,
+                                       double *k_fixed) {
+    if (mode_args("ih_fixed_body_mode_stiffness", b, mode, x_m) != IH_OK) return IH_ERR_INPUT;
+    if (!k_total) { ih_set_error("ih_fixed_body_mode_stiffness: k_total is NULL"); return IH_ERR_INPUT; }
+    pm_modek k;
+    if (pm_mode_stiffness(&b->m, mode, x_m, &k) != 0) {
+        ih_set_error("ih_fixed_body_mode_stiffness: %s at %g m: a gas volume vanishes there, or the body is not held",
+                     pm_mode_label(&b->m, mode), x_m);
+        return IH_ERR_SOLVER;
+    }
+    for (int a = 0; k_axle && a < b->m.naxle; a++) k_axle[a] = k.k_axle[a];
+    *k_total = k.k_total;
+    if (k_fixed) *k_fixed = k.k_fixed;
+    return IH_OK;
+}
+
+ih_status ih_fixed_body_mode_damping(const ih_fixed_body *b, int mode, double v_mps, double *f_axle, double *f_total) {
+    if (mode_args("ih_fixed_body_mode_damping", b, mode, v_mps) != IH_OK) return IH_ERR_INPUT;
+    if (!f_total) { ih_set_error("ih_fixed_body_mode_damping: f_total is NULL"); return IH_ERR_INPUT; }
+    double fa[IH_MAX_AXLE];
+    if (pm_mode_damping(&b->m, mode, v_mps, fa, f_total) != 0) {
+        ih_set_error("ih_fixed_body_mode_damping: %s at %g m/s: no flow solution", pm_mode_label(&b->m, mode), v_mps);
+        return IH_ERR_SOLVER;
+    }
+    for (int a = 0; f_axle && a < b->m.naxle; a++) f_axle[a] = fa[a];
     return IH_OK;
 }
 

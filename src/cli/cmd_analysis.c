@@ -50,7 +50,8 @@ static const char usage_props[] =
     "usage: ihsim props FILE --mode bounce|roll|pitch|warp [--defl MIN:MAX:N | --vel MIN:MAX:N]\n"
     "                   [--vehicle V] [--vary SPEC]... [-o OUT.csv]\n"
     "  Fixed-body stiffness (default --defl -0.1:0.1:201, m at the struts) or damping (--vel, m/s)\n"
-    "  of one mode as CSV (columns in docs/ANALYSIS.md).\n"
+    "  of one mode as CSV (columns in docs/ANALYSIS.md). Three or more axles: --mode bounce, roll,\n"
+    "  pitch, twist1 .. twistN-1 or bend2 .. bendN-1 (N axles; no warp).\n"
     "  -o, --out FILE   write there (atomically), else to stdout\n"
     "  --max-wall-s S   stop (exit 1, no output file) after S seconds of wall-clock time (default 3600)\n"
     "  -h, --help       this text\n"
@@ -373,6 +374,35 @@ static json_t *json_modes(const report *r, const ih_mode *modes, int nmodes) {
     return a;
 }
 
+/* A fixed-body mode's unit of stiffness: bounce N/m, roll and pitch N m/rad, articulations of
+ * three or more axles N/m of modal amplitude (two axles' warp: N m/rad). */
+static const char *mode_unit(const ih_props *p, int i) {
+    return i == 0 || (i > 2 && p->naxle > 2) ? "N/m" : "N m/rad";
+}
+
+/* Three or more axles: the per-axle rates and every fixed-body mode with its shape. */
+static void json_axles(json_t *o, const ih_suspension_def *s, const ih_fixed_body *b, const ih_props *p) {
+    json_t *ax = json_array(), *md = json_array();
+    for (int a = 0; a < p->naxle; a++)
+        json_array_append_new(ax, json_pack("{s:o, s:o, s:o, s:o, s:o, s:o}", "k_bounce_N_per_m", jnum(p->k_bounce_axle_N_per_m[a]),
+                                            "k_roll_Nm_per_rad", jnum(p->k_roll_axle_Nm_per_rad[a]), "f_bounce_Hz",
+                                            jnum(p->f_bounce_axle_Hz[a]), "bar_Nm_per_rad", jnum(a < s->naxle ? s->bar_Nm_per_rad[a] : 0.0),
+                                            "damping_bounce_at_crack_N", jnum(p->damping_bounce_crack_axle_N[a]),
+                                            "damping_bounce_at_open_N", jnum(p->damping_bounce_open_axle_N[a])));
+    for (int i = 0; i < p->nmode; i++) {
+        double defl[CLI_MAX_STATIONS];
+        json_t *sh = json_array();
+        if (ih_fixed_body_mode_shape(b, i, defl) == IH_OK)
+            for (int c = 0; c < 2 * p->naxle; c++) json_array_append_new(sh, jnum(defl[c]));
+        json_array_append_new(md, json_pack("{s:s, s:o, s:s, s:o}", "name", p->mode_name[i], "k", jnum(p->k_mode[i]), "unit",
+                                            mode_unit(p, i), "shape", sh));
+    }
+    json_object_set_new(o, "naxle", json_integer(p->naxle));
+    json_object_set_new(o, "axles", ax);
+    json_object_set_new(o, "fixed_body_modes", md);
+    json_object_set_new(o, "articulations_free", json_integer(p->nfree));
+}
+
 /* The analysis as JSON (jansson: names and reasons escaped). 0, or -1 on a write error. */
 static int write_json(FILE *f, const ih_suspension_def *s, const ih_fixed_body *b, const report *r, const ih_mode *modes, int nmodes) {
     int dof = ih_fixed_body_groups(b);
@@ -381,7 +411,7 @@ static int write_json(FILE *f, const ih_suspension_def *s, const ih_fixed_body *
     json_object_set_new(o, "ports", json_ports(s, b));
     json_object_set_new(o, "static_groups", json_groups(b));
     json_object_set_new(o, "dof", json_integer(dof));
-    json_object_set_new(o, "lesis_order", json_integer(8 - dof));
+    json_object_set_new(o, "lesis_order", json_integer(r->p.lesis_order));
     json_object_set_new(o, "feasible", json_boolean(r->p.feasible));
     json_object_set_new(o, r->p.feasible ? "feasible_reason" : "infeasible_reason", json_string(r->p.reason));
     json_object_set_new(o, "vpi_qualitative", jnum(s->vpi.present ? ih_vpi(s->vpi.bounce, s->vpi.roll, s->vpi.pitch, s->vpi.warp) : NAN));
@@ -405,6 +435,7 @@ static int write_json(FILE *f, const ih_suspension_def *s, const ih_fixed_body *
         { "damping_bounce_front_at_open_N", r->p.damping_bounce_open_N[0] }, { "damping_bounce_rear_at_open_N", r->p.damping_bounce_open_N[1] },
         { "f_bounce_front_Hz", r->p.f_bounce_front_Hz }, { "f_bounce_rear_Hz", r->p.f_bounce_rear_Hz } };
     for (size_t i = 0; i < sizeof num / sizeof *num; i++) json_object_set_new(o, num[i].key, jnum(num[i].v));
+    if (r->p.naxle > 2) json_axles(o, s, b, &r->p);
     if (r->has_compliance) json_compliance(o, r);
     if (nmodes >= 0) json_object_set_new(o, "modes", json_modes(r, modes, nmodes));
     int rc = json_dumpf(o, f, JSON_INDENT(2) | JSON_PRESERVE_ORDER | JSON_REAL_PRECISION(12));
@@ -413,11 +444,16 @@ static int write_json(FILE *f, const ih_suspension_def *s, const ih_fixed_body *
     return rc;
 }
 
+static void text_axles(FILE *f, const ih_fixed_body *b, const ih_props *p);
+static void text_two_axle(FILE *f, const ih_props *p);
+static void text_struts(FILE *f, const ih_suspension_def *s);
+static void text_modes(FILE *f, const report *r, const ih_mode *modes, int nmodes);
+
 static void write_text(FILE *f, const ih_suspension_def *s, const ih_fixed_body *b, const report *r, const ih_mode *modes, int nmodes) {
     const ih_props *p = &r->p;
     int ngroup = ih_fixed_body_groups(b);
     fprintf(f, "%s: %d nodes, %d edges, DOF %d, LESIS order %d, %s (%s)\n", s->name, ih_fixed_body_nodes(b), ih_fixed_body_edges(b),
-            ngroup, 8 - ngroup, p->feasible ? "feasible" : "INFEASIBLE", p->reason);
+            ngroup, p->lesis_order, p->feasible ? "feasible" : "INFEASIBLE", p->reason);
     for (int g = 0; g < ngroup; g++) {
         fprintf(f, "  static group %d:", g + 1);
         for (int i = 0, gi; i < ih_fixed_body_nodes(b); i++)
@@ -427,6 +463,37 @@ static void write_text(FILE *f, const ih_suspension_def *s, const ih_fixed_body 
     if (s->vpi.present)
         fprintf(f, "  VPI (Table 1 scales %g/%g/%g/%g): %.3g\n", s->vpi.bounce, s->vpi.roll, s->vpi.pitch, s->vpi.warp,
                 ih_vpi(s->vpi.bounce, s->vpi.roll, s->vpi.pitch, s->vpi.warp));
+    if (p->naxle > 2) text_axles(f, b, p);
+    else text_two_axle(f, p);
+    text_struts(f, s);
+    text_modes(f, r, modes, nmodes);
+}
+
+/* Three or more axles: per-axle rates, pitch and the articulations (no VPI: Eq. 1 is of four modes). */
+static void text_axles(FILE *f, const ih_fixed_body *b, const ih_props *p) {
+    fprintf(f, "  VPI: not reported (paper Eq. 1 weighs the four modes of two axles; this vehicle has %d)\n", p->naxle);
+    if (!ih_fixed_body_has_geometry(b))
+        fprintf(f, "  no vehicle: mode shapes on equally spaced axles, unit levers (--vehicle V for the geometry)\n");
+    const struct { const char *label, *unit; const double *v; int fixed; } row[] = {
+        { "bounce  per axle", "N/m", p->k_bounce_axle_N_per_m, 0 }, { "        per axle", "Hz", p->f_bounce_axle_Hz, 3 },
+        { "roll    per axle", "N m/rad", p->k_roll_axle_Nm_per_rad, 0 },
+        { "bounce damping per axle at crack speed", "N", p->damping_bounce_crack_axle_N, -1 },
+        { "bounce damping per axle full open", "N", p->damping_bounce_open_axle_N, -1 } };
+    for (size_t k = 0; k < sizeof row / sizeof *row; k++) { /* fixed: decimals (-1: none), 0: %.4g */
+        fprintf(f, "  %s", row[k].label);
+        for (int a = 0; a < p->naxle; a++) {
+            if (row[k].fixed) fprintf(f, "%s%.*f", a ? " / " : " ", row[k].fixed > 0 ? row[k].fixed : 0, row[k].v[a]);
+            else fprintf(f, "%s%.4g", a ? " / " : " ", row[k].v[a]);
+        }
+        fprintf(f, " %s\n", row[k].unit);
+    }
+    fprintf(f, "  pitch   %.4g N m/rad\n  articulations, body free (N/m of modal amplitude):", p->k_pitch_Nm_per_rad);
+    for (int i = 3; i < p->nmode; i++) fprintf(f, " %s %.4g", p->mode_name[i], p->k_mode[i]);
+    fprintf(f, "; %d of %d free (equalised)\n", p->nfree, p->nmode - 3);
+}
+
+/* Two axles: the paper's properties, as before issue 22. */
+static void text_two_axle(FILE *f, const ih_props *p) {
     fprintf(f, "  VPI quantitative (scales %.2f/%.2f/%.2f/%.2f): %.3g\n", p->vpi_scale[0], p->vpi_scale[1], p->vpi_scale[2],
             p->vpi_scale[3], p->vpi_quantitative);
     fprintf(f, "  bounce  %.4g / %.4g N/m (front/rear), %.3f / %.3f Hz\n", p->k_bounce_front_N_per_m,
@@ -437,12 +504,18 @@ static void write_text(FILE *f, const ih_suspension_def *s, const ih_fixed_body 
             p->k_warp_front_Nm_per_rad, p->k_warp_rear_Nm_per_rad, p->k_warp_series_Nm_per_rad);
     fprintf(f, "  bounce damping per axle: %.0f / %.0f N at crack speed, %.0f / %.0f N full open\n", p->damping_bounce_crack_N[0],
             p->damping_bounce_crack_N[1], p->damping_bounce_open_N[0], p->damping_bounce_open_N[1]);
+}
+
+static void text_struts(FILE *f, const ih_suspension_def *s) {
     for (int c = 0; c < s->nstrut; c++) {
         const ih_strut_def *t = &s->strut[c];
         double F0 = t->p0_Pa * t->A1_m2 - (t->type == IH_STRUT_A ? t->p3_Pa : t->p0_Pa) * t->A3_m2;
         fprintf(f, "  strut %s: type %s, A1 %.4g m^2, A3 %.4g m^2, V40 %.4g m^3, p0 %.4g Pa, F0 %.5g N\n",
                 station(s, c), t->type == IH_STRUT_A ? "A" : "B", t->A1_m2, t->A3_m2, t->V40_m3, t->p0_Pa, F0);
     }
+}
+
+static void text_modes(FILE *f, const report *r, const ih_mode *modes, int nmodes) {
     if (nmodes > 0 && r->road_class > 0)
         fprintf(f, "  modes of the ride model at trim, its valves and pipes equivalent-linearised for an ISO 8608 class %c "
                    "road at the scenario speed (docs/MODEL.md, Linearisation)\n", 'A' + r->road_class - 1);
@@ -522,11 +595,35 @@ static int parse_range(const char *s, double *lo, double *hi, int *n) {
     return 0;
 }
 
-/* --mode's names, in the order of ih_body_mode. */
+/* --mode's names, in the order of ih_body_mode; then those of three or more axles. */
 static int mode_index(const char *name) {
     static const char *const names[4] = { "bounce", "roll", "pitch", "warp" };
     for (int i = 0; i < 4; i++)
         if (name && !strcmp(name, names[i])) return i;
+    return -1;
+}
+
+/* A name of a mode of some axle count: twist1 .. twist5, bend2 .. bend5 (the body's own: body_mode). */
+static int mode_name_ok(const char *name) {
+    int d;
+    char extra;
+    if (!name) return 0;
+    if (mode_index(name) >= 0) return 1;
+    if (sscanf(name, "twist%d%c", &d, &extra) == 1) return d >= 1 && d <= 5;
+    return sscanf(name, "bend%d%c", &d, &extra) == 1 && d >= 2 && d <= 5;
+}
+
+/* The index of --mode among the body's modes, or -1 with the message naming the valid ones. */
+static int body_mode(const ih_fixed_body *b, const char *file, const char *name) {
+    int n = ih_fixed_body_mode_count(b);
+    for (int i = 0; i < n; i++)
+        if (!strcmp(name, ih_fixed_body_mode_name(b, i))) return i;
+    char valid[256] = "";
+    for (int i = 0; i < n; i++)
+        snprintf(valid + strlen(valid), sizeof valid - strlen(valid), "%s%s", i ? ", " : "", ih_fixed_body_mode_name(b, i));
+    char eb[IH_ECHO_LEN];
+    cli_set_error("%s: --mode %s is not a mode of its %d axles (valid: %s)", file, ih_echo(name, eb, sizeof eb),
+                  ih_fixed_body_axles(b), valid);
     return -1;
 }
 
@@ -568,13 +665,48 @@ static int damping_sweep(FILE *f, const ih_fixed_body *m, ih_body_mode mode, dou
     return gaps;
 }
 
+/* Three or more axles: the CSV header of a mode's sweep (docs/ANALYSIS.md): per-axle columns for
+ * bounce and roll with the total, pitch's total, an articulation's body-free and body-held rates
+ * (stiffness) or its generalised force (damping). */
+static void axles_header(FILE *f, const ih_fixed_body *b, int mode, int damping) {
+    const char *name = ih_fixed_body_mode_name(b, mode);
+    fprintf(f, "%s", damping ? "vel_mps" : "defl_m");
+    if (mode < 2) {
+        const char *q = damping ? (mode ? "m" : "f") : "k", *u = damping ? (mode ? "Nm" : "N") : (mode ? "Nm_per_rad" : "N_per_m");
+        for (int a = 0; a < ih_fixed_body_axles(b); a++) fprintf(f, ",%s_axle%d_%s", q, a + 1, u);
+        fprintf(f, ",%s_%s_%s\n", q, name, u);
+    } else if (mode == 2) fprintf(f, damping ? ",m_pitch_Nm\n" : ",k_pitch_Nm_per_rad\n");
+    else if (damping) fprintf(f, ",f_%s_N\n", name);
+    else fprintf(f, ",k_%s_N_per_m,k_%s_fixed_N_per_m\n", name, name);
+}
+
+/* Three or more axles: a stiffness (or, damping, a damping) sweep of mode; the points without a
+ * solution (NAN rows). */
+static int axles_sweep(FILE *f, const ih_fixed_body *b, int mode, int damping, double lo, double hi, int n) {
+    axles_header(f, b, mode, damping);
+    int gaps = 0, na = ih_fixed_body_axles(b);
+    for (int i = 0; i < n; i++) {
+        double x = lo + (hi - lo) * i / (n - 1), ka[CLI_MAX_STATIONS / 2], kt, kf = NAN;
+        int ok = damping ? ih_fixed_body_mode_damping(b, mode, x, ka, &kt) == IH_OK
+                         : ih_fixed_body_mode_stiffness(b, mode, x, ka, &kt, &kf) == IH_OK;
+        gaps += !ok;
+        if (!ok) { kt = kf = NAN; for (int a = 0; a < na; a++) ka[a] = NAN; }
+        fprintf(f, "%.6g", x);
+        for (int a = 0; mode < 2 && a < na; a++) fprintf(f, ",%.9g", ka[a]);
+        fprintf(f, ",%.9g", kt);
+        if (mode > 2 && !damping) fprintf(f, ",%.9g", kf);
+        fprintf(f, "\n");
+    }
+    return gaps;
+}
+
 int cmd_props(int argc, char **argv) {
     opts o;
     int prc = parse_opts("props", argc, argv, &o);
     if (prc != 0) return prc > 0 ? 0 : 2;
     int mode = mode_index(o.mode);
-    if (mode < 0) {
-        fprintf(stderr, "ihsim: props needs --mode bounce|roll|pitch|warp\n");
+    if (!mode_name_ok(o.mode)) {
+        fprintf(stderr, "ihsim: props needs --mode bounce|roll|pitch|warp (three or more axles: twist1.., bend2..)\n");
         return 2;
     }
     if (o.defl && o.vel) { fprintf(stderr, "ihsim: give --defl or --vel, not both\n"); return 2; }
@@ -584,13 +716,16 @@ int cmd_props(int argc, char **argv) {
     if (cli_dry_run) return 0; /* the options fuzzer: parsing and validation only */
     static loaded L;
     if (load_model(&o, &L) != 0) return fail();
+    if ((mode = body_mode(L.m, o.file, o.mode)) < 0) return fail();
     if (mode == IH_BODY_ROLL && !ih_fixed_body_has_geometry(L.m)) {
         fprintf(stderr, "ihsim: %s has no [design] geometry: give --vehicle FILE for the roll lever and RSDR\n", o.file);
         return 2;
     }
     sink k;
     if (sink_open(&k, o.out) != 0) return fail_io();
-    int gaps = o.vel ? damping_sweep(k.fp, L.m, (ih_body_mode)mode, lo, hi, n) : stiffness_sweep(k.fp, L.m, (ih_body_mode)mode, lo, hi, n);
+    int gaps = ih_fixed_body_axles(L.m) > 2 ? axles_sweep(k.fp, L.m, mode, o.vel != NULL, lo, hi, n)
+               : o.vel ? damping_sweep(k.fp, L.m, (ih_body_mode)mode, lo, hi, n)
+                       : stiffness_sweep(k.fp, L.m, (ih_body_mode)mode, lo, hi, n);
     if (sink_close(&k) != 0) return fail_io();
     if (gaps)
         fprintf(stderr, "ihsim: %d of %d points are nan: a gas volume reaches zero there (the struts would be on their "
