@@ -103,6 +103,19 @@ static double mode_k(const ih_fixed_body *b, int i, double *axle) {
     return kt;
 }
 
+/* The symmetric three-axle vehicle with suspension sp: its body (NULL with a failed check), *k the
+ * strut's gas rate, and the bounce both suspensions share checked: 6 k, 2 k per axle (each pair
+ * of the bogie circuit compresses its joint gas 2 V40 by 2 A x: (k/2) 2 per strut). */
+static ih_fixed_body *sym3(const char *sp, ih_suspension_def *s, ih_vehicle_def *v, double *k) {
+    ih_fixed_body *b = body(sp, SYM3_V, s, v);
+    double ax[6];
+    *k = gas_rate();
+    if (!b) return NULL;
+    CHECK_REL(mode_k(b, 0, ax), 6 * *k, 1e-7);
+    for (int a = 0; a < 3; a++) CHECK_REL(ax[a], 2 * *k, 1e-7);
+    return b;
+}
+
 /* Six equal unconnected struts of rate k on axles at x = 2, 0, -2 m, half spacing ts = 0.9 m:
  * bounce sum k s^2 = 6 k (2 k per axle), roll 2 k ts^2 per axle, pitch sum k x^2 = 16 k, and, the
  * shapes orthogonal to the body's heave, roll and pitch under equal struts, each articulation
@@ -110,11 +123,9 @@ static double mode_k(const ih_fixed_body *b, int i, double *axle) {
 void test_props_n_unconnected(void) {
     ih_suspension_def s;
     ih_vehicle_def v;
-    ih_fixed_body *b = body(SYM3_U, SYM3_V, &s, &v);
+    double k, ax[6];
+    ih_fixed_body *b = sym3(SYM3_U, &s, &v, &k);
     if (!b) return;
-    double k = gas_rate(), ax[6];
-    CHECK_REL(mode_k(b, 0, ax), 6 * k, 1e-7);
-    for (int a = 0; a < 3; a++) CHECK_REL(ax[a], 2 * k, 1e-7);
     CHECK_REL(mode_k(b, 1, ax), 3 * 2 * k * 0.81, 1e-7);
     for (int a = 0; a < 3; a++) CHECK_REL(ax[a], 2 * k * 0.81, 1e-7);
     CHECK_REL(mode_k(b, 2, ax), 16 * k, 1e-7);
@@ -140,11 +151,9 @@ void test_props_n_unconnected(void) {
 void test_props_n_bogie(void) {
     ih_suspension_def s;
     ih_vehicle_def v;
-    ih_fixed_body *b = body(SYM3_B, SYM3_V, &s, &v);
+    double k;
+    ih_fixed_body *b = sym3(SYM3_B, &s, &v, &k);
     if (!b) return;
-    double k = gas_rate(), ax[6];
-    CHECK_REL(mode_k(b, 0, ax), 6 * k, 1e-7);
-    for (int a = 0; a < 3; a++) CHECK_REL(ax[a], 2 * k, 1e-7);
     CHECK_REL(mode_k(b, 2, NULL), 12 * k, 1e-7);
     CHECK_REL(mode_k(b, 3, NULL), 3 * k, 1e-7);
     CHECK_NEAR(mode_k(b, 4, NULL), 0.0, 1e-7 * k);

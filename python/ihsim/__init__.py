@@ -1172,6 +1172,13 @@ def _props_dict(p):
     out = _to_dict(p)
     out["feasible"] = bool(p.feasible)
     out["vpi_scale"] = dict(zip(("bounce", "roll", "pitch", "warp"), p.vpi_scale[:]))
+    # any axle count: the arrays cut to the vehicle's modes and axles, and {mode name: stiffness}
+    for key in ("mode_name", "k_mode"):
+        out[key] = out[key][:p.nmode]
+    for key in ("k_bounce_axle_N_per_m", "k_roll_axle_Nm_per_rad", "f_bounce_axle_Hz", "damping_bounce_crack_axle_N",
+                "damping_bounce_open_axle_N"):
+        out[key] = out[key][:p.naxle]
+    out["modes"] = dict(zip(out["mode_name"], out["k_mode"]))
     return out
 
 
@@ -1406,8 +1413,46 @@ class FixedBody(_Handle):
 
     @property
     def port3_piped(self):
-        """Whether port 3 of each strut is piped: {"fl": bool, ...}."""
-        return {c: bool(_lib.ih_fixed_body_port3_piped(self._h, i)) for i, c in enumerate(_CORNERS)}
+        """Whether port 3 of each strut is piped: {"fl": bool, ...} ("1l" ... for three or more axles)."""
+        return {c: bool(_lib.ih_fixed_body_port3_piped(self._h, i)) for i, c in enumerate(corner_names(self.axles))}
+
+    @property
+    def axles(self):
+        """The suspension's axles (two struts each)."""
+        return _lib.ih_fixed_body_axles(self._h)
+
+    @property
+    def mode_names(self):
+        """The fixed-body modes, 2 per axle (ih_fixed_body_mode_name): bounce, roll, pitch, then warp
+        (two axles) or twist1, bend2, twist2, ... (docs/ANALYSIS.md "Any number of axles")."""
+        return [_lib.ih_fixed_body_mode_name(self._h, i).decode() for i in range(_lib.ih_fixed_body_mode_count(self._h))]
+
+    def _mode(self, mode):
+        names = self.mode_names
+        if mode not in names:
+            raise ValueError(f"mode {mode!r} (valid: {', '.join(names)})")
+        return names.index(mode)
+
+    def mode_shape(self, mode):
+        """A mode's strut deflections per unit amplitude, one per station (ih_fixed_body_mode_shape)."""
+        d = (ctypes.c_double * (2 * self.axles))()
+        _check(_lib.ih_fixed_body_mode_shape(self._h, self._mode(mode), d))
+        return list(d)
+
+    def mode_stiffness(self, mode, x_m=0.0):
+        """Any axle count: a mode's stiffness at strut amplitude x_m (m) as a row of `ihsim props
+        --defl`: {k_axle (per axle, NaN for articulations), k_total, k_fixed (articulations of 3+ axles:
+        the body held)}; units as ih_props's k_mode."""
+        ka, kt, kf = (ctypes.c_double * self.axles)(), ctypes.c_double(), ctypes.c_double()
+        _check(_lib.ih_fixed_body_mode_stiffness(self._h, self._mode(mode), float(x_m), ka, ctypes.byref(kt), ctypes.byref(kf)))
+        return {"k_axle": list(ka), "k_total": kt.value, "k_fixed": kf.value}
+
+    def mode_damping(self, mode, v_mps):
+        """Any axle count: a mode's dissipative force at strut speed v_mps (m/s) as a row of `ihsim
+        props --vel`: {f_axle (bounce N, roll N m per axle, else NaN), f_total}."""
+        fa, ft = (ctypes.c_double * self.axles)(), ctypes.c_double()
+        _check(_lib.ih_fixed_body_mode_damping(self._h, self._mode(mode), float(v_mps), fa, ctypes.byref(ft)))
+        return {"f_axle": list(fa), "f_total": ft.value}
 
     def stiffness(self, mode, x_m=0.0):
         """Stiffness of a mode ("bounce", "roll", "pitch", "warp") at strut amplitude x_m (m) as a row

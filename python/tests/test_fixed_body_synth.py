@@ -67,6 +67,38 @@ class FixedBodyTest(unittest.TestCase):
         with self.assertRaises(ihsim.Error):
             ihsim.suspension_vary(C1, "fl.X=+2%")
 
+    def test_three_axles_as_props(self):
+        # the bogie circuit of tests/fixtures: the modes and their shapes (orthogonal, the first
+        # axle's entry positive), a stiffness row and a damping row as `ihsim props` prints them,
+        # and analyze's JSON modes as suspension_props's
+        s, v = "tests/fixtures/sym_3axle_bogie_susp.ini", "tests/fixtures/sym_3axle.ini"
+        ref = json.loads(cli("analyze", s, "--vehicle", v, "--json"))
+        p = ihsim.suspension_props(s, v)
+        self.assertEqual(p["naxle"], 3)
+        self.assertEqual(p["nfree"], ref["articulations_free"])
+        self.assertEqual(list(p["modes"]), [m["name"] for m in ref["fixed_body_modes"]])
+        for m in ref["fixed_body_modes"]:
+            self.assertTrue(close(p["modes"][m["name"]], m["k"], 1e-9) or abs(m["k"]) < 1e-6, m)
+        with ihsim.FixedBody(s, v) as b:
+            self.assertEqual(b.mode_names, ["bounce", "roll", "pitch", "twist1", "bend2", "twist2"])
+            shapes = [b.mode_shape(n) for n in b.mode_names]
+            for i, a in enumerate(shapes):
+                self.assertTrue(all(abs(x - y) < 1e-12 for x, y in zip(a, ref["fixed_body_modes"][i]["shape"])))
+                for c in shapes[:i]:
+                    self.assertLess(abs(sum(x * y for x, y in zip(a, c))), 1e-12)
+            row = next(csv.DictReader(io.StringIO(cli("props", s, "--vehicle", v, "--mode", "twist2", "--defl", "0.01:0.02:2"))))
+            k = b.mode_stiffness("twist2", 0.01)
+            self.assertTrue(close(k["k_total"], float(row["k_twist2_N_per_m"])) and
+                            close(k["k_fixed"], float(row["k_twist2_fixed_N_per_m"])), (row, k))
+            row = next(csv.DictReader(io.StringIO(cli("props", s, "--vehicle", v, "--mode", "bounce", "--vel", "0.5:1:2"))))
+            d = b.mode_damping("bounce", 0.5)
+            self.assertTrue(all(close(d["f_axle"][a], float(row[f"f_axle{a + 1}_N"])) for a in range(3)), (row, d))
+            self.assertEqual(list(b.port3_piped), ["1l", "1r", "2l", "2r", "3l", "3r"])
+            with self.assertRaises(ValueError):
+                b.mode_stiffness("warp")
+            with self.assertRaises(ihsim.Error):
+                b.stiffness("roll", 0.0)  # the front/rear form is of two axles
+
     def test_vpi_is_eq1(self):
         # Eq. 1: 0.3 |b - 3| + 0.5 |r - 5| + 0.1 |p - 5| + 0.1 |w - 1|
         self.assertAlmostEqual(ihsim.vpi(3, 5, 5, 1), 0.0)

@@ -222,6 +222,9 @@ int pm_stiffness_at(const pm_model *m, pm_mode mode, double x, pm_stiffness *o) 
 
 /* ---------------------------------------------------------------- any number of axles */
 
+static int holds_four(const pm_model *m, const double kt[4], const char *what, const char *const unit[4], char *reason,
+                      size_t len);
+
 int pm_mode_count(const pm_model *m) { return m->ns; }
 
 const char *pm_mode_label(const pm_model *m, int mode) {
@@ -379,19 +382,10 @@ int pm_articulation_rank(const pm_model *m, int *nfree, int *negative) {
  * the other 2N - 4 articulations may be equalised (a bogie's pipes free its rocking) but not
  * negative. */
 int pm_feasible_n(const pm_model *m, const pm_modek *k, int nfree, int negative, char *reason, size_t len) {
-    int dof = m->net.ngroup;
-    if (dof < 4) {
-        snprintf(reason, len, "DOF %d < 4: fewer independent static pressures than the body's three load resultants and "
-                 "the twist, so load variations cannot be carried at design height", dof);
-        return 0;
-    }
     static const char *const unit[4] = { "N/m", "N m/rad", "N m/rad", "N/m" };
-    for (int i = 0; i < 4; i++)
-        if (!(k[i].k_total > 0)) {
-            snprintf(reason, len, "%s stiffness %.4g %s is not positive at design height: the suspension does not hold "
-                     "the body (or the wheels) in that mode", pm_mode_label(m, i), k[i].k_total, unit[i]);
-            return 0;
-        }
+    double kt[4] = { k[0].k_total, k[1].k_total, k[2].k_total, k[3].k_total };
+    int dof = m->net.ngroup;
+    if (!holds_four(m, kt, "the body's three load resultants and the twist", unit, reason, len)) return 0;
     if (negative) {
         snprintf(reason, len, "an articulation of the wheel set has a negative stiffness at design height (unstable)");
         return 0;
@@ -428,21 +422,30 @@ void pm_vpi_scales(const pm_model *m, const pm_stiffness k[4], double target_bou
     for (int i = 0; i < 4; i++) scale[i] = pm_vpi_scale(k[i].k_total, ref[i]);
 }
 
-int pm_feasible(const pm_model *m, const pm_stiffness k[4], char *reason, size_t len) {
+/* The checks both feasibilities share: DOF >= 4 (fewer pressures than what): 0 with the reason,
+ * and the four modes' stiffnesses kt positive (names and units of the model's modes 0..3). */
+static int holds_four(const pm_model *m, const double kt[4], const char *what, const char *const unit[4], char *reason,
+                      size_t len) {
     int dof = m->net.ngroup;
     if (dof < 4) {
-        snprintf(reason, len, "DOF %d < 4: fewer independent static pressures than corner loads, so load variations "
-                 "cannot be carried at design height", dof);
+        snprintf(reason, len, "DOF %d < 4: fewer independent static pressures than %s, so load variations cannot be "
+                 "carried at design height", dof, what);
         return 0;
     }
-    static const char *const unit[4] = { "N/m", "N m/rad", "N m/rad", "N m/rad" };
     for (int i = 0; i < 4; i++)
-        if (!(k[i].k_total > 0)) {
+        if (!(kt[i] > 0)) {
             snprintf(reason, len, "%s stiffness %.4g %s is not positive at design height: the suspension does not hold "
-                     "the body (or the wheels) in that mode", pm_mode_name[i], k[i].k_total, unit[i]);
+                     "the body (or the wheels) in that mode", pm_mode_label(m, i), kt[i], unit[i]);
             return 0;
         }
-    snprintf(reason, len, "DOF %d >= 4 and positive bounce, roll, pitch and warp stiffness at design height", dof);
+    return 1;
+}
+
+int pm_feasible(const pm_model *m, const pm_stiffness k[4], char *reason, size_t len) {
+    static const char *const unit[4] = { "N/m", "N m/rad", "N m/rad", "N m/rad" };
+    double kt[4] = { k[0].k_total, k[1].k_total, k[2].k_total, k[3].k_total };
+    if (!holds_four(m, kt, "corner loads", unit, reason, len)) return 0;
+    snprintf(reason, len, "DOF %d >= 4 and positive bounce, roll, pitch and warp stiffness at design height", m->net.ngroup);
     return 1;
 }
 
@@ -505,7 +508,8 @@ static int vary_one(def_suspension *s, const char *target, double factor) {
     }
     return 0;
 bad:
-    ih_set_error("--vary: '%s' is not corner.PARAM with corner fl fr rl rr and PARAM A1, A3 or V40", target);
+    if (s->nstrut == 4) ih_set_error("--vary: '%s' is not corner.PARAM with corner fl fr rl rr and PARAM A1, A3 or V40", target);
+    else ih_set_error("--vary: '%s' is not station.PARAM with station 1l .. %dr and PARAM A1, A3 or V40", target, s->nstrut / 2);
     return -1;
 }
 
