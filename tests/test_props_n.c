@@ -139,6 +139,14 @@ void test_props_n_unconnected(void) {
     /* each axle's corner mass: the rigid beam on equal tyres at symmetric axles, W / 6 */
     for (int a = 0; a < 3; a++) CHECK_REL(p.f_bounce_axle_Hz[a], sqrt(2 * k / (2 * 3000.0)) / (2 * M_PI), 1e-7);
     release(b, &s, &v, 1);
+    /* a bar of rate kb on axle 2 only: its forces +-kb (dl - dr) / (4 ts^2) add kb / ts^2 to that
+     * axle's d_l - d_r under the roll shape, so kb to its roll rate; the other axles keep 2 k ts^2 */
+    const char *barred = th_tmp("sym3_bar2.ini");
+    CHECK(th_copy_edit(SYM3_U, barred, "[strut.1l]", "[bar.2]\nk_Nm_per_rad = 1e5\n\n[strut.1l]") == 0);
+    if (!(b = body(barred, SYM3_V, &s, &v))) return;
+    CHECK_REL(mode_k(b, 1, ax), 3 * 2 * k * 0.81 + 1e5, 1e-7);
+    for (int a = 0; a < 3; a++) CHECK_REL(ax[a], 2 * k * 0.81 + (a == 1 ? 1e5 : 0.0), 1e-7);
+    release(b, &s, &v, 1);
 }
 
 /* The bogie circuit (axles 2 and 3 piped per side): each side's pair is one gas of 2 V40, so its

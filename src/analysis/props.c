@@ -58,16 +58,12 @@ static void shapes_n(pm_model *m) {
 /* Masses and levers of a vehicle: two axles the lever rule, more the rigid-beam split the ride
  * model starts from (vh_static_shares). */
 static void geometry_of_vehicle(pm_model *m, const def_vehicle *veh) {
-    double L = veh->lf_m + veh->lr_m, share[IH_MAX_AXLE];
+    double share[IH_MAX_AXLE];
     vh_static_shares(veh, share);
     for (int a = 0; a < m->naxle; a++) {
         m->m_corner[a] = 0.5 * veh->mass_kg * share[a];
         m->ts[a] = veh->axle[a].strut_half_m;
         m->x[a] = vh_axle_x(veh, a);
-    }
-    if (m->naxle == 2) { /* as before the N-axle files, bit for bit */
-        m->m_corner[0] = 0.5 * veh->mass_kg * veh->lr_m / L;
-        m->m_corner[1] = 0.5 * veh->mass_kg * veh->lf_m / L;
     }
     m->lf = veh->lf_m;
     m->lr = veh->lr_m;
