@@ -179,8 +179,8 @@ void test_multiaxle_refusals(void) {
     CHECK_MSG(th_run("props models/suspensions/U1.ini --mode roll --vehicle tests/fixtures/rigid_3axle.ini", err, sizeof err) == 2 &&
               strstr(err, "rigid_3axle.ini: the fixed-body properties have the paper's four-strut mode shapes; this vehicle has 3 "
                      "axles (valid: 2)"), "%s", err);
-    /* the synthesis and the sizing are four-strut: a three-axle vehicle for the load cases, or a design of six struts,
-     * refused before any wiring is evaluated (they were run through, every wiring infeasible) */
+    /* the synthesis is four-strut: a three-axle vehicle for the load cases refused before any wiring is evaluated (they
+     * were run through, every wiring infeasible); a design of six struts takes the numbered per-axle keys */
     snprintf(cmd, sizeof cmd, "synth --vehicle tests/fixtures/rigid_3axle.ini --types BBBB --max-pipes 0 -o %s", th_tmp("synth3"));
     CHECK_MSG(th_run(cmd, err, sizeof err) == 2 && strstr(err, "rigid_3axle.ini has 3 axles: the synthesis wires four struts on "
               "two axles (valid: a two-axle vehicle)"), "%s", err);
@@ -193,10 +193,10 @@ void test_multiaxle_refusals(void) {
         static def_suspension ds;
         ih_status st = ih_suspension_load_design_src(th_tmp("design6.ini"), NULL, &ds);
         CHECK_MSG(st == IH_ERR_INPUT && strstr(ih_last_error(), "design6.ini:") &&
-                  strstr(ih_last_error(), ": a design input has four struts (the sizing and the synthesis are two-axle); this one "
-                         "has 6 (valid: [strut.fl] .. [strut.rr])"), "%s", ih_last_error());
+                  strstr(ih_last_error(), ": [design] sprung_mass_front_kg: this design has 3 axles (valid: sprung_mass_N_kg and "
+                         "strut_half_spacing_N_m for N = 1 .. 3; the front/rear keys are for two axles)"), "%s", ih_last_error());
         snprintf(cmd, sizeof cmd, "size %s -o %s", th_tmp("design6.ini"), th_tmp("sized6.ini"));
-        CHECK_MSG(th_run(cmd, err, sizeof err) == 2 && strstr(err, "a design input has four struts"), "%s", err);
+        CHECK_MSG(th_run(cmd, err, sizeof err) == 2 && strstr(err, "this design has 3 axles"), "%s", err);
     } else CHECK_MSG(0, "models/designs/C1.ini changed: update this test");
     free(d);
 }

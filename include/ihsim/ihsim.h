@@ -112,7 +112,7 @@ typedef struct ih_design_def {
     double p0_Pa;              /* static charge pressure */
     double area_ratio;         /* A3 / A1 */
     double f_bounce_Hz;        /* target bounce frequency, suspension rate alone */
-    int naxle;                 /* entries of the two per-axle arrays: 2 with [design] (present), 0 without */
+    int naxle;                 /* entries of the two per-axle arrays: the struts' axles (2 to 6) with [design], 0 without */
     double *m_corner_kg;       /* sprung mass per wheel station, per axle, front first */
     double *ts_m;              /* strut half spacing per axle */
     double lf_m, lr_m;         /* CG to front and rear axle */

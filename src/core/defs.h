@@ -29,9 +29,12 @@ typedef struct def_design {
     double p0_Pa;              /* static charge pressure */
     double area_ratio;         /* A3 / A1 */
     double f_bounce_Hz;        /* target bounce frequency, suspension rate alone */
-    double m_corner_kg[2];     /* sprung mass per corner, front and rear */
-    double ts_m[2];            /* strut half spacing, front and rear */
-    double lf_m, lr_m;         /* CG to front and rear axle */
+    int naxle;                 /* axles of the design (2 to IH_MAX_AXLE; 2N struts) */
+    double m_corner_kg[IH_MAX_AXLE]; /* sprung mass per wheel station, per axle, front first */
+    double ts_m[IH_MAX_AXLE];  /* strut half spacing per axle */
+    double m_num_kg[IH_MAX_AXLE], ts_num_m[IH_MAX_AXLE]; /* as read from the numbered keys (3+ axles;
+                                  resolved into m_corner_kg, ts_m by the loader) */
+    double lf_m, lr_m;         /* CG to the first and the last axle */
     double zeta_crack, zeta_open; /* damping force as a share of critical at v_crack and v_open */
     double v_crack_mps, v_open_mps;
     double dead_length_m;      /* oil column lengths that set V10, V20 and (strut B) V30 */

@@ -60,12 +60,13 @@ static ih_status design_in(const char *fn, const ih_design_def *p, def_design *o
     /* the per-axle targets come with [design] and only with it */
     ih_status st = IH_OK;
     if (p->present)
-        st = count_in(fn, "suspension.design.naxle", p->naxle, "suspension.design.m_corner_kg", p->m_corner_kg, 2, 2, 0);
+        st = count_in(fn, "suspension.design.naxle", p->naxle, "suspension.design.m_corner_kg", p->m_corner_kg, 2, IH_MAX_AXLE, 0);
     else if (p->naxle != 0) {
         ih_set_error("%s: suspension.design.naxle is %d (valid: 0 while design.present is 0)", fn, p->naxle);
         st = IH_ERR_INPUT;
     }
     if (st == IH_OK && p->naxle && !p->ts_m) { ih_set_error("%s: suspension.design.naxle is %d but suspension.design.ts_m is NULL", fn, p->naxle); st = IH_ERR_INPUT; }
+    o->naxle = st == IH_OK ? p->naxle : 0;
     for (int a = 0; st == IH_OK && a < p->naxle; a++) {
         o->m_corner_kg[a] = p->m_corner_kg[a];
         o->ts_m[a] = p->ts_m[a];
@@ -258,9 +259,9 @@ static void design_out(const def_design *d, ih_design_def *o, blk *b) {
     o->p0_Pa = d->p0_Pa;
     o->area_ratio = d->area_ratio;
     o->f_bounce_Hz = d->f_bounce_Hz;
-    o->naxle = d->present ? 2 : 0;
-    o->m_corner_kg = d->present ? arr_out(b, d->m_corner_kg, sizeof d->m_corner_kg) : NULL;
-    o->ts_m = d->present ? arr_out(b, d->ts_m, sizeof d->ts_m) : NULL;
+    o->naxle = d->present ? d->naxle : 0;
+    o->m_corner_kg = d->present ? arr_out(b, d->m_corner_kg, d->naxle * sizeof *d->m_corner_kg) : NULL;
+    o->ts_m = d->present ? arr_out(b, d->ts_m, d->naxle * sizeof *d->ts_m) : NULL;
     o->lf_m = d->lf_m;
     o->lr_m = d->lr_m;
     o->zeta_crack = d->zeta_crack;

@@ -276,16 +276,22 @@ static void *bind_vpi(ihini_ctx *ctx, void *def, const char *name) {
     st->def.vpi.present = 1;
     return &st->def.vpi;
 }
+/* The per-axle targets of a design of three or more axles: sprung_mass_N_kg, strut_half_spacing_N_m
+ * (axle N from the front; required for every axle of the struts, instead of the front/rear keys). */
+#define AXLE_KEYS(n) \
+    NUMK("sprung_mass_" #n "_kg", def_design, m_num_kg[n - 1], 0, 1e5, POS, "kg", "sprung mass per wheel station of axle " #n " (3 or more axles: required for each axle)"), \
+    NUMK("strut_half_spacing_" #n "_m", def_design, ts_num_m[n - 1], 0, 2.5, POS, "m", "strut half spacing of axle " #n " (3 or more axles: required for each axle)")
 static const ihini_key design_keys[] = {
     NUM(def_design, p0_Pa, 0, 1e8, POS | REQ, "Pa", "static charge pressure"),
     NUM(def_design, area_ratio, 0, 1, POS | IHINI_HI_OPEN | REQ, "-", "annulus to bore area A3/A1"),
     NUM(def_design, f_bounce_Hz, 0, 10, POS | REQ, "Hz", "target bounce frequency (suspension rate alone)"),
-    NUMK("sprung_mass_front_kg", def_design, m_corner_kg[0], 0, 1e5, POS | REQ, "kg", "sprung mass per front corner"),
-    NUMK("sprung_mass_rear_kg", def_design, m_corner_kg[1], 0, 1e5, POS | REQ, "kg", "sprung mass per rear corner"),
-    NUMK("strut_half_spacing_front_m", def_design, ts_m[0], 0, 2.5, POS | REQ, "m", "front strut half spacing"),
-    NUMK("strut_half_spacing_rear_m", def_design, ts_m[1], 0, 2.5, POS | REQ, "m", "rear strut half spacing"),
-    NUM(def_design, lf_m, 0, 20, POS | REQ, "m", "CG to front axle"),
-    NUM(def_design, lr_m, 0, 20, POS | REQ, "m", "CG to rear axle"),
+    NUMK("sprung_mass_front_kg", def_design, m_corner_kg[0], 0, 1e5, POS, "kg", "sprung mass per front corner (two axles: required; more: sprung_mass_1_kg ..)"),
+    NUMK("sprung_mass_rear_kg", def_design, m_corner_kg[1], 0, 1e5, POS, "kg", "sprung mass per rear corner (two axles: required)"),
+    NUMK("strut_half_spacing_front_m", def_design, ts_m[0], 0, 2.5, POS, "m", "front strut half spacing (two axles: required; more: strut_half_spacing_1_m ..)"),
+    NUMK("strut_half_spacing_rear_m", def_design, ts_m[1], 0, 2.5, POS, "m", "rear strut half spacing (two axles: required)"),
+    AXLE_KEYS(1), AXLE_KEYS(2), AXLE_KEYS(3), AXLE_KEYS(4), AXLE_KEYS(5), AXLE_KEYS(6),
+    NUM(def_design, lf_m, 0, 20, POS | REQ, "m", "CG to front (first) axle"),
+    NUM(def_design, lr_m, 0, 20, POS | REQ, "m", "CG to rear (last) axle"),
     NUM(def_design, zeta_crack, 0, 5, POS, "-", "bounce damping force at v_crack as a share of critical (default 0.5)"),
     NUM(def_design, zeta_open, 0, 5, POS, "-", "bounce damping force at v_open as a share of critical (default 0.15)"),
     NUM(def_design, v_crack_mps, 0, 10, POS, "m/s", "strut speed where the valves crack (default 0.08)"),
@@ -744,6 +750,11 @@ static int parse_port(const char *s, int nstrut, int *corner, int *port) {
  * name. Sets nstrut. */
 static int suspension_stations(ihini_ctx *ctx, susp_stage *st) {
     def_suspension *d = &st->def;
+    for (int c = 0; c < IH_MAX_STATION; c++) { /* a section without keys (a strut B of defaults) binds nothing */
+        char sec[32];
+        snprintf(sec, sizeof sec, "strut.%s", ih_station_name(IH_MAX_AXLE, c));
+        if (ihini_line_of(ctx, sec, NULL) != 0) station_of(st, sec + strlen("strut."));
+    }
     if (st->named && st->numbered)
         return ihini_fail(ctx, ctx->line, "struts named both fl fr rl rr and 1l 1r 2l ... (valid: one form: fl fr rl rr for "
                           "two axles, or 1l .. Nr)");
@@ -875,6 +886,56 @@ static int check_strut(ihini_ctx *ctx, const susp_stage *st, int c, const int po
     return 0;
 }
 
+/* [design] key `key` absent though this form of the design needs it: the message of
+ * ihini_check_required. -1. */
+static int design_missing(ihini_ctx *ctx, const char *key) {
+    const ihini_section *sec = ihini_find_section(ctx->schema, "design");
+    for (const ihini_key *k = sec->keys; k->name; k++)
+        if (!strcmp(k->name, key)) {
+            char range[256];
+            ihini_range_text(k, range, sizeof range);
+            return ihini_fail(ctx, where(ctx, "design", NULL), "[design] missing required key '%s' (%s; valid: %s)", key,
+                              k->doc, range);
+        }
+    return ihini_fail(ctx, where(ctx, "design", NULL), "[design] missing required key '%s'", key); /* not reached */
+}
+
+/* The per-axle targets of [design]: two axles by sprung_mass_front_kg .. strut_half_spacing_rear_m,
+ * three or more by sprung_mass_N_kg and strut_half_spacing_N_m for N = 1 .. the struts' axles (the
+ * numbered values copied to m_corner_kg, ts_m); the other form's keys refused. 0 or -1. */
+static int design_axles(ihini_ctx *ctx, susp_stage *st) {
+    def_design *d = &st->def.design;
+    if (!d->present) return 0;
+    int na = st->def.nstrut / 2;
+    static const char *const two[4] = { "sprung_mass_front_kg", "sprung_mass_rear_kg", "strut_half_spacing_front_m",
+                                        "strut_half_spacing_rear_m" };
+    for (int i = 0; i < 4; i++) {
+        int has = ihini_line_of(ctx, "design", two[i]) != 0;
+        if (na == 2 && !has) return design_missing(ctx, two[i]);
+        if (na > 2 && has)
+            return ihini_fail(ctx, where(ctx, "design", two[i]), "[design] %s: this design has %d axles (valid: "
+                              "sprung_mass_N_kg and strut_half_spacing_N_m for N = 1 .. %d; the front/rear keys are for two "
+                              "axles)", two[i], na, na);
+    }
+    for (int a = 0; a < IH_MAX_AXLE; a++)
+        for (int j = 0; j < 2; j++) {
+            char key[40];
+            snprintf(key, sizeof key, j ? "strut_half_spacing_%d_m" : "sprung_mass_%d_kg", a + 1);
+            int has = ihini_line_of(ctx, "design", key) != 0;
+            if (na > 2 && a < na && !has) return design_missing(ctx, key);
+            if (has && (na == 2 || a >= na))
+                return ihini_fail(ctx, where(ctx, "design", key), "[design] %s: this design has %d axles (valid: %s)", key,
+                                  na, na == 2 ? "sprung_mass_front_kg .. strut_half_spacing_rear_m for two axles"
+                                              : "the numbered keys of axles 1 .. N");
+        }
+    d->naxle = na;
+    for (int a = 0; na > 2 && a < na; a++) {
+        d->m_corner_kg[a] = d->m_num_kg[a];
+        d->ts_m[a] = d->ts_num_m[a];
+    }
+    return 0;
+}
+
 static int check_pipes(ihini_ctx *ctx, susp_stage *st, int port3_piped[]) {
     def_suspension *d = &st->def;
     for (int i = 0; i < d->npipe; i++) {
@@ -947,10 +1008,7 @@ ih_status ih_suspension_load_design_src(const char *path, const char *text, def_
             rc = ihini_fail(&ctx, where(&ctx, st.pipe_name[i], NULL), "[%s] missing required key 'length_m'", st.pipe_name[i]);
     }
     if (rc == 0) rc = suspension_stations(&ctx, &st);
-    /* the sizing and the synthesis are four-strut ([design] gives front and rear loads) */
-    if (rc == 0 && st.def.nstrut != 4)
-        rc = ihini_fail(&ctx, where(&ctx, "strut.1l", NULL), "a design input has four struts (the sizing and the synthesis "
-                        "are two-axle); this one has %d (valid: [strut.fl] .. [strut.rr])", st.def.nstrut);
+    if (rc == 0) rc = design_axles(&ctx, &st); /* [design]'s per-axle targets, one form for the struts' axle count */
     if (rc == 0) rc = check_pipes(&ctx, &st, port3_piped);
     for (int c = 0; rc == 0 && c < st.def.nstrut; c++) {
         char sec[32];
@@ -989,6 +1047,7 @@ ih_status ih_suspension_load_src(const char *path, const char *text, const char 
     if (rc == 0) rc = ihini_check_required(&ctx);
     int port3_piped[IH_MAX_STATION] = { 0 };
     if (rc == 0) rc = suspension_stations(&ctx, &st);
+    if (rc == 0) rc = design_axles(&ctx, &st);
     if (rc == 0) rc = check_pipes(&ctx, &st, port3_piped);
     for (int c = 0; rc == 0 && c < st.def.nstrut; c++) rc = check_strut(&ctx, &st, c, port3_piped);
     *out = st.def;

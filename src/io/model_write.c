@@ -20,8 +20,13 @@ static void valve(FILE *f, const char *pre, const ih_valve_def *v) {
 
 static void design(FILE *f, const def_design *d) {
     fprintf(f, "[design]\np0_Pa = %.9g\narea_ratio = %.9g\nf_bounce_Hz = %.9g\n", d->p0_Pa, d->area_ratio, d->f_bounce_Hz);
-    fprintf(f, "sprung_mass_front_kg = %.9g\nsprung_mass_rear_kg = %.9g\n", d->m_corner_kg[0], d->m_corner_kg[1]);
-    fprintf(f, "strut_half_spacing_front_m = %.9g\nstrut_half_spacing_rear_m = %.9g\n", d->ts_m[0], d->ts_m[1]);
+    if (d->naxle == 2) {
+        fprintf(f, "sprung_mass_front_kg = %.9g\nsprung_mass_rear_kg = %.9g\n", d->m_corner_kg[0], d->m_corner_kg[1]);
+        fprintf(f, "strut_half_spacing_front_m = %.9g\nstrut_half_spacing_rear_m = %.9g\n", d->ts_m[0], d->ts_m[1]);
+    } else { /* three or more axles: the numbered keys, axle by axle */
+        for (int a = 0; a < d->naxle; a++)
+            fprintf(f, "sprung_mass_%d_kg = %.9g\nstrut_half_spacing_%d_m = %.9g\n", a + 1, d->m_corner_kg[a], a + 1, d->ts_m[a]);
+    }
     fprintf(f, "lf_m = %.9g\nlr_m = %.9g\nzeta_crack = %.9g\nzeta_open = %.9g\n", d->lf_m, d->lr_m, d->zeta_crack,
             d->zeta_open);
     fprintf(f, "v_crack_mps = %.9g\nv_open_mps = %.9g\ndead_length_m = %.9g\ngas3_length_m = %.9g\n", d->v_crack_mps,

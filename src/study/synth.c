@@ -70,6 +70,12 @@ ih_status ih_synth_create(const ih_synth_def *def, ih_synth **out) {
     ih_status st = defs_suspension_in("ih_synth_create", def->design, &y->ctx.design);
     if (st == IH_OK && def->vehicle) st = defs_vehicle_in("ih_synth_create", def->vehicle, &y->ctx.vehicle);
     if (st != IH_OK) { ih_synth_free(y); return st; }
+    if (y->ctx.design.design.naxle != 2) { /* the wirings and their mode shapes are four-strut */
+        ih_set_error("ih_synth_create: %s is a design of %d axles: the synthesis wires four struts on two axles (valid: a "
+                     "two-axle design; `ihsim size` sizes any)", y->ctx.design.path, y->ctx.design.design.naxle);
+        ih_synth_free(y);
+        return IH_ERR_INPUT;
+    }
     if (def->load_cases && y->ctx.vehicle.naxle != 2) { /* the load cases stand a four-strut design on it */
         ih_set_error("ih_synth_create: %s has %d axles: the synthesis wires four struts on two axles (valid: a two-axle "
                      "vehicle)", y->ctx.vehicle.path, y->ctx.vehicle.naxle);
