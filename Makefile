@@ -227,11 +227,16 @@ fresh-test:
 man: $(BUILD)/ihsim
 	@tools/gen_man.sh $(BUILD)/ihsim > $(BUILD)/ihsim.1 && echo "man page: $(BUILD)/ihsim.1 (man -l $(BUILD)/ihsim.1)"
 
-# Suspension files are the output of `ihsim size` on models/designs/ (the *bar files match C1).
+# Suspension files are the output of `ihsim size` on models/designs/ (the *bar files match C1);
+# the multi-axle ones (models/designs/multiaxle/) go to models/suspensions/multiaxle/, out of the
+# two-axle tools' globs.
 DESIGNS := $(sort $(wildcard models/designs/*.ini))
+MULTIAXLE_DESIGNS := $(sort $(wildcard models/designs/multiaxle/*.ini))
 models: $(BUILD)/ihsim
 	@for f in $(filter-out %bar.ini,$(DESIGNS)) $(filter %bar.ini,$(DESIGNS)); do \
 	  $(BUILD)/ihsim size $$f -o models/suspensions/$$(basename $$f) || exit 1; done
+	@for f in $(MULTIAXLE_DESIGNS); do \
+	  $(BUILD)/ihsim size $$f -o models/suspensions/multiaxle/$$(basename $$f) || exit 1; done
 
 figures:
 	@$(MAKE) --no-print-directory $(BUILD)/ihsim

@@ -93,6 +93,11 @@ int th_failures;
     X(test_three_axle_breaks)                 \
     X(test_six_axle_lifted_tyre_damping)      \
     X(test_three_axle_frf)                    \
+    X(test_multiaxle_sizing_targets)          \
+    X(test_multiaxle_static_trim)             \
+    X(test_multiaxle_bogie_block)             \
+    X(test_multiaxle_models_maxwell_betti)    \
+    X(test_multiaxle_models_oil)              \
     X(test_roll_gradient_compliant_tyres)     \
     X(test_damping_from_physics)              \
     X(test_stop_force_closed_form)            \
