@@ -195,3 +195,37 @@ void test_multiaxle_models_oil(void) {
                   bump[k]);
     }
 }
+
+/* A copy of a design input with one text replaced must be refused by `ihsim size` (exit 2) with the
+ * message part want, and by the design loader too unless only the sizing can tell (sizing_only). */
+static void design_refused(const char *src, const char *from, const char *to, const char *want, int sizing_only) {
+    const char *p = th_tmp("design_edit.ini");
+    CHECK(th_copy_edit(src, p, from, to) == 0);
+    static def_suspension d;
+    ih_status st = ih_suspension_load_design_src(p, NULL, &d);
+    if (sizing_only) CHECK_MSG(st == IH_OK, "%s", ih_last_error());
+    else CHECK_MSG(st == IH_ERR_INPUT && strstr(ih_last_error(), want), "%s -> %s: %s (want '%s')", from, to, ih_last_error(), want);
+    char cmd[512], err[2048];
+    snprintf(cmd, sizeof cmd, "size %s -o %s", p, th_tmp("design_edit_sized.ini"));
+    CHECK_MSG(th_run(cmd, err, sizeof err) == 2 && strstr(err, want), "%s", err);
+}
+
+/* The per-axle keys of a design: one form for the struts' axle count, every axle's pair given. */
+void test_multiaxle_design_keys(void) {
+    const char *d3 = "models/designs/multiaxle/truck_6x4_bogie.ini", *d2 = "models/designs/C1.ini";
+    design_refused(d3, "sprung_mass_2_kg = 3700\n", "",
+                   "design_edit.ini:10: [design] missing required key 'sprung_mass_2_kg' (sprung mass per wheel station of "
+                   "axle 2 (3 or more axles: required for each axle); valid: > 0 and <= 100000 kg)", 0);
+    design_refused(d3, "lf_m", "sprung_mass_front_kg = 3500\nlf_m",
+                   ":20: [design] sprung_mass_front_kg: this design has 3 axles (valid: sprung_mass_N_kg and "
+                   "strut_half_spacing_N_m for N = 1 .. 3; the front/rear keys are for two axles)", 0);
+    design_refused(d3, "lf_m", "sprung_mass_4_kg = 3500\nlf_m",
+                   ":20: [design] sprung_mass_4_kg: this design has 3 axles (valid: the numbered keys of axles 1 .. N)", 0);
+    design_refused(d2, "lf_m", "strut_half_spacing_1_m = 0.9\nlf_m",
+                   "[design] strut_half_spacing_1_m: this design has 2 axles (valid: sprung_mass_front_kg .. "
+                   "strut_half_spacing_rear_m for two axles)", 0);
+    design_refused(d2, "sprung_mass_rear_kg = 4244.5\n", "", "[design] missing required key 'sprung_mass_rear_kg'", 0);
+    design_refused(d3, "lf_m", "bar_match = ../../suspensions/multiaxle/truck_6x4_unconnected.ini\nlf_m",
+                   "[design] bar_match: the bars are matched to a suspension's roll stiffness per axle for two axles; this "
+                   "design has 3 (valid: no bar_match, or [bar.N] rates in the sized file)", 1);
+}
