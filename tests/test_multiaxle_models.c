@@ -229,3 +229,31 @@ void test_multiaxle_design_keys(void) {
                    "[design] bar_match: the bars are matched to a suspension's roll stiffness per axle for two axles; this "
                    "design has 3 (valid: no bar_match, or [bar.N] rates in the sized file)", 1);
 }
+
+/* The shipped multi-axle suspensions are exactly `ihsim size`'s output for their designs (as `make
+ * models` writes them), and a design's public definition (ih_suspension_load_design: naxle and the
+ * per-axle arrays) writes the same text as the engine's own. */
+void test_multiaxle_models_sized_files(void) {
+    for (int k = 0; k < 4; k++) {
+        const char *base = strrchr(model[k].design, '/') + 1;
+        char cmd[512], err[2048], shipped[256];
+        snprintf(shipped, sizeof shipped, "models/suspensions/multiaxle/%s", base);
+        snprintf(cmd, sizeof cmd, "size %s -o %s", model[k].design, th_tmp("resized.ini"));
+        CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+        char *a = th_slurp(shipped), *b = th_slurp(th_tmp("resized.ini"));
+        CHECK_MSG(a && b && !strcmp(a, b), "%s is not the sizing's output (make models)", shipped);
+        free(a), free(b);
+        static def_suspension e;
+        ih_suspension_def d;
+        char *ta = NULL, *tb = NULL;
+        CHECK(ih_suspension_load_design_src(model[k].design, NULL, &e) == IH_OK && ih_suspension_load_design(model[k].design, &d) == IH_OK);
+        CHECK(d.design.naxle == model[k].naxle && d.nstrut == 2 * model[k].naxle);
+        for (int x = 0; x < d.design.naxle; x++)
+            CHECK(d.design.m_corner_kg[x] == e.design.m_corner_kg[x] && d.design.ts_m[x] == e.design.ts_m[x]);
+        CHECK(ih_suspension_text_of(&e, &ta) == IH_OK && ih_suspension_to_ini(&d, &tb) == IH_OK);
+        CHECK_MSG(ta && tb && !strcmp(ta, tb) && strstr(ta, "sprung_mass_3_kg = ") && !strstr(ta, "sprung_mass_front_kg"),
+                  "%s: the design's public definition writes another text", model[k].design);
+        free(ta), ih_free(tb);
+        ih_suspension_def_release(&d);
+    }
+}
