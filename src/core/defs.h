@@ -32,8 +32,6 @@ typedef struct def_design {
     int naxle;                 /* axles of the design (2 to IH_MAX_AXLE; 2N struts) */
     double m_corner_kg[IH_MAX_AXLE]; /* sprung mass per wheel station, per axle, front first */
     double ts_m[IH_MAX_AXLE];  /* strut half spacing per axle */
-    double m_num_kg[IH_MAX_AXLE], ts_num_m[IH_MAX_AXLE]; /* as read from the numbered keys (3+ axles;
-                                  resolved into m_corner_kg, ts_m by the loader) */
     double lf_m, lr_m;         /* CG to the first and the last axle */
     double zeta_crack, zeta_open; /* damping force as a share of critical at v_crack and v_open */
     double v_crack_mps, v_open_mps;

@@ -268,8 +268,8 @@ static void *bind_bar(ihini_ctx *ctx, void *def, const char *name) {
 
 static void *bind_design(ihini_ctx *ctx, void *def, const char *name) {
     susp_stage *st = def;
-    st->def.design.present = 1;
-    return &st->def.design;
+    st->design.d.present = 1;
+    return &st->design;
 }
 static void *bind_vpi(ihini_ctx *ctx, void *def, const char *name) {
     susp_stage *st = def;
@@ -279,8 +279,8 @@ static void *bind_vpi(ihini_ctx *ctx, void *def, const char *name) {
 /* The per-axle targets of a design of three or more axles: sprung_mass_N_kg, strut_half_spacing_N_m
  * (axle N from the front; required for every axle of the struts, instead of the front/rear keys). */
 #define AXLE_KEYS(n) \
-    NUMK("sprung_mass_" #n "_kg", def_design, m_num_kg[n - 1], 0, 1e5, POS, "kg", "sprung mass per wheel station of axle " #n " (3 or more axles: required for each axle)"), \
-    NUMK("strut_half_spacing_" #n "_m", def_design, ts_num_m[n - 1], 0, 2.5, POS, "m", "strut half spacing of axle " #n " (3 or more axles: required for each axle)")
+    NUMK("sprung_mass_" #n "_kg", design_stage, m_num_kg[n - 1], 0, 1e5, POS, "kg", "sprung mass per wheel station of axle " #n " (3 or more axles: required for each axle)"), \
+    NUMK("strut_half_spacing_" #n "_m", design_stage, ts_num_m[n - 1], 0, 2.5, POS, "m", "strut half spacing of axle " #n " (3 or more axles: required for each axle)")
 static const ihini_key design_keys[] = {
     NUM(def_design, p0_Pa, 0, 1e8, POS | REQ, "Pa", "static charge pressure"),
     NUM(def_design, area_ratio, 0, 1, POS | IHINI_HI_OPEN | REQ, "-", "annulus to bore area A3/A1"),
@@ -905,6 +905,7 @@ static int design_missing(ihini_ctx *ctx, const char *key) {
  * numbered values copied to m_corner_kg, ts_m); the other form's keys refused. 0 or -1. */
 static int design_axles(ihini_ctx *ctx, susp_stage *st) {
     def_design *d = &st->def.design;
+    *d = st->design.d; /* the keys as read (defaults where absent) */
     if (!d->present) return 0;
     int na = st->def.nstrut / 2;
     static const char *const two[4] = { "sprung_mass_front_kg", "sprung_mass_rear_kg", "strut_half_spacing_front_m",
@@ -930,8 +931,8 @@ static int design_axles(ihini_ctx *ctx, susp_stage *st) {
         }
     d->naxle = na;
     for (int a = 0; na > 2 && a < na; a++) {
-        d->m_corner_kg[a] = d->m_num_kg[a];
-        d->ts_m[a] = d->ts_num_m[a];
+        d->m_corner_kg[a] = st->design.m_num_kg[a];
+        d->ts_m[a] = st->design.ts_num_m[a];
     }
     return 0;
 }
@@ -998,9 +999,10 @@ ih_status ih_suspension_load_design_src(const char *path, const char *text, def_
     if (!stp) { ih_set_error("%s: out of memory", path); return IH_ERR_IO; }
 #define st (*stp)
     st.def = def_suspension_default();
+    st.design.d = st.def.design;
     ihini_ctx ctx;
     int rc = load_src(&ctx, &ih_suspension_schema, &st, path, text);
-    if (rc == 0 && !st.def.design.present) rc = ihini_fail(&ctx, ctx.line, "a design input needs a [design] section");
+    if (rc == 0 && !st.design.d.present) rc = ihini_fail(&ctx, ctx.line, "a design input needs a [design] section");
     int port3_piped[IH_MAX_STATION] = { 0 };
     for (int i = 0; rc == 0 && i < st.def.npipe; i++) {
         if (isnan(st.pipe[i].diameter_m)) st.pipe[i].diameter_m = 0.0; /* chosen by the sizing */
@@ -1041,6 +1043,7 @@ ih_status ih_suspension_load_src(const char *path, const char *text, const char 
     if (!stp) { ih_set_error("%s: out of memory", path); return IH_ERR_IO; }
 #define st (*stp)
     st.def = def_suspension_default();
+    st.design.d = st.def.design;
     ihini_ctx ctx;
     int rc = load_src(&ctx, &ih_suspension_schema, &st, path, text);
     if (rc == 0) rc = apply_overrides(&ctx, ov, nov);

@@ -15,8 +15,15 @@ extern const ihini_schema ih_vehicle_schema, ih_suspension_schema, ih_scenario_s
  * definition (pipes by port names, paths as written, speed in either unit, the steer table as text);
  * model_text.c fills them from a definition to write it back. */
 typedef struct { char from[16], to[16]; double length_m, diameter_m; int inertance; } pipe_stage;
+/* [design] as read: the definition's design (first: its keys' offsets are def_design's) and the
+ * numbered per-axle targets of three or more axles, which the loader moves into m_corner_kg, ts_m. */
+typedef struct {
+    def_design d;
+    double m_num_kg[IH_MAX_AXLE], ts_num_m[IH_MAX_AXLE];
+} design_stage;
 typedef struct {
     def_suspension def;
+    design_stage design;   /* [design]'s keys, copied to def.design by the loaders */
     pipe_stage pipe[IH_MAX_PIPES];
     char pipe_name[IH_MAX_PIPES][64];
     int named, numbered;   /* strut or port names seen: fl fr rl rr, and 1l 1r 2l ... */

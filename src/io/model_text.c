@@ -164,14 +164,11 @@ static void suspension_sections(tx *t, susp_stage *st, const susp_stage *s0) {
     section(t, "suspension", st, s0);
     section(t, "fluid", &st->def.fluid, &s0->def.fluid);
     if (st->def.design.present) {
-        def_design d = st->def.design; /* the per-axle keys of its form: front/rear for two axles, numbered for more */
-        for (int a = 0; a < IH_MAX_AXLE; a++) {
-            int mine = d.naxle > 2 && a < d.naxle;
-            d.m_num_kg[a] = mine ? d.m_corner_kg[a] : s0->def.design.m_num_kg[a];
-            d.ts_num_m[a] = mine ? d.ts_m[a] : s0->def.design.ts_num_m[a];
-        }
-        for (int a = 0; d.naxle > 2 && a < 2; a++) d.m_corner_kg[a] = s0->def.design.m_corner_kg[a], d.ts_m[a] = s0->def.design.ts_m[a];
-        section(t, "design", &d, &s0->def.design);
+        /* the per-axle keys of its form: front/rear for two axles, numbered (the stage's) for more */
+        design_stage d = { .d = st->def.design }, d0 = { .d = s0->def.design };
+        for (int a = 0; d.d.naxle > 2 && a < d.d.naxle; a++) d.m_num_kg[a] = d.d.m_corner_kg[a], d.ts_num_m[a] = d.d.ts_m[a];
+        for (int a = 0; d.d.naxle > 2 && a < 2; a++) d.d.m_corner_kg[a] = d0.d.m_corner_kg[a], d.d.ts_m[a] = d0.d.ts_m[a];
+        section(t, "design", &d, &d0);
     }
     if (st->def.vpi.present) section(t, "vpi", &st->def.vpi, &s0->def.vpi);
     for (int c = 0; c < st->def.nstrut; c++) {
