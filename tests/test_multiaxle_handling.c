@@ -63,37 +63,61 @@ static int steady_turn(double speed_kmh, double sw_deg, const char *set, const c
     return 0;
 }
 
-/* The 6x4's steady-state yaw-rate gain and understeer gradient at low lateral acceleration against
- * the three-axle bicycle model with each axle's cornering stiffness from its .tir file at its static
- * load (the trimmed tyre loads, as the two-axle test_bicycle_model takes them), at 80 and 25 km/h:
- * one speed fixes only L_eff + K u^2, two separate the tandem's effective wheelbase from the
- * understeer gradient. Tolerance 2 %: the linear model leaves out the lateral load transfer (the
- * cornering stiffness is concave in the load), the drive slip of the bogie (combined slip), the
- * wheels' lateral offsets in the slip kinematics and the steer's cosine, each below 0.5 % at
- * a_y < 0.05 g. */
-void test_six_by_four_understeer(void) {
+/* A vehicle's data for the bicycle model (its file, as the step steer loads it with sets): axle
+ * positions from the sprung CG, unsprung masses per wheel, tyres per wheel and tyre files; the
+ * sprung mass. 0, or -1 after a failed check. */
+typedef struct axles3 { double xs[3], mu[3], nt[3], ms; mf_tyre tyre[3]; } axles3;
+
+static int axles_of(const char *const *sets, int nset, axles3 *d) {
+    ih_model *m = NULL;
+    CHECK_MSG(ih_model_load("tests/fixtures/truck_6x4_step.ini", sets, nset, &m) == IH_OK, "%s", ih_last_error());
+    if (!m) return -1;
+    const ih_vehicle_def *v = ih_model_vehicle(m);
+    int rc = v->naxle == 3 ? 0 : -1;
+    CHECK(rc == 0);
+    for (int a = 0; a < 3 && rc == 0; a++) {
+        char e2[256];
+        d->xs[a] = v->axle[a].x_m, d->mu[a] = v->axle[a].unsprung_kg, d->nt[a] = (double)v->axle[a].tyres_per_wheel;
+        rc = mf_read_tir(v->axle[a].tyre_file, &d->tyre[a], e2, sizeof e2);
+        CHECK_MSG(rc == 0, "%s", e2);
+    }
+    d->ms = v->mass_kg;
+    ih_model_free(m);
+    return rc;
+}
+
+/* The steady-state yaw-rate gain and understeer gradient of a 6x4 (the step steer's vehicle, or
+ * another through vsets: --set lines for steady_turn, sets[] the same for ih_model_load) at low
+ * lateral acceleration against the three-axle bicycle model with each axle's cornering stiffness
+ * from its .tir file at its static load (the trimmed tyre loads, as the two-axle
+ * test_bicycle_model takes them), at 80 and 25 km/h: one speed fixes only L_eff + K u^2, two
+ * separate the tandem's effective wheelbase from the understeer gradient. Tolerance 2 %: the
+ * linear model leaves out the lateral load transfer (the cornering stiffness is concave in the
+ * load), the drive slip of the bogie (combined slip), the wheels' lateral offsets in the slip
+ * kinematics and the steer's cosine, each below 0.5 % at a_y < 0.05 g. With rear (rs) also the last
+ * axle steered against the first at a third of its angle ([axle.3] steering_ratio = -60). */
+static void understeer_check(const char *name, const char *vsets, const char *const *sets, int nset, int rear) {
     steady hi, lo, rs;
-    if (steady_turn(80, 4, "", "bicycle3_80", &hi) != 0 || steady_turn(25, 40, "", "bicycle3_25", &lo) != 0 ||
-        steady_turn(80, 4, "--set axle.3.steering_ratio=-60", "bicycle3_rear", &rs) != 0)
+    char set_rs[700], d80[64], d25[64], drs[64];
+    snprintf(d80, sizeof d80, "bicycle3_%s_80", name), snprintf(d25, sizeof d25, "bicycle3_%s_25", name);
+    snprintf(drs, sizeof drs, "bicycle3_%s_rear", name);
+    snprintf(set_rs, sizeof set_rs, "%s --set axle.3.steering_ratio=-60", vsets);
+    axles3 d;
+    if (axles_of(sets, nset, &d) != 0 || steady_turn(80, 4, vsets, d80, &hi) != 0 || steady_turn(25, 40, vsets, d25, &lo) != 0 ||
+        (rear && steady_turn(80, 4, set_rs, drs, &rs) != 0))
         return;
-    mf_tyre ts, td;
-    char e2[256];
-    CHECK(mf_read_tir("models/tyres/ihsim_steer_315_80R22_5.tir", &ts, e2, sizeof e2) == 0);
-    CHECK(mf_read_tir("models/tyres/ihsim_drive_315_80R22_5.tir", &td, e2, sizeof e2) == 0);
-    /* the fixture's data: axle positions from the sprung CG, unsprung masses per wheel, tyres per wheel */
-    static const double xs[3] = { 3.5, -1.0, -2.4 }, mu[3] = { 500, 800, 800 }, nt[3] = { 1, 2, 2 };
-    double M = 20000, xc = 0;
-    for (int a = 0; a < 3; a++) M += 2 * mu[a], xc += 2 * mu[a] * xs[a];
+    double M = d.ms, xc = 0;
+    for (int a = 0; a < 3; a++) M += 2 * d.mu[a], xc += 2 * d.mu[a] * d.xs[a];
     xc /= M;
     double x[3], C[3], x2[2], C2[2];
     for (int a = 0; a < 3; a++) {
-        x[a] = xs[a] - xc;
-        C[a] = 2 * nt[a] * mf_cornering_stiffness(a ? &td : &ts, hi.W[a] / (2 * nt[a]));
+        x[a] = d.xs[a] - xc;
+        C[a] = 2 * d.nt[a] * mf_cornering_stiffness(&d.tyre[a], hi.W[a] / (2 * d.nt[a]));
     }
     double Leff, K, L2, K2, Lrs, Krs;
-    static const double front[3] = { 1, 0, 0 }, rear[3] = { 1, 0, 20.0 / -60.0 };
+    static const double front[3] = { 1, 0, 0 }, rear3[3] = { 1, 0, 20.0 / -60.0 };
     bicycle(3, x, C, front, M, &Leff, &K);
-    bicycle(3, x, C, rear, M, &Lrs, &Krs);
+    bicycle(3, x, C, rear3, M, &Lrs, &Krs);
     /* the bogie lumped into one axle at its centre (no scrub): the two-axle model of the same tyres */
     x2[0] = x[0], C2[0] = C[0], x2[1] = 0.5 * (x[1] + x[2]), C2[1] = C[1] + C[2];
     bicycle(2, x2, C2, front, M, &L2, &K2);
@@ -101,8 +125,8 @@ void test_six_by_four_understeer(void) {
     for (int k = 0; k < 2; k++) {
         const steady *s = run[k];
         double gain = s->r / s->delta, g3 = s->u / (Leff + K * s->u * s->u), g2 = s->u / (L2 + K2 * s->u * s->u);
-        printf("  6x4 at %.1f m/s: a_y %.3f m/s^2, r/delta %.5f 1/s; three-axle bicycle %.5f (L_eff %.4f m, K %.5f "
-               "rad/(m/s^2)), bogie lumped %.5f (L %.4f m, K %.5f)\n", s->u, s->ay, gain, g3, Leff, K, g2, L2, K2);
+        printf("  %s at %.1f m/s: a_y %.3f m/s^2, r/delta %.5f 1/s; three-axle bicycle %.5f (L_eff %.4f m, K %.5f "
+               "rad/(m/s^2)), bogie lumped %.5f (L %.4f m, K %.5f)\n", name, s->u, s->ay, gain, g3, Leff, K, g2, L2, K2);
         CHECK(s->ay > 0.1 && s->ay < 0.05 * G);
         CHECK_REL(gain, g3, 0.02);
         if (k == 1) CHECK(fabs(g2 / gain - 1) > 0.04); /* the test tells the tandem's scrub at low speed */
@@ -110,15 +134,25 @@ void test_six_by_four_understeer(void) {
     /* the understeer gradient from the two speeds: delta u / r = L_eff + K u^2 */
     double q_hi = hi.delta * hi.u / hi.r, q_lo = lo.delta * lo.u / lo.r;
     double Kr = (q_hi - q_lo) / (hi.u * hi.u - lo.u * lo.u), Lr = q_lo - Kr * lo.u * lo.u;
-    printf("  6x4 from the runs: L_eff %.4f m, K %.5f rad/(m/s^2)\n", Lr, Kr);
+    printf("  %s from the runs: L_eff %.4f m, K %.5f rad/(m/s^2)\n", name, Lr, Kr);
     CHECK_REL(Lr, Leff, 0.02);
     CHECK_REL(Kr, K, 0.05); /* a difference of two runs: their 0.1-0.5 % errors count twice, over a smaller K u^2 */
-    /* the last axle steered against the first at a third of its angle ([axle.3] steering_ratio = -60) */
+    if (!rear) return;
     double grs = rs.r / rs.delta, g3 = rs.u / (Lrs + Krs * rs.u * rs.u);
-    printf("  6x4 with rear steer: r/delta %.5f 1/s, bicycle %.5f (L_eff %.4f m, K %.5f); without it %.5f\n", grs, g3, Lrs, Krs,
-           hi.r / hi.delta);
+    printf("  %s with rear steer: r/delta %.5f 1/s, bicycle %.5f (L_eff %.4f m, K %.5f); without it %.5f\n", name, grs, g3, Lrs,
+           Krs, hi.r / hi.delta);
     CHECK_REL(grs, g3, 0.02);
     CHECK(grs > 1.1 * hi.r / hi.delta); /* the counter-phase rear steer turns the truck more */
+}
+
+/* The test 6x4 (tests/fixtures/truck_6x4.ini), with and without rear steer, and the shipped one
+ * (models/vehicles/truck_6x4.ini on its unconnected struts), each against its bicycle model. */
+void test_six_by_four_understeer(void) {
+    understeer_check("fixture", "", NULL, 0, 1);
+    static const char *const shipped[2] = { "scenario.vehicle=../../models/vehicles/truck_6x4.ini",
+                                            "scenario.suspension=../../models/suspensions/multiaxle/truck_6x4_unconnected.ini" };
+    understeer_check("shipped", "--set scenario.vehicle=../../models/vehicles/truck_6x4.ini --set "
+                     "scenario.suspension=../../models/suspensions/multiaxle/truck_6x4_unconnected.ini", shipped, 2, 0);
 }
 
 /* The run folder dir's summary.json figure key. */
