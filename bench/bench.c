@@ -38,7 +38,7 @@
 
 #define REPS 9       /* per case and configuration, interleaved */
 #define BATCH_REPS 3 /* batches per configuration, interleaved */
-#define NCASE 4
+#define NCASE 6
 #define MAX_CFG 6
 #define MAX_SET 8
 
@@ -51,6 +51,9 @@ static const bcase cases[NCASE] = {
       { "scenario.suspension=../models/suspensions/C1.ini", "scenario.speed_kmh=40", "steer.amplitude_deg=343" }, 3 },
     { "fishhook U1", "scenarios/fishhook.ini",
       { "scenario.suspension=../models/suspensions/U1.ini", "scenario.speed_kmh=40", "steer.amplitude_deg=343" }, 3 },
+    /* the shipped 6x4 (issue 22): its bogie circuit over the bump, its roll-plane circuits in the fishhook */
+    { "bump 6x4", "scenarios/multiaxle/truck_6x4_bump_bogie.ini", { NULL }, 0 },
+    { "fishhook 6x4", "scenarios/multiaxle/truck_6x4_fishhook.ini", { "scenario.speed_kmh=40", "steer.amplitude_deg=343" }, 2 },
 };
 
 typedef struct bcfg {
