@@ -254,11 +254,15 @@ void test_default_tolerances(void) {
         { "scenarios/step_steer.ini", "--set scenario.suspension=../models/suspensions/U1.ini", "defl_max_m,roll_max_deg" },
         { "scenarios/braking.ini", "--set scenario.suspension=../models/suspensions/C12.ini", "az_max_mps2,pitch_max_deg" },
         { "scenarios/braking.ini", "--set scenario.suspension=../models/suspensions/C11.ini",
-          "mean_decel_mps2,stopping_distance_m" } };
+          "mean_decel_mps2,stopping_distance_m" },
+        /* the peaks that cross 1 % first when atol_vel_mps is doubled from the default (3.16 %,
+         * 1.80 % at twice the old 1e-4) and the largest difference at the default (0.27 %) */
+        { "scenarios/sis.ini", "--set scenario.suspension=../models/suspensions/C11.ini", "az_max_mps2,pitch_max_deg" },
+        { "scenarios/brake_in_turn.ini", "--set scenario.suspension=../models/suspensions/C12.ini", "az_max_mps2" } };
     const int nruns = (int)(sizeof runs / sizeof runs[0]);
     const char *tight = "--set solver.rtol=1e-6 --set solver.atol_pos_m=1e-8 --set solver.atol_ang_rad=1e-8 "
                         "--set solver.atol_rate_radps=1e-7 "
-                        "--set solver.atol_vel_mps=1e-7 --set solver.atol_p_Pa=1 --set solver.atol_q_m3ps=1e-10 "
+                        "--set solver.atol_vel_mps=3e-8 --set solver.atol_p_Pa=1 --set solver.atol_q_m3ps=1e-10 "
                         "--set solver.max_step_s=0.0005";
     for (int i = 0; i < nruns; i++) {
         char cmd[2048], err[2048], a[64], b[64];

@@ -102,7 +102,9 @@ def_scenario def_scenario_default(void) {
     s.solver.atol_pos_m = 3.0e-7;
     s.solver.atol_ang_rad = 1.0e-6;
     s.solver.atol_rate_radps = 1.0e-5;
-    s.solver.atol_vel_mps = 1.0e-4;
+    /* the bounce mode's velocity at the positions' tolerance: omega_bounce x atol_pos (1.3-1.7 Hz,
+     * 8-10 rad/s, on the shipped suspensions; docs/MODEL.md, Trim and integration) */
+    s.solver.atol_vel_mps = 3.0e-6;
     s.solver.atol_p_Pa = 30.0;
     s.solver.atol_q_m3ps = 1.0e-8;
     s.solver.max_step_s = 0.05;
@@ -498,7 +500,7 @@ static const ihini_key solver_keys[] = {
     NUM(ih_solver_def, atol_pos_m, 0, 1, POS, "m", "absolute tolerance of displacements (default 3e-7)"),
     NUM(ih_solver_def, atol_ang_rad, 0, 1, POS, "rad", "absolute tolerance of angles (default 1e-6)"),
     NUM(ih_solver_def, atol_rate_radps, 0, 10, POS, "rad/s", "absolute tolerance of roll, pitch and yaw rates (default 1e-5)"),
-    NUM(ih_solver_def, atol_vel_mps, 0, 10, POS, "m/s", "absolute tolerance of linear velocities and wheel spins (default 1e-4)"),
+    NUM(ih_solver_def, atol_vel_mps, 0, 10, POS, "m/s", "absolute tolerance of linear velocities and wheel spins (default 3e-6: the bounce frequency, 8-10 rad/s, times atol_pos_m, so the body's vertical velocity is held to its position's accuracy; docs/MODEL.md)"),
     NUM(ih_solver_def, atol_p_Pa, 0, 1e6, POS, "Pa", "absolute tolerance of the node pressures (default 30: the valves' laminar range is a few pascals; tools/tolerance_study compares every shipped peak with a 100x tighter run: docs/MODEL.md gives its result)"),
     NUM(ih_solver_def, atol_q_m3ps, 0, 1, POS, "m^3/s", "absolute tolerance of pipe flows (default 1e-8)"),
     NUM(ih_solver_def, max_step_s, 0, 10, POS, "s", "largest step CVODE may take (default 0.05)"),
