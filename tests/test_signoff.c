@@ -185,7 +185,14 @@ void test_seat_totals(void) {
  * pressure over half the pressure swing of the chambers a pipe joins: docs/MODEL.md), not on every
  * run: bump_left with C1's 6 m, 25 mm pipes does not warn, and there inertance changes the peak
  * roll and the seat's Wk r.m.s. by under 3 %; with 20 m, 15 mm pipes it warns, and inertance changes
- * the peak roll by more than 5 %. Each claim is checked by running with inertance on. */
+ * the peak roll by more than 5 %. Each claim is checked by running with inertance on. The runs are
+ * at tight tolerances (issue 19's -t reference), where the ratio has converged (C1: 0.395 at
+ * rtol 1e-6 and at 1e-8): without inertance its dQ/dt is a difference of quasi-static flows
+ * between rows, and at flow reversal those follow the solver's error (C1 at the defaults: 0.39 to
+ * 1.01 as atol_vel_mps goes from 1e-6 to 1e-4; docs/MODEL.md, Pipes). */
+static const char *const inert_tight = " --set solver.rtol=1e-8 --set solver.atol_pos_m=1e-10 --set solver.atol_ang_rad=1e-9"
+                                       " --set solver.atol_vel_mps=1e-8 --set solver.atol_rate_radps=1e-8"
+                                       " --set solver.atol_p_Pa=0.1 --set solver.atol_q_m3ps=1e-11";
 static double rel_change(const char *a, const char *b, const char *key) {
     double x = th_json_number(a, key), y = th_json_number(b, key);
     return fabs(y / x - 1);
@@ -201,14 +208,16 @@ void test_pipe_inertia_warning(void) {
             snprintf(on + o, sizeof on - o, " --set pipe.%s.inertance=true", pipes[k]);
         }
         snprintf(off_s, sizeof off_s, "%s/summary.json", th_tmp(thin ? "inert_thin_off" : "inert_c1_off"));
-        snprintf(cmd, sizeof cmd, "run scenarios/bump_left.ini -o %s%s", th_tmp(thin ? "inert_thin_off" : "inert_c1_off"), geo);
+        snprintf(cmd, sizeof cmd, "run scenarios/bump_left.ini -o %s%s%s", th_tmp(thin ? "inert_thin_off" : "inert_c1_off"), geo,
+                 inert_tight);
         CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
         int warned = strstr(err, "warning: pipe_inertia_force_ratio_max") != NULL;
         double ratio = th_json_number(off_s, "pipe_inertia_force_ratio_max");
         CHECK_MSG(warned == thin && (ratio > 0.5) == thin, "%s pipes: ratio %g, %s", thin ? "thin" : "C1", ratio, warned ? "warned" : "no warning");
         CHECK(!strstr(err, "pipe_inertia_ratio_max"));
         snprintf(on_s, sizeof on_s, "%s/summary.json", th_tmp(thin ? "inert_thin_on" : "inert_c1_on"));
-        snprintf(cmd, sizeof cmd, "run scenarios/bump_left.ini -o %s%s%s", th_tmp(thin ? "inert_thin_on" : "inert_c1_on"), geo, on);
+        snprintf(cmd, sizeof cmd, "run scenarios/bump_left.ini -o %s%s%s%s", th_tmp(thin ? "inert_thin_on" : "inert_c1_on"), geo, on,
+                 inert_tight);
         CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
         CHECK(!strstr(err, "pipe_inertia")); /* modelled: nothing to warn of */
         double droll = rel_change(off_s, on_s, "roll_max_deg"), dseat = rel_change(off_s, on_s, "seat_az_wk_rms_mps2");
