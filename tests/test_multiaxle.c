@@ -184,7 +184,7 @@ void test_multiaxle_refusals(void) {
     snprintf(cmd, sizeof cmd, "synth --vehicle tests/fixtures/rigid_3axle.ini --types BBBB --max-pipes 0 -o %s", th_tmp("synth3"));
     CHECK_MSG(th_run(cmd, err, sizeof err) == 2 && strstr(err, "rigid_3axle.ini has 3 axles: the synthesis wires four struts on "
               "two axles (valid: a two-axle vehicle)"), "%s", err);
-    char *d = th_slurp("models/designs/C1.ini"), *fl = d ? strstr(d, "[strut.fl]") : NULL;
+    char *d = th_slurp("models/designs/C1.ini"), *fl = d ? strstr(d, "[vpi]") : NULL; /* C1 up to its two-axle VPI scales */
     FILE *f = fl ? fopen(th_tmp("design6.ini"), "w") : NULL;
     if (f) {
         fprintf(f, "%.*s", (int)(fl - d), d);

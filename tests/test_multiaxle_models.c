@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "analysis/analysis.h"
 #include "harness.h"
 #include "io/model_files.h"
 #include "solver/sim.h"
@@ -79,6 +80,15 @@ void test_multiaxle_sizing_targets(void) {
             double kc = s.fluid.gas_n * (s.strut[c].p0_Pa + IH_PATM_PA) * A * sumA / sumV;
             CHECK_REL(sqrt(kc / d.design.m_corner_kg[c / 2]) / (2 * M_PI), d.design.f_bounce_Hz, 1e-7);
         }
+        /* analyze --vehicle's per-axle bounce frequency is the same: its corner masses are what the
+         * struts carry at design height (a rigid-beam split of the vehicle's weight gave the bogie's
+         * axles 1.401 and 1.587 Hz) */
+        static def_scenario scn;
+        static def_vehicle v;
+        ih_props p;
+        CHECK(ih_scenario_load_src(model[k].scenario, NULL, 0, NULL, 0, &scn) == IH_OK &&
+              ih_vehicle_load_src(scn.vehicle_path, NULL, NULL, 0, &v) == IH_OK && an_props_of(&s, &v, &p) == IH_OK);
+        for (int a = 0; a < model[k].naxle; a++) CHECK_REL(p.f_bounce_axle_Hz[a], d.design.f_bounce_Hz, 1e-6);
     }
 }
 
@@ -228,6 +238,10 @@ void test_multiaxle_design_keys(void) {
     design_refused(d3, "lf_m", "bar_match = ../../suspensions/multiaxle/truck_6x4_unconnected.ini\nlf_m",
                    "[design] bar_match: the bars are matched to a suspension's roll stiffness per axle for two axles; this "
                    "design has 3 (valid: no bar_match, or [bar.N] rates in the sized file)", 1);
+    /* the paper's qualitative VPI scales (Table 1) are of two axles' four modes */
+    design_refused(d3, "[strut.1l]", "[vpi]\nbounce = 3\nroll = 5\npitch = 5\nwarp = 3\n\n[strut.1l]",
+                   "[vpi]: the paper's Table 1 scales are of two axles' four modes (bounce, roll, pitch, warp); this "
+                   "suspension has 3 axles (valid: no [vpi] section)", 0);
 }
 
 /* The shipped multi-axle suspensions are exactly `ihsim size`'s output for their designs (as `make

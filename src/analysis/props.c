@@ -55,19 +55,24 @@ static void shapes_n(pm_model *m) {
         for (int c = 0; c < m->ns; c++) m->shape[i][c] = (i % 2 && c % 2 ? -1.0 : 1.0) * P[i / 2][c / 2] + 0.0; /* no -0 */
 }
 
-/* Masses and levers of a vehicle: two axles the lever rule, more the rigid-beam split the ride
- * model starts from (vh_static_shares). */
-static void geometry_of_vehicle(pm_model *m, const def_vehicle *veh) {
-    double share[IH_MAX_AXLE];
+/* Masses and levers of a vehicle: two axles the lever rule (vh_static_shares); three or more the
+ * mass each axle's struts carry at design height, their static forces there (every static group at
+ * its charge, the fixed body's own state) over g: the vehicle's split is statically indeterminate,
+ * and a rigid-beam estimate would ignore circuits that move load between axles (a bogie's
+ * equalisation carries equal loads on its axles). 0, or -1. */
+static int geometry_of_vehicle(pm_model *m, const def_vehicle *veh) {
+    double share[IH_MAX_AXLE], d0[IH_MAX_STATION] = { 0 }, F[IH_MAX_STATION];
     vh_static_shares(veh, share);
+    if (m->naxle > 2 && fl_static_forces(&m->net, d0, F) != 0) return -1;
     for (int a = 0; a < m->naxle; a++) {
-        m->m_corner[a] = 0.5 * veh->mass_kg * share[a];
+        m->m_corner[a] = m->naxle == 2 ? 0.5 * veh->mass_kg * share[a] : 0.5 * (F[2 * a] + F[2 * a + 1]) / IH_G_MPS2;
         m->ts[a] = veh->axle[a].strut_half_m;
         m->x[a] = vh_axle_x(veh, a);
     }
     m->lf = veh->lf_m;
     m->lr = veh->lr_m;
     m->has_geometry = 1;
+    return 0;
 }
 
 /* The geometry without a vehicle: two axles the [design]'s, or unit levers; more axles (no
@@ -111,8 +116,8 @@ int pm_model_init(pm_model *m, const def_suspension *s, const def_vehicle *veh) 
         ih_set_error("%s:%d: %s", s->path, line, err);
         return -1;
     }
-    if (veh) geometry_of_vehicle(m, veh);
-    else geometry_default(m, s);
+    if (veh && geometry_of_vehicle(m, veh) != 0) return -1;
+    if (!veh) geometry_default(m, s);
     shapes_n(m);
     return 0;
 }

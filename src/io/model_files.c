@@ -809,6 +809,9 @@ static int suspension_stations(ihini_ctx *ctx, susp_stage *st) {
             return ihini_fail(ctx, where(ctx, sec, NULL), "[%s]: this suspension has %d axles (valid: [bar.1] .. [bar.%d])",
                               sec, d->nstrut / 2, d->nstrut / 2);
         }
+    if (d->vpi.present && d->nstrut != 4)
+        return ihini_fail(ctx, where(ctx, "vpi", NULL), "[vpi]: the paper's Table 1 scales are of two axles' four modes (bounce, "
+                          "roll, pitch, warp); this suspension has %d axles (valid: no [vpi] section)", d->nstrut / 2);
     if (st->bar_rear && d->nstrut != 4)
         return ihini_fail(ctx, where(ctx, "bar.rear", NULL), "[bar.rear] names the rear axle of two; this suspension has "
                           "%d axles (valid: [bar.1] .. [bar.%d])", d->nstrut / 2, d->nstrut / 2);
