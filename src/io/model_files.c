@@ -387,7 +387,7 @@ static const ihini_section susp_sections[] = {
     { "pipe.", pipe_keys, bind_pipe, "any number of pipes ([pipe.NAME]) joining two ports" },
     { "bar.", bar_keys, bind_bar, "optional anti-roll bars: [bar.front], [bar.rear] (two axles), or [bar.1] .. [bar.N] by axle (one name per axle: [bar.front] is [bar.1], [bar.rear] [bar.2])" },
     { "design", design_keys, bind_design, "the design the file was sized for (written by `ihsim size`)" },
-    { "vpi", vpi_keys, bind_vpi, "the paper's Table 1 qualitative stiffness scales" },
+    { "vpi", vpi_keys, bind_vpi, "the paper's Table 1 qualitative stiffness scales (two-axle suspensions only)" },
     { NULL, NULL, NULL, NULL } };
 static const ihini_removed susp_removed[] = {
     { "fluid", "dp_lam_Pa", "the orifices' laminar-turbulent transition now follows from viscosity, density, Cd and "
