@@ -87,6 +87,8 @@ int th_failures;
     X(test_six_by_four_understeer)            \
     X(test_six_by_four_manoeuvres)            \
     X(test_six_by_four_refusals)              \
+    X(test_six_by_four_moment_balance)        \
+    X(test_six_by_four_drive_axle)            \
     X(test_three_axle_bounce_pitch)           \
     X(test_three_axle_bump)                   \
     X(test_three_axle_bogie_equalisation)     \

@@ -3,6 +3,7 @@
  * its manoeuvres end to end (step steer, fishhook with its SIS pre-run, braking in a turn,
  * linearisation), oil conservation, byte-identical reruns, and the per-axle steer and drive keys'
  * refusals. */
+#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -258,4 +259,120 @@ void test_six_by_four_refusals(void) {
     snprintf(cmd, sizeof cmd, "run tests/fixtures/truck_6x4_brake_turn.ini -o %s --set brake.front_share=0.4", th_tmp("brake3_share"));
     CHECK_MSG(th_run(cmd, err, sizeof err) == 2 && strstr(err, "[brake] front_share = 0.4 is a two-axle share and") &&
               strstr(err, "truck_6x4.ini has 3 axles (valid: leave it out"), "%s", err);
+}
+
+/* The whole vehicle's moment balance in a steady manoeuvre (r4 review), independent of how the
+ * model shares the transfer out: the changes of the tyre loads from the trim, dW_a per axle,
+ * balance the inertial forces at the mass heights and the weight on the displaced CG (Gillespie,
+ * Fundamentals of Vehicle Dynamics, eq. 2-5 and 8-3): in braking sum dW_a x_a = (m_s h_cg + 2 sum
+ * m_u,a R_a) |a_x| + m_s g h_cg |dtheta| (pitch centre at the ground); in a steady turn with every
+ * roll centre at h_rc, sum (W_l - W_r)_a t_a / 2 = (m_s h_cg + 2 sum m_u,a R_a) |a_y| + m_s g
+ * (h_cg - h_rc) |dphi|. Within 1 %: the wheels' spin inertia and the steer's cosine are left out. */
+void test_six_by_four_moment_balance(void) {
+    static const double x[3] = { 3.5, -1.0, -2.4 }, tr[3] = { 2.05, 1.85, 1.85 }, mu[3] = { 500, 800, 800 };
+    static const char *const fzl[3] = { "fz_1l_N", "fz_2l_N", "fz_3l_N" }, *const fzr[3] = { "fz_1r_N", "fz_2r_N", "fz_3r_N" };
+    const double ms = 20000, h = 1.7, hrc = 0.8;
+    double R[3];
+    mf_tyre t;
+    char e2[256], cmd[700], err[2048];
+    for (int a = 0; a < 3; a++) {
+        CHECK(mf_read_tir(a ? "models/tyres/ihsim_drive_315_80R22_5.tir" : "models/tyres/ihsim_steer_315_80R22_5.tir", &t, e2, sizeof e2) == 0);
+        R[a] = t.R0;
+    }
+    double inert = ms * h;
+    for (int a = 0; a < 3; a++) inert += 2 * mu[a] * R[a];
+    th_csv c;
+    snprintf(cmd, sizeof cmd, "run tests/fixtures/truck_6x4_brake_turn.ini -o %s --set 'steer.table=0:0, 1:0'", th_tmp("balance_brake"));
+    CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+    if (trace_of("balance_brake", &c) == 0) {
+        double mom = 0;
+        for (int a = 0; a < 3; a++)
+            mom += x[a] * (last(&c, fzl[a]) + last(&c, fzr[a]) - th_csv_at(&c, 0, th_csv_col(&c, fzl[a])) - th_csv_at(&c, 0, th_csv_col(&c, fzr[a])));
+        double ax = last(&c, "ax_mps2"), dth = (last(&c, "pitch_deg") - th_csv_at(&c, 0, th_csv_col(&c, "pitch_deg"))) * D2R;
+        printf("  braking at %.3f m/s^2: sum dW x %.1f N m, balance %.1f N m\n", ax, mom, inert * fabs(ax) + ms * G * h * fabs(dth));
+        CHECK(ax < -2.5);
+        CHECK_REL(mom, inert * fabs(ax) + ms * G * h * fabs(dth), 0.01);
+        th_csv_free(&c);
+    }
+    snprintf(cmd, sizeof cmd, "run tests/fixtures/truck_6x4_step.ini -o %s --set axle.1.roll_centre_height_m=%g --set steer.amplitude_deg=40 "
+             "--set scenario.duration_s=8", th_tmp("balance_turn"), hrc);
+    CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+    if (trace_of("balance_turn", &c) == 0) {
+        double mom = 0;
+        for (int a = 0; a < 3; a++) mom += 0.5 * tr[a] * (last(&c, fzl[a]) - last(&c, fzr[a]));
+        double ay = last(&c, "ay_mps2"), dph = (last(&c, "roll_deg") - th_csv_at(&c, 0, th_csv_col(&c, "roll_deg"))) * D2R;
+        printf("  turning at %.3f m/s^2: sum dW t/2 %.1f N m, balance %.1f N m\n", ay, mom, inert * fabs(ay) + ms * G * (h - hrc) * fabs(dph));
+        CHECK(fabs(ay) > 1.5);
+        CHECK_REL(fabs(mom), inert * fabs(ay) + ms * G * (h - hrc) * fabs(dph), 0.01);
+        th_csv_free(&c);
+    }
+    /* roll centres 0.3, 0.8, 0.8 m: the struts' and the roll centres' shares of m_s h_cg a_y still add
+     * up to it, the roll axis lying between the lowest and the highest centre */
+    snprintf(cmd, sizeof cmd, "run tests/fixtures/truck_6x4_step.ini -o %s --set axle.1.roll_centre_height_m=0.3 "
+             "--set steer.amplitude_deg=40 --set scenario.duration_s=8", th_tmp("balance_turn_rc"));
+    CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+    if (trace_of("balance_turn_rc", &c) == 0) {
+        double mom = 0;
+        for (int a = 0; a < 3; a++) mom += 0.5 * tr[a] * (last(&c, fzl[a]) - last(&c, fzr[a]));
+        double ay = last(&c, "ay_mps2"), dph = (last(&c, "roll_deg") - th_csv_at(&c, 0, th_csv_col(&c, "roll_deg"))) * D2R;
+        double lo = inert * fabs(ay) + ms * G * (h - 0.8) * fabs(dph), hi = inert * fabs(ay) + ms * G * (h - 0.3) * fabs(dph);
+        printf("  turning at %.3f m/s^2, roll centres 0.3, 0.8, 0.8 m: sum dW t/2 %.1f N m, balance %.1f .. %.1f N m\n", ay,
+               mom, lo, hi);
+        CHECK(fabs(ay) > 1.5);
+        CHECK_MSG(fabs(mom) > 0.995 * lo && fabs(mom) < 1.005 * hi, "%g outside %g .. %g", fabs(mom), lo, hi);
+        th_csv_free(&c);
+    }
+}
+
+/* Drive without shares on three axles (r4 review): [vehicle] drive_axle = rear drives the last
+ * axle alone (front: the first); the trace's drive_Nm is the torque on a wheel of the most driven
+ * axle, at steady speed its tyre's fx times the rolling radius (within 3 %: R0 against the loaded
+ * rolling radius). */
+void test_six_by_four_drive_axle(void) {
+    char *src = th_slurp(T6X4), cmd[PATH_MAX + 200], err[2048];
+    if (!src) { CHECK(!"fixture readable"); return; }
+    for (char *p; (p = strstr(src, "drive_share = 0.5\n"));) memmove(p, p + strlen("drive_share = 0.5\n"), strlen(p + strlen("drive_share = 0.5\n")) + 1);
+    static const struct { const char *axle; int driven; } k[2] = { { "rear", 2 }, { "front", 0 } };
+    for (int i = 0; i < 2; i++) {
+        char path[PATH_MAX + 32], body[64], dir[64];
+        char abs_tmp[PATH_MAX];
+        if (!realpath(th_tmp("."), abs_tmp)) { CHECK(!"test folder"); break; }
+        snprintf(path, sizeof path, "%s/%s", abs_tmp, i ? "truck_6x4_fwd.ini" : "truck_6x4_rwd.ini");
+        snprintf(body, sizeof body, "brake_lag_s = 0.3\ndrive_axle = %s\n", k[i].axle);
+        char *s2 = malloc(strlen(src) + 64), *q = strstr(src, "brake_lag_s = 0.3\n");
+        if (!s2 || !q) { CHECK(!"edit"); free(s2); break; }
+        snprintf(s2, strlen(src) + 64, "%.*s%s%s", (int)(q - src), src, body, q + strlen("brake_lag_s = 0.3\n"));
+        FILE *f = fopen(path, "w");
+        if (f) { fputs(s2, f); fclose(f); }
+        free(s2);
+        snprintf(dir, sizeof dir, "drive3_%s", k[i].axle);
+        snprintf(cmd, sizeof cmd, "run tests/fixtures/truck_6x4_step.ini -o %s --set scenario.vehicle=%s", th_tmp(dir), path);
+        CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+        th_csv c;
+        if (trace_of(dir, &c) != 0) continue;
+        double fx[3];
+        static const char *const l[3] = { "fx_1l_N", "fx_2l_N", "fx_3l_N" }, *const r[3] = { "fx_1r_N", "fx_2r_N", "fx_3r_N" };
+        for (int a = 0; a < 3; a++) fx[a] = last(&c, l[a]) + last(&c, r[a]);
+        int d = k[i].driven;
+        CHECK_MSG(fx[d] > 100, "drive_axle %s: fx per axle %g %g %g N", k[i].axle, fx[0], fx[1], fx[2]);
+        for (int a = 0; a < 3; a++)
+            if (a != d) CHECK_MSG(fabs(fx[a]) < 0.05 * fx[d], "drive_axle %s: fx per axle %g %g %g N", k[i].axle, fx[0], fx[1], fx[2]);
+        mf_tyre t;
+        char e2[256];
+        CHECK(mf_read_tir(d ? "models/tyres/ihsim_drive_315_80R22_5.tir" : "models/tyres/ihsim_steer_315_80R22_5.tir", &t, e2, sizeof e2) == 0);
+        CHECK_REL(last(&c, "drive_Nm"), 0.5 * fx[d] * t.R0, 0.03);
+        th_csv_free(&c);
+    }
+    /* the shipped shares 0.5, 0.5 on the bogie: drive_Nm is a bogie wheel's torque */
+    snprintf(cmd, sizeof cmd, "run tests/fixtures/truck_6x4_step.ini -o %s", th_tmp("drive3_bogie"));
+    CHECK_MSG(th_run(cmd, err, sizeof err) == 0, "%s", err);
+    th_csv c;
+    if (trace_of("drive3_bogie", &c) == 0) {
+        mf_tyre t;
+        char e2[256];
+        CHECK(mf_read_tir("models/tyres/ihsim_drive_315_80R22_5.tir", &t, e2, sizeof e2) == 0);
+        CHECK_REL(last(&c, "drive_Nm"), 0.5 * (last(&c, "fx_2l_N") + last(&c, "fx_2r_N")) * t.R0, 0.03);
+        th_csv_free(&c);
+    }
+    free(src);
 }
