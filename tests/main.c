@@ -109,6 +109,7 @@ int th_failures;
     X(test_multiaxle_models_maxwell_betti)    \
     X(test_multiaxle_models_oil)              \
     X(test_multiaxle_design_keys)             \
+    X(test_multiaxle_design_per_axle)         \
     X(test_multiaxle_models_sized_files)      \
     X(test_roll_gradient_compliant_tyres)     \
     X(test_damping_from_physics)              \

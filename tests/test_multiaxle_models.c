@@ -225,9 +225,42 @@ void test_multiaxle_design_keys(void) {
                    "[design] strut_half_spacing_1_m: this design has 2 axles (valid: sprung_mass_front_kg .. "
                    "strut_half_spacing_rear_m for two axles)", 0);
     design_refused(d2, "sprung_mass_rear_kg = 4244.5\n", "", "[design] missing required key 'sprung_mass_rear_kg'", 0);
+    /* the last axle's pair is required too (r4 review) */
+    design_refused(d3, "sprung_mass_3_kg = 3700\n", "", "[design] missing required key 'sprung_mass_3_kg'", 0);
+    design_refused(d3, "strut_half_spacing_3_m = 0.9\n", "", "[design] missing required key 'strut_half_spacing_3_m'", 0);
+    /* a gap in the numbered struts is named as such, not as the missing [design] keys of the axle
+     * count it implies (r4 review) */
+    design_refused(d3, "[strut.2l]", "[strut.4l]", "missing section [strut.2l] (valid: [strut.1l] .. [strut.4r], numbered from the "
+                   "front without gaps)", 0);
     design_refused(d3, "lf_m", "bar_match = ../../suspensions/multiaxle/truck_6x4_unconnected.ini\nlf_m",
                    "[design] bar_match: the bars are matched to a suspension's roll stiffness per axle for two axles; this "
                    "design has 3 (valid: no bar_match, or [bar.N] rates in the sized file)", 1);
+}
+
+/* Each axle's numbered design targets are its own (r4 review): unequal masses and half spacings per
+ * axle read back axle by axle. */
+void test_multiaxle_design_per_axle(void) {
+    const char *p = th_tmp("design_axles.ini");
+    char *src = th_slurp("models/designs/multiaxle/truck_6x4_bogie.ini");
+    if (!src) { CHECK(!"design readable"); return; }
+    static const char *const from[4] = { "sprung_mass_2_kg = 3700", "strut_half_spacing_2_m = 0.9", "sprung_mass_3_kg = 3700",
+                                         "strut_half_spacing_3_m = 0.9" };
+    static const char *const to[4] = { "sprung_mass_2_kg = 3600", "strut_half_spacing_2_m = 0.8", "sprung_mass_3_kg = 3800",
+                                       "strut_half_spacing_3_m = 0.7" };
+    for (int i = 0; i < 4; i++) {
+        char *q = strstr(src, from[i]);
+        CHECK(q && strlen(from[i]) == strlen(to[i]));
+        if (q) memcpy(q, to[i], strlen(to[i]));
+    }
+    FILE *f = fopen(p, "w");
+    if (f) { fputs(src, f); fclose(f); }
+    free(src);
+    static def_suspension d;
+    CHECK_MSG(ih_suspension_load_design_src(p, NULL, &d) == IH_OK, "%s", ih_last_error());
+    static const double m[3] = { 3500, 3600, 3800 }, ts[3] = { 0.9, 0.8, 0.7 };
+    CHECK(d.design.naxle == 3);
+    for (int a = 0; a < 3; a++) CHECK_MSG(d.design.m_corner_kg[a] == m[a] && d.design.ts_m[a] == ts[a], "axle %d: %g kg, %g m", a + 1,
+                                          d.design.m_corner_kg[a], d.design.ts_m[a]);
 }
 
 /* The shipped multi-axle suspensions are exactly `ihsim size`'s output for their designs (as `make

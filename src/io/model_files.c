@@ -802,6 +802,13 @@ static int suspension_stations(ihini_ctx *ctx, susp_stage *st) {
     if (d->nstrut < 4)
         return ihini_fail(ctx, ctx->line, "[strut.1l] and [strut.1r] are one axle (valid: 2 to %d axles, [strut.1l] .. "
                           "[strut.Nr])", IH_MAX_AXLE);
+    for (int c = 0; st->numbered && c < d->nstrut; c++) { /* before [design]'s per-axle keys, which count these axles */
+        char sec[32];
+        snprintf(sec, sizeof sec, "strut.%s", ih_station_name(IH_MAX_AXLE, c));
+        if (ihini_line_of(ctx, sec, NULL) == 0)
+            return ihini_fail(ctx, ctx->line, "missing section [%s] (valid: [strut.1l] .. [strut.%dr], numbered from the front "
+                              "without gaps)", sec, d->nstrut / 2);
+    }
     for (int a = d->nstrut / 2; a < IH_MAX_AXLE; a++)
         if (d->bar_Nm_per_rad[a] != 0.0) {
             char sec[32];
