@@ -240,3 +240,25 @@ void test_props_n_feasibility_cli(void) {
               strstr(err, "U1.ini: --mode bend2 is not a mode of its 2 axles (valid: bounce, roll, pitch, warp)"), "%s", err);
     CHECK_MSG(th_run("props models/suspensions/U1.ini --mode bend9", err, sizeof err) == 2 && strstr(err, "props needs --mode"), "%s", err);
 }
+
+/* Articulation damping, the generalised force sum s_c F_c (r4 review): for unconnected equal struts
+ * each strut's force is one law F(v_c) of its own speed, so with bounce B(v) = 6 F(v) the modes of
+ * the symmetric three axles are twist1 (B(v) - B(-v)) / 3, bend2 (B(v/2) - B(-v)) / 3 and twist2
+ * (B(v/2) - B(-v/2) + B(v) - B(-v)) / 6, whether or not compression and rebound differ. */
+void test_props_n_articulation_damping(void) {
+    ih_suspension_def s;
+    ih_vehicle_def v;
+    ih_fixed_body *b = body(SYM3_U, SYM3_V, &s, &v);
+    if (!b) return;
+    for (int k = 0; k < 3; k++) {
+        double vel = k == 0 ? 0.05 : k == 1 ? 0.3 : 1.2, B[4], t[3];
+        const double vs[4] = { vel, -vel, 0.5 * vel, -0.5 * vel };
+        for (int i = 0; i < 4; i++) CHECK(ih_fixed_body_mode_damping(b, 0, vs[i], NULL, &B[i]) == IH_OK);
+        for (int i = 0; i < 3; i++) CHECK(ih_fixed_body_mode_damping(b, 3 + i, vel, NULL, &t[i]) == IH_OK);
+        CHECK_MSG(B[0] > 0 && B[1] < 0, "bounce %g, %g N", B[0], B[1]);
+        CHECK_REL(t[0], (B[0] - B[1]) / 3, 1e-12);
+        CHECK_REL(t[1], (B[2] - B[1]) / 3, 1e-12);
+        CHECK_REL(t[2], (B[2] - B[3] + B[0] - B[1]) / 6, 1e-12);
+    }
+    release(b, &s, &v, 1);
+}
