@@ -255,6 +255,14 @@ void test_six_by_four_refusals(void) {
                   "(valid: shares 0 to 1 summing to 1)"), "%s", ih_last_error());
     }
     free(src);
+    /* the sum's tolerance is rounding's, not a loose one (r4 review): 1.0005 is refused, 1 + 1e-12 taken */
+    static const char *const near_one[2] = { "axle.3.drive_share=0.5005", "axle.3.drive_share=0.500000000001" };
+    for (int k = 0; k < 2; k++) {
+        ih_status st = ih_vehicle_load_src(T6X4, NULL, &near_one[k], 1, &v);
+        if (k == 0) CHECK_MSG(st == IH_ERR_INPUT && strstr(ih_last_error(), "drive shares sum to 1.0005 (valid: shares 0 to 1 summing to 1)"),
+                              "%s", ih_last_error());
+        else CHECK_MSG(st == IH_OK, "%s", ih_last_error());
+    }
     char cmd[640], err[2048];
     snprintf(cmd, sizeof cmd, "run tests/fixtures/truck_6x4_brake_turn.ini -o %s --set brake.front_share=0.4", th_tmp("brake3_share"));
     CHECK_MSG(th_run(cmd, err, sizeof err) == 2 && strstr(err, "[brake] front_share = 0.4 is a two-axle share and") &&

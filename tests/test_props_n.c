@@ -147,6 +147,12 @@ void test_props_n_unconnected(void) {
     CHECK_REL(mode_k(b, 1, ax), 3 * 2 * k * 0.81 + 1e5, 1e-7);
     for (int a = 0; a < 3; a++) CHECK_REL(ax[a], 2 * k * 0.81 + (a == 1 ? 1e5 : 0.0), 1e-7);
     release(b, &s, &v, 1);
+    /* the same on the last axle, past the two-axle pair (r4 review) */
+    CHECK(th_copy_edit(SYM3_U, barred, "[strut.1l]", "[bar.3]\nk_Nm_per_rad = 2e5\n\n[strut.1l]") == 0);
+    if (!(b = body(barred, SYM3_V, &s, &v))) return;
+    CHECK_REL(mode_k(b, 1, ax), 3 * 2 * k * 0.81 + 2e5, 1e-7);
+    for (int a = 0; a < 3; a++) CHECK_REL(ax[a], 2 * k * 0.81 + (a == 2 ? 2e5 : 0.0), 1e-7);
+    release(b, &s, &v, 1);
 }
 
 /* The bogie circuit (axles 2 and 3 piped per side): each side's pair is one gas of 2 V40, so its
