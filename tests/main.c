@@ -102,6 +102,7 @@ int th_failures;
     X(test_props_n_maxwell_betti)             \
     X(test_props_n_feasibility_cli)           \
     X(test_props_n_articulation_damping)      \
+    X(test_props_n_corner_masses)             \
     X(test_six_axle_lifted_tyre_damping)      \
     X(test_three_axle_frf)                    \
     X(test_multiaxle_sizing_targets)          \
