@@ -87,6 +87,8 @@ int th_failures;
     X(test_six_by_four_understeer)            \
     X(test_six_by_four_manoeuvres)            \
     X(test_six_by_four_refusals)              \
+    X(test_six_by_four_moment_balance)        \
+    X(test_six_by_four_drive_axle)            \
     X(test_three_axle_bounce_pitch)           \
     X(test_three_axle_bump)                   \
     X(test_three_axle_bogie_equalisation)     \
@@ -99,6 +101,8 @@ int th_failures;
     X(test_props_n_bogie)                     \
     X(test_props_n_maxwell_betti)             \
     X(test_props_n_feasibility_cli)           \
+    X(test_props_n_articulation_damping)      \
+    X(test_props_n_corner_masses)             \
     X(test_six_axle_lifted_tyre_damping)      \
     X(test_three_axle_frf)                    \
     X(test_multiaxle_sizing_targets)          \
@@ -107,6 +111,7 @@ int th_failures;
     X(test_multiaxle_models_maxwell_betti)    \
     X(test_multiaxle_models_oil)              \
     X(test_multiaxle_design_keys)             \
+    X(test_multiaxle_design_per_axle)         \
     X(test_multiaxle_models_sized_files)      \
     X(test_roll_gradient_compliant_tyres)     \
     X(test_damping_from_physics)              \

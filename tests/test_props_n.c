@@ -147,6 +147,12 @@ void test_props_n_unconnected(void) {
     CHECK_REL(mode_k(b, 1, ax), 3 * 2 * k * 0.81 + 1e5, 1e-7);
     for (int a = 0; a < 3; a++) CHECK_REL(ax[a], 2 * k * 0.81 + (a == 1 ? 1e5 : 0.0), 1e-7);
     release(b, &s, &v, 1);
+    /* the same on the last axle, past the two-axle pair (r4 review) */
+    CHECK(th_copy_edit(SYM3_U, barred, "[strut.1l]", "[bar.3]\nk_Nm_per_rad = 2e5\n\n[strut.1l]") == 0);
+    if (!(b = body(barred, SYM3_V, &s, &v))) return;
+    CHECK_REL(mode_k(b, 1, ax), 3 * 2 * k * 0.81 + 2e5, 1e-7);
+    for (int a = 0; a < 3; a++) CHECK_REL(ax[a], 2 * k * 0.81 + (a == 2 ? 2e5 : 0.0), 1e-7);
+    release(b, &s, &v, 1);
 }
 
 /* The bogie circuit (axles 2 and 3 piped per side): each side's pair is one gas of 2 V40, so its
@@ -239,4 +245,52 @@ void test_props_n_feasibility_cli(void) {
     CHECK_MSG(th_run("props models/suspensions/U1.ini --mode bend2", err, sizeof err) == 2 &&
               strstr(err, "U1.ini: --mode bend2 is not a mode of its 2 axles (valid: bounce, roll, pitch, warp)"), "%s", err);
     CHECK_MSG(th_run("props models/suspensions/U1.ini --mode bend9", err, sizeof err) == 2 && strstr(err, "props needs --mode"), "%s", err);
+}
+
+/* Articulation damping, the generalised force sum s_c F_c (r4 review): for unconnected equal struts
+ * each strut's force is one law F(v_c) of its own speed, so with bounce B(v) = 6 F(v) the modes of
+ * the symmetric three axles are twist1 (B(v) - B(-v)) / 3, bend2 (B(v/2) - B(-v)) / 3 and twist2
+ * (B(v/2) - B(-v/2) + B(v) - B(-v)) / 6, whether or not compression and rebound differ. */
+void test_props_n_articulation_damping(void) {
+    ih_suspension_def s;
+    ih_vehicle_def v;
+    ih_fixed_body *b = body(SYM3_U, SYM3_V, &s, &v);
+    if (!b) return;
+    for (int k = 0; k < 3; k++) {
+        double vel = k == 0 ? 0.05 : k == 1 ? 0.3 : 1.2, B[4], t[3];
+        const double vs[4] = { vel, -vel, 0.5 * vel, -0.5 * vel };
+        for (int i = 0; i < 4; i++) CHECK(ih_fixed_body_mode_damping(b, 0, vs[i], NULL, &B[i]) == IH_OK);
+        for (int i = 0; i < 3; i++) CHECK(ih_fixed_body_mode_damping(b, 3 + i, vel, NULL, &t[i]) == IH_OK);
+        CHECK_MSG(B[0] > 0 && B[1] < 0, "bounce %g, %g N", B[0], B[1]);
+        CHECK_REL(t[0], (B[0] - B[1]) / 3, 1e-12);
+        CHECK_REL(t[1], (B[2] - B[1]) / 3, 1e-12);
+        CHECK_REL(t[2], (B[2] - B[3] + B[0] - B[1]) / 6, 1e-12);
+    }
+    release(b, &s, &v, 1);
+}
+
+/* The corner masses behind each axle's bounce frequency on an asymmetric three-axle vehicle (r4
+ * review): m_a = k_a / (2 (2 pi f_a)^2) per station must carry the sprung weight (sum 2 m_a = M),
+ * put no moment about the CG (sum 2 m_a x_a = 0) and, the body rigid on its tyres, load each axle's
+ * tyre spring K_a = 2 kt_a in proportion to a plane's height there (m_a / K_a linear in x_a). */
+void test_props_n_corner_masses(void) {
+    ih_suspension_def s;
+    ih_vehicle_def v;
+    ih_fixed_body *b = body("tests/fixtures/asym_3axle_susp.ini", "tests/fixtures/asym_3axle.ini", &s, &v);
+    if (!b) return;
+    ih_props p;
+    CHECK_MSG(ih_suspension_props_of(&s, &v, &p) == IH_OK, "%s", ih_last_error());
+    double m[3], sum = 0, mom = 0, q[3];
+    for (int a = 0; a < 3; a++) {
+        double w = 2 * M_PI * p.f_bounce_axle_Hz[a];
+        m[a] = p.k_bounce_axle_N_per_m[a] / (2 * w * w);
+        sum += 2 * m[a], mom += 2 * m[a] * v.axle[a].x_m;
+        q[a] = m[a] / (2 * v.axle[a].tyre_k_N_per_m);
+    }
+    CHECK_REL(sum, v.mass_kg, 1e-9);
+    CHECK_MSG(fabs(mom) < 1e-9 * v.mass_kg, "moment of the corner masses about the CG %g kg m", mom);
+    double slope01 = (q[0] - q[1]) / (v.axle[0].x_m - v.axle[1].x_m), slope12 = (q[1] - q[2]) / (v.axle[1].x_m - v.axle[2].x_m);
+    CHECK_REL(slope01, slope12, 1e-9);
+    CHECK_MSG(fabs(m[0] - m[1]) > 10 && fabs(m[1] - m[2]) > 10, "the test needs unequal axle loads: %g %g %g kg", m[0], m[1], m[2]);
+    release(b, &s, &v, 1);
 }
