@@ -72,6 +72,16 @@ void test_multiaxle_sizing_targets(void) {
             CHECK_REL(t->p0_Pa * (t->A1_m2 - t->A3_m2), d.design.m_corner_kg[c / 2] * G, 1e-7);
             CHECK_REL(t->p0_Pa, d.design.p0_Pa, 1e-12);
         }
+        /* analyze --vehicle's per-axle bounce frequency is the target too where the trim stands at
+         * design height (not unconnected: its indeterminate split moves the loads off the design's):
+         * its corner masses are the struts' trimmed loads (a rigid-beam split of the vehicle's weight
+         * gave the bogie's axles 1.401 and 1.587 Hz) */
+        static def_scenario scn;
+        static def_vehicle v;
+        ih_props p;
+        CHECK(ih_scenario_load_src(model[k].scenario, NULL, 0, NULL, 0, &scn) == IH_OK &&
+              ih_vehicle_load_src(scn.vehicle_path, NULL, NULL, 0, &v) == IH_OK && an_props_of(&s, &v, &p) == IH_OK);
+        for (int a = 0; k > 0 && a < model[k].naxle; a++) CHECK_REL(p.f_bounce_axle_Hz[a], d.design.f_bounce_Hz, 1e-6);
         if (k > 1) continue; /* the roll-plane circuits join bores to annuli: no parallel-gas closed form */
         for (int c = 0; c < s.nstrut; c++) {
             int mate = k == 1 && c >= 2 ? (c < 4 ? c + 2 : c - 2) : c; /* bogie: 2l-3l, 2r-3r */
@@ -80,15 +90,6 @@ void test_multiaxle_sizing_targets(void) {
             double kc = s.fluid.gas_n * (s.strut[c].p0_Pa + IH_PATM_PA) * A * sumA / sumV;
             CHECK_REL(sqrt(kc / d.design.m_corner_kg[c / 2]) / (2 * M_PI), d.design.f_bounce_Hz, 1e-7);
         }
-        /* analyze --vehicle's per-axle bounce frequency is the same: its corner masses are what the
-         * struts carry at design height (a rigid-beam split of the vehicle's weight gave the bogie's
-         * axles 1.401 and 1.587 Hz) */
-        static def_scenario scn;
-        static def_vehicle v;
-        ih_props p;
-        CHECK(ih_scenario_load_src(model[k].scenario, NULL, 0, NULL, 0, &scn) == IH_OK &&
-              ih_vehicle_load_src(scn.vehicle_path, NULL, NULL, 0, &v) == IH_OK && an_props_of(&s, &v, &p) == IH_OK);
-        for (int a = 0; a < model[k].naxle; a++) CHECK_REL(p.f_bounce_axle_Hz[a], d.design.f_bounce_Hz, 1e-6);
     }
 }
 

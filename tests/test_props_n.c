@@ -270,27 +270,34 @@ void test_props_n_articulation_damping(void) {
 }
 
 /* The corner masses behind each axle's bounce frequency on an asymmetric three-axle vehicle (r4
- * review): m_a = k_a / (2 (2 pi f_a)^2) per station must carry the sprung weight (sum 2 m_a = M),
- * put no moment about the CG (sum 2 m_a x_a = 0) and, the body rigid on its tyres, load each axle's
- * tyre spring K_a = 2 kt_a in proportion to a plane's height there (m_a / K_a linear in x_a). */
-void test_props_n_corner_masses(void) {
+ * review): m_a = k_a / (2 (2 pi f_a)^2) per station are the struts' trimmed static loads over g, so
+ * they carry the sprung weight (sum 2 m_a = M) and put no moment about the CG (sum 2 m_a x_a = 0),
+ * the body in equilibrium; on the bogie circuit (axles 2 and 3 piped per side: one pressure on equal
+ * areas) the two bogie axles carry equal loads, which a rigid-beam split on the tyres would not. */
+static void corner_masses(const char *susp, double m[3], double *sum, double *mom) {
     ih_suspension_def s;
     ih_vehicle_def v;
-    ih_fixed_body *b = body("tests/fixtures/asym_3axle_susp.ini", "tests/fixtures/asym_3axle.ini", &s, &v);
+    ih_fixed_body *b = body(susp, "tests/fixtures/asym_3axle.ini", &s, &v);
+    *sum = *mom = NAN;
     if (!b) return;
     ih_props p;
     CHECK_MSG(ih_suspension_props_of(&s, &v, &p) == IH_OK, "%s", ih_last_error());
-    double m[3], sum = 0, mom = 0, q[3];
+    *sum = *mom = 0;
     for (int a = 0; a < 3; a++) {
         double w = 2 * M_PI * p.f_bounce_axle_Hz[a];
         m[a] = p.k_bounce_axle_N_per_m[a] / (2 * w * w);
-        sum += 2 * m[a], mom += 2 * m[a] * v.axle[a].x_m;
-        q[a] = m[a] / (2 * v.axle[a].tyre_k_N_per_m);
+        *sum += 2 * m[a], *mom += 2 * m[a] * v.axle[a].x_m;
     }
-    CHECK_REL(sum, v.mass_kg, 1e-9);
-    CHECK_MSG(fabs(mom) < 1e-9 * v.mass_kg, "moment of the corner masses about the CG %g kg m", mom);
-    double slope01 = (q[0] - q[1]) / (v.axle[0].x_m - v.axle[1].x_m), slope12 = (q[1] - q[2]) / (v.axle[1].x_m - v.axle[2].x_m);
-    CHECK_REL(slope01, slope12, 1e-9);
-    CHECK_MSG(fabs(m[0] - m[1]) > 10 && fabs(m[1] - m[2]) > 10, "the test needs unequal axle loads: %g %g %g kg", m[0], m[1], m[2]);
+    CHECK_REL(*sum, v.mass_kg, 1e-7);
+    CHECK_MSG(fabs(*mom) < 1e-7 * v.mass_kg, "moment of the corner masses about the CG %g kg m", *mom);
     release(b, &s, &v, 1);
+}
+
+void test_props_n_corner_masses(void) {
+    double m[3], sum, mom;
+    corner_masses("tests/fixtures/asym_3axle_susp.ini", m, &sum, &mom);
+    CHECK_MSG(fabs(m[0] - m[1]) > 10 && fabs(m[1] - m[2]) > 10, "the test needs unequal axle loads: %g %g %g kg", m[0], m[1], m[2]);
+    corner_masses("tests/fixtures/sym_3axle_bogie_susp.ini", m, &sum, &mom);
+    CHECK_REL(m[1], m[2], 1e-7);
+    CHECK_MSG(fabs(m[0] - m[1]) > 10, "the bogie test needs the steer axle loaded otherwise: %g %g kg", m[0], m[1]);
 }

@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "fluid/statics.h"
+#include "solver/sim.h"
 #include "core/core.h"
 #include "vehicle/vehicle.h"
 
@@ -55,15 +56,33 @@ static void shapes_n(pm_model *m) {
         for (int c = 0; c < m->ns; c++) m->shape[i][c] = (i % 2 && c % 2 ? -1.0 : 1.0) * P[i / 2][c / 2] + 0.0; /* no -0 */
 }
 
+/* The load each wheel station's strut carries with the vehicle at rest on a flat road (sim_trim:
+ * the statically indeterminate split of three or more axles through the struts' and tyres'
+ * compliances, circuits included), into F (N, up on the body). 0, or -1 with ih_last_error. */
+static int trimmed_strut_loads(const def_vehicle *veh, const def_suspension *s, double F[IH_MAX_STATION]) {
+    def_scenario scn = def_scenario_default(); /* a ride model at rest */
+    sim *S = calloc(1, sizeof *S);
+    if (!S || sim_init(S, veh, s, &scn) != 0) { free(S); return -1; }
+    double *y = calloc((size_t)S->L.n, sizeof *y), *f = calloc((size_t)S->L.n, sizeof *f);
+    sim_sample smp;
+    int rc = y && f && sim_trim(S, y) == 0 && sim_eval(S, 0.0, y, f, &smp) == 0 ? 0 : -1;
+    for (int c = 0; rc == 0 && c < s->nstrut; c++) F[c] = smp.fstrut[c];
+    if (rc != 0 && !y) ih_set_error("%s on %s: out of memory", veh->path, s->path);
+    free(y);
+    free(f);
+    sim_free(S);
+    free(S);
+    return rc;
+}
+
 /* Masses and levers of a vehicle: two axles the lever rule (vh_static_shares); three or more the
- * mass each axle's struts carry at design height, their static forces there (every static group at
- * its charge, the fixed body's own state) over g: the vehicle's split is statically indeterminate,
- * and a rigid-beam estimate would ignore circuits that move load between axles (a bogie's
- * equalisation carries equal loads on its axles). 0, or -1. */
-static int geometry_of_vehicle(pm_model *m, const def_vehicle *veh) {
-    double share[IH_MAX_AXLE], d0[IH_MAX_STATION] = { 0 }, F[IH_MAX_STATION];
+ * mass each axle's struts carry on the vehicle at rest, their trimmed static loads over g (the
+ * split is statically indeterminate: a rigid-beam estimate on the tyres would ignore circuits that
+ * move load between axles, as a bogie's equalisation does). 0, or -1. */
+static int geometry_of_vehicle(pm_model *m, const def_vehicle *veh, const def_suspension *s) {
+    double share[IH_MAX_AXLE], F[IH_MAX_STATION];
     vh_static_shares(veh, share);
-    if (m->naxle > 2 && fl_static_forces(&m->net, d0, F) != 0) return -1;
+    if (m->naxle > 2 && trimmed_strut_loads(veh, s, F) != 0) return -1;
     for (int a = 0; a < m->naxle; a++) {
         m->m_corner[a] = m->naxle == 2 ? 0.5 * veh->mass_kg * share[a] : 0.5 * (F[2 * a] + F[2 * a + 1]) / IH_G_MPS2;
         m->ts[a] = veh->axle[a].strut_half_m;
@@ -116,7 +135,7 @@ int pm_model_init(pm_model *m, const def_suspension *s, const def_vehicle *veh) 
         ih_set_error("%s:%d: %s", s->path, line, err);
         return -1;
     }
-    if (veh && geometry_of_vehicle(m, veh) != 0) return -1;
+    if (veh && geometry_of_vehicle(m, veh, s) != 0) return -1;
     if (!veh) geometry_default(m, s);
     shapes_n(m);
     return 0;
