@@ -84,8 +84,9 @@ void ihini_range_text(const ihini_key *k, char *buf, size_t len) {
     else if (has_hi) n = snprintf(buf, len, "%s %g %s", hi_op, k->hi, unit);
     else n = snprintf(buf, len, "any number, %s", unit);
     double fl = key_floor(k);
+    int zero_ok = !(has_lo && k->lo == 0.0 && (k->flags & IHINI_LO_OPEN)); /* "> 0" already refuses 0 */
     if (fl > DBL_MIN && n > 0 && (size_t)n < len && (!has_lo || k->lo < fl))
-        snprintf(buf + n, len - (size_t)n, ", 0 or at least %g", fl);
+        snprintf(buf + n, len - (size_t)n, zero_ok ? ", 0 or at least %g" : ", at least %g", fl);
 }
 
 const ihini_section *ihini_find_section(const ihini_schema *schema, const char *name) {
