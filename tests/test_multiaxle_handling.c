@@ -340,6 +340,25 @@ void test_six_by_four_drive_axle(void) {
     char *src = th_slurp(T6X4), cmd[PATH_MAX + 200], err[2048];
     if (!src) { CHECK(!"fixture readable"); return; }
     for (char *p; (p = strstr(src, "drive_share = 0.5\n"));) memmove(p, p + strlen("drive_share = 0.5\n"), strlen(p + strlen("drive_share = 0.5\n")) + 1);
+    /* the copy lives in the test folder (build/test_tmp, build/asan/test_tmp, ...): its tyre files
+     * by absolute path, not the fixture's ../../models/tyres/ */
+    char tyres[PATH_MAX], *abs_src = NULL;
+    const char *rel = "../../models/tyres/";
+    if (!realpath("models/tyres", tyres) || !(abs_src = malloc(strlen(src) * 2 + 8 * PATH_MAX))) {
+        CHECK(!"models/tyres");
+        free(src);
+        free(abs_src);
+        return;
+    }
+    abs_src[0] = '\0';
+    for (const char *p = src, *q; *p; p = q + strlen(rel)) {
+        if (!(q = strstr(p, rel))) { strcat(abs_src, p); break; }
+        strncat(abs_src, p, (size_t)(q - p));
+        strcat(abs_src, tyres);
+        strcat(abs_src, "/");
+    }
+    free(src);
+    src = abs_src;
     static const struct { const char *axle; int driven; } k[2] = { { "rear", 2 }, { "front", 0 } };
     for (int i = 0; i < 2; i++) {
         char path[PATH_MAX + 32], body[64], dir[64];
