@@ -301,3 +301,23 @@ void test_props_n_corner_masses(void) {
     CHECK_REL(m[1], m[2], 1e-7);
     CHECK_MSG(fabs(m[0] - m[1]) > 10, "the bogie test needs the steer axle loaded otherwise: %g %g kg", m[0], m[1]);
 }
+
+/* Struts far too weak for the vehicle (p0 1 kPa, ~1/5000 of the bogie fixture's): the trim at rest
+ * behind the corner masses of three axles finds no equilibrium, and the fixed body is refused with
+ * a message naming both files (the trim's own names the vehicle alone), not built on garbage loads. */
+void test_props_n_trim_fails(void) {
+    ih_suspension_def s;
+    ih_vehicle_def v;
+    ih_fixed_body *b = NULL;
+    if (ih_suspension_load(SYM3_B, NULL, 0, &s) != IH_OK || ih_vehicle_load(SYM3_V, NULL, 0, &v) != IH_OK) {
+        CHECK_MSG(0, "%s", ih_last_error());
+        return;
+    }
+    for (int c = 0; c < s.nstrut; c++) s.strut[c].p0_Pa = 1e3;
+    ih_props p;
+    CHECK(ih_fixed_body_create(&s, &v, &b) == IH_ERR_INPUT && !b);
+    const char *e = ih_last_error();
+    CHECK_MSG(strstr(e, SYM3_B) && strstr(e, SYM3_V) && strstr(e, "no static equilibrium"), "%s", e);
+    CHECK(ih_suspension_props_of(&s, &v, &p) == IH_ERR_INPUT);
+    release(b, &s, &v, 1);
+}

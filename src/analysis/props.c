@@ -62,12 +62,18 @@ static void shapes_n(pm_model *m) {
 static int trimmed_strut_loads(const def_vehicle *veh, const def_suspension *s, double F[IH_MAX_STATION]) {
     def_scenario scn = def_scenario_default(); /* a ride model at rest */
     sim *S = calloc(1, sizeof *S);
-    if (!S || sim_init(S, veh, s, &scn) != 0) { free(S); return -1; }
+    if (!S) { ih_set_error("%s with %s: out of memory", s->path, veh->path); return -1; }
+    if (sim_init(S, veh, s, &scn) != 0) { free(S); return -1; } /* a ride model: nothing to free on failure */
     double *y = calloc((size_t)S->L.n, sizeof *y), *f = calloc((size_t)S->L.n, sizeof *f);
     sim_sample smp;
     int rc = y && f && sim_trim(S, y) == 0 && sim_eval(S, 0.0, y, f, &smp) == 0 ? 0 : -1;
     for (int c = 0; rc == 0 && c < s->nstrut; c++) F[c] = smp.fstrut[c];
-    if (rc != 0 && !y) ih_set_error("%s on %s: out of memory", veh->path, s->path);
+    if (rc != 0) { /* the trim's own message names the vehicle alone */
+        char why[1100];
+        snprintf(why, sizeof why, "%s", !y || !f ? "out of memory" : ih_last_error());
+        ih_set_error("%s with %s: the fixed-body properties of %d axles take their corner masses from the trim at "
+                     "rest, which failed: %s", s->path, veh->path, veh->naxle, why);
+    }
     free(y);
     free(f);
     sim_free(S);
