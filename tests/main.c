@@ -104,6 +104,7 @@ int th_failures;
     X(test_props_n_articulation_damping)      \
     X(test_props_n_corner_masses)             \
     X(test_props_n_trim_fails)                \
+    X(test_props_n_corner_masses_on_stops)    \
     X(test_six_axle_lifted_tyre_damping)      \
     X(test_three_axle_frf)                    \
     X(test_multiaxle_sizing_targets)          \

@@ -321,3 +321,25 @@ void test_props_n_trim_fails(void) {
     CHECK(ih_suspension_props_of(&s, &v, &p) == IH_ERR_INPUT);
     release(b, &s, &v, 1);
 }
+
+/* Struts at 0.03 of the symmetric fixture's charge: the trim at rest sits on the bump stops, and the
+ * corner masses (struts' loads: fluid, stops and bars) still carry the sprung weight, sum 2 m_a = M
+ * (a mutant taking the fluid force alone leaves the stops' share out: 4 % of the weight). */
+void test_props_n_corner_masses_on_stops(void) {
+    ih_suspension_def s;
+    ih_vehicle_def v;
+    if (ih_suspension_load(SYM3_U, NULL, 0, &s) != IH_OK || ih_vehicle_load(SYM3_V, NULL, 0, &v) != IH_OK) {
+        CHECK_MSG(0, "%s", ih_last_error());
+        return;
+    }
+    for (int c = 0; c < s.nstrut; c++) s.strut[c].p0_Pa *= 0.03;
+    ih_props p;
+    CHECK_MSG(ih_suspension_props_of(&s, &v, &p) == IH_OK, "%s", ih_last_error());
+    double sum = 0;
+    for (int a = 0; a < 3; a++) {
+        double w = 2 * M_PI * p.f_bounce_axle_Hz[a];
+        sum += 2 * p.k_bounce_axle_N_per_m[a] / (2 * w * w);
+    }
+    CHECK_REL(sum, v.mass_kg, 1e-7);
+    release(NULL, &s, &v, 1);
+}
