@@ -59,6 +59,7 @@ int th_failures;
     X(test_road_shapes)                       \
     X(test_csv_road_matches_bump)             \
     X(test_docs_in_sync)                      \
+    X(test_ini_range_text)                    \
     X(test_size_all_shipped)                  \
     X(test_relaxation_and_inputs)             \
     X(test_iso2631_wk)                        \

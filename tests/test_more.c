@@ -9,6 +9,7 @@
 #include "core/defs.h"
 #include "analysis/iso2631.h"
 #include "road/road.h"
+#include "io/ini.h"
 
 /* Bump shapes: closed-form heights at their key points; continuity at the edges; the CSV profile
  * interpolates linearly and holds its end heights. */
@@ -381,4 +382,27 @@ void test_pipe_inertia_ratio(void) {
     if (js) fclose(js);
     buf[n] = '\0';
     CHECK(strstr(buf, "\"fail_time_s\": null") != NULL); /* no sentinel for "no failure" */
+}
+
+/* The valid-range text of a number key agrees with in_range (src/io/ini.c): a key that must be
+ * > 0 says "at least FLOOR" (0 is refused by the "> 0"), one >= 0 "0 or at least FLOOR", and one
+ * that takes negative values "0 or at least FLOOR in size" (the floor is on |v|: x_m = -0.69 m of
+ * the shipped 6x4 loads, though below FLOOR). m's floor 1e-9 (ihini_floor). */
+void test_ini_range_text(void) {
+    static const struct { double lo; unsigned flags; const char *want; } c[] = {
+        { 0.0, IHINI_LO_OPEN, "> 0 and <= 5 m, at least 1e-09" },
+        { 0.0, 0, ">= 0 and <= 5 m, 0 or at least 1e-09" },
+        { -20.0, 0, ">= -20 and <= 5 m, 0 or at least 1e-09 in size" },
+        { 1e-3, 0, ">= 0.001 and <= 5 m" },
+    };
+    CHECK_REL(ihini_floor("m"), 1e-9, 0);
+    for (size_t i = 0; i < sizeof c / sizeof c[0]; i++) {
+        ihini_key k = { .name = "x_m", .kind = IHINI_DOUBLE, .lo = c[i].lo, .hi = 5.0, .flags = c[i].flags, .unit = "m" };
+        char buf[128];
+        ihini_range_text(&k, buf, sizeof buf);
+        CHECK_MSG(!strcmp(buf, c[i].want), "'%s', want '%s'", buf, c[i].want);
+    }
+    ih_vehicle_def v;
+    CHECK_MSG(ih_vehicle_load("models/vehicles/truck_6x4.ini", NULL, 0, &v) == IH_OK && v.axle[1].x_m < 0, "%s", ih_last_error());
+    ih_vehicle_def_release(&v);
 }

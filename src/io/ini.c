@@ -85,8 +85,9 @@ void ihini_range_text(const ihini_key *k, char *buf, size_t len) {
     else n = snprintf(buf, len, "any number, %s", unit);
     double fl = key_floor(k);
     int zero_ok = !(has_lo && k->lo == 0.0 && (k->flags & IHINI_LO_OPEN)); /* "> 0" already refuses 0 */
+    int signed_ok = !has_lo || k->lo < 0.0; /* in_range's floor is on |v|: -2 m passes a 1e-9 m floor */
     if (fl > DBL_MIN && n > 0 && (size_t)n < len && (!has_lo || k->lo < fl))
-        snprintf(buf + n, len - (size_t)n, zero_ok ? ", 0 or at least %g" : ", at least %g", fl);
+        snprintf(buf + n, len - (size_t)n, "%s%g%s", zero_ok ? ", 0 or at least " : ", at least ", fl, signed_ok ? " in size" : "");
 }
 
 const ihini_section *ihini_find_section(const ihini_schema *schema, const char *name) {
