@@ -59,6 +59,7 @@ int th_failures;
     X(test_road_shapes)                       \
     X(test_csv_road_matches_bump)             \
     X(test_docs_in_sync)                      \
+    X(test_ini_range_text)                    \
     X(test_size_all_shipped)                  \
     X(test_relaxation_and_inputs)             \
     X(test_iso2631_wk)                        \
@@ -103,6 +104,8 @@ int th_failures;
     X(test_props_n_feasibility_cli)           \
     X(test_props_n_articulation_damping)      \
     X(test_props_n_corner_masses)             \
+    X(test_props_n_trim_fails)                \
+    X(test_props_n_corner_masses_on_stops)    \
     X(test_six_axle_lifted_tyre_damping)      \
     X(test_three_axle_frf)                    \
     X(test_multiaxle_sizing_targets)          \
