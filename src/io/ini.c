@@ -66,7 +66,7 @@ double ihini_floor(const char *unit) {
 static double key_floor(const ihini_key *k) { return strncmp(k->name, "atol", 4) ? ihini_floor(k->unit ? k->unit : "") : DBL_MIN; }
 
 void ihini_range_text(const ihini_key *k, char *buf, size_t len) {
-    const char *unit = k->unit ? k->unit : "";
+    const char *unit = k->unit && strcmp(k->unit, "-") ? k->unit : ""; /* "-": dimensionless, no unit to print */
     if (k->kind == IHINI_ENUM) {
         size_t used = (size_t)snprintf(buf, len, "one of:");
         for (const char *const *c = k->choices; *c && used < len; c++)
@@ -79,10 +79,11 @@ void ihini_range_text(const ihini_key *k, char *buf, size_t len) {
     const char *lo_op = (k->flags & IHINI_LO_OPEN) ? ">" : ">=";
     const char *hi_op = (k->flags & IHINI_HI_OPEN) ? "<" : "<=";
     int n;
-    if (has_lo && has_hi) n = snprintf(buf, len, "%s %g and %s %g %s", lo_op, k->lo, hi_op, k->hi, unit);
-    else if (has_lo) n = snprintf(buf, len, "%s %g %s", lo_op, k->lo, unit);
-    else if (has_hi) n = snprintf(buf, len, "%s %g %s", hi_op, k->hi, unit);
-    else n = snprintf(buf, len, "any number, %s", unit);
+    const char *sp = *unit ? " " : "";
+    if (has_lo && has_hi) n = snprintf(buf, len, "%s %g and %s %g%s%s", lo_op, k->lo, hi_op, k->hi, sp, unit);
+    else if (has_lo) n = snprintf(buf, len, "%s %g%s%s", lo_op, k->lo, sp, unit);
+    else if (has_hi) n = snprintf(buf, len, "%s %g%s%s", hi_op, k->hi, sp, unit);
+    else n = snprintf(buf, len, *unit ? "any number, %s" : "any number%s", unit);
     double fl = key_floor(k);
     int zero_ok = !(has_lo && k->lo == 0.0 && (k->flags & IHINI_LO_OPEN)); /* "> 0" already refuses 0 */
     int signed_ok = !has_lo || k->lo < 0.0; /* in_range's floor is on |v|: -2 m passes a 1e-9 m floor */
