@@ -253,13 +253,8 @@ static void handling_jacobian(sim *S, double t, const double *y, double *J) {
     /* the loads on the ride core (sim.c handling_terms; vh_ride_accel adds Mx / Ixx, My / Iyy
      * and fw_c / m_u,c): Mx = kmx ay + ms g (h_cg - h_ra)(phi - phi0),
      * My = -ms (h_cg - h_pc) ax + ms g (h_cg - h_pc)(theta - theta0), fw from ay and ax */
-    double kmx = 0.0, mur = 0.0; /* sums over the axles, in sim.c's order */
-    for (int a = 0; a < h->na; a++) {
-        kmx += h->ms_axle[a] * (h->h_cg - h->h_rc[a]);
-        mur += h->mu_axle[a] * h->R0[2 * a];
-    }
-    double kmy = -h->ms * (h->h_cg - h->h_pc);
-    double kfx = -(h->ms * h->h_pc + 2 * mur) / h->L;
+    double kmx = h->kmx, kmy = -h->ms * (h->h_cg - h->h_pc);
+    double kfx = -(h->ms * h->h_pc + 2 * h->mur) / h->L;
     int rPhi = L->vel + VH_PHI, rTh = L->vel + VH_THETA;
     for (int j = 0; j < n; j++) {
         JA(rPhi, j) += kmx * day[j] / vm->Ixx;

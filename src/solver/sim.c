@@ -218,15 +218,10 @@ static void handling_terms(sim *S, double t, const double *y, double *ydot, sim_
     /* lateral forces reach the body at the roll centres, longitudinal ones at the pitch centre; the
      * struts carry the rest; gravity acts on the displaced CG (Gillespie, ch. 8 and 9); sums over
      * the axles */
-    double kmx = 0.0, mur = 0.0;
-    for (int a = 0; a < h->na; a++) {
-        kmx += h->ms_axle[a] * (h->h_cg - h->h_rc[a]);
-        mur += h->mu_axle[a] * h->R0[2 * a];
-    }
-    ext->Mx = kmx * ay + h->ms * IH_G_MPS2 * (h->h_cg - h->h_ra) * (pos[VH_PHI] - S->phi0);
+    ext->Mx = h->kmx * ay + h->ms * IH_G_MPS2 * (h->h_cg - h->h_ra) * (pos[VH_PHI] - S->phi0);
     ext->My = -h->ms * ax * (h->h_cg - h->h_pc) + h->ms * IH_G_MPS2 * (h->h_cg - h->h_pc) * (pos[VH_THETA] - S->theta0);
     /* the longitudinal transfer (m_s h_pc + sum m_u R) a_x shared as hd_model.fx_wheel says */
-    double dfx = -(h->ms * ax * h->h_pc + 2 * mur * ax) / h->L;
+    double dfx = -(h->ms * ax * h->h_pc + 2 * h->mur * ax) / h->L;
     for (int a = 0; a < h->na; a++) {
         /* geometric transfer: the roll-centre couple and the wheels' own inertia go straight to the tyres */
         double dfy = (h->ms_axle[a] * ay * h->h_rc[a] + 2 * h->mu_axle[a] * ay * h->R0[2 * a]) / h->track[a];

@@ -69,10 +69,16 @@ static void init_split(hd_model *h, const def_vehicle *v) {
     }
 }
 
-/* The roll-axis height at the CG: the axles' roll centres weighted by their sprung mass. */
-static void roll_axis(hd_model *h) {
-    h->h_ra = 0.0;
-    for (int a = 0; a < h->na; a++) h->h_ra += h->h_rc[a] * h->ms_axle[a];
+/* What follows from the sprung mass per axle, once per split (not per evaluation): the roll-axis
+ * height at the CG (the roll centres weighted by the axles' sprung masses), the roll moment's gain
+ * kmx = sum ms_a (h_cg - h_rc,a) and the wheels' sum mu_a R0,a of the longitudinal transfer. */
+static void split_sums(hd_model *h) {
+    h->h_ra = h->kmx = h->mur = 0.0;
+    for (int a = 0; a < h->na; a++) {
+        h->h_ra += h->h_rc[a] * h->ms_axle[a];
+        h->kmx += h->ms_axle[a] * (h->h_cg - h->h_rc[a]);
+        h->mur += h->mu_axle[a] * h->R0[2 * a];
+    }
     h->h_ra /= h->ms;
 }
 
@@ -98,14 +104,14 @@ int hd_model_init(hd_model *h, const def_vehicle *v) {
     }
     h->xc /= h->M;
     h->h_cg = v->cg_height_m;
-    roll_axis(h);
+    split_sums(h);
     h->h_pc = v->pitch_centre_m;
     return 0;
 }
 
 void hd_set_static_loads(hd_model *h, const double W[IH_MAX_AXLE]) {
     for (int a = 0; a < h->na; a++) h->ms_axle[a] = W[a] / IH_G_MPS2 - 2 * h->mu_axle[a];
-    roll_axis(h);
+    split_sums(h);
 }
 
 /* road wheel = handwheel / ratio (the ratio signed: a rear steer turns against the front) */

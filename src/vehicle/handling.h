@@ -22,6 +22,7 @@ typedef struct hd_model {
     double relax_long[IH_MAX_AXLE], relax_lat[IH_MAX_AXLE];
     double h_cg, h_rc[IH_MAX_AXLE], h_pc, track[IH_MAX_AXLE], L;
     double h_ra;                /* roll-axis height at the CG (the roll centres weighted by axle load) */
+    double kmx, mur;            /* sum ms_a (h_cg - h_rc,a) (kg m) and sum mu_a R0,a (kg m): of the split */
     double fx_wheel[IH_MAX_AXLE]; /* share per wheel of the longitudinal transfer (two axles -1/2, 1/2;
                                    more: L/2 times the rigid body's vh_moment_shares, sign flipped) */
     double steer_ratio[IH_MAX_AXLE]; /* handwheel / road-wheel angle per axle (0: not steered) */
