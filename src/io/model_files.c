@@ -615,7 +615,6 @@ ih_status ih_vehicle_load_sized(const char *path, const char *const *ov, int nov
     PUBLIC_LOAD(vehicle, st, ih_vehicle_load_src(path, NULL, ov, nov, d));
 }
 
-void axle_section(const def_vehicle *v, int a, char *sec, size_t len) { vh_axle_section(v, a, sec, len); }
 
 /* [body] lf_m or lr_m (key) of the two-axle form: required, as ihini_check_required says it. */
 static int require_body_key(ihini_ctx *ctx, const char *key) {
@@ -697,7 +696,7 @@ static int axle_steer(ihini_ctx *ctx, const def_vehicle *v) {
     char sec[32];
     for (int a = 0; a < v->naxle; a++) {
         double r = v->axle[a].steering_ratio;
-        axle_section(v, a, sec, sizeof sec);
+        vh_axle_section(v, a, sec, sizeof sec);
         if (a == 0 && ihini_line_of(ctx, sec, "steering_ratio") != 0)
             return ihini_fail(ctx, where(ctx, sec, "steering_ratio"), "[%s] steering_ratio: the first axle's ratio is "
                               "[vehicle] steering_ratio (valid: [axle.2] .. [axle.N] steering_ratio for further steered axles)", sec);
@@ -714,7 +713,7 @@ static int axle_drive(ihini_ctx *ctx, const def_vehicle *v) {
     char sec[32], last[32] = "";
     double sum = 0.0;
     for (int a = 0; a < v->naxle; a++) {
-        axle_section(v, a, sec, sizeof sec);
+        vh_axle_section(v, a, sec, sizeof sec);
         if (ihini_line_of(ctx, sec, "drive_share") != 0) snprintf(last, sizeof last, "%s", sec);
         sum += v->axle[a].drive_share;
     }
@@ -742,7 +741,7 @@ ih_status ih_vehicle_load_src(const char *path, const char *text, const char *co
     char sec[32];
     for (int a = 0; rc == 0 && a < out->naxle; a++) {
         const def_axle *ax = &out->axle[a];
-        axle_section(out, a, sec, sizeof sec);
+        vh_axle_section(out, a, sec, sizeof sec);
         if (ax->strut_half_m > ax->track_m)
             rc = ihini_fail(&ctx, where(&ctx, sec, "strut_half_spacing_m"),
                           "[%s] strut_half_spacing_m = %g is more than the track %g m (valid: <= track_m)", sec,
@@ -755,7 +754,7 @@ ih_status ih_vehicle_load_src(const char *path, const char *text, const char *co
         if (!ax->tyre_file[0]) continue;
         char rel[IH_PATH_MAX];
         snprintf(rel, sizeof rel, "%s", ax->tyre_file);
-        axle_section(out, a, sec, sizeof sec);
+        vh_axle_section(out, a, sec, sizeof sec);
         rc = check_ref(&ctx, sec, "tyre_file", rel, ax->tyre_file, sizeof ax->tyre_file);
         /* the tyre file is read here too, so that its errors name the line that refers to it */
         mf_tyre tyre;

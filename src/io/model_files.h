@@ -57,9 +57,6 @@ ih_status ih_defs_check(const def_scenario *c, const def_vehicle *v, const def_s
  * (relative paths in it resolve against path's directory). models_given: the scenario's vehicle
  * and suspension keys are optional (the caller gives both definitions). */
 ih_status ih_vehicle_load_src(const char *path, const char *text, const char *const *ov, int nov, def_vehicle *out);
-/* The vehicle-file section of axle a: "axle.front", "axle.rear" (two axles placed by lf_m, lr_m,
- * x_m 0) or "axle.N" (numbered, with x_m; the first's above 0), into sec (len bytes). */
-void axle_section(const def_vehicle *v, int a, char *sec, size_t len);
 ih_status ih_suspension_load_src(const char *path, const char *text, const char *const *ov, int nov,
                                  def_suspension *out);
 ih_status ih_suspension_load_design_src(const char *path, const char *text, def_suspension *out);

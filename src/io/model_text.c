@@ -14,6 +14,7 @@
 #include <string.h>
 
 #include "io/model_files.h"
+#include "vehicle/vehicle.h"
 
 typedef struct { FILE *f; const ihini_schema *schema; int bad, design; } tx; /* design: required keys may be absent */
 
@@ -137,7 +138,7 @@ ih_status ih_vehicle_text_of(const def_vehicle *v, char **text) {
     section(&t, "body", &w, &d0);
     char sec[24];
     for (int a = 0; a < w.naxle && a < IH_MAX_AXLE; a++) {
-        axle_section(&w, a, sec, sizeof sec);
+        vh_axle_section(&w, a, sec, sizeof sec);
         if (absolute(&t, sec, "tyre_file", w.axle[a].tyre_file, sizeof w.axle[a].tyre_file) == 0)
             section(&t, sec, &w.axle[a], &d0.axle[a]);
     }

@@ -208,8 +208,10 @@ static void handling_jacobian(sim *S, double t, const double *y, double *J) {
     int cols[IH_MAX_STATION][HJ_NC];
     double dW[IH_MAX_STATION][HJ_NO][HJ_NC], fz[IH_MAX_STATION], d[IH_MAX_STATION];
     hd_wheel w[IH_MAX_STATION];
+    double delta[IH_MAX_AXLE]; /* each axle's road-wheel steer */
+    for (int a = 0; a < h->na; a++) delta[a] = hd_road_steer(h, a, dsw);
     for (int c = 0; c < S->vm.ns; c++) {
-        wheel_slopes(S, t, y, c, hd_road_steer(h, c / 2, dsw), cols[c], dW[c], &w[c], &fz[c], &d[c]);
+        wheel_slopes(S, t, y, c, delta[c / 2], cols[c], dW[c], &w[c], &fz[c], &d[c]);
         for (int m = 0; m < HJ_NC; m++) {
             int j = cols[c][m];
             if (j < 0) continue;
@@ -255,15 +257,16 @@ static void handling_jacobian(sim *S, double t, const double *y, double *J) {
      * My = -ms (h_cg - h_pc) ax + ms g (h_cg - h_pc)(theta - theta0), fw from ay and ax */
     double kmx = h->kmx, kmy = -h->ms * (h->h_cg - h->h_pc);
     double kfx = -(h->ms * h->h_pc + 2 * h->mur) / h->L;
+    double kfy[IH_MAX_AXLE]; /* each axle's geometric lateral transfer per unit a_y (sim.c's dfy) */
+    for (int a = 0; a < h->na; a++) kfy[a] = (h->ms_axle[a] * h->h_rc[a] + 2 * h->mu_axle[a] * h->R0[2 * a]) / h->track[a];
     int rPhi = L->vel + VH_PHI, rTh = L->vel + VH_THETA;
     for (int j = 0; j < n; j++) {
         JA(rPhi, j) += kmx * day[j] / vm->Ixx;
         JA(rTh, j) += kmy * dax[j] / vm->Iyy;
         for (int a = 0; a < h->na; a++) {
-            double kfy = (h->ms_axle[a] * h->h_rc[a] + 2 * h->mu_axle[a] * h->R0[2 * a]) / h->track[a];
             double sx = h->fx_wheel[a];
-            JA(L->vel + VH_ZU + 2 * a, j) += (kfy * day[j] + sx * kfx * dax[j]) / vm->mu[2 * a];
-            JA(L->vel + VH_ZU + 2 * a + 1, j) += (-kfy * day[j] + sx * kfx * dax[j]) / vm->mu[2 * a + 1];
+            JA(L->vel + VH_ZU + 2 * a, j) += (kfy[a] * day[j] + sx * kfx * dax[j]) / vm->mu[2 * a];
+            JA(L->vel + VH_ZU + 2 * a + 1, j) += (-kfy[a] * day[j] + sx * kfx * dax[j]) / vm->mu[2 * a + 1];
         }
     }
     JA(rPhi, L->pos + VH_PHI) += h->ms * IH_G_MPS2 * (h->h_cg - h->h_ra) / vm->Ixx;

@@ -195,12 +195,12 @@ static void handling_terms(sim *S, double t, const double *y, double *ydot, sim_
     double u = vel[L->ix], v = vel[L->iy], r = vel[L->ipsi], psi = pos[L->ipsi];
     int ns = h->ns;
     smp->delta_sw_deg = dr_handwheel_deg(&S->dr, t) + (S->lin_u ? S->lin_u[SIM_U_STEER(ns)] * 180.0 / M_PI : 0.0);
-    double Fx = 0, Fy = 0, Mz = 0;
+    double Fx = 0, Fy = 0, Mz = 0, delta[IH_MAX_AXLE];
+    for (int a = 0; a < h->na; a++) delta[a] = hd_road_steer(h, a, smp->delta_sw_deg);
     for (int c = 0; c < ns; c++) {
         const double *kr = L->rel >= 0 ? &y[L->rel + c] : NULL, *ar = L->rel >= 0 ? &y[L->rel + ns + c] : NULL;
         hd_wheel *w = &smp->wheel[c];
-        double delta = hd_road_steer(h, c / 2, smp->delta_sw_deg);
-        hd_wheel_eval(h, c, u, v, r, y[L->w + c], delta, smp->corner[c].fz, smp->corner[c].tyre_defl,
+        hd_wheel_eval(h, c, u, v, r, y[L->w + c], delta[c / 2], smp->corner[c].fz, smp->corner[c].tyre_defl,
                       S->scn.friction, kr, ar, w);
         Fx += w->fxv;
         Fy += w->fyv;

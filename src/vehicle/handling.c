@@ -49,8 +49,9 @@ static void init_drive(hd_model *h, const def_vehicle *v) {
 
 /* The sprung mass per axle and the longitudinal transfer's shares: statically determinate for two
  * axles (the lever rule, kept in its exact two-axle spelling); for more, the rigid body on the
- * axles' tyre springs (vehicle.c) that the trim starts from, the sprung masses replaced by the
- * trim's once it has run (hd_set_static_loads). */
+ * axles' tyre springs (vehicle.c), a first value that sim_start_rolling replaces by the trimmed
+ * loads (hd_set_static_loads) before any handling evaluation; the transfer's shares stay the
+ * rigid body's. */
 static void init_split(hd_model *h, const def_vehicle *v) {
     h->L = v->lf_m + v->lr_m;
     if (h->na == 2) {
