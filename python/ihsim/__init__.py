@@ -434,8 +434,7 @@ def _run_plan(h, jobs, resume, keep_sis):
             return
         status[i] = _lib.ih_batch_run(h, i, ctypes.byref(opt), angle.get(i, math.nan))
 
-    with ThreadPoolExecutor(max_workers=max(1, int(jobs))) as pool:
-        list(pool.map(one, range(n)))
+    _map_threads(one, range(n), jobs)
     return status
 
 
@@ -453,8 +452,7 @@ def _shared_sis(h, n, resume, jobs):
         ok = _lib.ih_model_sis(r.model, None, ctypes.byref(v)) == 0 and math.isfinite(v.value)
         return v.value if ok else None
 
-    with ThreadPoolExecutor(max_workers=max(1, int(jobs))) as pool:
-        deg = list(pool.map(pre, range(ng.value)))
+    deg = _map_threads(pre, range(ng.value), jobs)
     return {i: deg[group[i]] for i in range(n) if group[i] >= 0 and deg[group[i]] is not None}
 
 

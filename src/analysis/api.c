@@ -546,16 +546,16 @@ ih_status ih_mode_stiffness(const ih_suspension_def *sp, const ih_vehicle_def *v
     defs3 *d;
     ih_status chk = defs_in("ih_mode_stiffness", NULL, vp, sp, 0, &d);
     if (chk != IH_OK) return chk;
+    if (d->s.nstrut != 4) { /* refused before pm_model_init, which trims a vehicle of 3+ axles */
+        ih_set_error("ih_mode_stiffness: front/rear mode stiffness is of two axles; this suspension has %d "
+                     "(ih_fixed_body_mode_stiffness)", d->s.nstrut / 2);
+        free(d);
+        return IH_ERR_INPUT;
+    }
     pm_model *m = calloc(1, sizeof *m);
     if (!m) { free(d); ih_set_error("ih_mode_stiffness: out of memory"); return IH_ERR_IO; }
     if (pm_model_init(m, &d->s, vp ? &d->v : NULL) != 0) { free(m); free(d); return IH_ERR_INPUT; }
     free(d);
-    if (m->naxle != 2) {
-        ih_set_error("ih_mode_stiffness: front/rear mode stiffness is of two axles; this suspension has %d "
-                     "(ih_fixed_body_mode_stiffness)", m->naxle);
-        free(m);
-        return IH_ERR_INPUT;
-    }
     pm_stiffness st;
     int rc = pm_stiffness_at(m, (pm_mode)md, x_m, &st);
     free(m);

@@ -603,14 +603,15 @@ static int mode_index(const char *name) {
     return -1;
 }
 
-/* A name of a mode of some axle count: twist1 .. twist5, bend2 .. bend5 (the body's own: body_mode). */
+/* A name of a mode of some axle count: twist1 .. twist(N-1), bend2 .. bend(N-1) for N up to
+ * IH_PROPS_MAX_AXLE (the body's own: body_mode). */
 static int mode_name_ok(const char *name) {
     int d;
     char extra;
     if (!name) return 0;
     if (mode_index(name) >= 0) return 1;
-    if (sscanf(name, "twist%d%c", &d, &extra) == 1) return d >= 1 && d <= 5;
-    return sscanf(name, "bend%d%c", &d, &extra) == 1 && d >= 2 && d <= 5;
+    if (sscanf(name, "twist%d%c", &d, &extra) == 1) return d >= 1 && d <= IH_PROPS_MAX_AXLE - 1;
+    return sscanf(name, "bend%d%c", &d, &extra) == 1 && d >= 2 && d <= IH_PROPS_MAX_AXLE - 1;
 }
 
 /* The index of --mode among the body's modes, or -1 with the message naming the valid ones. */
@@ -704,7 +705,6 @@ int cmd_props(int argc, char **argv) {
     opts o;
     int prc = parse_opts("props", argc, argv, &o);
     if (prc != 0) return prc > 0 ? 0 : 2;
-    int mode = mode_index(o.mode);
     if (!mode_name_ok(o.mode)) {
         fprintf(stderr, "ihsim: props needs --mode bounce|roll|pitch|warp (three or more axles: twist1.., bend2..)\n");
         return 2;
@@ -716,7 +716,8 @@ int cmd_props(int argc, char **argv) {
     if (cli_dry_run) return 0; /* the options fuzzer: parsing and validation only */
     static loaded L;
     if (load_model(&o, &L) != 0) return fail();
-    if ((mode = body_mode(L.m, o.file, o.mode)) < 0) return fail();
+    int mode = body_mode(L.m, o.file, o.mode);
+    if (mode < 0) return fail();
     if (mode == IH_BODY_ROLL && !ih_fixed_body_has_geometry(L.m)) {
         fprintf(stderr, "ihsim: %s has no [design] geometry: give --vehicle FILE for the roll lever and RSDR\n", o.file);
         return 2;
