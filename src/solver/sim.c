@@ -46,6 +46,7 @@ static void brake_torques(sim *S) {
     const hd_model *h = &S->hd;
     double share_f = b->front_share >= 0 ? b->front_share : (h->ms_axle[0] + 2 * h->mu_axle[0]) / h->M;
     for (int a = 0; a < h->na; a++) {
+        /* two axles: the rear as 1 - front (front_share, or the static split in its two-axle spelling) */
         double share = h->na == 2 ? (a == 0 ? share_f : 1.0 - share_f) : (h->ms_axle[a] + 2 * h->mu_axle[a]) / h->M;
         if (b->kind == IH_BRAKE_DECEL) S->brake_T[a] = 0.5 * share * h->M * b->decel_mps2 * h->R0[2 * a];
         else if (b->kind == IH_BRAKE_PRESSURE) S->brake_T[a] = S->veh.axle[a].brake_gain_Nm_per_Pa * b->pressure_Pa;
